@@ -1,0 +1,55 @@
+cmake_minimum_required(VERSION 3.25)
+project(cvarl VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+
+option(CVARL_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(CVARL_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(CVARL_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(CVARL_WERROR "Treat warnings as errors" ON)
+
+add_compile_options(-Wall -Wextra -Wpedantic)
+if(CVARL_WERROR)
+  add_compile_options(-Werror)
+endif()
+if(CVARL_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+include(cmake/Dependencies.cmake)
+include(cmake/Modules.cmake)
+
+# The library, one static archive per module, in data-path order. A module
+# links only the modules before it (see docs/architecture.md).
+cvarl_module(core     DEPS Eigen3::Eigen nlohmann_json::nlohmann_json fmt::fmt)
+cvarl_module(sysid    DEPS cvarl_core Eigen3::Eigen)
+cvarl_module(world    DEPS cvarl_core tomlplusplus::tomlplusplus mujoco::mujoco)
+cvarl_module(vision   DEPS cvarl_world ${OpenCV_LIBS} ${CVARL_GL_LIBS})
+cvarl_module(env      DEPS cvarl_world cvarl_vision)
+cvarl_module(learn    DEPS cvarl_core Eigen3::Eigen)
+cvarl_module(experiment DEPS cvarl_sysid cvarl_env cvarl_learn)
+cvarl_module(report   DEPS cvarl_experiment PkgConfig::CAIRO GIF::GIF)
+
+file(GLOB CVARL_APP_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/apps/cvarl/*.cc)
+add_executable(cvarl ${CVARL_APP_SOURCES})
+target_link_libraries(cvarl PRIVATE ${CVARL_MODULE_TARGETS} CLI11::CLI11)
+target_compile_definitions(cvarl PRIVATE CVARL_VERSION="${PROJECT_VERSION}"
+  CVARL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+if(CVARL_BUILD_TESTS)
+  enable_testing()
+  include(GoogleTest)
+  cvarl_tests()
+endif()
+if(CVARL_BUILD_BENCH)
+  cvarl_benches()
+endif()

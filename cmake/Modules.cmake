@@ -1,0 +1,68 @@
+# Helpers that turn the folder layout into targets:
+#   src/<m>/*.cc        -> static library cvarl_<m> (skipped while empty)
+#   tests/<m>/*.cc      -> test_<m>, run by ctest
+#   bench/<m>/*.cc      -> bench_<m> (Google Benchmark)
+set(CVARL_MODULE_TARGETS "" CACHE INTERNAL "")
+set(CVARL_MODULES "" CACHE INTERNAL "")
+
+function(cvarl_module name)
+  cmake_parse_arguments(ARG "" "" "DEPS" ${ARGN})
+  file(GLOB srcs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/${name}/*.cc)
+  if(srcs)
+    add_library(cvarl_${name} STATIC ${srcs})
+  else()
+    add_library(cvarl_${name} INTERFACE)
+  endif()
+  get_target_property(type cvarl_${name} TYPE)
+  if(type STREQUAL "INTERFACE_LIBRARY")
+    target_include_directories(cvarl_${name} INTERFACE ${PROJECT_SOURCE_DIR}/include)
+    target_link_libraries(cvarl_${name} INTERFACE ${ARG_DEPS})
+  else()
+    target_include_directories(cvarl_${name} PUBLIC ${PROJECT_SOURCE_DIR}/include
+                                             PRIVATE ${PROJECT_SOURCE_DIR}/src)
+    target_link_libraries(cvarl_${name} PUBLIC ${ARG_DEPS})
+    target_compile_definitions(cvarl_${name} PRIVATE CVARL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  endif()
+  set(CVARL_MODULE_TARGETS ${CVARL_MODULE_TARGETS} cvarl_${name} CACHE INTERNAL "")
+  set(CVARL_MODULES ${CVARL_MODULES} ${name} CACHE INTERNAL "")
+endfunction()
+
+function(cvarl_tests)
+  foreach(m ${CVARL_MODULES})
+    file(GLOB srcs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tests/${m}/*.cc)
+    if(srcs)
+      add_executable(test_${m} ${srcs})
+      target_link_libraries(test_${m} PRIVATE cvarl_${m} GTest::gtest GTest::gmock GTest::gtest_main)
+      target_include_directories(test_${m} PRIVATE ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/tests)
+      target_compile_definitions(test_${m} PRIVATE
+        CVARL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+        CVARL_BINARY="${CMAKE_BINARY_DIR}/bin/cvarl")
+      gtest_discover_tests(test_${m} DISCOVERY_TIMEOUT 120
+        PROPERTIES LABELS ${m} ENVIRONMENT "CVARL_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+    endif()
+  endforeach()
+  # Tests of the command-line program as a whole (tests/cli/*.cc).
+  file(GLOB srcs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tests/cli/*.cc)
+  if(srcs)
+    add_executable(test_cli ${srcs})
+    target_link_libraries(test_cli PRIVATE ${CVARL_MODULE_TARGETS} GTest::gtest GTest::gmock GTest::gtest_main)
+    target_include_directories(test_cli PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+    target_compile_definitions(test_cli PRIVATE
+      CVARL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+      CVARL_BINARY="${CMAKE_BINARY_DIR}/bin/cvarl")
+    add_dependencies(test_cli cvarl)
+    gtest_discover_tests(test_cli DISCOVERY_TIMEOUT 120 PROPERTIES LABELS cli)
+  endif()
+endfunction()
+
+function(cvarl_benches)
+  foreach(m ${CVARL_MODULES})
+    file(GLOB srcs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/bench/${m}/*.cc)
+    if(srcs)
+      add_executable(bench_${m} ${srcs})
+      target_link_libraries(bench_${m} PRIVATE cvarl_${m} benchmark::benchmark benchmark::benchmark_main)
+      target_include_directories(bench_${m} PRIVATE ${PROJECT_SOURCE_DIR}/src)
+      target_compile_definitions(bench_${m} PRIVATE CVARL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+    endif()
+  endforeach()
+endfunction()

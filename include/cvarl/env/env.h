@@ -1,0 +1,49 @@
+// The multi-robot environment in the spirit of PettingZoo's parallel API:
+// reset(seed) and step(joint action) return every robot's observation,
+// reward, terminated, truncated and the step's events. It composes a Physics
+// (kinematic or MuJoCo), a Camera (analytic or rendered) and the referee
+// rules (env/referee.h), so both environments share one set of rules.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <vector>
+
+#include "cvarl/vision/camera.h"
+#include "cvarl/world/physics.h"
+#include "cvarl/world/spec.h"
+
+namespace cvarl::env {
+
+struct StepResult {
+  std::vector<world::Observation> obs;  // one per robot
+  std::vector<double> rewards;          // one per robot
+  bool terminated = false;              // goal or ball out
+  bool truncated = false;               // step limit reached
+  world::Events events;
+};
+
+class Env {
+ public:
+  Env(world::WorldSpec spec, std::unique_ptr<world::Physics> physics,
+      std::unique_ptr<vision::Camera> camera);
+  // Draws start poses from the spec's regions with an engine seeded by `seed`.
+  const StepResult& reset(std::uint64_t seed);
+  const StepResult& step(std::span<const world::Action> actions);
+  const world::WorldState& state() const { return physics_->state(); }
+  const world::WorldSpec& spec() const { return spec_; }
+  int num_robots() const { return static_cast<int>(spec_.robots.size()); }
+  world::Physics& physics() { return *physics_; }
+
+ private:
+  // Implementation detail owned by the world/env helper; see env.cc.
+  world::WorldSpec spec_;
+  std::unique_ptr<world::Physics> physics_;
+  std::unique_ptr<vision::Camera> camera_;
+  StepResult result_;
+  struct RefereeState;
+  std::shared_ptr<RefereeState> referee_;
+};
+
+}  // namespace cvarl::env

@@ -1,0 +1,91 @@
+// The immutable description of a soccer world: field, goal, ball, robots,
+// cameras, timing and rewards. Read from the [world] tables of a TOML config
+// (configs/paper.toml documents every key); never changes during a run.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "cvarl/world/types.h"
+
+namespace cvarl::world {
+
+struct FieldSpec {
+  double length = 4.0;  // along x, m
+  double width = 3.0;   // along y, m
+};
+
+struct GoalSpec {
+  double width = 1.2;   // mouth width along y, m, centred on y = 0
+  double height = 0.5;  // crossbar height, m
+  double depth = 0.3;   // how deep the net box is behind the wall, m
+  std::array<double, 3> colour = {1.0, 0.85, 0.0};  // RGB in [0,1], yellow
+};
+
+struct BallSpec {
+  double radius = 0.11;         // m
+  double deceleration = 0.35;   // rolling deceleration, m/s^2
+  double restitution = 0.6;     // wall bounce, normal speed ratio
+  double kick_speed = 1.4;      // speed given by a robot's front bumper moving into it, m/s
+  std::array<double, 3> colour = {1.0, 0.45, 0.0};  // orange
+};
+
+struct Region {  // axis-aligned start region, m
+  double x_min = 0, x_max = 0, y_min = 0, y_max = 0;
+  double theta_min = 0, theta_max = 0;  // heading range, rad
+};
+
+struct RobotSpec {
+  std::string name;  // "passer", "shooter", ...
+  Role role = Role::Shooter;
+  double length = 0.45;         // body, m
+  double width = 0.35;          // body, m
+  double wheelbase = 0.30;      // front-rear axle distance, m
+  double top_speed = 0.5;       // |v| = 1 maps to this, m/s
+  double steer_limit = 0.45;    // |phi| = 1 maps to this front angle, rad
+  double accel = 1.5;           // speed change limit, m/s^2
+  double steer_rate = 3.0;      // steering change limit, rad/s
+  Region start;
+  std::array<double, 3> colour = {0.1, 0.3, 0.9};          // body
+  std::array<double, 3> marker_front = {0.0, 0.8, 0.2};    // two-colour marker: front
+  std::array<double, 3> marker_back = {0.9, 0.1, 0.8};     // two-colour marker: back
+};
+
+struct CameraSpec {
+  double hfov = 1.2;      // horizontal field of view, rad
+  int width = 160;        // image size, px
+  int height = 120;
+  double mount_height = 0.35;  // m above the floor
+  double tilt = 0.35;          // downward tilt, rad
+  double forward = 0.15;       // mount ahead of the body centre, m
+  double noise_std = 0.0;      // Gaussian noise on normalised features
+  double dropout = 0.0;        // probability a visible target is reported out of view
+  double min_pixels = 2.0;     // smaller projections count as out of view
+};
+
+struct RewardSpec {
+  double goal = 1.0;
+  double pass = 1.0;
+  double collision = -0.3;
+};
+
+struct WorldSpec {
+  FieldSpec field;
+  GoalSpec goal;
+  BallSpec ball;
+  std::vector<RobotSpec> robots;  // index order is the robot index everywhere
+  CameraSpec camera;
+  RewardSpec rewards;
+  double control_period = 0.1;   // s per step
+  int substeps = 4;              // integration substeps per control period
+  int step_limit = 600;          // steps per trial before truncation
+  Region ball_start;
+
+  int robot_index(Role role) const {
+    for (size_t i = 0; i < robots.size(); ++i)
+      if (robots[i].role == role) return static_cast<int>(i);
+    return -1;
+  }
+};
+
+}  // namespace cvarl::world

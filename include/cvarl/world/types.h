@@ -1,0 +1,100 @@
+// Plain data shared by every world: actions, poses, the mutable world state,
+// per-target image features and events. MuJoCo-style split: the immutable
+// WorldSpec (spec.h) never changes during a run; WorldState does.
+//
+// Units: SI and radians. Field frame: origin at the field centre, x towards
+// the goal (the goal mouth is on the wall x = +length/2), y to the left,
+// theta counter-clockwise from +x.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+namespace cvarl::world {
+
+// u = [v, phi], v (motor) and phi (steering) in {-1, 0, 1} (paper Sec. 5.1).
+struct Action {
+  int v = 0;
+  int phi = 0;
+  friend bool operator==(const Action&, const Action&) = default;
+};
+
+// The paper's 7 actions: stop, and forward/backward each with
+// left/straight/right steering. Index order is part of the Q-table format.
+inline constexpr int kNumActions = 7;
+inline constexpr std::array<Action, kNumActions> kActions = {{
+    {0, 0},    // 0 stop
+    {1, 0},    // 1 forward
+    {1, 1},    // 2 forward left
+    {1, -1},   // 3 forward right
+    {-1, 0},   // 4 backward
+    {-1, 1},   // 5 backward left
+    {-1, -1},  // 6 backward right
+}};
+
+enum class Role { Passer, Shooter };
+
+struct Pose {
+  double x = 0, y = 0, theta = 0;
+};
+
+struct RobotState {
+  Pose pose;
+  double speed = 0;  // signed forward speed, m/s
+  double steer = 0;  // front steering angle, rad (rear is -steer)
+};
+
+struct BallState {
+  double x = 0, y = 0, vx = 0, vy = 0;
+};
+
+// What the physics reports of one control step besides the poses.
+struct Contacts {
+  bool robot_robot = false;  // any two robots touched during the step
+  int ball_touched_by = -1;  // index of the robot that last touched the ball in the step, or -1
+};
+
+struct WorldState {
+  std::vector<RobotState> robots;
+  BallState ball;
+  Contacts contacts;
+  std::int64_t step = 0;  // control steps since reset
+};
+
+// Image features of one target as one robot's camera sees it.
+// Sizes (DESIGN): ball 4 = centroid x, y, box width, height;
+// goal 11 = 4 mouth corners (x, y each), centroid x, y, area;
+// robot 5 = centroid x, y, box width, height, heading cue.
+// Normalised image coordinates: x in [-1, 1] left to right, y in [-1, 1]
+// top to bottom, sizes as fractions of the image width/height, area as a
+// fraction of the image area. Out of view (docs/world.md): visible = false
+// and every entry 0.
+enum class TargetKind { Ball, Goal, Robot };
+
+inline constexpr int feature_size(TargetKind k) {
+  return k == TargetKind::Ball ? 4 : (k == TargetKind::Goal ? 11 : 5);
+}
+
+struct Features {
+  TargetKind kind = TargetKind::Ball;
+  int robot = -1;  // for kind == Robot: the observed robot's index
+  bool visible = false;
+  std::array<double, 11> v{};
+  int size() const { return feature_size(kind); }
+};
+
+// One robot's view: targets in the fixed order ball, goal, then every other
+// robot in ascending index.
+struct Observation {
+  std::vector<Features> targets;
+};
+
+struct Events {
+  bool goal = false;       // ball entered the goal mouth
+  bool pass = false;       // a ball last kicked by a passer reached a shooter
+  bool collision = false;  // two robots touched
+  bool ball_out = false;   // ball left the field (not through the goal)
+};
+
+}  // namespace cvarl::world
