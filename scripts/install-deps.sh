@@ -19,6 +19,7 @@ PACKAGES=(
   clang libclang-rt-14-dev
   chromium
   hyperfine
+  python3-numpy
 )
 
 missing=()
