@@ -4,6 +4,8 @@
 // (vision/rendered_camera.h).
 #pragma once
 
+#include <cstdint>
+
 #include "cvarl/world/types.h"
 
 namespace cvarl::vision {
@@ -13,6 +15,9 @@ class Camera {
   virtual ~Camera() = default;
   // Fills `out` (targets in the order of world::Observation) for robot `robot`.
   virtual void observe(const world::WorldState& state, int robot, world::Observation& out) = 0;
+  // Reseeds the camera's own noise/dropout engine (Env::reset calls it with a
+  // seed derived from the episode seed). Cameras without randomness ignore it.
+  virtual void reset(std::uint64_t /*seed*/) {}
 };
 
 }  // namespace cvarl::vision

@@ -40,6 +40,7 @@ struct RobotSpec {
   Role role = Role::Shooter;
   double length = 0.45;         // body, m
   double width = 0.35;          // body, m
+  double height = 0.30;         // body box height seen by the cameras, m
   double wheelbase = 0.30;      // front-rear axle distance, m
   double top_speed = 0.5;       // |v| = 1 maps to this, m/s
   double steer_limit = 0.45;    // |phi| = 1 maps to this front angle, rad
@@ -69,6 +70,13 @@ struct RewardSpec {
   double collision = -0.3;
 };
 
+struct RefereeSpec {
+  // A ball last touched by a passer "reaches" a shooter (a pass) when it
+  // touches the shooter or its centre comes within radius + pass_reach of
+  // the shooter's body box, m.
+  double pass_reach = 0.10;
+};
+
 struct WorldSpec {
   FieldSpec field;
   GoalSpec goal;
@@ -76,6 +84,7 @@ struct WorldSpec {
   std::vector<RobotSpec> robots;  // index order is the robot index everywhere
   CameraSpec camera;
   RewardSpec rewards;
+  RefereeSpec referee;
   double control_period = 0.1;   // s per step
   int substeps = 4;              // integration substeps per control period
   int step_limit = 600;          // steps per trial before truncation

@@ -53,6 +53,14 @@ struct BallState {
 struct Contacts {
   bool robot_robot = false;  // any two robots touched during the step
   int ball_touched_by = -1;  // index of the robot that last touched the ball in the step, or -1
+  // The ball touched the goal-line wall (x = +length/2) outside the goal
+  // mouth during the step: the referee calls it out even if it bounced back
+  // before the end of the step (docs/world.md, "Referee").
+  bool ball_hit_goal_line = false;
+  // The ball's centre crossed into the goal mouth during the step
+  // (x >= length/2 - radius with |y| < goal.width/2). The referee also checks
+  // the end-of-step state, so a world may leave this false.
+  bool ball_in_goal = false;
 };
 
 struct WorldState {
