@@ -21,7 +21,8 @@ function(cvarl_module name)
     target_include_directories(cvarl_${name} PUBLIC ${PROJECT_SOURCE_DIR}/include
                                              PRIVATE ${PROJECT_SOURCE_DIR}/src)
     target_link_libraries(cvarl_${name} PUBLIC ${ARG_DEPS})
-    target_compile_definitions(cvarl_${name} PRIVATE CVARL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+    target_compile_definitions(cvarl_${name} PRIVATE CVARL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+      CVARL_VERSION_STRING="${PROJECT_VERSION}")
   endif()
   set(CVARL_MODULE_TARGETS ${CVARL_MODULE_TARGETS} cvarl_${name} CACHE INTERNAL "")
   set(CVARL_MODULES ${CVARL_MODULES} ${name} CACHE INTERNAL "")
