@@ -1,0 +1,106 @@
+#include "cvarl/learn/schedule.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "cvarl/core/error.h"
+#include "cvarl/learn/json_util.h"
+
+namespace cvarl::learn {
+
+namespace {
+
+const char* kind_name(LearningRateSchedule::Kind k) {
+  switch (k) {
+    case LearningRateSchedule::Kind::kConstant:
+      return "constant";
+    case LearningRateSchedule::Kind::kVisitCount:
+      return "visit_count";
+    case LearningRateSchedule::Kind::kGlobalDecay:
+      return "global_decay";
+  }
+  return "visit_count";
+}
+
+void check(bool ok, const std::string& where, const std::string& key, const std::string& what) {
+  if (!ok) throw InputError(where + ": key '" + key + "': " + what);
+}
+
+}  // namespace
+
+double LearningRateSchedule::alpha(std::uint32_t n, std::int64_t t) const {
+  switch (kind) {
+    case Kind::kConstant:
+      return alpha0;
+    case Kind::kVisitCount:
+      return std::max(alpha_min, alpha0 / std::pow(1.0 + static_cast<double>(n), exponent));
+    case Kind::kGlobalDecay:
+      return std::max(alpha_min,
+                      alpha0 / std::pow(1.0 + static_cast<double>(t) / half_life, exponent));
+  }
+  return alpha0;
+}
+
+void LearningRateSchedule::validate(const std::string& where) const {
+  check(alpha0 > 0.0 && alpha0 <= 1.0, where, "alpha0", "must be in (0, 1]");
+  check(exponent > 0.0 && std::isfinite(exponent), where, "exponent", "must be > 0");
+  check(alpha_min >= 0.0 && alpha_min <= alpha0, where, "alpha_min", "must be in [0, alpha0]");
+  check(half_life > 0.0 && std::isfinite(half_life), where, "half_life", "must be > 0");
+}
+
+nlohmann::json LearningRateSchedule::to_json() const {
+  return {{"kind", kind_name(kind)},
+          {"alpha0", alpha0},
+          {"exponent", exponent},
+          {"alpha_min", alpha_min},
+          {"half_life", half_life}};
+}
+
+LearningRateSchedule LearningRateSchedule::from_json(const nlohmann::json& j,
+                                                     const std::string& where) {
+  LearningRateSchedule s;
+  std::string k = string_in(member(j, where, "kind"), where, "kind");
+  if (k == "constant") {
+    s.kind = Kind::kConstant;
+  } else if (k == "visit_count") {
+    s.kind = Kind::kVisitCount;
+  } else if (k == "global_decay") {
+    s.kind = Kind::kGlobalDecay;
+  } else {
+    throw InputError(where + ": key 'kind': unknown learning-rate schedule \"" + k +
+                     "\" (constant, visit_count, global_decay)");
+  }
+  s.alpha0 = finite_number(member(j, where, "alpha0"), where, "alpha0");
+  s.exponent = finite_number(member(j, where, "exponent"), where, "exponent");
+  s.alpha_min = finite_number(member(j, where, "alpha_min"), where, "alpha_min");
+  s.half_life = finite_number(member(j, where, "half_life"), where, "half_life");
+  s.validate(where);
+  return s;
+}
+
+double EpsilonSchedule::epsilon(std::int64_t episode) const {
+  if (decay >= 1.0) return std::max(epsilon_min, epsilon0);
+  return std::max(epsilon_min, epsilon0 * std::pow(decay, static_cast<double>(episode)));
+}
+
+void EpsilonSchedule::validate(const std::string& where) const {
+  check(epsilon0 >= 0.0 && epsilon0 <= 1.0, where, "epsilon0", "must be in [0, 1]");
+  check(epsilon_min >= 0.0 && epsilon_min <= epsilon0, where, "epsilon_min",
+        "must be in [0, epsilon0]");
+  check(decay > 0.0 && decay <= 1.0, where, "decay", "must be in (0, 1]");
+}
+
+nlohmann::json EpsilonSchedule::to_json() const {
+  return {{"epsilon0", epsilon0}, {"epsilon_min", epsilon_min}, {"decay", decay}};
+}
+
+EpsilonSchedule EpsilonSchedule::from_json(const nlohmann::json& j, const std::string& where) {
+  EpsilonSchedule s;
+  s.epsilon0 = finite_number(member(j, where, "epsilon0"), where, "epsilon0");
+  s.epsilon_min = finite_number(member(j, where, "epsilon_min"), where, "epsilon_min");
+  s.decay = finite_number(member(j, where, "decay"), where, "decay");
+  s.validate(where);
+  return s;
+}
+
+}  // namespace cvarl::learn
