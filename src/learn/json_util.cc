@@ -20,6 +20,9 @@ nlohmann::json parse_json(const std::string& text, const std::string& where) {
     return nlohmann::json::parse(text);
   } catch (const nlohmann::json::parse_error& e) {
     throw InputError(where + ": not valid JSON (byte " + std::to_string(e.byte) + ")");
+  } catch (const nlohmann::json::exception& e) {
+    // e.g. a number too large for a double ("1e999"): not a finite value.
+    throw InputError(where + ": not a valid cvarl file: " + e.what());
   }
 }
 

@@ -15,7 +15,8 @@
 // A training loop (one robot, one table):
 //
 //   cvarl::learn::QTable q(quantiser.num_cells());
-//   cvarl::learn::QLearner learner(q.num_states(), q.num_actions(), {.gamma = 0.9});
+//   cvarl::learn::QLearnerOptions opts;            // gamma = 0.9 by default
+//   cvarl::learn::QLearner learner(q.num_states(), q.num_actions(), opts);
 //   int s = quantiser.cell(x);
 //   for (;;) {
 //     int a = explorer.choose(q, s, rng);

@@ -3,7 +3,8 @@
 // raw image features, window-Q on the last few observations and actions, Q
 // on the true relative state), and it is the shape of a single module.
 //
-//   TabularAgent agent(Quantiser::fit(samples, {}), {.gamma = 0.9});
+//   QLearnerOptions lo;                  // gamma 0.9, visit-count alpha
+//   TabularAgent agent(Quantiser::fit(samples, QuantiserOptions{}), lo);
 //   Explorer explorer(ExplorerOptions::epsilon_greedy(0.5, 0.05, 0.999));
 //   for each trial:
 //     for each step:
