@@ -1,0 +1,65 @@
+// Running a model: the online state estimator a robot uses while it acts, and
+// the one-step and free-run prediction errors of a model on data.
+#pragma once
+
+#include <deque>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "cvarl/sysid/dataset.h"
+#include "cvarl/sysid/model.h"
+
+namespace cvarl::sysid {
+
+// Steady-state Kalman predictor of the innovation-form model, fed one step at
+// a time: observe(y(t)), decide u(t), commit(u(t)), next step.
+//
+// Start-up: until l (u, y) pairs have been committed the state x(t) is 0 (the
+// data mean). When exactly l pairs have been committed, x is re-initialised
+// from the window formula x(t) = state_map * (p(t) - centring), the CVA
+// estimate from the last l pairs; from then on x follows the recursion
+// x(t+1) = A x + B (u - u_mean) + K e.
+class OnlineEstimator {
+ public:
+  explicit OnlineEstimator(const Model& model);
+
+  // Trial start: empty history, x = 0.
+  void reset();
+  // y(t) has just been observed and u(t) not chosen yet. Returns the decision
+  // state s(t) = E[x(t+1) | data to t, u(t) = u_mean] = A x(t) + K e(t),
+  // e(t) = y(t) - y_mean - C x(t).
+  const Eigen::VectorXd& observe(const Eigen::VectorXd& y);
+  // The action u(t) actually taken: x(t+1) = A x + B (u - u_mean) + K e with
+  // e = y - y_mean - C x - D (u - u_mean).
+  void commit(const Eigen::VectorXd& u);
+
+  int dim() const { return model_.n; }
+  // x(t): the state before y(t) is used (the prior of the current step).
+  const Eigen::VectorXd& state() const { return x_; }
+  // Pairs committed since reset().
+  long steps() const { return steps_; }
+
+ private:
+  Model model_;
+  Eigen::VectorXd x_, s_, y_;
+  bool have_y_ = false;
+  long steps_ = 0;
+  std::deque<Eigen::VectorXd> past_u_, past_y_;  // newest first, at most l
+};
+
+// Per-output mean squared errors and their mean over outputs.
+struct PredictionErrors {
+  std::vector<double> one_step_mse, free_run_mse;
+  double one_step_total = 0.0, free_run_total = 0.0;
+  long samples = 0;  // scored samples (t >= l in every episode)
+};
+
+// One-step: the OnlineEstimator's prediction C x(t) + D (u(t) - u_mean) +
+// y_mean. Free run (simulation): the state is set by the window formula at
+// t = l and then driven by the inputs only (no output feedback). Both are
+// scored on t >= l of every episode. Throws InputError if the dataset's
+// channel counts differ from the model's or no episode is longer than l.
+PredictionErrors evaluate(const Model& model, const Dataset& data);
+
+}  // namespace cvarl::sysid

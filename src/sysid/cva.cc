@@ -1,0 +1,316 @@
+// CVA identification: covariances of data windows -> canonical variates of
+// the past -> state-space regression -> AIC over (l, n). Formulas and the
+// reasons for each step are in docs/sysid.md.
+#include "cvarl/sysid/cva.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include <Eigen/Cholesky>
+#include <Eigen/SVD>
+
+#include "cvarl/core/error.h"
+#include "window_covariance.h"
+
+namespace cvarl::sysid {
+
+namespace {
+
+using Eigen::Index;
+using Eigen::MatrixXd;
+using Eigen::VectorXd;
+using Indices = std::vector<Index>;
+
+constexpr int kDefaultOrderCap = 30;
+
+// Positions of the variables of lag l inside the window vector of max lag L:
+// the sample at time t + s, channel c, sits at (s + L) d + c.
+struct WindowLayout {
+  Index L, d, m, q;
+  Index at(Index s, Index c) const { return (s + L) * d + c; }
+  // [u(t+s0-1) .. u(t+s0-l), y(t+s0-1) .. y(t+s0-l)]: the past at t + s0.
+  Indices past(Index l, Index s0) const {
+    Indices idx;
+    for (Index i = 1; i <= l; ++i)
+      for (Index c = 0; c < m; ++c) idx.push_back(at(s0 - i, c));
+    for (Index i = 1; i <= l; ++i)
+      for (Index c = 0; c < q; ++c) idx.push_back(at(s0 - i, m + c));
+    return idx;
+  }
+  // [v(t) .. v(t+l-1)] of the inputs (first = 0) or outputs (first = m).
+  Indices future(Index l, Index first, Index count) const {
+    Indices idx;
+    for (Index i = 0; i < l; ++i)
+      for (Index c = 0; c < count; ++c) idx.push_back(at(i, first + c));
+    return idx;
+  }
+  Indices now(Index first, Index count) const { return future(1, first, count); }
+};
+
+Indices concat(std::initializer_list<Indices> parts) {
+  Indices out;
+  for (const auto& p : parts) out.insert(out.end(), p.begin(), p.end());
+  return out;
+}
+
+MatrixXd sub(const MatrixXd& S, const Indices& rows, const Indices& cols) { return S(rows, cols); }
+
+Eigen::LLT<MatrixXd> cholesky(const MatrixXd& a, const char* what) {
+  Eigen::LLT<MatrixXd> llt(a);
+  if (llt.info() != Eigen::Success) {
+    throw InputError(std::string("the data are numerically singular (") + what +
+                     " is not positive definite); raise the ridge or remove collinear channels");
+  }
+  return llt;
+}
+
+double log_det_spd(const MatrixXd& a) {
+  Eigen::LLT<MatrixXd> llt(a);
+  if (llt.info() != Eigen::Success) return -std::numeric_limits<double>::infinity();
+  return 2.0 * llt.matrixLLT().diagonal().array().log().sum();
+}
+
+// Everything computed at one history length l, in scaled units.
+struct LagFit {
+  int l = 0;
+  int max_n = 0;
+  VectorXd correlations;  // canonical correlations, largest first
+  MatrixXd J;             // max_n x l(m+q): canonical variates of the past
+  // Covariance of [u(t); x(t); x(t+1); y(t)] with x the max_n variates.
+  MatrixXd big;
+  std::vector<double> log_det;  // scaled log|R_n| for n = 1 .. max_n
+};
+
+LagFit fit_lag(const internal::WindowCovariance& wc, int m, int q, int l, int max_order) {
+  const WindowLayout w{wc.lag, wc.dim, m, q};
+  const Indices P = w.past(l, 0), P1 = w.past(l, 1);
+  const Indices UF = w.future(l, 0, m), F = w.future(l, m, q);
+  const Indices Ut = w.now(0, m), Yt = w.now(m, q);
+  const MatrixXd& S = wc.S;
+
+  // Conditional (partial) covariances given the future inputs.
+  MatrixXd Spp = sub(S, P, P), Sff = sub(S, F, F), Sfp = sub(S, F, P);
+  if (m > 0) {
+    const auto Lu = cholesky(sub(S, UF, UF), "the future-input covariance");
+    const MatrixXd Wp = Lu.matrixL().solve(sub(S, UF, P));
+    const MatrixXd Wf = Lu.matrixL().solve(sub(S, UF, F));
+    Spp.noalias() -= Wp.transpose() * Wp;
+    Sff.noalias() -= Wf.transpose() * Wf;
+    Sfp.noalias() -= Wf.transpose() * Wp;
+  }
+  const auto Lp = cholesky(Spp, "the past covariance");
+  const auto Lf = cholesky(Sff, "the future-output covariance");
+  // H = Lf^-1 Sfp Lp^-T: whitened cross-covariance; its singular values are
+  // the canonical correlations between the past and the corrected future.
+  const MatrixXd T1 = Lf.matrixL().solve(Sfp);
+  const MatrixXd H = Lp.matrixL().solve(T1.transpose()).transpose();
+  Eigen::BDCSVD<MatrixXd> svd(H, Eigen::ComputeThinV);
+  const Index rank = std::min(H.rows(), H.cols());
+
+  LagFit fit;
+  fit.l = l;
+  fit.correlations = svd.singularValues();
+  const Index cap = max_order < 0 ? std::min<Index>(rank, kDefaultOrderCap) : std::min<Index>(rank, max_order);
+  fit.max_n = static_cast<int>(cap);
+  // J = V_n^T Lp^-1, i.e. J^T = Lp^-T V_n.
+  fit.J = Lp.matrixU().solve(svd.matrixV().leftCols(cap)).transpose();
+
+  // Covariance of [u(t); x(t); x(t+1); y(t)] = T cov([u(t); p(t); p(t+1); y(t)]) T^T.
+  const Indices Z = concat({Ut, P, P1, Yt});
+  const MatrixXd Sz = sub(S, Z, Z);
+  const Index np = static_cast<Index>(P.size());
+  MatrixXd T = MatrixXd::Zero(m + 2 * cap + q, m + 2 * np + q);
+  T.topLeftCorner(m, m).setIdentity();
+  T.block(m, m, cap, np) = fit.J;
+  T.block(m + cap, m + np, cap, np) = fit.J;
+  T.bottomRightCorner(q, q).setIdentity();
+  fit.big = T * Sz * T.transpose();
+
+  // R_n for every n from one Cholesky of cov([u(t); x_1..x_max]): the factor
+  // of a leading block is the leading block of the factor.
+  const Index nz = m + cap;
+  const auto Lz = cholesky(fit.big.topLeftCorner(nz, nz), "the state-input covariance");
+  const MatrixXd G = Lz.matrixL().solve(fit.big.block(0, m + 2 * cap, nz, q));
+  const MatrixXd Syy = fit.big.bottomRightCorner(q, q);
+  for (Index n = 1; n <= cap; ++n) {
+    const auto Gn = G.topRows(m + n);
+    fit.log_det.push_back(log_det_spd(Syy - Gn.transpose() * Gn));
+  }
+  return fit;
+}
+
+// The innovation-form model of order n at one lag, in scaled units.
+Model build_model(const LagFit& fit, int m, int q, int n) {
+  const Index cap = fit.max_n;
+  Indices x, u, x1, y;
+  for (Index i = 0; i < n; ++i) x.push_back(m + i), x1.push_back(m + cap + i);
+  for (Index i = 0; i < m; ++i) u.push_back(i);
+  for (Index i = 0; i < q; ++i) y.push_back(m + 2 * cap + i);
+  const Indices Z = concat({x, u}), Y = concat({x1, y});
+  const MatrixXd Szz = sub(fit.big, Z, Z), Syz = sub(fit.big, Y, Z), Syy = sub(fit.big, Y, Y);
+  const auto llt = cholesky(Szz, "the state-input covariance");
+  const MatrixXd theta = llt.solve(Syz.transpose()).transpose();  // [A B; C D]
+  const MatrixXd resid = Syy - theta * Syz.transpose();
+
+  Model model;
+  model.l = fit.l;
+  model.n = n;
+  model.m = m;
+  model.q = q;
+  model.A = theta.topLeftCorner(n, n);
+  model.B = theta.topRightCorner(n, m);
+  model.C = theta.bottomLeftCorner(q, n);
+  model.D = theta.bottomRightCorner(q, m);
+  model.R = resid.bottomRightCorner(q, q);
+  const auto Lr = cholesky(model.R, "the innovation covariance");
+  // K regresses the state residual on the output residual: K = S_xe R^-1.
+  model.K = Lr.solve(resid.topRightCorner(n, q).transpose()).transpose();
+  model.state_map = fit.J.topRows(n);
+  return model;
+}
+
+// Back to data units: u = u_mean + su * u~, y = y_mean + sy * y~.
+void unscale(Model* model, const internal::Scaling& s) {
+  const Index m = model->m, q = model->q, l = model->l;
+  const VectorXd su = s.scale.head(m), sy = s.scale.tail(q);
+  model->u_mean = s.mean.head(m);
+  model->y_mean = s.mean.tail(q);
+  model->B = model->B * su.cwiseInverse().asDiagonal();
+  model->C = sy.asDiagonal() * model->C;
+  model->D = sy.asDiagonal() * model->D * su.cwiseInverse().asDiagonal();
+  model->K = model->K * sy.cwiseInverse().asDiagonal();
+  model->R = sy.asDiagonal() * model->R * sy.asDiagonal();
+  VectorXd sp(l * (m + q));
+  for (Index i = 0; i < l; ++i) {
+    sp.segment(i * m, m) = su;
+    sp.segment(l * m + i * q, q) = sy;
+  }
+  model->state_map = model->state_map * sp.cwiseInverse().asDiagonal();
+}
+
+bool finite(const Model& m) {
+  return m.A.allFinite() && m.B.allFinite() && m.C.allFinite() && m.D.allFinite() &&
+         m.K.allFinite() && m.R.allFinite() && m.state_map.allFinite() && std::isfinite(m.log_det_R) &&
+         std::isfinite(m.aic);
+}
+
+void check_options(const IdentifyOptions& o) {
+  if (o.min_lag < 1) throw InputError("min lag must be >= 1, got " + std::to_string(o.min_lag));
+  if (o.max_lag < o.min_lag) {
+    throw InputError("max lag " + std::to_string(o.max_lag) + " is below the min lag " +
+                     std::to_string(o.min_lag));
+  }
+  if (o.max_lag > 200) throw InputError("max lag must be <= 200, got " + std::to_string(o.max_lag));
+  if (o.max_order == 0 || o.max_order < -1) {
+    throw InputError("max order must be >= 1 (or -1 for automatic), got " + std::to_string(o.max_order));
+  }
+  if (!(o.ridge >= 0.0) || !std::isfinite(o.ridge)) throw InputError("ridge must be a finite number >= 0");
+  if (!(o.lag_price >= 0.0) || !std::isfinite(o.lag_price)) {
+    throw InputError("lag price must be a finite number >= 0");
+  }
+}
+
+}  // namespace
+
+double aic_value(double log_det_R, int n, int m, int q, long samples) {
+  const double params = static_cast<double>(n) * (2 * q + m) + q * m + q * (q + 1) / 2.0;
+  const double N = static_cast<double>(samples);
+  const double denom = N - (params / q + (q + 1) / 2.0);
+  if (denom <= 0.0) return std::numeric_limits<double>::infinity();
+  const double f = N / denom;  // Larimore's small-sample correction
+  return N * log_det_R + 2.0 * f * params;
+}
+
+IdentifyResult identify(const Dataset& data, const IdentifyOptions& options) {
+  check_options(options);
+  const int m = data.inputs(), q = data.outputs();
+  if (q < 1) throw InputError("identification needs at least one output");
+  if (data.episodes.empty()) throw InputError("no data: the dataset has no episodes");
+  const internal::Scaling scaling = internal::channel_scaling(data);
+
+  const int L = options.max_lag;
+  const long windows = internal::count_windows(data, L);
+  const long needed = 2L * 2 * L * (m + q) + 1;  // twice the window dimension
+  if (windows < needed) {
+    throw InputError("too few samples for max lag " + std::to_string(L) + ": " +
+                     std::to_string(data.rows()) + " rows give " + std::to_string(windows) +
+                     " windows of " + std::to_string(2 * L) + " rows, at least " +
+                     std::to_string(needed) + " needed; lower the max lag or add data");
+  }
+  internal::WindowCovariance wc = internal::window_covariance(data, scaling, L);
+  wc.S.diagonal().array() += options.ridge;
+
+  double log_scale = 0.0;  // log|R| in data units = scaled + 2 sum log s_y
+  for (int i = 0; i < q; ++i) log_scale += 2.0 * std::log(scaling.scale(m + i));
+
+  IdentifyResult result;
+  result.samples = wc.windows;
+  std::vector<LagFit> fits;
+  for (int l = options.min_lag; l <= L; ++l) {
+    fits.push_back(fit_lag(wc, m, q, l, options.max_order));
+    const LagFit& fit = fits.back();
+    for (int n = 1; n <= fit.max_n; ++n) {
+      const double ld = fit.log_det[static_cast<std::size_t>(n - 1)] + log_scale;
+      const double aic = aic_value(ld, n, m, q, wc.windows);
+      double rho = std::numeric_limits<double>::infinity(), rho_p = rho;
+      if (std::isfinite(aic)) {
+        const Model c = build_model(fit, m, q, n);
+        rho = spectral_radius(c.A);
+        rho_p = spectral_radius(c.A - c.K * c.C);
+      }
+      result.candidates.push_back({l, n, ld, aic, rho, rho_p});
+    }
+  }
+  // Best order per lag (among stable candidates if required and possible).
+  auto best_per_lag = [&](bool stable_only) {
+    std::vector<std::pair<double, int>> best(fits.size(), {std::numeric_limits<double>::infinity(), 0});
+    for (const Candidate& c : result.candidates) {
+      auto& b = best[static_cast<std::size_t>(c.l - options.min_lag)];
+      if (std::isfinite(c.aic) && (!stable_only || c.stable()) && c.aic < b.first) {
+        b = {c.aic, c.n};
+      }
+    }
+    return best;
+  };
+  auto best = best_per_lag(options.require_stable);
+  bool any = std::any_of(best.begin(), best.end(), [](const auto& b) { return b.second > 0; });
+  if (!any && options.require_stable) best = best_per_lag(false);
+  // Lag rule: raise l while the next lag's best AIC improves by more than the
+  // price of its extra state-map coefficients.
+  std::size_t pick = 0;
+  while (pick < best.size() && best[pick].second == 0) ++pick;  // no finite candidate at this lag
+  if (pick == best.size()) {
+    throw InputError("no candidate model has a finite AIC: too little data for the orders tried");
+  }
+  for (std::size_t next = pick + 1; next < best.size(); ++next) {
+    if (best[next].second == 0) continue;
+    const double price = options.lag_price * 2.0 * best[next].second * (m + q);
+    if (best[next].first < best[pick].first - price) {
+      pick = next;
+    } else {
+      break;
+    }
+  }
+  const LagFit& fit = fits[pick];
+  const int n = best[pick].second;
+  Model model = build_model(fit, m, q, n);
+  unscale(&model, scaling);
+  model.input_names = data.input_names;
+  model.output_names = data.output_names;
+  model.log_det_R = fit.log_det[static_cast<std::size_t>(n - 1)] + log_scale;
+  model.aic = aic_value(model.log_det_R, n, m, q, wc.windows);
+  if (!finite(model)) {
+    throw InputError("identification gave a non-finite model (degenerate data); check for "
+                     "collinear or nearly constant channels");
+  }
+  result.canonical_correlations.assign(fit.correlations.data(),
+                                       fit.correlations.data() + fit.correlations.size());
+  result.spectral_radius = spectral_radius(model.A);
+  result.predictor_radius = spectral_radius(model.A - model.K * model.C);
+  result.model = std::move(model);
+  return result;
+}
+
+}  // namespace cvarl::sysid

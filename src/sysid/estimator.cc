@@ -1,0 +1,111 @@
+#include "cvarl/sysid/estimator.h"
+
+#include <string>
+
+#include "cvarl/core/error.h"
+
+namespace cvarl::sysid {
+
+OnlineEstimator::OnlineEstimator(const Model& model) : model_(model) { reset(); }
+
+void OnlineEstimator::reset() {
+  x_ = Eigen::VectorXd::Zero(model_.n);
+  s_ = Eigen::VectorXd::Zero(model_.n);
+  y_ = Eigen::VectorXd::Zero(model_.q);
+  have_y_ = false;
+  steps_ = 0;
+  past_u_.clear();
+  past_y_.clear();
+}
+
+const Eigen::VectorXd& OnlineEstimator::observe(const Eigen::VectorXd& y) {
+  if (y.size() != model_.q) {
+    throw InputError("OnlineEstimator::observe: expected " + std::to_string(model_.q) +
+                     " outputs, got " + std::to_string(y.size()));
+  }
+  y_ = y;
+  have_y_ = true;
+  const Eigen::VectorXd e = y_ - model_.y_mean - model_.C * x_;
+  s_.noalias() = model_.A * x_ + model_.K * e;
+  return s_;
+}
+
+void OnlineEstimator::commit(const Eigen::VectorXd& u) {
+  if (u.size() != model_.m) {
+    throw InputError("OnlineEstimator::commit: expected " + std::to_string(model_.m) +
+                     " inputs, got " + std::to_string(u.size()));
+  }
+  if (!have_y_) throw InputError("OnlineEstimator::commit: called before observe");
+  have_y_ = false;
+  const Eigen::VectorXd du = u - model_.u_mean;
+  const Eigen::VectorXd e = y_ - model_.y_mean - model_.C * x_ - model_.D * du;
+  Eigen::VectorXd next = model_.A * x_ + model_.B * du + model_.K * e;
+
+  past_u_.push_front(du);
+  past_y_.push_front(y_ - model_.y_mean);
+  if (static_cast<int>(past_u_.size()) > model_.l) {
+    past_u_.pop_back();
+    past_y_.pop_back();
+  }
+  ++steps_;
+  if (steps_ < model_.l) {
+    x_.setZero();
+  } else if (steps_ == model_.l) {
+    const Eigen::Index m = model_.m, q = model_.q, l = model_.l;
+    Eigen::VectorXd p(l * (m + q));
+    for (Eigen::Index i = 0; i < l; ++i) {
+      p.segment(i * m, m) = past_u_[static_cast<std::size_t>(i)];
+      p.segment(l * m + i * q, q) = past_y_[static_cast<std::size_t>(i)];
+    }
+    x_.noalias() = model_.state_map * p;
+  } else {
+    x_ = std::move(next);
+  }
+}
+
+PredictionErrors evaluate(const Model& model, const Dataset& data) {
+  if (data.inputs() != model.m || data.outputs() != model.q) {
+    throw InputError("the data have " + std::to_string(data.inputs()) + " inputs and " +
+                     std::to_string(data.outputs()) + " outputs, the model " +
+                     std::to_string(model.m) + " and " + std::to_string(model.q));
+  }
+  const Eigen::Index q = model.q;
+  Eigen::VectorXd one = Eigen::VectorXd::Zero(q), free = Eigen::VectorXd::Zero(q);
+  long scored = 0;
+  OnlineEstimator est(model);
+  for (const auto& e : data.episodes) {
+    const Eigen::Index T = e.y.rows();
+    if (T <= model.l) continue;
+    est.reset();
+    Eigen::VectorXd xf = Eigen::VectorXd::Zero(model.n);
+    for (Eigen::Index t = 0; t < T; ++t) {
+      const Eigen::VectorXd y = e.y.row(t).transpose();
+      const Eigen::VectorXd u = e.u.row(t).transpose();
+      if (t >= model.l) {
+        const Eigen::VectorXd du = u - model.u_mean;
+        if (t == model.l) xf = window_state(model, e.u, e.y, t);
+        const Eigen::VectorXd base = model.D * du + model.y_mean;
+        one += (y - model.C * est.state() - base).array().square().matrix();
+        free += (y - model.C * xf - base).array().square().matrix();
+        xf = model.A * xf + model.B * du;
+        ++scored;
+      }
+      est.observe(y);
+      est.commit(u);
+    }
+  }
+  if (scored == 0) {
+    throw InputError("no episode is longer than the model's lag l = " + std::to_string(model.l));
+  }
+  PredictionErrors out;
+  out.samples = scored;
+  one /= static_cast<double>(scored);
+  free /= static_cast<double>(scored);
+  out.one_step_mse.assign(one.data(), one.data() + q);
+  out.free_run_mse.assign(free.data(), free.data() + q);
+  out.one_step_total = one.mean();
+  out.free_run_total = free.mean();
+  return out;
+}
+
+}  // namespace cvarl::sysid

@@ -1,0 +1,204 @@
+#include "cvarl/sysid/model.h"
+
+#include <Eigen/Eigenvalues>
+
+#include "cvarl/core/atomic_file.h"
+#include "cvarl/core/error.h"
+
+namespace cvarl::sysid {
+
+using nlohmann::json;
+
+Eigen::VectorXd centred_past(const Model& model, const Eigen::MatrixXd& u, const Eigen::MatrixXd& y,
+                             long t) {
+  const Eigen::Index m = model.m, q = model.q, l = model.l;
+  Eigen::VectorXd p(l * (m + q));
+  for (Eigen::Index i = 1; i <= l; ++i) {
+    p.segment((i - 1) * m, m) = u.row(t - i).transpose() - model.u_mean;
+    p.segment(l * m + (i - 1) * q, q) = y.row(t - i).transpose() - model.y_mean;
+  }
+  return p;
+}
+
+Eigen::VectorXd window_state(const Model& model, const Eigen::MatrixXd& u, const Eigen::MatrixXd& y,
+                             long t) {
+  return model.state_map * centred_past(model, u, y, t);
+}
+
+double spectral_radius(const Eigen::MatrixXd& A) {
+  if (A.rows() == 0) return 0.0;
+  Eigen::EigenSolver<Eigen::MatrixXd> solver(A, /*computeEigenvectors=*/false);
+  return solver.eigenvalues().cwiseAbs().maxCoeff();
+}
+
+namespace {
+
+json matrix_to_json(const Eigen::MatrixXd& a) {
+  json rows = json::array();
+  for (Eigen::Index r = 0; r < a.rows(); ++r) {
+    json row = json::array();
+    for (Eigen::Index c = 0; c < a.cols(); ++c) row.push_back(a(r, c));
+    rows.push_back(std::move(row));
+  }
+  return rows;
+}
+
+json vector_to_json(const Eigen::VectorXd& v) {
+  json out = json::array();
+  for (Eigen::Index i = 0; i < v.size(); ++i) out.push_back(v(i));
+  return out;
+}
+
+std::string prefix(const std::string& source, const std::string& key) {
+  return source + ": key '" + key + "'";
+}
+
+double number(const json& v, const std::string& source, const std::string& key) {
+  if (!v.is_number()) throw InputError(prefix(source, key) + ": expected a number, found " + v.dump());
+  double x = v.get<double>();
+  if (!std::isfinite(x)) throw InputError(prefix(source, key) + ": non-finite value");
+  return x;
+}
+
+const json& required(const json& j, const std::string& source, const std::string& key) {
+  auto it = j.find(key);
+  if (it == j.end()) throw InputError(source + ": missing key '" + key + "'");
+  return *it;
+}
+
+int integer(const json& j, const std::string& source, const std::string& key, int min) {
+  const json& v = required(j, source, key);
+  if (!v.is_number_integer() || v.get<long>() < min || v.get<long>() > 100000) {
+    throw InputError(prefix(source, key) + ": expected an integer >= " + std::to_string(min) +
+                     ", found " + v.dump());
+  }
+  return v.get<int>();
+}
+
+Eigen::MatrixXd matrix(const json& v, const std::string& source, const std::string& key,
+                       Eigen::Index rows, Eigen::Index cols) {
+  const std::string shape = std::to_string(rows) + "x" + std::to_string(cols);
+  if (!v.is_array() || static_cast<Eigen::Index>(v.size()) != rows) {
+    throw InputError(prefix(source, key) + ": expected a " + shape + " matrix (a list of " +
+                     std::to_string(rows) + " rows)");
+  }
+  Eigen::MatrixXd a(rows, cols);
+  for (Eigen::Index r = 0; r < rows; ++r) {
+    const json& row = v[static_cast<std::size_t>(r)];
+    if (!row.is_array() || static_cast<Eigen::Index>(row.size()) != cols) {
+      throw InputError(prefix(source, key) + ": expected a " + shape + " matrix; row " +
+                       std::to_string(r) + " does not have " + std::to_string(cols) + " numbers");
+    }
+    for (Eigen::Index c = 0; c < cols; ++c) {
+      a(r, c) = number(row[static_cast<std::size_t>(c)], source, key);
+    }
+  }
+  return a;
+}
+
+Eigen::VectorXd vector(const json& v, const std::string& source, const std::string& key) {
+  if (!v.is_array()) throw InputError(prefix(source, key) + ": expected a list of numbers");
+  Eigen::VectorXd out(static_cast<Eigen::Index>(v.size()));
+  for (std::size_t i = 0; i < v.size(); ++i) out(static_cast<Eigen::Index>(i)) = number(v[i], source, key);
+  return out;
+}
+
+std::vector<std::string> names(const json& j, const std::string& source, const std::string& key,
+                               int count, const std::string& stem) {
+  std::vector<std::string> out;
+  auto it = j.find(key);
+  if (it == j.end()) {
+    for (int i = 1; i <= count; ++i) out.push_back(stem + std::to_string(i));
+    return out;
+  }
+  if (!it->is_array() || static_cast<int>(it->size()) != count) {
+    throw InputError(prefix(source, key) + ": expected a list of " + std::to_string(count) + " names");
+  }
+  for (const auto& s : *it) {
+    if (!s.is_string()) throw InputError(prefix(source, key) + ": expected strings");
+    out.push_back(s.get<std::string>());
+  }
+  return out;
+}
+
+}  // namespace
+
+json model_to_json(const Model& model) {
+  json j;
+  j["l"] = model.l;
+  j["n"] = model.n;
+  j["m"] = model.m;
+  j["q"] = model.q;
+  j["A"] = matrix_to_json(model.A);
+  j["B"] = matrix_to_json(model.B);
+  j["C"] = matrix_to_json(model.C);
+  j["D"] = matrix_to_json(model.D);
+  j["K"] = matrix_to_json(model.K);
+  if (model.R.size() > 0) j["R"] = matrix_to_json(model.R);
+  j["u_mean"] = vector_to_json(model.u_mean);
+  j["y_mean"] = vector_to_json(model.y_mean);
+  j["state_map"] = matrix_to_json(model.state_map);
+  j["input_names"] = model.input_names;
+  j["output_names"] = model.output_names;
+  j["log_det_R"] = model.log_det_R;
+  j["aic"] = model.aic;
+  return j;
+}
+
+Model model_from_json(const json& j, const std::string& source) {
+  if (!j.is_object()) throw InputError(source + ": expected a JSON object with the model keys");
+  Model model;
+  model.l = integer(j, source, "l", 1);
+  model.n = integer(j, source, "n", 0);
+  model.u_mean = vector(required(j, source, "u_mean"), source, "u_mean");
+  model.y_mean = vector(required(j, source, "y_mean"), source, "y_mean");
+  model.m = static_cast<int>(model.u_mean.size());
+  model.q = static_cast<int>(model.y_mean.size());
+  if (model.q == 0) throw InputError(prefix(source, "y_mean") + ": the model needs at least one output");
+  for (const char* key : {"m", "q"}) {
+    auto it = j.find(key);
+    int expect = key[0] == 'm' ? model.m : model.q;
+    if (it != j.end() && (!it->is_number_integer() || it->get<int>() != expect)) {
+      throw InputError(prefix(source, key) + ": does not match the length of " +
+                       (key[0] == 'm' ? "u_mean" : "y_mean"));
+    }
+  }
+  const Eigen::Index n = model.n, m = model.m, q = model.q, l = model.l;
+  model.A = matrix(required(j, source, "A"), source, "A", n, n);
+  model.B = matrix(required(j, source, "B"), source, "B", n, m);
+  model.C = matrix(required(j, source, "C"), source, "C", q, n);
+  model.D = matrix(required(j, source, "D"), source, "D", q, m);
+  model.K = matrix(required(j, source, "K"), source, "K", n, q);
+  if (j.contains("R")) model.R = matrix(j["R"], source, "R", q, q);
+  if (j.contains("state_map")) {
+    model.state_map = matrix(j["state_map"], source, "state_map", n, l * (m + q));
+  } else {
+    model.state_map = Eigen::MatrixXd::Zero(n, l * (m + q));
+  }
+  model.input_names = names(j, source, "input_names", model.m, "u");
+  model.output_names = names(j, source, "output_names", model.q, "y");
+  if (j.contains("log_det_R")) model.log_det_R = number(j["log_det_R"], source, "log_det_R");
+  if (j.contains("aic")) model.aic = number(j["aic"], source, "aic");
+  return model;
+}
+
+void save_model(const Model& model, const std::filesystem::path& path) {
+  write_file_atomic(path, model_to_json(model).dump(1) + "\n");
+}
+
+Model load_model(const std::filesystem::path& path) {
+  const std::string text = read_text_file(path);
+  json j;
+  try {
+    j = json::parse(text);
+  } catch (const json::parse_error& e) {
+    std::string what = e.what();
+    for (auto& ch : what) {
+      if (ch == '\n') ch = ' ';
+    }
+    throw InputError(path.string() + ": not valid JSON: " + what);
+  }
+  return model_from_json(j, path.string());
+}
+
+}  // namespace cvarl::sysid

@@ -1,0 +1,108 @@
+#include "cvarl/sysid/random_system.h"
+
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <numbers>
+#include <random>
+
+#include <Eigen/Cholesky>
+#include <Eigen/QR>
+
+namespace cvarl::sysid {
+
+namespace {
+
+Eigen::MatrixXd gaussian(std::mt19937_64& rng, Eigen::Index rows, Eigen::Index cols) {
+  std::normal_distribution<double> normal(0.0, 1.0);
+  Eigen::MatrixXd a(rows, cols);
+  for (Eigen::Index c = 0; c < cols; ++c)
+    for (Eigen::Index r = 0; r < rows; ++r) a(r, c) = normal(rng);
+  return a;
+}
+
+// "u1", "y3", ...; (snprintf sidesteps a GCC 12 -Wrestrict false positive
+// on string concatenation.)
+std::string channel_name(char stem, int index) {
+  char buf[24];
+  std::snprintf(buf, sizeof buf, "%c%d", stem, index);
+  return buf;
+}
+
+}  // namespace
+
+Model random_system(int n, int m, int q, std::uint64_t seed, const RandomSystemOptions& options) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> modulus(options.min_modulus, options.max_modulus);
+  std::uniform_real_distribution<double> angle(0.4, 2.6);
+  std::uniform_real_distribution<double> coin(0.0, 1.0);
+  std::uniform_real_distribution<double> offset(-2.0, 2.0);
+
+  // Real block-diagonal form: 2x2 rotations for complex pairs, signed reals.
+  Eigen::MatrixXd blocks = Eigen::MatrixXd::Zero(n, n);
+  for (int i = 0; i < n;) {
+    const double r = modulus(rng);
+    if (i + 1 < n && coin(rng) < 0.6) {
+      const double th = angle(rng);
+      blocks(i, i) = blocks(i + 1, i + 1) = r * std::cos(th);
+      blocks(i, i + 1) = r * std::sin(th);
+      blocks(i + 1, i) = -r * std::sin(th);
+      i += 2;
+    } else {
+      blocks(i, i) = coin(rng) < 0.5 ? r : -r;
+      i += 1;
+    }
+  }
+  const Eigen::MatrixXd Q = Eigen::HouseholderQR<Eigen::MatrixXd>(gaussian(rng, n, n)).householderQ();
+  Model s;
+  s.l = 1;
+  s.n = n;
+  s.m = m;
+  s.q = q;
+  s.A = Q * blocks * Q.transpose();
+  s.B = gaussian(rng, n, m);
+  s.C = gaussian(rng, q, n);
+  s.D = 0.5 * gaussian(rng, q, m);
+  for (double scale = options.gain;; scale *= 0.7) {
+    s.K = scale * gaussian(rng, n, q);
+    if (spectral_radius(s.A - s.K * s.C) < 0.95) break;
+  }
+  const Eigen::MatrixXd G = gaussian(rng, q, q);
+  s.R = options.noise * options.noise *
+        (0.5 * Eigen::MatrixXd::Identity(q, q) + 0.5 * G * G.transpose() / q);
+  s.u_mean = Eigen::VectorXd::NullaryExpr(m, [&] { return offset(rng); });
+  s.y_mean = Eigen::VectorXd::NullaryExpr(q, [&] { return offset(rng); });
+  s.state_map = Eigen::MatrixXd::Zero(n, m + q);
+  for (int i = 0; i < m; ++i) s.input_names.push_back(channel_name('u', i + 1));
+  for (int i = 0; i < q; ++i) s.output_names.push_back(channel_name('y', i + 1));
+  return s;
+}
+
+Dataset simulate(const Model& s, int episodes, long rows, std::uint64_t seed) {
+  constexpr long kBurnIn = 500;
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  const Eigen::MatrixXd Lr = s.R.llt().matrixL();
+  Dataset data;
+  data.input_names = s.input_names;
+  data.output_names = s.output_names;
+  for (int k = 0; k < episodes; ++k) {
+    Sequence seq{Eigen::MatrixXd(rows, s.m), Eigen::MatrixXd(rows, s.q)};
+    Eigen::VectorXd x = Eigen::VectorXd::Zero(s.n), u(s.m), z(s.q);
+    for (long t = -kBurnIn; t < rows; ++t) {
+      for (int i = 0; i < s.m; ++i) u(i) = normal(rng);
+      for (int i = 0; i < s.q; ++i) z(i) = normal(rng);
+      const Eigen::VectorXd e = Lr * z;
+      const Eigen::VectorXd y = s.C * x + s.D * u + e;
+      x = s.A * x + s.B * u + s.K * e;
+      if (t >= 0) {
+        seq.u.row(t) = (u + s.u_mean).transpose();
+        seq.y.row(t) = (y + s.y_mean).transpose();
+      }
+    }
+    data.episodes.push_back(std::move(seq));
+  }
+  return data;
+}
+
+}  // namespace cvarl::sysid
