@@ -1,0 +1,74 @@
+#include "cvarl/sysid/estimator.h"
+
+#include <gtest/gtest.h>
+
+#include "cvarl/core/error.h"
+#include "cvarl/sysid/cva.h"
+#include "cvarl/sysid/random_system.h"
+
+namespace cvarl::sysid {
+namespace {
+
+Model fitted(int lag) {
+  const Model truth = random_system(3, 2, 2, 31);
+  IdentifyOptions opt;
+  opt.min_lag = opt.max_lag = lag;
+  return identify(simulate(truth, 2, 2000, 32), opt).model;
+}
+
+TEST(OnlineEstimator, StateIsZeroThenTheWindowFormulaThenTheRecursion) {
+  const Model model = fitted(4);
+  const Model truth = random_system(3, 2, 2, 31);
+  const Sequence s = simulate(truth, 1, 50, 33).episodes[0];
+  OnlineEstimator est(model);
+  EXPECT_EQ(est.dim(), model.n);
+  Eigen::VectorXd x_prev;
+  for (long t = 0; t < 20; ++t) {
+    const Eigen::VectorXd y = s.y.row(t).transpose(), u = s.u.row(t).transpose();
+    const Eigen::VectorXd x = est.state();
+    if (t < model.l) {
+      EXPECT_EQ(x.norm(), 0.0) << "t=" << t;
+    } else if (t == model.l) {
+      const Eigen::VectorXd w = window_state(model, s.u, s.y, t);
+      EXPECT_LT((x - w).norm(), 1e-12 * (1 + w.norm()));
+    }
+    const Eigen::VectorXd e = y - model.y_mean - model.C * x;
+    const Eigen::VectorXd decision = est.observe(y);
+    EXPECT_LT((decision - (model.A * x + model.K * e)).norm(), 1e-12 * (1 + decision.norm()));
+    est.commit(u);
+    if (t >= model.l) {
+      const Eigen::VectorXd du = u - model.u_mean;
+      const Eigen::VectorXd next = model.A * x + model.B * du + model.K * (e - model.D * du);
+      EXPECT_LT((est.state() - next).norm(), 1e-12 * (1 + next.norm()));
+    }
+  }
+  est.reset();
+  EXPECT_EQ(est.steps(), 0);
+  EXPECT_EQ(est.state().norm(), 0.0);
+}
+
+TEST(OnlineEstimator, WrongSizesAndOrderAreErrors) {
+  const Model model = fitted(2);
+  OnlineEstimator est(model);
+  EXPECT_THROW(est.commit(Eigen::VectorXd::Zero(model.m)), InputError);  // before observe
+  EXPECT_THROW(est.observe(Eigen::VectorXd::Zero(model.q + 1)), InputError);
+  est.observe(Eigen::VectorXd::Zero(model.q));
+  EXPECT_THROW(est.commit(Eigen::VectorXd::Zero(model.m + 1)), InputError);
+}
+
+TEST(Evaluate, TrueSystemOneStepErrorIsTheNoiseFloor) {
+  // The true model with its exact steady-state predictor: the one-step MSE is
+  // trace(R)/q up to sampling error (~ sqrt(2/N) relative).
+  Model truth = random_system(2, 1, 2, 41);
+  truth.l = 1;
+  truth.state_map = Eigen::MatrixXd::Zero(2, 3);
+  const Dataset data = simulate(truth, 2, 20000, 42);
+  const PredictionErrors err = evaluate(truth, data);
+  const double floor = truth.R.trace() / 2;
+  EXPECT_NEAR(err.one_step_total / floor, 1.0, 0.04);
+  EXPECT_GT(err.free_run_total, err.one_step_total);
+  EXPECT_EQ(err.samples, 2 * (20000 - 1));
+}
+
+}  // namespace
+}  // namespace cvarl::sysid
