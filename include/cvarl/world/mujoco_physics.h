@@ -1,0 +1,55 @@
+// The "real" environment's physics: the field of world/mujoco_mjcf.h
+// stepped by MuJoCo 2.2 with contact dynamics, sphere wheels with friction,
+// 4-wheel opposite-phase steering and the actuation gap of RealSpec (motor
+// gains, steering offsets, latency, motor noise). Deterministic: the same
+// reset (state, seed) and actions give bit-identical states.
+#pragma once
+
+#include <cstdint>
+#include <deque>
+#include <random>
+#include <span>
+#include <vector>
+
+#include "cvarl/world/mujoco_model.h"
+#include "cvarl/world/physics.h"
+#include "cvarl/world/real_spec.h"
+#include "cvarl/world/spec.h"
+
+namespace cvarl::world {
+
+class MujocoPhysics : public Physics {
+ public:
+  // Throws RunError if the generated model does not compile.
+  MujocoPhysics(WorldSpec spec, RealSpec real);
+
+  void reset(const WorldState& initial, std::uint64_t seed) override;
+  void step(std::span<const Action> actions) override;
+  const WorldState& state() const override { return state_; }
+
+  // MuJoCo steps per control period: round(control_period / real.timestep).
+  int substeps() const { return substeps_; }
+  const mjModel* model() const { return model_.get(); }
+  const mjData* data() const { return data_.get(); }
+  const FieldIndex& index() const { return index_; }
+  const RealSpec& real_spec() const { return real_; }
+
+ private:
+  void apply_commands(double dt);
+  void scan_contacts();
+  void read_state();
+
+  WorldSpec spec_;
+  RealSpec real_;
+  MjModelPtr model_;
+  MjDataPtr data_;
+  FieldIndex index_;
+  int substeps_ = 1;
+  std::mt19937_64 rng_;
+  std::deque<std::vector<Action>> pending_;  // actions waiting out the latency
+  std::vector<double> target_speed_, target_steer_;  // of the applied action
+  std::vector<double> cmd_speed_, cmd_steer_;        // rate-limited commands
+  WorldState state_;
+};
+
+}  // namespace cvarl::world

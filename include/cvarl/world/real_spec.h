@@ -1,0 +1,70 @@
+// The "real" environment's extra knobs: what makes the MuJoCo world with
+// rendered cameras differ from the fast simulation beyond what contact
+// physics and pixels bring by themselves (the reality gap, docs/real.md).
+// Read from the TOML table [real] (world/real_spec_toml.cc); immutable
+// during a run, like WorldSpec.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <toml++/toml.h>
+#include <vector>
+
+namespace cvarl::world {
+
+// Which headless OpenGL implementation renders the cameras.
+enum class GlBackend { Auto, Egl, OsMesa };
+
+struct RealSpec {
+  // --- actuation (per robot, indexed like WorldSpec::robots; a missing
+  // entry means the neutral value) ---
+  // Multiplies the commanded wheel speed: the robots' motors differ.
+  std::vector<double> motor_gain;
+  // Added to the commanded front steering angle (rear gets its negative), rad.
+  std::vector<double> steer_offset;
+  // Whole control periods between a command and its effect (0 = none).
+  int latency_steps = 0;
+  // Relative Gaussian jitter of the wheel speed, redrawn every control
+  // period from the episode's seed (0 = none).
+  double motor_noise = 0.0;
+
+  // --- ball ---
+  // Rolling deceleration of the ball on the carpet, m/s^2; negative means
+  // "the simulation's ball.deceleration". Realised as MuJoCo rolling friction.
+  double ball_deceleration = -1.0;
+  // Mass of the ball, kg.
+  double ball_mass = 0.25;
+
+  // --- MuJoCo integration ---
+  double timestep = 0.005;  // s; the control period is rounded to a whole number of these
+
+  // --- lighting (multipliers of the nominal scene lights, 1 = nominal) ---
+  double headlight = 1.0;  // the camera-attached light's diffuse intensity
+  double ambient = 1.0;    // the ambient term of every light
+  double top_light = 1.0;  // the overhead directional light's diffuse intensity
+
+  // --- vision ---
+  double pixel_noise = 0.0;  // Gaussian noise on rendered RGB values, in 0..255 units
+  int render_width = 160;    // px; the camera's hfov is kept, fovy follows the aspect
+  int render_height = 120;
+  GlBackend gl = GlBackend::Auto;  // the CVARL_GL environment variable overrides it
+
+  double gain(int robot) const {
+    return robot >= 0 && robot < static_cast<int>(motor_gain.size()) ? motor_gain[robot] : 1.0;
+  }
+  double offset(int robot) const {
+    return robot >= 0 && robot < static_cast<int>(steer_offset.size()) ? steer_offset[robot] : 0.0;
+  }
+};
+
+// Reads the table [real] of a parsed config. Absent table: every default.
+// Strict: an unknown key or a bad value throws cvarl::InputError naming
+// `source` and the dotted key (e.g. "cfg.toml: real.latency_steps: ...").
+// Other top-level tables are ignored.
+RealSpec real_spec_from_toml(const toml::table& root, const std::string& source);
+
+// "auto", "egl", "osmesa" <-> GlBackend; parse throws InputError naming `what`.
+GlBackend parse_gl_backend(const std::string& name, const std::string& what);
+const char* gl_backend_name(GlBackend backend);
+
+}  // namespace cvarl::world

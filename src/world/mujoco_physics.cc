@@ -1,0 +1,160 @@
+#include "cvarl/world/mujoco_physics.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "cvarl/core/error.h"
+#include "cvarl/world/mujoco_mjcf.h"
+
+namespace cvarl::world {
+namespace {
+
+double approach(double value, double target, double max_change) {
+  return value + std::clamp(target - value, -max_change, max_change);
+}
+
+// Robot-frame position of wheel k (front-left, front-right, rear-left, rear-right).
+void wheel_position(const RobotSpec& r, int k, double& x, double& y) {
+  x = (k < 2 ? 1 : -1) * r.wheelbase / 2;
+  y = (k % 2 == 0 ? 1 : -1) * (r.width / 2 - kWheelRadius - 0.01);
+}
+
+}  // namespace
+
+MujocoPhysics::MujocoPhysics(WorldSpec spec, RealSpec real)
+    : spec_(std::move(spec)), real_(std::move(real)) {
+  model_ = compile_mjcf(field_mjcf(spec_, real_));
+  data_ = MjDataPtr(mj_makeData(model_.get()));
+  if (!data_) throw RunError("MuJoCo: cannot allocate the simulation data");
+  index_ = index_field_model(model_.get(), static_cast<int>(spec_.robots.size()));
+  substeps_ = std::max(1, static_cast<int>(std::lround(spec_.control_period / real_.timestep)));
+  model_->opt.timestep = spec_.control_period / substeps_;
+  const size_t n = spec_.robots.size();
+  target_speed_.assign(n, 0.0);
+  target_steer_.assign(n, 0.0);
+  cmd_speed_.assign(n, 0.0);
+  cmd_steer_.assign(n, 0.0);
+  state_.robots.resize(n);
+}
+
+void MujocoPhysics::reset(const WorldState& initial, std::uint64_t seed) {
+  mjModel* m = model_.get();
+  mjData* d = data_.get();
+  mj_resetData(m, d);
+  rng_.seed(seed ^ 0x6d756a6f636f2d31ULL);
+  WorldState placed = initial;
+  placed.robots.resize(spec_.robots.size());
+  place_state(m, d, index_, placed, spec_.ball.radius);
+  for (size_t i = 0; i < spec_.robots.size(); ++i) {
+    const RobotIndex& r = index_.robots[i];
+    const RobotState& s = placed.robots[i];
+    d->qvel[r.dof_x] = s.speed * std::cos(s.pose.theta);
+    d->qvel[r.dof_y] = s.speed * std::sin(s.pose.theta);
+    for (int k = 0; k < 4; ++k) d->qvel[r.dof_roll[k]] = s.speed / kWheelRadius;
+    cmd_speed_[i] = target_speed_[i] = s.speed;
+    cmd_steer_[i] = target_steer_[i] = s.steer;
+  }
+  const double br = spec_.ball.radius;
+  double* bv = d->qvel + index_.ball_dof;
+  bv[0] = placed.ball.vx;
+  bv[1] = placed.ball.vy;
+  bv[2] = 0;
+  bv[3] = -placed.ball.vy / br;  // rolling without slipping
+  bv[4] = placed.ball.vx / br;
+  bv[5] = 0;
+  pending_.clear();
+  for (int k = 0; k < real_.latency_steps; ++k) {
+    pending_.emplace_back(spec_.robots.size(), Action{});
+  }
+  mj_forward(m, d);
+  state_.step = 0;
+  state_.contacts = Contacts{};
+  read_state();
+}
+
+void MujocoPhysics::step(std::span<const Action> actions) {
+  const size_t n = spec_.robots.size();
+  std::vector<Action> now(n);
+  std::copy_n(actions.begin(), std::min(n, actions.size()), now.begin());
+  pending_.push_back(std::move(now));
+  const std::vector<Action> applied = std::move(pending_.front());
+  pending_.pop_front();
+  std::normal_distribution<double> unit(0.0, 1.0);
+  for (size_t i = 0; i < n; ++i) {
+    const RobotSpec& r = spec_.robots[i];
+    const double jitter = real_.motor_noise > 0 ? 1.0 + real_.motor_noise * unit(rng_) : 1.0;
+    target_speed_[i] = applied[i].v * r.top_speed * real_.gain(static_cast<int>(i)) * jitter;
+    target_steer_[i] = applied[i].phi * r.steer_limit + real_.offset(static_cast<int>(i));
+  }
+  state_.contacts = Contacts{};
+  const double dt = model_->opt.timestep;
+  for (int s = 0; s < substeps_; ++s) {
+    apply_commands(dt);
+    mj_step(model_.get(), data_.get());
+    scan_contacts();
+  }
+  ++state_.step;
+  read_state();
+}
+
+// Rate-limits speed and steering as the simulation does, then turns the
+// centre-line command (speed v, front angle delta, rear -delta) into
+// per-wheel steering angles and wheel speeds that share one instantaneous
+// centre of rotation, so the wheels do not scrub.
+void MujocoPhysics::apply_commands(double dt) {
+  mjData* d = data_.get();
+  for (size_t i = 0; i < spec_.robots.size(); ++i) {
+    const RobotSpec& r = spec_.robots[i];
+    const RobotIndex& idx = index_.robots[i];
+    cmd_speed_[i] = approach(cmd_speed_[i], target_speed_[i], r.accel * dt);
+    cmd_steer_[i] = approach(cmd_steer_[i], target_steer_[i], r.steer_rate * dt);
+    const double v = cmd_speed_[i];
+    const double k = std::tan(cmd_steer_[i]) / (r.wheelbase / 2);  // yaw rate per unit speed
+    for (int w = 0; w < 4; ++w) {
+      double x = 0, y = 0;
+      wheel_position(r, w, x, y);
+      const double along = 1.0 - k * y, across = k * x;
+      d->ctrl[idx.act_steer[w]] = std::atan2(across, along);
+      d->ctrl[idx.act_drive[w]] = v * std::hypot(along, across) / kWheelRadius;
+    }
+  }
+}
+
+void MujocoPhysics::scan_contacts() {
+  const mjData* d = data_.get();
+  for (int c = 0; c < d->ncon; ++c) {
+    const int g1 = d->contact[c].geom1, g2 = d->contact[c].geom2;
+    const int r1 = index_.geom_robot[g1], r2 = index_.geom_robot[g2];
+    if (r1 >= 0 && r2 >= 0 && r1 != r2) state_.contacts.robot_robot = true;
+    if (g1 == index_.ball_geom && r2 >= 0) state_.contacts.ball_touched_by = r2;
+    if (g2 == index_.ball_geom && r1 >= 0) state_.contacts.ball_touched_by = r1;
+    const int other = g1 == index_.ball_geom ? g2 : (g2 == index_.ball_geom ? g1 : -1);
+    if (other >= 0 && (other == index_.goal_line_walls[0] || other == index_.goal_line_walls[1])) {
+      state_.contacts.ball_hit_goal_line = true;
+    }
+  }
+  const double* b = d->qpos + index_.ball_qpos;
+  if (b[0] >= spec_.field.length / 2 - spec_.ball.radius && std::abs(b[1]) < spec_.goal.width / 2) {
+    state_.contacts.ball_in_goal = true;
+  }
+}
+
+void MujocoPhysics::read_state() {
+  const mjData* d = data_.get();
+  for (size_t i = 0; i < spec_.robots.size(); ++i) {
+    const RobotIndex& r = index_.robots[i];
+    RobotState& s = state_.robots[i];
+    s.pose.x = d->qpos[r.qpos_x];
+    s.pose.y = d->qpos[r.qpos_y];
+    const double yaw = d->qpos[r.qpos_yaw];
+    s.pose.theta = std::atan2(std::sin(yaw), std::cos(yaw));
+    s.speed = d->qvel[r.dof_x] * std::cos(yaw) + d->qvel[r.dof_y] * std::sin(yaw);
+    s.steer = 0.5 * (d->qpos[r.qpos_steer[0]] + d->qpos[r.qpos_steer[1]]);
+  }
+  state_.ball.x = d->qpos[index_.ball_qpos];
+  state_.ball.y = d->qpos[index_.ball_qpos + 1];
+  state_.ball.vx = d->qvel[index_.ball_dof];
+  state_.ball.vy = d->qvel[index_.ball_dof + 1];
+}
+
+}  // namespace cvarl::world

@@ -1,0 +1,153 @@
+// Strict parsing of the [real] table into a RealSpec (docs/real.md lists
+// every key with its meaning and range).
+#include <cmath>
+#include <optional>
+#include <set>
+#include <sstream>
+
+#include "cvarl/core/error.h"
+#include "cvarl/world/real_spec.h"
+
+namespace cvarl::world {
+namespace {
+
+// Reads one key at a time from the [real] table, remembering which keys were
+// asked for so that the rest can be reported as unknown.
+class RealTableReader {
+ public:
+  RealTableReader(const toml::table* table, std::string source)
+      : table_(table), source_(std::move(source)) {}
+
+  [[noreturn]] void fail(const std::string& key, const std::string& what) const {
+    std::ostringstream msg;
+    msg << source_;
+    if (const toml::node* n = table_ ? table_->get(key) : nullptr) {
+      if (n->source().begin.line > 0) msg << ":" << n->source().begin.line;
+    }
+    msg << ": real." << key << ": " << what;
+    throw InputError(msg.str());
+  }
+
+  double number(const std::string& key, double def, double lo, double hi) {
+    const toml::node* n = get(key);
+    if (!n) return def;
+    std::optional<double> v = n->value<double>();
+    if (!v || !(n->is_floating_point() || n->is_integer())) fail(key, "expected a number");
+    check_range(key, *v, lo, hi);
+    return *v;
+  }
+
+  int integer(const std::string& key, int def, int lo, int hi) {
+    const toml::node* n = get(key);
+    if (!n) return def;
+    if (!n->is_integer()) fail(key, "expected an integer");
+    const std::int64_t v = *n->value<std::int64_t>();
+    if (v < lo || v > hi) {
+      fail(key, "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " +
+                    std::to_string(v));
+    }
+    return static_cast<int>(v);
+  }
+
+  std::vector<double> numbers(const std::string& key, double lo, double hi) {
+    const toml::node* n = get(key);
+    if (!n) return {};
+    const toml::array* arr = n->as_array();
+    if (!arr) fail(key, "expected an array of numbers (one per robot)");
+    std::vector<double> out;
+    for (const toml::node& e : *arr) {
+      if (!(e.is_floating_point() || e.is_integer())) fail(key, "expected an array of numbers");
+      const double v = *e.value<double>();
+      check_range(key, v, lo, hi);
+      out.push_back(v);
+    }
+    return out;
+  }
+
+  std::string string(const std::string& key, const std::string& def) {
+    const toml::node* n = get(key);
+    if (!n) return def;
+    if (!n->is_string()) fail(key, "expected a string");
+    return *n->value<std::string>();
+  }
+
+  void finish() const {
+    if (!table_) return;
+    for (const auto& [k, v] : *table_) {
+      const std::string key(k.str());
+      if (!seen_.count(key)) fail(key, "unknown key");
+    }
+  }
+
+ private:
+  const toml::node* get(const std::string& key) {
+    seen_.insert(key);
+    return table_ ? table_->get(key) : nullptr;
+  }
+  void check_range(const std::string& key, double v, double lo, double hi) const {
+    if (!std::isfinite(v) || v < lo || v > hi) {
+      std::ostringstream what;
+      what << "must be in [" << lo << ", " << hi << "], got " << v;
+      fail(key, what.str());
+    }
+  }
+
+  const toml::table* table_;
+  std::string source_;
+  std::set<std::string> seen_;
+};
+
+}  // namespace
+
+GlBackend parse_gl_backend(const std::string& name, const std::string& what) {
+  if (name == "auto") return GlBackend::Auto;
+  if (name == "egl") return GlBackend::Egl;
+  if (name == "osmesa") return GlBackend::OsMesa;
+  throw InputError(what + ": expected \"auto\", \"egl\" or \"osmesa\", got \"" + name + "\"");
+}
+
+const char* gl_backend_name(GlBackend backend) {
+  switch (backend) {
+    case GlBackend::Egl:
+      return "egl";
+    case GlBackend::OsMesa:
+      return "osmesa";
+    case GlBackend::Auto:
+      break;
+  }
+  return "auto";
+}
+
+RealSpec real_spec_from_toml(const toml::table& root, const std::string& source) {
+  const toml::node* node = root.get("real");
+  const toml::table* table = node ? node->as_table() : nullptr;
+  if (node && !table) throw InputError(source + ": real: expected a table [real]");
+  RealTableReader r(table, source);
+  RealSpec s;
+  s.motor_gain = r.numbers("motor_gain", 0.1, 3.0);
+  s.steer_offset = r.numbers("steer_offset", -0.5, 0.5);
+  s.latency_steps = r.integer("latency_steps", s.latency_steps, 0, 10);
+  s.motor_noise = r.number("motor_noise", s.motor_noise, 0.0, 1.0);
+  s.ball_deceleration = r.number("ball_deceleration", s.ball_deceleration, -1.0, 10.0);
+  if (s.ball_deceleration < 0 && s.ball_deceleration != -1.0) {
+    r.fail("ball_deceleration", "must be >= 0 (or -1 for the simulation's value)");
+  }
+  s.ball_mass = r.number("ball_mass", s.ball_mass, 0.01, 10.0);
+  s.timestep = r.number("timestep", s.timestep, 0.0005, 0.02);
+  s.headlight = r.number("headlight", s.headlight, 0.0, 3.0);
+  s.ambient = r.number("ambient", s.ambient, 0.0, 3.0);
+  s.top_light = r.number("top_light", s.top_light, 0.0, 3.0);
+  s.pixel_noise = r.number("pixel_noise", s.pixel_noise, 0.0, 100.0);
+  s.render_width = r.integer("render_width", s.render_width, 16, 4096);
+  s.render_height = r.integer("render_height", s.render_height, 16, 4096);
+  const std::string gl = r.string("gl", "auto");
+  try {
+    s.gl = parse_gl_backend(gl, source + ": real.gl");
+  } catch (const InputError&) {
+    r.fail("gl", "expected \"auto\", \"egl\" or \"osmesa\", got \"" + gl + "\"");
+  }
+  r.finish();
+  return s;
+}
+
+}  // namespace cvarl::world

@@ -1,0 +1,153 @@
+// The MuJoCo world: reproducibility, 4-wheel steering, the ball's rolling
+// friction, contacts and the actuation gap.
+#include "cvarl/world/mujoco_physics.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <functional>
+#include <string>
+
+#include "cvarl/world/mujoco_mjcf.h"
+#include "vision/real_fixture.h"
+
+namespace cvarl::world {
+namespace {
+
+using testing::state_with;
+using testing::two_robot_spec;
+
+std::uint64_t state_hash(const MujocoPhysics& p) {
+  const mjModel* m = p.model();
+  const mjData* d = p.data();
+  std::string bytes(reinterpret_cast<const char*>(d->qpos), sizeof(mjtNum) * m->nq);
+  bytes.append(reinterpret_cast<const char*>(d->qvel), sizeof(mjtNum) * m->nv);
+  return std::hash<std::string>{}(bytes);
+}
+
+std::uint64_t run(const RealSpec& real, std::uint64_t seed, int action_offset) {
+  MujocoPhysics p(two_robot_spec(), real);
+  p.reset(state_with({-1, 0, 0}, {1, 0.5, 2.0}, 0.3, -0.2), seed);
+  for (int t = 0; t < 40; ++t) {
+    const Action a[2] = {kActions[(t / 5 + action_offset) % kNumActions], kActions[(t / 7) % kNumActions]};
+    p.step(a);
+  }
+  return state_hash(p);
+}
+
+TEST(MujocoPhysics, StepsReproduciblyForASeed) {
+  RealSpec real;
+  real.motor_noise = 0.1;
+  const std::uint64_t h = run(real, 11, 0);
+  EXPECT_EQ(h, run(real, 11, 0));
+  EXPECT_NE(h, run(real, 11, 1));  // another action sequence
+  EXPECT_NE(h, run(real, 12, 0));  // another seed draws other motor noise
+}
+
+TEST(MujocoPhysics, ControlPeriodIsAWholeNumberOfSteps) {
+  MujocoPhysics p(two_robot_spec(), RealSpec{});
+  EXPECT_EQ(p.substeps(), 20);  // 0.1 s / 0.005 s
+  EXPECT_NEAR(p.model()->opt.timestep * p.substeps(), 0.1, 1e-12);
+}
+
+// Drives robot 0 for `steps` control periods with action `a` from the origin.
+Pose drive(const Action& a, int steps, const RealSpec& real = RealSpec{}) {
+  MujocoPhysics p(two_robot_spec(), real);
+  p.reset(state_with({0, 0, 0}, {-1.5, 1.2, 0}, -1.5, -1.2), 1);
+  const Action acts[2] = {a, Action{}};
+  for (int t = 0; t < steps; ++t) p.step(acts);
+  return p.state().robots[0].pose;
+}
+
+TEST(MujocoPhysics, FourWheelSteeringTurnsTheCommandedWay) {
+  const Pose straight = drive({1, 0}, 20);
+  EXPECT_GT(straight.x, 0.7);  // 2 s at up to 0.5 m/s, after ramping up
+  EXPECT_LT(straight.x, 1.05);
+  EXPECT_NEAR(straight.y, 0.0, 0.02);
+  EXPECT_NEAR(straight.theta, 0.0, 0.02);
+  const Pose left = drive({1, 1}, 15);
+  EXPECT_GT(left.theta, 0.5);
+  EXPECT_GT(left.y, 0.1);
+  const Pose right = drive({1, -1}, 15);
+  EXPECT_LT(right.theta, -0.5);
+  EXPECT_LT(right.y, -0.1);
+  const Pose back_left = drive({-1, 1}, 15);
+  EXPECT_LT(back_left.x, -0.2);
+  EXPECT_LT(back_left.theta, -0.5);  // reversing with left steering turns clockwise
+  // Opposite-phase steering: yaw rate v * tan(delta) / (wheelbase / 2).
+  const double expected_rate = 0.5 * std::tan(0.45) / 0.15;
+  EXPECT_NEAR(left.theta, expected_rate * 1.5, 0.35 * expected_rate * 1.5);
+}
+
+TEST(MujocoPhysics, BallDeceleratesAtTheConfiguredRollingFriction) {
+  for (double decel : {0.2, 0.5}) {
+    RealSpec real;
+    real.ball_deceleration = decel;
+    MujocoPhysics p(two_robot_spec(), real);
+    WorldState s = state_with({-1.5, 1.2, 0}, {-1.5, -1.2, 0}, -1.0, 0.0);
+    s.ball.vx = 1.2;
+    p.reset(s, 3);
+    const Action stop[2] = {};
+    for (int t = 0; t < 5; ++t) p.step(stop);
+    const double v0 = p.state().ball.vx;
+    for (int t = 0; t < 10; ++t) p.step(stop);
+    const double measured = (v0 - p.state().ball.vx) / 1.0;
+    EXPECT_NEAR(measured, decel, 0.2 * decel) << "configured " << decel;
+  }
+}
+
+TEST(MujocoPhysics, ReportsRobotAndBallContacts) {
+  MujocoPhysics p(two_robot_spec(), RealSpec{});
+  p.reset(state_with({-0.6, 0, 0}, {0.6, 0, M_PI}, 0.0, 1.0), 5);
+  bool collided = false;
+  const Action both[2] = {{1, 0}, {1, 0}};
+  for (int t = 0; t < 30 && !collided; ++t) {
+    p.step(both);
+    collided = p.state().contacts.robot_robot;
+  }
+  EXPECT_TRUE(collided);
+
+  p.reset(state_with({-0.6, 0, 0}, {-1.5, 1.2, 0}, 0.0, 0.0), 5);
+  int toucher = -1;
+  const Action push[2] = {{1, 0}, {0, 0}};
+  for (int t = 0; t < 30 && toucher < 0; ++t) {
+    p.step(push);
+    toucher = p.state().contacts.ball_touched_by;
+  }
+  EXPECT_EQ(toucher, 0);
+  for (int t = 0; t < 10; ++t) p.step(push);
+  EXPECT_GT(p.state().ball.x, 0.2);  // pushed forward
+}
+
+TEST(MujocoPhysics, LatencyDelaysAndGainScalesTheMotion) {
+  RealSpec late;
+  late.latency_steps = 3;
+  MujocoPhysics p(two_robot_spec(), late);
+  p.reset(state_with({0, 0, 0}, {-1.5, 1.2, 0}, -1.5, -1.2), 1);
+  const Action go[2] = {{1, 0}, {0, 0}};
+  for (int t = 0; t < 3; ++t) p.step(go);
+  EXPECT_NEAR(p.state().robots[0].pose.x, 0.0, 0.005);
+  p.step(go);
+  EXPECT_GT(p.state().robots[0].pose.x, 0.002);  // moving from the 4th step on
+
+  RealSpec slow;
+  slow.motor_gain = {0.5, 1.0};
+  const double full = drive({1, 0}, 20).x;
+  const double half = drive({1, 0}, 20, slow).x;
+  EXPECT_NEAR(half / full, 0.5, 0.1);
+}
+
+TEST(MujocoPhysics, SteeringOffsetMakesStraightDrivingCurve) {
+  RealSpec bent;
+  bent.steer_offset = {0.05};
+  EXPECT_GT(drive({1, 0}, 20, bent).theta, 0.1);
+}
+
+TEST(MujocoMjcf, FovyFollowsTheAspect) {
+  EXPECT_NEAR(fovy_degrees(1.2, 160, 120), 2 * std::atan(std::tan(0.6) * 0.75) * 180 / M_PI, 1e-12);
+  EXPECT_NEAR(rolling_friction_for(0.35, 0.11) * 5 * 9.81 / 7 / 0.11, 0.35, 1e-12);
+}
+
+}  // namespace
+}  // namespace cvarl::world
