@@ -10,6 +10,7 @@ namespace cvarl::vision {
 namespace {
 constexpr int kMaxHueTol = 8;  // OpenCV hue units (2 degrees)
 constexpr int kMinHueTol = 2;
+constexpr double kAchromaticSat = 0.25;  // colours less saturated are greys
 }  // namespace
 
 ColourClass colour_class(const std::array<double, 3>& rgb, int hue_tol, double sat_fraction) {
@@ -28,6 +29,15 @@ ColourClass colour_class(const std::array<double, 3>& rgb, int hue_tol, double s
   }
   const double s = mx > 0 ? d / mx : 0;
   ColourClass c;
+  if (s < kAchromaticSat) {
+    // Lit between the ambient floor (about 0.3) and full light (1.0).
+    c.achromatic = true;
+    c.max_sat = 60;
+    c.min_sat = 0;
+    c.min_val = std::max(8, static_cast<int>(std::lround(0.3 * 255.0 * mx)));
+    c.max_val = std::min(255, static_cast<int>(std::lround(1.15 * 255.0 * mx)) + 8);
+    return c;
+  }
   c.hue = static_cast<int>(std::lround(h / 2.0)) % 180;
   c.hue_tol = hue_tol;
   c.min_sat = std::max(60, static_cast<int>(std::lround(255.0 * s * sat_fraction)));
@@ -56,7 +66,7 @@ Palette palette_for(const world::WorldSpec& spec) {
     for (size_t j = 0; j < all.size(); ++j) {
       const int d = std::abs(all[i]->hue - all[j]->hue);
       const int dist = std::min(d, 180 - d);
-      if (dist == 0) continue;  // the same colour (e.g. two identical robots)
+      if (dist == 0 || all[i]->achromatic || all[j]->achromatic) continue;
       tol[i] = std::min(tol[i], std::max(kMinHueTol, dist / 2 - 1));
     }
   }

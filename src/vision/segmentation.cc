@@ -15,6 +15,10 @@ void set_invisible(world::Features& f) {
 
 // mask = pixels of `hsv` in class c (hue ranges wrap around 0/180).
 void threshold(const cv::Mat& hsv, const ColourClass& c, cv::Mat& mask, cv::Mat& scratch) {
+  if (c.achromatic) {
+    cv::inRange(hsv, cv::Scalar(0, 0, c.min_val), cv::Scalar(179, c.max_sat, c.max_val), mask);
+    return;
+  }
   const int lo = c.hue - c.hue_tol, hi = c.hue + c.hue_tol;
   if (lo >= 0 && hi < 180) {
     cv::inRange(hsv, cv::Scalar(lo, c.min_sat, c.min_val), cv::Scalar(hi, 255, 255), mask);
@@ -24,6 +28,20 @@ void threshold(const cv::Mat& hsv, const ColourClass& c, cv::Mat& mask, cv::Mat&
   cv::inRange(hsv, cv::Scalar(a, c.min_sat, c.min_val), cv::Scalar(179, 255, 255), mask);
   cv::inRange(hsv, cv::Scalar(0, c.min_sat, c.min_val), cv::Scalar(b, 255, 255), scratch);
   cv::bitwise_or(mask, scratch, mask);
+}
+
+// Components worth keeping: at least min_blob pixels and at least
+// kKeepFraction of the largest (specks at wall edges and noise go; the two
+// halves of a robot split by an occluding ball stay).
+constexpr double kKeepFraction = 0.15;
+
+std::vector<char> significant(const cv::Mat& stats, int count, int min_blob) {
+  int largest = 0;
+  for (int l = 1; l < count; ++l) largest = std::max(largest, stats.at<int>(l, cv::CC_STAT_AREA));
+  const double floor_area = std::max<double>(min_blob, kKeepFraction * largest);
+  std::vector<char> keep(count, 0);
+  for (int l = 1; l < count; ++l) keep[l] = stats.at<int>(l, cv::CC_STAT_AREA) >= floor_area;
+  return keep;
 }
 
 double norm_x(double u, int width) { return (u - 0.5 * width) / (0.5 * width); }
@@ -78,14 +96,13 @@ void Segmenter::ball(world::Features& f) {
   f.v[3] = static_cast<double>(h) / mask_.rows;
 }
 
-// Yellow components of at least min_blob_px pixels. Each corner is the
+// Significant yellow components (see significant()). Each corner is the
 // pixel corner furthest along an image diagonal: bottom-left maximises
 // v - u, top-left -(u + v), top-right u - v, bottom-right u + v.
 void Segmenter::goal(world::Features& f) {
   threshold(hsv_, palette_.goal, mask_, mask2_);
   const int count = cv::connectedComponentsWithStats(mask_, labels_, stats_, centroids_, 8);
-  std::vector<char> keep(count, 0);
-  for (int l = 1; l < count; ++l) keep[l] = stats_.at<int>(l, cv::CC_STAT_AREA) >= params_.min_blob_px;
+  const std::vector<char> keep = significant(stats_, count, params_.min_blob_px);
   static constexpr int kDir[4][2] = {{-1, 1}, {-1, -1}, {1, -1}, {1, 1}};
   double best[4];
   int corner[4][2] = {};
@@ -119,7 +136,7 @@ void Segmenter::goal(world::Features& f) {
 }
 
 // Body and marker colours of robot `target` together; the box spans every
-// component of at least min_blob_px pixels (an occluding ball may split it).
+// significant component (an occluding ball may split it in two).
 void Segmenter::other_robot(int target, world::Features& f) {
   const Palette::Robot& pal = palette_.robots[target];
   threshold(hsv_, pal.front, front_, mask2_);
@@ -129,12 +146,10 @@ void Segmenter::other_robot(int target, world::Features& f) {
   cv::bitwise_or(mask_, back_, mask_);
   const int count = cv::connectedComponentsWithStats(mask_, labels_, stats_, centroids_, 8);
   int x0 = mask_.cols, y0 = mask_.rows, x1 = -1, y1 = -1, area = 0;
-  std::vector<char> keep(count, 0);
+  const std::vector<char> keep = significant(stats_, count, params_.min_blob_px);
   for (int l = 1; l < count; ++l) {
-    const int a = stats_.at<int>(l, cv::CC_STAT_AREA);
-    if (a < params_.min_blob_px) continue;
-    keep[l] = 1;
-    area += a;
+    if (!keep[l]) continue;
+    area += stats_.at<int>(l, cv::CC_STAT_AREA);
     const int x = stats_.at<int>(l, cv::CC_STAT_LEFT), y = stats_.at<int>(l, cv::CC_STAT_TOP);
     x0 = std::min(x0, x);
     y0 = std::min(y0, y);

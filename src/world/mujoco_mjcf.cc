@@ -11,10 +11,11 @@ constexpr double kGravity = 9.81;
 
 // Colours of the parts the spec does not colour. Chosen far in hue or
 // saturation from ball orange, goal yellow and the robot markers: the floor
-// is a desaturated green, walls are light grey.
+// is a desaturated green, walls and net light grey (brighter, even in the
+// ambient light alone, than a dark grey robot body lit fully).
 constexpr std::array<double, 3> kFloorColour = {0.30, 0.42, 0.32};
 constexpr std::array<double, 3> kWallColour = {0.85, 0.85, 0.85};
-constexpr std::array<double, 3> kNetColour = {0.6, 0.6, 0.6};
+constexpr std::array<double, 3> kNetColour = {0.8, 0.8, 0.8};
 constexpr std::array<double, 3> kWheelColour = {0.08, 0.08, 0.08};
 
 // Collision bits: 1 = floor contact (wheels, ball), 2 = bodies (walls,

@@ -4,6 +4,7 @@
 #include <cstring>
 
 #include "cvarl/core/error.h"
+#include "cvarl/world/mujoco_errors.h"
 #include "cvarl/world/mujoco_mjcf.h"
 
 namespace cvarl::world {
@@ -25,6 +26,7 @@ int joint_dof(const mjModel* m, const std::string& name) {
 }  // namespace
 
 MjModelPtr compile_mjcf(const std::string& xml) {
+  install_mujoco_handlers();
   // mjVFS holds fixed arrays (large): keep it off the stack.
   auto vfs = std::make_unique<mjVFS>();
   mj_defaultVFS(vfs.get());

@@ -113,6 +113,24 @@ TEST_F(RenderedCameraTest, ObserverDoesNotSeeItself) {
   EXPECT_FALSE(seen_.targets[2].visible);  // robot 0 behind; robot 1 never sees itself
 }
 
+TEST(RenderedCameraGrey, DarkGreyRobotBodyIsFound) {
+  world::WorldSpec spec = two_robot_spec();
+  spec.robots[1].colour = {0.2, 0.2, 0.2};  // configs/paper.toml's shooter
+  RenderedCamera rendered(spec, world::RealSpec{});
+  PinholeCamera pinhole(spec);
+  world::Observation got, want;
+  const world::WorldState s = state_with({-0.5, 0, 0}, {1.0, 0.1, M_PI / 2 - 0.3}, -1.5, -1.2);
+  rendered.observe(s, 0, got);
+  pinhole.observe(s, 0, want);
+  ASSERT_TRUE(got.targets[2].visible);
+  EXPECT_NEAR(got.targets[2].v[0] * kHalfW, want.targets[2].v[0] * kHalfW, 2.0);
+  EXPECT_NEAR(got.targets[2].v[2] * 160, want.targets[2].v[2] * 160, 3.0);
+  EXPECT_NEAR(got.targets[2].v[3] * 120, want.targets[2].v[3] * 120, 3.0);
+  // Looking at the goal with no robot in view: no grey pixels mistaken for one.
+  rendered.observe(state_with({0, 0, 0}, {-1.5, 1.0, 0}, 1.0, 0.2), 0, got);
+  EXPECT_FALSE(got.targets[2].visible);
+}
+
 TEST(RenderedCameraNoise, PixelNoiseIsSeededAndBounded) {
   world::WorldSpec spec = two_robot_spec();
   world::RealSpec real;

@@ -25,14 +25,19 @@
 
 namespace cvarl::vision {
 
-// Pixels of one colour: hue within hue_tol of the colour's hue (circular),
-// saturation and value at least the minimums. OpenCV units: hue 0..180
-// (degrees / 2), saturation and value 0..255.
+// Pixels of one colour. Chromatic: hue within hue_tol of the colour's hue
+// (circular), saturation and value at least the minimums. Achromatic (a
+// grey or black robot body): saturation at most max_sat, value within
+// [min_val, max_val]. OpenCV units: hue 0..180 (degrees / 2), saturation
+// and value 0..255.
 struct ColourClass {
   int hue = 0;
   int hue_tol = 7;
   int min_sat = 110;
   int min_val = 40;
+  bool achromatic = false;
+  int max_sat = 255;
+  int max_val = 255;
 };
 
 // A class for an RGB colour in [0, 1]: its hue, the given tolerance, and
