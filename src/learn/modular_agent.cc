@@ -246,15 +246,20 @@ double* ModularAgent::relearn_row_or_init(std::uint64_t combined, const int* c) 
 
 double ModularAgent::update_relearn(const double* x, int a, double r, const double* x_next,
                                     StepEnd end) {
-  int c[kMaxModules];
+  int c[kMaxModules], c2[kMaxModules];
   cells(x, c);
-  if (area_of_cells(c) != kRelearnArea) return 0.0;
-  double boot = 0.0;
   if (end != StepEnd::kTerminated) {
-    int c2[kMaxModules];
     cells(x_next, c2);
-    boot = bootstrap_value(c2);
+  } else {
+    std::copy(c, c + num_modules(), c2);
   }
+  return update_relearn_cells(c, a, r, c2, end);
+}
+
+double ModularAgent::update_relearn_cells(const int* c, int a, double r, const int* c2,
+                                          StepEnd end) {
+  if (area_of_cells(c) != kRelearnArea) return 0.0;
+  const double boot = end == StepEnd::kTerminated ? 0.0 : bootstrap_value(c2);
   const std::uint64_t idx = combined_index(c);
   double* row = relearn_row_or_init(idx, c);
   std::uint32_t& n = visits_[static_cast<size_t>(row - values_.data()) + static_cast<size_t>(a)];
@@ -272,6 +277,11 @@ Decision ModularAgent::decide(const double* x, const Explorer& explorer,
                               std::mt19937_64& rng) const {
   int c[kMaxModules];
   cells(x, c);
+  return decide_cells(c, explorer, rng);
+}
+
+Decision ModularAgent::decide_cells(const int* c, const Explorer& explorer,
+                                    std::mt19937_64& rng) const {
   Decision d;
   d.area = area_of_cells(c);
   if (d.area != kRelearnArea) {

@@ -249,6 +249,12 @@ void Quantiser::finish_grid() {
   if (method_ == Method::kKMeans) {
     num_cells_ = static_cast<int>(centroids_.rows());
     centroid_sqnorm_ = 0.5 * centroids_.rowwise().squaredNorm();
+    centroid_rows_.assign(static_cast<size_t>(centroids_.size()), 0.0);
+    for (Eigen::Index c = 0; c < centroids_.rows(); ++c) {
+      for (Eigen::Index j = 0; j < centroids_.cols(); ++j) {
+        centroid_rows_[static_cast<size_t>(c * centroids_.cols() + j)] = centroids_(c, j);
+      }
+    }
     return;
   }
   stride_.assign(static_cast<size_t>(num_axes_), 1);
@@ -296,9 +302,10 @@ int Quantiser::cell_impl(Read read) const {
     for (int j = 0; j < k; ++j) z[j] = (read(j) - mean_(j)) / scale_(j);
     int best = 0;
     double best_score = std::numeric_limits<double>::infinity();
-    for (Eigen::Index c = 0; c < centroids_.rows(); ++c) {
+    const double* row = centroid_rows_.data();
+    for (Eigen::Index c = 0; c < centroids_.rows(); ++c, row += k) {
       double s = centroid_sqnorm_(c);
-      for (int j = 0; j < k; ++j) s -= centroids_(c, j) * z[j];
+      for (int j = 0; j < k; ++j) s -= row[j] * z[j];
       if (s < best_score) {
         best_score = s;
         best = static_cast<int>(c);

@@ -143,6 +143,10 @@ TEST(ModularAgent, RelearningStartsFromTheSumAndBootstrapsFromNoMoreLearningValu
   ASSERT_NE(row, nullptr);
   EXPECT_DOUBLE_EQ(row[2], 0.5 * init[2] + 0.5 * (-0.3 + 0.9 * 0.88));
   for (int a : {0, 1, 3, 4, 5, 6}) EXPECT_EQ(row[a], init[a]) << a;  // untouched = initial
+  // The cell-level form does the same.
+  ModularAgent twin = make_agent(rl);
+  twin.update_relearn_cells(c, 2, -0.3, next, StepEnd::kContinue);
+  EXPECT_EQ(twin.relearn_row(twin.combined_index(c))[2], row[2]);
 
   // Into another X_rl state not yet learned: bootstraps from max of its sum.
   int other[2] = {0, 2};

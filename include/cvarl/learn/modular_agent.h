@@ -154,6 +154,10 @@ class ModularAgent {
   // One re-learning update with the combined reward. Does nothing and
   // returns 0 when x lies in a no-more-learning area. Returns the TD error.
   double update_relearn(const double* x, int a, double r, const double* x_next, StepEnd end);
+  // The same on cells already computed (cells() of x and of x_next), so a
+  // loop that keeps the next state's cells quantises each state once.
+  double update_relearn_cells(const int* cells, int a, double r, const int* next_cells,
+                              StepEnd end);
   // The re-learned values of a combined state, or nullptr when it has not
   // been updated yet.
   const double* relearn_row(std::uint64_t combined) const;
@@ -164,6 +168,7 @@ class ModularAgent {
   // In X_i the explorer acts on module i's row (greedy = g_i when it does not
   // explore), in X_rl on the re-learning row (initial values if unlearned).
   Decision decide(const double* x, const Explorer& explorer, std::mt19937_64& rng) const;
+  Decision decide_cells(const int* cells, const Explorer& explorer, std::mt19937_64& rng) const;
   int act(const double* x, const Explorer& explorer, std::mt19937_64& rng) const {
     return decide(x, explorer, rng).action;
   }

@@ -139,7 +139,8 @@ class Quantiser {
   Eigen::MatrixXd centroids_;  // clusters x num_axes
   Eigen::VectorXd mean_;
   Eigen::VectorXd scale_;
-  Eigen::VectorXd centroid_sqnorm_;  // 0.5 |c|^2 per centroid
+  Eigen::VectorXd centroid_sqnorm_;   // 0.5 |c|^2 per centroid
+  std::vector<double> centroid_rows_;  // centroids_, row-major, for lookups
 };
 
 }  // namespace cvarl::learn
