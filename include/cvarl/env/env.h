@@ -10,6 +10,7 @@
 #include <span>
 #include <vector>
 
+#include "cvarl/env/referee.h"
 #include "cvarl/vision/camera.h"
 #include "cvarl/world/physics.h"
 #include "cvarl/world/spec.h"
@@ -28,8 +29,12 @@ class Env {
  public:
   Env(world::WorldSpec spec, std::unique_ptr<world::Physics> physics,
       std::unique_ptr<vision::Camera> camera);
-  // Draws start poses from the spec's regions with an engine seeded by `seed`.
+  // Draws start poses from the spec's regions with an engine seeded by `seed`
+  // (env/start_sampler.h); reseeds the camera with mix_seed(seed). The
+  // result holds the start observations, zero rewards and no events.
   const StepResult& reset(std::uint64_t seed);
+  // One control period under `actions` (one per robot). The returned
+  // reference stays valid until the next reset/step; no heap allocation.
   const StepResult& step(std::span<const world::Action> actions);
   const world::WorldState& state() const { return physics_->state(); }
   const world::WorldSpec& spec() const { return spec_; }
@@ -37,13 +42,16 @@ class Env {
   world::Physics& physics() { return *physics_; }
 
  private:
-  // Implementation detail owned by the world/env helper; see env.cc.
-  world::WorldSpec spec_;
+  void observe_all();
+
+  // spec_ is held by pointer so that Env stays movable while the referee
+  // keeps a stable reference to it.
+  std::unique_ptr<world::WorldSpec> spec_holder_;
+  const world::WorldSpec& spec_;
   std::unique_ptr<world::Physics> physics_;
   std::unique_ptr<vision::Camera> camera_;
   StepResult result_;
-  struct RefereeState;
-  std::shared_ptr<RefereeState> referee_;
+  Referee referee_;
 };
 
 }  // namespace cvarl::env

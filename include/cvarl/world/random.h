@@ -1,0 +1,45 @@
+// Deterministic random draws for the worlds: every draw comes from a
+// std::mt19937_64 (whose output sequence the C++ standard fixes) mapped by
+// the hand-written functions below, so a seed gives byte-identical runs on
+// every platform (std::uniform_*_distribution and std::normal_distribution
+// are implementation-defined).
+#pragma once
+
+#include <cmath>
+#include <cstdint>
+#include <random>
+
+namespace cvarl::world {
+
+using Rng = std::mt19937_64;
+
+// SplitMix64 finaliser: derives independent seeds (per episode, per camera).
+inline std::uint64_t mix_seed(std::uint64_t x) {
+  x += 0x9E3779B97F4A7C15ULL;
+  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ULL;
+  x = (x ^ (x >> 27)) * 0x94D049BB133111EBULL;
+  return x ^ (x >> 31);
+}
+
+// Uniform in [0, 1) with 53 random bits.
+inline double uniform01(Rng& rng) {
+  return static_cast<double>(rng() >> 11) * 0x1.0p-53;
+}
+
+inline double uniform(Rng& rng, double lo, double hi) { return lo + (hi - lo) * uniform01(rng); }
+
+// Uniform integer in [0, n), n > 0 (floor of a 53-bit uniform times n;
+// bias below n * 2^-53).
+inline int uniform_int(Rng& rng, int n) {
+  const int k = static_cast<int>(uniform01(rng) * n);
+  return k < n ? k : n - 1;
+}
+
+// Standard normal by the Box-Muller transform (one draw per call).
+inline double standard_normal(Rng& rng) {
+  const double u1 = 1.0 - uniform01(rng);  // in (0, 1]
+  const double u2 = uniform01(rng);
+  return std::sqrt(-2.0 * std::log(u1)) * std::cos(6.283185307179586 * u2);
+}
+
+}  // namespace cvarl::world

@@ -1,0 +1,55 @@
+#include "cvarl/env/env.h"
+
+#include <algorithm>
+#include <stdexcept>
+
+#include "cvarl/env/start_sampler.h"
+#include "cvarl/world/random.h"
+
+namespace cvarl::env {
+
+Env::Env(world::WorldSpec spec, std::unique_ptr<world::Physics> physics,
+         std::unique_ptr<vision::Camera> camera)
+    : spec_holder_(std::make_unique<world::WorldSpec>(std::move(spec))),
+      spec_(*spec_holder_),
+      physics_(std::move(physics)),
+      camera_(std::move(camera)),
+      referee_(spec_) {
+  const size_t n = spec_.robots.size();
+  result_.obs.resize(n);
+  result_.rewards.assign(n, 0.0);
+  for (auto& o : result_.obs) o.targets.resize(n + 1);
+}
+
+void Env::observe_all() {
+  for (int i = 0; i < num_robots(); ++i) camera_->observe(physics_->state(), i, result_.obs[i]);
+}
+
+const StepResult& Env::reset(std::uint64_t seed) {
+  world::Rng rng(seed);
+  const world::WorldState start = sample_start_state(spec_, rng);
+  physics_->reset(start, seed);
+  camera_->reset(world::mix_seed(seed));
+  referee_.reset(physics_->state());
+  std::fill(result_.rewards.begin(), result_.rewards.end(), 0.0);
+  result_.terminated = false;
+  result_.truncated = false;
+  result_.events = world::Events{};
+  observe_all();
+  return result_;
+}
+
+const StepResult& Env::step(std::span<const world::Action> actions) {
+  if (static_cast<int>(actions.size()) != num_robots())
+    throw std::invalid_argument("Env::step: one action per robot expected");
+  physics_->step(actions);
+  observe_all();
+  std::fill(result_.rewards.begin(), result_.rewards.end(), 0.0);
+  const Judgement j = referee_.judge(physics_->state(), result_.rewards);
+  result_.events = j.events;
+  result_.terminated = j.terminated;
+  result_.truncated = j.truncated;
+  return result_;
+}
+
+}  // namespace cvarl::env

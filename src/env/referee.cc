@@ -1,0 +1,76 @@
+#include "cvarl/env/referee.h"
+
+#include <cmath>
+
+#include "cvarl/world/goal_geometry.h"
+#include "cvarl/world/robot_body.h"
+
+namespace cvarl::env {
+
+using world::Role;
+
+void Referee::reset(const world::WorldState& initial) {
+  last_touch_ = -1;
+  pass_pending_ = false;
+  in_contact_ = initial.contacts.robot_robot;
+}
+
+bool Referee::within_reach(const world::WorldState& state, int robot) const {
+  const world::BodyBox box = world::body_box(spec_->robots[robot], state.robots[robot].pose);
+  const world::ClosestPoint q = world::closest_point(box, state.ball.x, state.ball.y);
+  if (q.inside) return true;
+  const double reach = spec_->ball.radius + spec_->referee.pass_reach;
+  return std::hypot(state.ball.x - q.x, state.ball.y - q.y) <= reach;
+}
+
+Judgement Referee::judge(const world::WorldState& state, std::span<double> rewards) {
+  Judgement j;
+  const world::WorldSpec& s = *spec_;
+  const int n = static_cast<int>(s.robots.size());
+  const world::Contacts& c = state.contacts;
+
+  // Pass: a shooter touches the ball, or the ball comes within reach of a
+  // shooter, while the last touch was a passer's not yet credited.
+  const int toucher = c.ball_touched_by;
+  int credited = -1;
+  if (toucher >= 0) {
+    if (s.robots[toucher].role == Role::Shooter && pass_pending_) credited = last_touch_;
+    last_touch_ = toucher;
+    pass_pending_ = s.robots[toucher].role == Role::Passer;
+  }
+  if (credited < 0 && pass_pending_) {
+    for (int i = 0; i < n; ++i) {
+      if (s.robots[i].role == Role::Shooter && within_reach(state, i)) {
+        credited = last_touch_;
+        pass_pending_ = false;
+        break;
+      }
+    }
+  }
+  if (credited >= 0) {
+    j.events.pass = true;
+    rewards[credited] += s.rewards.pass;
+  }
+
+  // Collision: the rising edge of robot-robot contact.
+  j.events.collision = c.robot_robot && !in_contact_;
+  in_contact_ = c.robot_robot;
+  if (j.events.collision)
+    for (int i = 0; i < n; ++i) rewards[i] += s.rewards.collision;
+
+  // Goal and ball out.
+  j.events.goal = c.ball_in_goal || world::ball_in_goal(s, state.ball);
+  if (j.events.goal) {
+    for (int i = 0; i < n; ++i)
+      if (s.robots[i].role == Role::Shooter) rewards[i] += s.rewards.goal;
+  } else {
+    const bool at_line = state.ball.x >= world::goal_line_x(s) - s.ball.radius - 1e-3 &&
+                         std::abs(state.ball.y) >= 0.5 * s.goal.width;
+    j.events.ball_out = c.ball_hit_goal_line || at_line;
+  }
+  j.terminated = j.events.goal || j.events.ball_out;
+  j.truncated = !j.terminated && state.step >= s.step_limit;
+  return j;
+}
+
+}  // namespace cvarl::env

@@ -1,0 +1,246 @@
+#include "cvarl/world/spec_toml.h"
+
+#include <cmath>
+#include <numbers>
+#include <set>
+
+#include "cvarl/core/atomic_file.h"
+#include "cvarl/core/error.h"
+#include "world/toml_reader.h"
+
+namespace cvarl::world {
+
+namespace {
+
+using detail::TomlReader;
+
+void read_region(TomlReader& parent, const char* key, Region& r) {
+  const toml::table* t = parent.table(key);
+  if (t == nullptr) return;
+  TomlReader rd(*t, parent.key_path(key), parent.source());
+  rd.range("x", r.x_min, r.x_max);
+  rd.range("y", r.y_min, r.y_max);
+  rd.range("theta", r.theta_min, r.theta_max);
+  rd.finish();
+}
+
+void read_robot(const toml::table& t, const std::string& path, const std::string& source,
+                RobotSpec& r) {
+  TomlReader rd(t, path, source);
+  if (!rd.has("name")) rd.fail("name", "is required");
+  rd.text("name", r.name);
+  if (!rd.has("role")) rd.fail("role", "is required (\"passer\" or \"shooter\")");
+  std::string role;
+  rd.text("role", role);
+  if (role == "passer") {
+    r.role = Role::Passer;
+  } else if (role == "shooter") {
+    r.role = Role::Shooter;
+  } else {
+    rd.fail("role", "must be \"passer\" or \"shooter\", not \"" + role + "\"");
+  }
+  rd.number("length", r.length);
+  rd.number("width", r.width);
+  rd.number("height", r.height);
+  rd.number("wheelbase", r.wheelbase);
+  rd.number("top_speed", r.top_speed);
+  rd.number("steer_limit", r.steer_limit);
+  rd.number("accel", r.accel);
+  rd.number("steer_rate", r.steer_rate);
+  rd.colour("colour", r.colour);
+  rd.colour("marker_front", r.marker_front);
+  rd.colour("marker_back", r.marker_back);
+  if (!rd.has("start")) rd.fail("start", "is required (a table with x, y, theta ranges)");
+  read_region(rd, "start", r.start);
+  rd.finish();
+}
+
+void read_world(TomlReader& w, WorldSpec& s) {
+  if (const toml::table* t = w.table("field")) {
+    TomlReader rd(*t, w.key_path("field"), w.source());
+    rd.number("length", s.field.length);
+    rd.number("width", s.field.width);
+    rd.finish();
+  }
+  if (const toml::table* t = w.table("goal")) {
+    TomlReader rd(*t, w.key_path("goal"), w.source());
+    rd.number("width", s.goal.width);
+    rd.number("height", s.goal.height);
+    rd.number("depth", s.goal.depth);
+    rd.colour("colour", s.goal.colour);
+    rd.finish();
+  }
+  if (const toml::table* t = w.table("ball")) {
+    TomlReader rd(*t, w.key_path("ball"), w.source());
+    rd.number("radius", s.ball.radius);
+    rd.number("deceleration", s.ball.deceleration);
+    rd.number("restitution", s.ball.restitution);
+    rd.number("kick_speed", s.ball.kick_speed);
+    rd.colour("colour", s.ball.colour);
+    rd.finish();
+  }
+  if (const toml::table* t = w.table("camera")) {
+    TomlReader rd(*t, w.key_path("camera"), w.source());
+    CameraSpec& c = s.camera;
+    rd.number("hfov", c.hfov);
+    rd.integer("width", c.width);
+    rd.integer("height", c.height);
+    rd.number("mount_height", c.mount_height);
+    rd.number("tilt", c.tilt);
+    rd.number("forward", c.forward);
+    rd.number("noise_std", c.noise_std);
+    rd.number("dropout", c.dropout);
+    rd.number("min_pixels", c.min_pixels);
+    rd.finish();
+  }
+  if (const toml::table* t = w.table("rewards")) {
+    TomlReader rd(*t, w.key_path("rewards"), w.source());
+    rd.number("goal", s.rewards.goal);
+    rd.number("pass", s.rewards.pass);
+    rd.number("collision", s.rewards.collision);
+    rd.finish();
+  }
+  if (const toml::table* t = w.table("referee")) {
+    TomlReader rd(*t, w.key_path("referee"), w.source());
+    rd.number("pass_reach", s.referee.pass_reach);
+    rd.finish();
+  }
+  if (const toml::array* a = w.array("robots")) {
+    s.robots.clear();
+    for (size_t i = 0; i < a->size(); ++i) {
+      const std::string path = w.key_path("robots") + "[" + std::to_string(i) + "]";
+      const toml::table* t = (*a)[i].as_table();
+      if (t == nullptr) throw InputError(w.source() + ": " + path + ": must be a table");
+      RobotSpec r;
+      read_robot(*t, path, w.source(), r);
+      s.robots.push_back(r);
+    }
+  }
+  w.number("control_period", s.control_period);
+  w.integer("substeps", s.substeps);
+  w.integer("step_limit", s.step_limit);
+  if (w.has("ball_start")) read_region(w, "ball_start", s.ball_start);
+  w.finish();
+}
+
+[[noreturn]] void bad(const std::string& source, const std::string& key, const std::string& why) {
+  throw InputError(source + ": world." + key + ": " + why);
+}
+
+void positive(const std::string& source, const std::string& key, double v) {
+  if (!(v > 0)) bad(source, key, "must be > 0");
+}
+
+void non_negative(const std::string& source, const std::string& key, double v) {
+  if (!(v >= 0)) bad(source, key, "must be >= 0");
+}
+
+}  // namespace
+
+WorldSpec default_world_spec() {
+  WorldSpec s;
+  RobotSpec passer;
+  passer.name = "passer";
+  passer.role = Role::Passer;
+  passer.start = {-1.5, -0.7, -0.9, 0.9, -0.8, 0.8};
+  passer.colour = {0.1, 0.3, 0.9};
+  RobotSpec shooter;
+  shooter.name = "shooter";
+  shooter.role = Role::Shooter;
+  shooter.start = {0.2, 1.0, -0.8, 0.8, -1.0, 1.0};
+  shooter.colour = {0.2, 0.2, 0.2};
+  s.robots = {passer, shooter};
+  s.ball_start = {-0.6, -0.1, -0.7, 0.7, 0, 0};
+  s.step_limit = 1000;
+  return s;
+}
+
+void validate_world_spec(const WorldSpec& s, const std::string& src) {
+  positive(src, "field.length", s.field.length);
+  positive(src, "field.width", s.field.width);
+  positive(src, "goal.width", s.goal.width);
+  if (s.goal.width >= s.field.width) bad(src, "goal.width", "must be smaller than field.width");
+  positive(src, "goal.height", s.goal.height);
+  non_negative(src, "goal.depth", s.goal.depth);
+  positive(src, "ball.radius", s.ball.radius);
+  if (2 * s.ball.radius >= s.goal.width) bad(src, "ball.radius", "ball does not fit the goal");
+  if (s.goal.depth > 0 && s.goal.depth < 2 * s.ball.radius)
+    bad(src, "goal.depth", "must be 0 or at least the ball's diameter");
+  non_negative(src, "ball.deceleration", s.ball.deceleration);
+  if (!(s.ball.restitution >= 0 && s.ball.restitution <= 1))
+    bad(src, "ball.restitution", "must be in [0, 1]");
+  non_negative(src, "ball.kick_speed", s.ball.kick_speed);
+  const CameraSpec& c = s.camera;
+  if (!(c.hfov > 0 && c.hfov < std::numbers::pi)) bad(src, "camera.hfov", "must be in (0, pi)");
+  if (c.width <= 0) bad(src, "camera.width", "must be > 0");
+  if (c.height <= 0) bad(src, "camera.height", "must be > 0");
+  positive(src, "camera.mount_height", c.mount_height);
+  if (!(std::abs(c.tilt) < 0.5 * std::numbers::pi)) bad(src, "camera.tilt", "must be in (-pi/2, pi/2)");
+  non_negative(src, "camera.noise_std", c.noise_std);
+  if (!(c.dropout >= 0 && c.dropout <= 1)) bad(src, "camera.dropout", "must be in [0, 1]");
+  non_negative(src, "camera.min_pixels", c.min_pixels);
+  non_negative(src, "referee.pass_reach", s.referee.pass_reach);
+  positive(src, "control_period", s.control_period);
+  if (s.substeps <= 0) bad(src, "substeps", "must be > 0");
+  if (s.step_limit <= 0) bad(src, "step_limit", "must be > 0");
+  if (s.robots.empty()) bad(src, "robots", "needs at least one passer and one shooter");
+  if (s.robot_index(Role::Passer) < 0) bad(src, "robots", "needs a robot with role \"passer\"");
+  if (s.robot_index(Role::Shooter) < 0) bad(src, "robots", "needs a robot with role \"shooter\"");
+  const double hx = 0.5 * s.field.length;
+  const double hy = 0.5 * s.field.width;
+  auto check_region = [&](const std::string& key, const Region& r) {
+    if (r.x_min > r.x_max || r.y_min > r.y_max || r.theta_min > r.theta_max)
+      bad(src, key, "min must not exceed max");
+    if (r.x_min < -hx || r.x_max > hx || r.y_min < -hy || r.y_max > hy)
+      bad(src, key, "must lie inside the field");
+  };
+  check_region("ball_start", s.ball_start);
+  std::set<std::string> names;
+  for (size_t i = 0; i < s.robots.size(); ++i) {
+    const RobotSpec& r = s.robots[i];
+    const std::string k = "robots[" + std::to_string(i) + "].";
+    if (r.name.empty()) bad(src, k + "name", "must not be empty");
+    if (r.name == "ball" || r.name == "goal") bad(src, k + "name", "\"" + r.name + "\" is reserved");
+    if (r.name.find_first_of(".,\" \t") != std::string::npos)
+      bad(src, k + "name", "must not contain '.', ',', quotes or spaces");
+    if (!names.insert(r.name).second) bad(src, k + "name", "\"" + r.name + "\" is used twice");
+    positive(src, k + "length", r.length);
+    positive(src, k + "width", r.width);
+    positive(src, k + "height", r.height);
+    positive(src, k + "wheelbase", r.wheelbase);
+    if (r.wheelbase > r.length) bad(src, k + "wheelbase", "must not exceed the body length");
+    positive(src, k + "top_speed", r.top_speed);
+    if (!(r.steer_limit >= 0 && r.steer_limit < 0.5 * std::numbers::pi))
+      bad(src, k + "steer_limit", "must be in [0, pi/2)");
+    positive(src, k + "accel", r.accel);
+    positive(src, k + "steer_rate", r.steer_rate);
+    if (r.length >= s.field.length || r.width >= s.field.width)
+      bad(src, k + "length", "robot does not fit the field");
+    check_region(k + "start", r.start);
+  }
+}
+
+WorldSpec world_spec_from_toml(const toml::table& root, const std::string& source) {
+  WorldSpec s = default_world_spec();
+  if (const toml::node* w = root.get("world")) {
+    if (!w->is_table()) throw InputError(source + ": world: must be a table");
+    TomlReader rd(*w->as_table(), "world", source);
+    read_world(rd, s);
+  }
+  validate_world_spec(s, source);
+  return s;
+}
+
+WorldSpec load_world_spec(const std::filesystem::path& path) {
+  const std::string text = read_text_file(path);
+  const std::string source = path.string();
+  try {
+    const toml::table root = toml::parse(text, source);
+    return world_spec_from_toml(root, source);
+  } catch (const toml::parse_error& e) {
+    throw InputError(source + ":" + std::to_string(e.source().begin.line) + ": " +
+                     std::string(e.description()));
+  }
+}
+
+}  // namespace cvarl::world

@@ -1,0 +1,124 @@
+// The composed simulation environment: determinism, observation layout,
+// trial ends.
+#include "cvarl/env/env.h"
+
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "cvarl/env/feature_columns.h"
+#include "cvarl/env/random_policy.h"
+#include "cvarl/env/simulation_env.h"
+#include "cvarl/world/spec_toml.h"
+#include "cvarl/world/trajectory_hash.h"
+
+namespace cvarl::env {
+namespace {
+
+std::uint64_t run_hash(std::uint64_t seed, int steps) {
+  Env env = make_simulation_env(world::default_world_spec());
+  RandomHoldPolicy policy(env.num_robots(), seed);
+  std::vector<world::Action> act(env.num_robots());
+  world::TrajectoryHash h;
+  std::uint64_t episode = seed;
+  const StepResult* r = &env.reset(episode);
+  for (int k = 0; k < steps; ++k) {
+    policy.act(act);
+    r = &env.step(act);
+    h.add(env.state());
+    for (const auto& o : r->obs)
+      for (const auto& f : o.targets) h.add_bytes(f.v.data(), sizeof(double) * f.size());
+    if (r->terminated || r->truncated) r = &env.reset(++episode);
+  }
+  return h.value();
+}
+
+TEST(Env, SameSeedSameTrajectoryOtherSeedAnother) {
+  EXPECT_EQ(run_hash(11, 3000), run_hash(11, 3000));
+  EXPECT_NE(run_hash(11, 3000), run_hash(12, 3000));
+}
+
+TEST(Env, StartStatesLieInTheStartRegions) {
+  const world::WorldSpec spec = world::default_world_spec();
+  Env env = make_simulation_env(spec);
+  for (std::uint64_t seed = 0; seed < 50; ++seed) {
+    env.reset(seed);
+    const world::WorldState& s = env.state();
+    for (size_t i = 0; i < spec.robots.size(); ++i) {
+      const world::Region& r = spec.robots[i].start;
+      EXPECT_GE(s.robots[i].pose.x, r.x_min);
+      EXPECT_LE(s.robots[i].pose.x, r.x_max);
+      EXPECT_GE(s.robots[i].pose.theta, r.theta_min);
+      EXPECT_LE(s.robots[i].pose.theta, r.theta_max);
+    }
+    EXPECT_GE(s.ball.x, spec.ball_start.x_min);
+    EXPECT_LE(s.ball.x, spec.ball_start.x_max);
+  }
+}
+
+TEST(Env, ObservationsFollowTheDocumentedLayoutAndEncoding) {
+  const world::WorldSpec spec = world::default_world_spec();
+  Env env = make_simulation_env(spec);
+  RandomHoldPolicy policy(env.num_robots(), 3);
+  std::vector<world::Action> act(env.num_robots());
+  const StepResult* r = &env.reset(3);
+  int visible = 0, hidden = 0;
+  for (int k = 0; k < 5000; ++k) {
+    ASSERT_EQ(r->obs.size(), 2u);
+    ASSERT_EQ(r->rewards.size(), 2u);
+    for (int i = 0; i < 2; ++i) {
+      const auto& t = r->obs[i].targets;
+      ASSERT_EQ(t.size(), 3u);
+      EXPECT_EQ(t[0].size(), 4);
+      EXPECT_EQ(t[1].size(), 11);
+      EXPECT_EQ(t[2].size(), 5);
+      EXPECT_EQ(t[2].robot, 1 - i);
+      for (const auto& f : t) {
+        if (!f.visible) {
+          ++hidden;
+          for (double v : f.v) ASSERT_EQ(v, 0.0);
+          continue;
+        }
+        ++visible;
+        ASSERT_GE(f.v[0], -1.0);
+        ASSERT_LE(f.v[0], 1.0);
+        ASSERT_GT(f.kind == world::TargetKind::Goal ? f.v[10] : f.v[2], 0.0);
+      }
+    }
+    policy.act(act);
+    r = &env.step(act);
+    if (r->terminated || r->truncated) r = &env.reset(k);
+  }
+  EXPECT_GT(visible, 1000);
+  EXPECT_GT(hidden, 1000);
+}
+
+TEST(Env, TruncatesAtTheStepLimit) {
+  world::WorldSpec spec = world::default_world_spec();
+  spec.step_limit = 25;
+  Env env = make_simulation_env(spec);
+  env.reset(1);
+  const std::vector<world::Action> stop(2);
+  for (int k = 1; k <= 25; ++k) {
+    const StepResult& r = env.step(stop);
+    EXPECT_FALSE(r.terminated);
+    EXPECT_EQ(r.truncated, k == 25) << k;
+  }
+}
+
+TEST(FeatureColumns, NamesMatchTheFeatureSizes) {
+  const world::WorldSpec spec = world::default_world_spec();
+  const auto cols = csv_columns(spec);
+  // episode, t, 2 x 2 actions, 2 observers x ((4+1) + (11+1) + (5+1)).
+  EXPECT_EQ(cols.size(), 2u + 4u + 2u * 23u);
+  EXPECT_EQ(cols[2], "passer.u_v");
+  EXPECT_EQ(cols[6], "passer.ball.cx");
+  EXPECT_EQ(cols[10], "passer.ball.visible");
+  EXPECT_EQ(cols[21], "passer.goal.area");
+  EXPECT_EQ(cols[23], "passer.shooter.cx");
+  EXPECT_EQ(cols[27], "passer.shooter.heading");
+  EXPECT_EQ(cols.back(), "shooter.passer.visible");
+}
+
+}  // namespace
+}  // namespace cvarl::env

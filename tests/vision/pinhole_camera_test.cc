@@ -1,0 +1,183 @@
+// The analytic pinhole camera: hand-computed projections and features.
+#include "cvarl/vision/pinhole_camera.h"
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "cvarl/vision/pinhole_projection.h"
+#include "cvarl/world/spec_toml.h"
+
+namespace cvarl::vision {
+namespace {
+
+using world::Pose;
+using world::TargetKind;
+
+// hfov 90 deg, 160 x 120, no tilt: f = 80 px, so a point at lateral offset
+// a and depth d lands at u = 80 - 80 a / d (a > 0 to the left).
+world::WorldSpec simple_spec() {
+  world::WorldSpec s = world::default_world_spec();
+  s.camera.hfov = M_PI / 2;
+  s.camera.width = 160;
+  s.camera.height = 120;
+  s.camera.tilt = 0.0;
+  s.camera.mount_height = 0.35;
+  s.camera.forward = 0.15;
+  return s;
+}
+
+world::WorldState state_with(const world::WorldSpec& spec, Pose observer, Pose other, double bx,
+                             double by) {
+  world::WorldState s;
+  s.robots.resize(spec.robots.size());
+  s.robots[0].pose = observer;
+  s.robots[1].pose = other;
+  s.ball = {bx, by, 0, 0};
+  return s;
+}
+
+TEST(PinholeProjection, KnownPosesProjectToKnownPixels) {
+  const world::WorldSpec s = simple_spec();
+  auto p = project_point(s, {0, 0, 0}, 2.15, 0.5, 0.35);  // 2 m ahead, 0.5 m left
+  ASSERT_TRUE(p);
+  EXPECT_NEAR(p->u, 60.0, 1e-9);
+  EXPECT_NEAR(p->v, 60.0, 1e-9);
+  EXPECT_NEAR(p->depth, 2.0, 1e-12);
+  p = project_point(s, {0, 0, 0}, 1.15, 0.0, 0.10);  // 1 m ahead, 0.25 m below the camera
+  ASSERT_TRUE(p);
+  EXPECT_NEAR(p->u, 80.0, 1e-9);
+  EXPECT_NEAR(p->v, 80.0, 1e-9);
+  // Facing +y from (1, 1): the camera is at (1, 1.15); a point 1 m ahead and 0.5 m to the left.
+  p = project_point(s, {1, 1, M_PI / 2}, 0.5, 2.15, 0.35);
+  ASSERT_TRUE(p);
+  EXPECT_NEAR(p->u, 40.0, 1e-9);
+  EXPECT_NEAR(p->v, 60.0, 1e-9);
+  // Tilted camera: a point on the optical axis projects to the image centre.
+  world::WorldSpec t = s;
+  t.camera.tilt = 0.35;
+  p = project_point(t, {0, 0, 0}, 0.15 + 2 * std::cos(0.35), 0.0, 0.35 - 2 * std::sin(0.35));
+  ASSERT_TRUE(p);
+  EXPECT_NEAR(p->u, 80.0, 1e-9);
+  EXPECT_NEAR(p->v, 60.0, 1e-9);
+  // Behind the camera.
+  EXPECT_FALSE(project_point(s, {0, 0, 0}, -1.0, 0.0, 0.35));
+}
+
+TEST(PinholeCamera, FeatureVectorsHaveTheDocumentedSizes) {
+  const world::WorldSpec s = simple_spec();
+  PinholeCamera cam(s);
+  world::Observation o;
+  cam.observe(state_with(s, {0, 0, 0}, {1, 0.5, 0}, 1, -0.3), 0, o);
+  ASSERT_EQ(o.targets.size(), 3u);
+  EXPECT_EQ(o.targets[0].kind, TargetKind::Ball);
+  EXPECT_EQ(o.targets[0].size(), 4);
+  EXPECT_EQ(o.targets[1].kind, TargetKind::Goal);
+  EXPECT_EQ(o.targets[1].size(), 11);
+  EXPECT_EQ(o.targets[2].kind, TargetKind::Robot);
+  EXPECT_EQ(o.targets[2].robot, 1);
+  EXPECT_EQ(o.targets[2].size(), 5);
+}
+
+TEST(PinholeCamera, BallOnTheOpticalAxis) {
+  world::WorldSpec s = simple_spec();
+  s.camera.mount_height = s.ball.radius;
+  PinholeCamera cam(s);
+  world::Observation o;
+  cam.observe(state_with(s, {0, 0, 0}, {-1.5, 1.2, 0}, 2.15, 0.0), 0, o);
+  const world::Features& b = o.targets[0];
+  ASSERT_TRUE(b.visible);
+  const double r = s.ball.radius;
+  const double rad = 80.0 * r / std::sqrt(4.0 - r * r);
+  EXPECT_NEAR(b.v[0], 0.0, 1e-12);
+  EXPECT_NEAR(b.v[1], 0.0, 1e-12);
+  EXPECT_NEAR(b.v[2], 2 * rad / 160.0, 1e-12);
+  EXPECT_NEAR(b.v[3], 2 * rad / 120.0, 1e-12);
+}
+
+TEST(PinholeCamera, GoalCornersCentroidAndArea) {
+  world::WorldSpec s = simple_spec();
+  s.camera.mount_height = 0.5 * s.goal.height;
+  PinholeCamera cam(s);
+  world::Observation o;
+  cam.observe(state_with(s, {0, 0, 0}, {-1.5, 1.2, 0}, -1.0, -1.0), 0, o);
+  const world::Features& g = o.targets[1];
+  ASSERT_TRUE(g.visible);
+  const double d = 2.0 - 0.15;
+  const double nx = 0.5 * s.goal.width / d;                      // / tan(45 deg)
+  const double ny = 0.5 * s.goal.height / d * (160.0 / 120.0);  // square pixels
+  const double expect[8] = {-nx, ny, -nx, -ny, nx, -ny, nx, ny};  // BL TL TR BR
+  for (int i = 0; i < 8; ++i) EXPECT_NEAR(g.v[i], expect[i], 1e-9) << i;
+  EXPECT_NEAR(g.v[8], 0.0, 1e-9);
+  EXPECT_NEAR(g.v[9], 0.0, 1e-9);
+  EXPECT_NEAR(g.v[10], (2 * nx * 80) * (2 * ny * 60) / (160.0 * 120.0), 1e-9);
+}
+
+TEST(PinholeCamera, ObjectsBehindOrOutsideTheFieldOfViewAreOutOfView) {
+  const world::WorldSpec s = simple_spec();
+  PinholeCamera cam(s);
+  world::Observation o;
+  // Facing -x: ball, goal and other robot are all behind.
+  cam.observe(state_with(s, {0, 0, M_PI}, {1.0, 0.0, 0}, 1.0, 0.5), 0, o);
+  for (const auto& f : o.targets) {
+    EXPECT_FALSE(f.visible);
+    for (double v : f.v) EXPECT_EQ(v, 0.0);
+  }
+  // Facing +y: the ball 1 m ahead but 1.5 m to the right is outside 90 deg.
+  cam.observe(state_with(s, {0, -1.0, M_PI / 2}, {-1.5, 1.2, 0}, 1.5, 0.15), 0, o);
+  EXPECT_FALSE(o.targets[0].visible);
+}
+
+TEST(PinholeCamera, ARobotBetweenCameraAndBallOccludesIt) {
+  const world::WorldSpec s = simple_spec();
+  PinholeCamera cam(s);
+  world::Observation o;
+  cam.observe(state_with(s, {-1, 0, 0}, {0.2, 1.2, 0}, 1.0, 0.0), 0, o);
+  EXPECT_TRUE(o.targets[0].visible);
+  cam.observe(state_with(s, {-1, 0, 0}, {0.2, 0.0, 0}, 1.0, 0.0), 0, o);
+  EXPECT_FALSE(o.targets[0].visible);
+  EXPECT_TRUE(o.targets[2].visible);
+}
+
+TEST(PinholeCamera, HeadingCueSignFollowsTheOtherRobotsHeading) {
+  const world::WorldSpec s = simple_spec();
+  PinholeCamera cam(s);
+  world::Observation o;
+  cam.observe(state_with(s, {-1, 0, 0}, {0.5, 0, -M_PI / 2}, -1.8, 1.3), 0, o);  // faces right
+  ASSERT_TRUE(o.targets[2].visible);
+  EXPECT_GT(o.targets[2].v[4], 0.2);
+  cam.observe(state_with(s, {-1, 0, 0}, {0.5, 0, M_PI / 2}, -1.8, 1.3), 0, o);  // faces left
+  EXPECT_LT(o.targets[2].v[4], -0.2);
+  cam.observe(state_with(s, {-1, 0, 0}, {0.5, 0, 0}, -1.8, 1.3), 0, o);  // faces away
+  EXPECT_NEAR(o.targets[2].v[4], 0.0, 1e-12);
+  // Its box is centred in the image; its width is that of the 0.35 m rear
+  // face, 0.5 - 0.225 + 0.85 = 1.125 m from the camera.
+  EXPECT_NEAR(o.targets[2].v[0], 0.0, 1e-12);
+  EXPECT_NEAR(o.targets[2].v[2], 0.35 / 1.125 * 80 / 160, 1e-9);
+}
+
+TEST(PinholeCamera, NoiseAndDropoutAreSeeded) {
+  world::WorldSpec s = simple_spec();
+  s.camera.noise_std = 0.01;
+  s.camera.dropout = 0.3;
+  PinholeCamera a(s), b(s);
+  a.reset(5);
+  b.reset(5);
+  const auto st = state_with(s, {-1, 0, 0}, {0.5, 0.6, 0}, 0.5, -0.3);
+  world::Observation oa, ob;
+  int dropped = 0;
+  for (int k = 0; k < 200; ++k) {
+    a.observe(st, 0, oa);
+    b.observe(st, 0, ob);
+    for (size_t t = 0; t < oa.targets.size(); ++t) {
+      ASSERT_EQ(oa.targets[t].visible, ob.targets[t].visible);
+      ASSERT_EQ(oa.targets[t].v, ob.targets[t].v);
+      dropped += oa.targets[t].visible ? 0 : 1;
+    }
+  }
+  EXPECT_GT(dropped, 100);  // 600 visible targets x 0.3
+  EXPECT_LT(dropped, 260);
+}
+
+}  // namespace
+}  // namespace cvarl::vision

@@ -1,0 +1,157 @@
+// Kinematics of the computer-simulation world: 4-wheel-steering turning
+// radius, ball rolling and bouncing, robots kept apart and inside.
+#include "cvarl/world/kinematic_physics.h"
+
+#include <cmath>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "cvarl/world/random.h"
+#include "cvarl/world/robot_body.h"
+#include "cvarl/world/spec_toml.h"
+
+namespace cvarl::world {
+namespace {
+
+WorldState parked_state(const WorldSpec& spec) {
+  WorldState s;
+  s.robots.resize(spec.robots.size());
+  s.robots[0].pose = {-1.5, 1.0, 0.0};
+  s.robots[1].pose = {-1.5, -1.0, 0.0};
+  s.ball = {1.7, 1.3, 0, 0};
+  return s;
+}
+
+// Circumradius of three points.
+double circumradius(double ax, double ay, double bx, double by, double cx, double cy) {
+  const double a = std::hypot(bx - cx, by - cy);
+  const double b = std::hypot(ax - cx, ay - cy);
+  const double c = std::hypot(ax - bx, ay - by);
+  const double area2 = std::abs((bx - ax) * (cy - ay) - (cx - ax) * (by - ay));
+  return a * b * c / (2.0 * area2);
+}
+
+TEST(KinematicPhysics, TurningRadiusMatchesFourWheelSteering) {
+  const WorldSpec spec = default_world_spec();
+  const RobotSpec& rs = spec.robots[0];
+  const double expected = rs.wheelbase / (2.0 * std::tan(rs.steer_limit));
+  KinematicPhysics physics(spec);
+  WorldState s = parked_state(spec);
+  s.robots[0].pose = {0.0, -0.3, 0.0};
+  s.robots[0].speed = rs.top_speed;
+  s.robots[0].steer = rs.steer_limit;
+  physics.reset(s, 0);
+  const std::vector<Action> act = {{1, 1}, {0, 0}};
+  std::vector<Pose> path = {physics.state().robots[0].pose};
+  const double period = 2 * M_PI * expected / rs.top_speed;
+  const int steps = static_cast<int>(std::ceil(period / spec.control_period));
+  for (int k = 0; k < steps; ++k) {
+    physics.step(act);
+    path.push_back(physics.state().robots[0].pose);
+  }
+  const int third = steps / 3;
+  const double measured = circumradius(path[0].x, path[0].y, path[third].x, path[third].y,
+                                       path[2 * third].x, path[2 * third].y);
+  EXPECT_NEAR(measured, expected, 1e-9);
+  // Turning left (phi = +1): the centre is on the robot's left, at (0, -0.3 + R).
+  for (const Pose& p : path) EXPECT_NEAR(std::hypot(p.x, p.y - (-0.3 + expected)), expected, 1e-9);
+  // After a full period the heading has turned by 2 pi: back near the start.
+  const double overshoot = steps * spec.control_period - period;
+  EXPECT_NEAR(std::hypot(path.back().x - path[0].x, path.back().y - path[0].y),
+              2 * expected * std::sin(0.5 * overshoot * rs.top_speed / expected), 1e-9);
+}
+
+TEST(KinematicPhysics, SpeedAndSteerFollowCommandsWithRateLimits) {
+  const WorldSpec spec = default_world_spec();
+  const RobotSpec& rs = spec.robots[0];
+  KinematicPhysics physics(spec);
+  physics.reset(parked_state(spec), 0);
+  const std::vector<Action> act = {{1, -1}, {-1, 0}};
+  physics.step(act);
+  EXPECT_NEAR(physics.state().robots[0].speed, std::min(rs.top_speed, rs.accel * 0.1), 1e-12);
+  EXPECT_NEAR(physics.state().robots[0].steer, -std::min(rs.steer_limit, rs.steer_rate * 0.1), 1e-12);
+  EXPECT_LT(physics.state().robots[1].speed, 0.0);
+  for (int k = 0; k < 20; ++k) physics.step(act);
+  EXPECT_DOUBLE_EQ(physics.state().robots[0].speed, rs.top_speed);
+  EXPECT_DOUBLE_EQ(physics.state().robots[0].steer, -rs.steer_limit);
+}
+
+TEST(KinematicPhysics, BallStopsAfterVSquaredOverTwoDecel) {
+  const WorldSpec spec = default_world_spec();
+  KinematicPhysics physics(spec);
+  WorldState s = parked_state(spec);
+  const double v = 1.0;
+  s.ball = {-1.5, 0.0, v * 0.8, v * 0.6};  // diagonal, speed v
+  physics.reset(s, 0);
+  const std::vector<Action> stop(2);
+  for (int k = 0; k < 40; ++k) physics.step(stop);
+  const BallState& b = physics.state().ball;
+  EXPECT_EQ(b.vx, 0.0);
+  EXPECT_EQ(b.vy, 0.0);
+  const double expected = v * v / (2 * spec.ball.deceleration);
+  EXPECT_NEAR(std::hypot(b.x + 1.5, b.y), expected, 1e-9);
+}
+
+TEST(KinematicPhysics, BallBouncesOffSideWallWithRestitution) {
+  const WorldSpec spec = default_world_spec();
+  KinematicPhysics physics(spec);
+  WorldState s = parked_state(spec);
+  s.ball = {0.0, 1.2, 0.0, 1.0};
+  physics.reset(s, 0);
+  const std::vector<Action> stop(2);
+  for (int k = 0; k < 5; ++k) physics.step(stop);
+  const BallState& b = physics.state().ball;
+  EXPECT_LT(b.vy, 0.0);
+  EXPECT_LE(b.y, 0.5 * spec.field.width - spec.ball.radius);
+  // Speed after the bounce is restitution times the speed at impact (minus rolling).
+  EXPECT_LT(-b.vy, spec.ball.restitution * 1.0);
+  EXPECT_GT(-b.vy, spec.ball.restitution * (1.0 - 0.5 * spec.ball.deceleration) - 0.2);
+}
+
+TEST(KinematicPhysics, FrontBumperKicksTheBall) {
+  const WorldSpec spec = default_world_spec();
+  KinematicPhysics physics(spec);
+  WorldState s = parked_state(spec);
+  s.robots[0].pose = {-1.0, 0.0, 0.0};
+  s.robots[0].speed = spec.robots[0].top_speed;
+  s.ball = {-1.0 + 0.5 * spec.robots[0].length + spec.ball.radius + 0.01, 0.0, 0, 0};
+  physics.reset(s, 0);
+  const std::vector<Action> act = {{1, 0}, {0, 0}};
+  physics.step(act);
+  EXPECT_EQ(physics.state().contacts.ball_touched_by, 0);
+  EXPECT_GT(physics.state().ball.vx, spec.robots[0].top_speed + spec.ball.kick_speed - 0.05);
+  EXPECT_NEAR(physics.state().ball.vy, 0.0, 1e-12);
+}
+
+TEST(KinematicPhysics, RobotsNeverOverlapOrLeaveTheField) {
+  const WorldSpec spec = default_world_spec();
+  KinematicPhysics physics(spec);
+  WorldState s = parked_state(spec);
+  s.robots[0].pose = {-0.5, 0.0, 0.0};
+  s.robots[1].pose = {0.5, 0.1, M_PI};
+  physics.reset(s, 0);
+  Rng rng(7);
+  std::vector<Action> act(2);
+  int touching_steps = 0;
+  for (int k = 0; k < 3000; ++k) {
+    if (k % 8 == 0)
+      for (auto& a : act) a = kActions[uniform_int(rng, kNumActions)];
+    if (k % 200 < 40) act = {{1, 0}, {1, 0}};  // drive into each other / walls
+    physics.step(act);
+    const WorldState& w = physics.state();
+    touching_steps += w.contacts.robot_robot ? 1 : 0;
+    const BodyBox a = body_box(spec.robots[0], w.robots[0].pose);
+    const BodyBox b = body_box(spec.robots[1], w.robots[1].pose);
+    ASSERT_LT(box_penetration(a, b).depth, 1e-3) << "step " << k;  // wedged: < 1 mm
+    for (const BodyBox& box : {a, b}) {
+      ASSERT_LE(std::abs(box.cx) + extent_x(box), 0.5 * spec.field.length + 1e-9);
+      ASSERT_LE(std::abs(box.cy) + extent_y(box), 0.5 * spec.field.width + 1e-9);
+    }
+    ASSERT_LE(std::abs(w.ball.y), 0.5 * spec.field.width - spec.ball.radius + 1e-9);
+  }
+  EXPECT_GT(touching_steps, 0);  // the scenario did make them meet
+}
+
+}  // namespace
+}  // namespace cvarl::world
