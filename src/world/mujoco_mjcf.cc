@@ -85,10 +85,11 @@ void write_field(Writer& w, const WorldSpec& spec) {
   w.box("wall_back", -hl - t, 0, wh, t, hw + 2 * t, wh, "wall", kWallBits);
   w.box("wall_left", 0, hw + t, wh, hl, t, wh, "wall", kWallBits);
   w.box("wall_right", 0, -hw - t, wh, hl, t, wh, "wall", kWallBits);
-  const double side = (hw - gw) / 2;
-  if (side > 0) {
-    w.box("wall_goal_left", hl + t, gw + side, wh, t, side + t, wh, "wall", kWallBits);
-    w.box("wall_goal_right", hl + t, -gw - side, wh, t, side + t, wh, "wall", kWallBits);
+  // From the goal post (|y| = goal.width / 2) to the outer corner.
+  const double half = (hw + 2 * t - gw) / 2;
+  if (gw < hw) {
+    w.box("wall_goal_left", hl + t, gw + half, wh, t, half, wh, "wall", kWallBits);
+    w.box("wall_goal_right", hl + t, -gw - half, wh, t, half, wh, "wall", kWallBits);
   }
   o << "    <!-- the goal: a flat yellow rectangle whose front face lies in the wall\n"
        "         plane x = +length/2 (what the cameras see; visual only, so the ball\n"

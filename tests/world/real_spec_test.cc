@@ -89,3 +89,18 @@ TEST(RealSpec, GlBackendNames) {
 
 }  // namespace
 }  // namespace cvarl::world
+
+namespace cvarl::world {
+namespace {
+
+TEST(RealSpec, PaperConfigSectionParses) {
+  const toml::table root = toml::parse_file(std::string(CVARL_SOURCE_DIR) + "/configs/paper.toml");
+  const RealSpec s = real_spec_from_toml(root, "configs/paper.toml");
+  EXPECT_EQ(s.render_width, 160);
+  EXPECT_EQ(s.render_height, 120);
+  EXPECT_EQ(s.motor_gain.size(), 2u);
+  EXPECT_GE(s.ball_deceleration, 0.0);
+}
+
+}  // namespace
+}  // namespace cvarl::world
