@@ -35,6 +35,9 @@ MujocoPhysics::MujocoPhysics(WorldSpec spec, RealSpec real)
   cmd_speed_.assign(n, 0.0);
   cmd_steer_.assign(n, 0.0);
   state_.robots.resize(n);
+  touching_.assign(n, 0);
+  touched_this_step_.assign(n, 0);
+  kick_speed_ = real_.kick_speed >= 0 ? real_.kick_speed : spec_.ball.kick_speed;
 }
 
 void MujocoPhysics::reset(const WorldState& initial, std::uint64_t seed) {
@@ -63,6 +66,7 @@ void MujocoPhysics::reset(const WorldState& initial, std::uint64_t seed) {
   bv[4] = placed.ball.vx / br;
   bv[5] = 0;
   pending_.clear();
+  std::fill(touching_.begin(), touching_.end(), 0);
   for (int k = 0; k < real_.latency_steps; ++k) {
     pending_.emplace_back(spec_.robots.size(), Action{});
   }
@@ -87,12 +91,15 @@ void MujocoPhysics::step(std::span<const Action> actions) {
     target_steer_[i] = applied[i].phi * r.steer_limit + real_.offset(static_cast<int>(i));
   }
   state_.contacts = Contacts{};
+  std::fill(touched_this_step_.begin(), touched_this_step_.end(), 0);
   const double dt = model_->opt.timestep;
   for (int s = 0; s < substeps_; ++s) {
     apply_commands(dt);
     mj_step(model_.get(), data_.get());
     scan_contacts();
   }
+  // The kicker re-arms once a robot has spent a whole step off the ball.
+  for (size_t i = 0; i < n; ++i) touching_[i] = touched_this_step_[i];
   ++state_.step;
   read_state();
 }
@@ -126,8 +133,12 @@ void MujocoPhysics::scan_contacts() {
     const int g1 = d->contact[c].geom1, g2 = d->contact[c].geom2;
     const int r1 = index_.geom_robot[g1], r2 = index_.geom_robot[g2];
     if (r1 >= 0 && r2 >= 0 && r1 != r2) state_.contacts.robot_robot = true;
-    if (g1 == index_.ball_geom && r2 >= 0) state_.contacts.ball_touched_by = r2;
-    if (g2 == index_.ball_geom && r1 >= 0) state_.contacts.ball_touched_by = r1;
+    const int toucher = g1 == index_.ball_geom ? r2 : (g2 == index_.ball_geom ? r1 : -1);
+    if (toucher >= 0) {
+      state_.contacts.ball_touched_by = toucher;
+      if (!touching_[toucher]) kick(toucher, d->contact[c]);
+      touched_this_step_[toucher] = 1;
+    }
     const int other = g1 == index_.ball_geom ? g2 : (g2 == index_.ball_geom ? g1 : -1);
     if (other >= 0 && (other == index_.goal_line_walls[0] || other == index_.goal_line_walls[1])) {
       state_.contacts.ball_hit_goal_line = true;
@@ -137,6 +148,29 @@ void MujocoPhysics::scan_contacts() {
   if (b[0] >= spec_.field.length / 2 - spec_.ball.radius && std::abs(b[1]) < spec_.goal.width / 2) {
     state_.contacts.ball_in_goal = true;
   }
+}
+
+// A front-face hit while driving forward sets the ball's speed along the
+// heading to at least robot speed + kick speed, rolling without slipping.
+void MujocoPhysics::kick(int robot, const mjContact& contact) {
+  if (kick_speed_ <= 0) return;
+  mjData* d = data_.get();
+  const RobotIndex& r = index_.robots[robot];
+  const double yaw = d->qpos[r.qpos_yaw];
+  const double c = std::cos(yaw), s = std::sin(yaw);
+  const double speed = d->qvel[r.dof_x] * c + d->qvel[r.dof_y] * s;
+  const double local_x = (contact.pos[0] - d->qpos[r.qpos_x]) * c + (contact.pos[1] - d->qpos[r.qpos_y]) * s;
+  if (speed <= 0.05 || local_x < spec_.robots[robot].length / 2 - 0.03) return;
+  double* v = d->qvel + index_.ball_dof;
+  const double along = v[0] * c + v[1] * s;
+  const double target = speed + kick_speed_;
+  if (along >= target) return;
+  v[0] += (target - along) * c;
+  v[1] += (target - along) * s;
+  const double br = spec_.ball.radius;
+  v[3] = -v[1] / br;
+  v[4] = v[0] / br;
+  touching_[robot] = 1;
 }
 
 void MujocoPhysics::read_state() {

@@ -133,6 +133,10 @@ RealSpec real_spec_from_toml(const toml::table& root, const std::string& source)
     r.fail("ball_deceleration", "must be >= 0 (or -1 for the simulation's value)");
   }
   s.ball_mass = r.number("ball_mass", s.ball_mass, 0.01, 10.0);
+  s.kick_speed = r.number("kick_speed", s.kick_speed, -1.0, 10.0);
+  if (s.kick_speed < 0 && s.kick_speed != -1.0) {
+    r.fail("kick_speed", "must be >= 0 (or -1 for the simulation's value)");
+  }
   s.timestep = r.number("timestep", s.timestep, 0.0005, 0.02);
   s.headlight = r.number("headlight", s.headlight, 0.0, 3.0);
   s.ambient = r.number("ambient", s.ambient, 0.0, 3.0);

@@ -120,6 +120,27 @@ TEST(MujocoPhysics, ReportsRobotAndBallContacts) {
   EXPECT_GT(p.state().ball.x, 0.2);  // pushed forward
 }
 
+TEST(MujocoPhysics, FrontBumperKicksTheBall) {
+  for (double kick : {0.0, 1.2}) {
+    RealSpec real;
+    real.kick_speed = kick;
+    MujocoPhysics p(two_robot_spec(), real);
+    p.reset(state_with({-1.2, 0, 0}, {-1.5, 1.2, 0}, 0.0, 0.0), 5);
+    const Action push[2] = {{1, 0}, {0, 0}};
+    double fastest = 0;
+    for (int t = 0; t < 30; ++t) {
+      p.step(push);
+      fastest = std::max(fastest, std::hypot(p.state().ball.vx, p.state().ball.vy));
+    }
+    if (kick == 0) {
+      EXPECT_LT(fastest, 1.2);  // pushed at 0.5 m/s: bounces off at most ~2x
+    } else {
+      EXPECT_GT(fastest, 0.5 + 0.8 * kick);
+      EXPECT_LT(fastest, 0.5 + kick + 0.3);
+    }
+  }
+}
+
 TEST(MujocoPhysics, LatencyDelaysAndGainScalesTheMotion) {
   RealSpec late;
   late.latency_steps = 3;

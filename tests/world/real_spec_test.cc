@@ -34,6 +34,7 @@ latency_steps = 2
 motor_noise = 0.05
 ball_deceleration = 0.5
 ball_mass = 0.3
+kick_speed = 1.1
 timestep = 0.004
 headlight = 0.7
 ambient = 1.2
@@ -50,6 +51,7 @@ gl = "osmesa"
   EXPECT_DOUBLE_EQ(s.motor_noise, 0.05);
   EXPECT_DOUBLE_EQ(s.ball_deceleration, 0.5);
   EXPECT_DOUBLE_EQ(s.ball_mass, 0.3);
+  EXPECT_DOUBLE_EQ(s.kick_speed, 1.1);
   EXPECT_DOUBLE_EQ(s.timestep, 0.004);
   EXPECT_DOUBLE_EQ(s.headlight, 0.7);
   EXPECT_DOUBLE_EQ(s.ambient, 1.2);

@@ -38,6 +38,7 @@ class MujocoPhysics : public Physics {
   void apply_commands(double dt);
   void scan_contacts();
   void read_state();
+  void kick(int robot, const mjContact& contact);
 
   WorldSpec spec_;
   RealSpec real_;
@@ -49,6 +50,8 @@ class MujocoPhysics : public Physics {
   std::deque<std::vector<Action>> pending_;  // actions waiting out the latency
   std::vector<double> target_speed_, target_steer_;  // of the applied action
   std::vector<double> cmd_speed_, cmd_steer_;        // rate-limited commands
+  std::vector<char> touching_, touched_this_step_;    // ball contact, for the kicker
+  double kick_speed_ = 0;
   WorldState state_;
 };
 

@@ -34,6 +34,11 @@ struct RealSpec {
   double ball_deceleration = -1.0;
   // Mass of the ball, kg.
   double ball_mass = 0.25;
+  // The front bumper's kicker: when a robot driving forward first touches
+  // the ball with its front face, the ball's speed along the robot's heading
+  // becomes at least the robot's speed plus this, m/s (0 = pushing only).
+  // Negative means "the simulation's ball.kick_speed".
+  double kick_speed = -1.0;
 
   // --- MuJoCo integration ---
   double timestep = 0.005;  // s; the control period is rounded to a whole number of these
