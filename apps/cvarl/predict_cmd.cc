@@ -1,0 +1,60 @@
+// `cvarl predict`: one-step and free-run (simulation) errors of a saved model
+// on a CSV record with the model's column names.
+#include <cstdio>
+#include <string>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "command.h"
+#include "cvarl/core/csv.h"
+#include "cvarl/sysid/estimator.h"
+
+namespace {
+
+struct PredictArgs {
+  std::string model, data, episode_column;
+  bool json = false;
+};
+
+cvarl::app::Command kPredict(
+    "predict", "One-step and free-run prediction errors of a model on a CSV record", [](CLI::App& sub) {
+      auto a = std::make_shared<PredictArgs>();
+      sub.add_option("--model", a->model, "model JSON written by cvarl identify --save")->required();
+      sub.add_option("--data", a->data, "CSV file with the model's input and output columns")->required();
+      sub.add_option("--episode-column", a->episode_column, "column whose changes of value start a new episode");
+      sub.add_flag("--json", a->json, "print the errors as JSON");
+      sub.footer("Example:\n  cvarl predict --model dryer.json --data ../shared/data/daisy/dryer.csv");
+      return [a] {
+        const cvarl::sysid::Model model = cvarl::sysid::load_model(a->model);
+        const cvarl::sysid::Dataset data = [&] {
+          const cvarl::CsvTable table = cvarl::read_csv(a->data);
+          return cvarl::sysid::dataset_from_csv(table, model.input_names, model.output_names,
+                                                a->episode_column);
+        }();
+        const cvarl::sysid::PredictionErrors e = cvarl::sysid::evaluate(model, data);
+        if (a->json) {
+          nlohmann::json j;
+          j["samples"] = e.samples;
+          j["outputs"] = model.output_names;
+          j["one_step_mse"] = e.one_step_mse;
+          j["free_run_mse"] = e.free_run_mse;
+          j["one_step_total"] = e.one_step_total;
+          j["free_run_total"] = e.free_run_total;
+          std::fputs((j.dump(1) + "\n").c_str(), stdout);
+          return 0;
+        }
+        std::string out = fmt::format("# {} on {}: l = {}, n = {}, {} scored samples\n", a->model, a->data,
+                                      model.l, model.n, e.samples);
+        out += fmt::format("{:<24} {:>14} {:>14}\n", "output", "one-step MSE", "free-run MSE");
+        for (std::size_t i = 0; i < e.one_step_mse.size(); ++i) {
+          out += fmt::format("{:<24} {:>14.6g} {:>14.6g}\n", model.output_names[i], e.one_step_mse[i],
+                             e.free_run_mse[i]);
+        }
+        out += fmt::format("{:<24} {:>14.6g} {:>14.6g}\n", "total (mean)", e.one_step_total, e.free_run_total);
+        std::fputs(out.c_str(), stdout);
+        return 0;
+      };
+    });
+
+}  // namespace
