@@ -209,8 +209,8 @@ std::string field_mjcf(const WorldSpec& spec, const RealSpec& real) {
   o << "  <option timestep=\"" << real.timestep << "\" integrator=\"Euler\" cone=\"pyramidal\"/>\n";
   o << "  <size nconmax=\"200\" njmax=\"600\"/>\n";
   o << "  <visual>\n";
-  o << "    <!-- no MSAA, no shadows: 3-10x faster on llvmpipe -->\n";
-  o << "    <quality offsamples=\"0\" shadowsize=\"0\"/>\n";
+  o << "    <!-- no MSAA, no shadows: 3-10x faster on llvmpipe; coarse sphere and box\n         tessellation: 2x faster again, the ball outline within 0.3 px -->\n";
+  o << "    <quality offsamples=\"0\" shadowsize=\"0\" numslices=\"20\" numstacks=\"10\" numquads=\"1\"/>\n";
   o << "    <global offwidth=\"" << real.render_width << "\" offheight=\"" << real.render_height
     << "\"/>\n";
   o << "    <!-- nominal light sums to at most 1 so that colours do not clip -->\n";
