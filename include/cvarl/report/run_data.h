@@ -1,0 +1,126 @@
+// Everything `cvarl report` reads from a run directory (docs/report.md), as
+// plain data. Only results.json is required; curves.csv, replays/*.json,
+// frames/*/index.json, config.toml and provenance.json are optional, and a
+// missing one leaves its part empty. A file that is present but malformed is
+// an InputError whose one-line message names the file and the key at fault.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace cvarl::report {
+
+// Counts of a batch of trials (results.json "evaluation", "table2", ...).
+struct Metrics {
+  int trials = 0;
+  int shoot_success = 0;
+  int pass_success = 0;
+  int collisions = 0;
+  double avg_steps = 0;
+};
+
+// One (l, n) tried during order selection.
+struct OrderCandidate {
+  int l = 0, n = 0;
+  double log_det_R = 0, aic = 0;
+};
+
+// One row of Table 1: the model one observer identified for one target.
+struct Table1Entry {
+  std::string phase;  // "simulation" or "real"
+  std::string observer, target;
+  int l = 0, n = 0;
+  double log_det_R = 0, aic = 0;
+  std::vector<OrderCandidate> candidates;  // may be empty
+};
+
+struct Results {
+  std::uint64_t seed = 0;
+  std::vector<Table1Entry> table1;
+  std::map<std::string, Metrics> evaluation;  // "sim", "real"
+  std::optional<Metrics> before, after;       // Table 2, when the real world ran
+  // Baselines in the simulation, "cva" first then the others by name.
+  std::vector<std::pair<std::string, Metrics>> comparison;
+  nlohmann::json swap;  // null when absent; rendered generically
+};
+
+// One learning curve of curves.csv: `phase` "cva:passer" splits into
+// method "cva" and stage "passer".
+struct CurveSeries {
+  std::string method, stage, metric;
+  std::vector<double> trial_end, value;
+};
+
+struct Pose {
+  double x = 0, y = 0, theta = 0;
+};
+
+struct ReplayRobot {
+  std::string name, role;
+  double length = 0.45, width = 0.35;
+};
+
+struct ReplayStep {
+  int t = 0;
+  std::vector<Pose> robots;  // in ReplayRobot order
+  double ball_x = 0, ball_y = 0;
+  std::vector<std::string> events;  // "pass", "collision", "goal", "ball_out", ...
+};
+
+// A sample trial (replays/<name>.json). Field frame: origin at the centre,
+// x toward the goal on the wall x = +length/2, y to the left.
+struct Replay {
+  std::string name;   // file stem, e.g. "sim_eval_0"
+  std::string world;  // "sim" or "real"
+  double field_length = 4, field_width = 3, goal_width = 1.2, ball_radius = 0.11;
+  std::vector<ReplayRobot> robots;
+  std::vector<ReplayStep> steps;
+};
+
+// One target in a camera frame, features in normalised image coordinates.
+struct FrameTarget {
+  std::string kind;  // "ball", "goal" or "robot"
+  bool visible = false;
+  std::vector<double> features;
+};
+
+struct CameraFrame {
+  int t = 0;
+  std::string robot;
+  std::filesystem::path image;  // absolute path of the PNG
+  std::vector<FrameTarget> targets;
+};
+
+// frames/<name>/index.json: the camera frames of one real-world trial.
+struct CameraTrial {
+  std::string name;
+  std::vector<CameraFrame> frames;
+};
+
+struct RunData {
+  std::filesystem::path dir;
+  Results results;
+  std::vector<CurveSeries> curves;
+  std::vector<Replay> replays;       // sorted by name
+  std::vector<CameraTrial> cameras;  // sorted by name
+  std::string config_toml;           // empty when absent
+  nlohmann::json provenance;         // null when absent
+};
+
+// Parsers of the single files; `source` names the file in error messages.
+Results parse_results(const std::string& text, const std::string& source);
+std::vector<CurveSeries> parse_curves_csv(const std::string& text, const std::string& source);
+Replay parse_replay(const std::string& text, const std::string& source, const std::string& name);
+CameraTrial parse_frame_index(const std::string& text, const std::filesystem::path& index_file,
+                              const std::string& name);
+
+// Reads the whole run directory. Throws InputError when `dir` or
+// results.json is missing or any present file is malformed.
+RunData load_run(const std::filesystem::path& dir);
+
+}  // namespace cvarl::report

@@ -1,0 +1,328 @@
+#include "cvarl/report/run_data.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <sstream>
+
+#include "cvarl/core/atomic_file.h"
+#include "cvarl/core/error.h"
+#include "report/json_access.h"
+
+namespace cvarl::report {
+
+namespace fs = std::filesystem;
+using internal::JsonAccess;
+using nlohmann::json;
+
+namespace {
+
+int count(const JsonAccess& a, const json& j, const std::string& path, const std::string& key) {
+  long long v = a.integer(j, path, key);
+  if (v < 0 || v > 1'000'000'000) a.fail(JsonAccess::join(path, key), "expected a count >= 0");
+  return static_cast<int>(v);
+}
+
+Metrics parse_metrics(const JsonAccess& a, const json& parent, const std::string& path,
+                      const std::string& key) {
+  const json& j = a.object(parent, path, key);
+  const std::string p = JsonAccess::join(path, key);
+  Metrics m;
+  m.trials = count(a, j, p, "trials");
+  m.shoot_success = count(a, j, p, "shoot_success");
+  m.pass_success = count(a, j, p, "pass_success");
+  m.collisions = count(a, j, p, "collisions");
+  m.avg_steps = a.number(j, p, "avg_steps");
+  return m;
+}
+
+Table1Entry parse_table1_row(const JsonAccess& a, const json& row, const std::string& p) {
+  Table1Entry e;
+  e.phase = a.string(row, p, "phase");
+  if (e.phase != "simulation" && e.phase != "real") {
+    a.fail(JsonAccess::join(p, "phase"),
+           "expected \"simulation\" or \"real\", got \"" + e.phase + "\"");
+  }
+  e.observer = a.string(row, p, "observer");
+  e.target = a.string(row, p, "target");
+  e.l = static_cast<int>(a.integer(row, p, "l"));
+  e.n = static_cast<int>(a.integer(row, p, "n"));
+  e.log_det_R = a.number(row, p, "log_det_R");
+  e.aic = a.number(row, p, "aic");
+  if (row.contains("candidates")) {
+    const json& cs = a.array(row, p, "candidates");
+    for (size_t i = 0; i < cs.size(); ++i) {
+      const std::string cp = JsonAccess::index(JsonAccess::join(p, "candidates"), i);
+      OrderCandidate c;
+      c.l = static_cast<int>(a.integer(cs[i], cp, "l"));
+      c.n = static_cast<int>(a.integer(cs[i], cp, "n"));
+      c.log_det_R = a.number(cs[i], cp, "log_det_R");
+      c.aic = a.number(cs[i], cp, "aic");
+      e.candidates.push_back(c);
+    }
+  }
+  return e;
+}
+
+std::vector<std::string> split_csv_line(const std::string& line) {
+  std::vector<std::string> out;
+  std::string cur;
+  for (char c : line) {
+    if (c == ',') {
+      out.push_back(cur);
+      cur.clear();
+    } else if (c != '\r') {
+      cur += c;
+    }
+  }
+  out.push_back(cur);
+  for (auto& f : out) {
+    auto b = f.find_first_not_of(" \t");
+    auto e = f.find_last_not_of(" \t");
+    f = b == std::string::npos ? "" : f.substr(b, e - b + 1);
+  }
+  return out;
+}
+
+double parse_double(const std::string& s, bool& ok) {
+  char* end = nullptr;
+  double v = std::strtod(s.c_str(), &end);
+  ok = !s.empty() && end == s.c_str() + s.size() && std::isfinite(v);
+  return v;
+}
+
+std::vector<double> parse_number_array(const JsonAccess& a, const json& parent,
+                                       const std::string& path, const std::string& key,
+                                       std::size_t min_size) {
+  const json& arr = a.array(parent, path, key);
+  const std::string p = JsonAccess::join(path, key);
+  if (arr.size() < min_size)
+    a.fail(p, fmt::format("expected at least {} numbers, got {}", min_size, arr.size()));
+  std::vector<double> out;
+  for (size_t i = 0; i < arr.size(); ++i)
+    out.push_back(a.as_number(arr[i], JsonAccess::index(p, i)));
+  return out;
+}
+
+template <typename T, typename F>
+std::vector<T> read_dir_files(const fs::path& dir, const std::string& ext, F&& parse) {
+  std::vector<fs::path> files;
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) return {};
+  for (const auto& e : fs::directory_iterator(dir)) {
+    if (e.is_regular_file() && e.path().extension() == ext) files.push_back(e.path());
+  }
+  std::sort(files.begin(), files.end());
+  std::vector<T> out;
+  for (const auto& f : files) out.push_back(parse(f));
+  return out;
+}
+
+}  // namespace
+
+Results parse_results(const std::string& text, const std::string& source) {
+  JsonAccess a(source);
+  const json root = a.parse(text);
+  if (!root.is_object()) a.fail("(top level)", "expected an object");
+  if (root.contains("format") && a.string(root, "", "format") != "cvarl.results") {
+    a.fail("format", "expected \"cvarl.results\"");
+  }
+  if (root.contains("version") && a.integer(root, "", "version") != 1) {
+    a.fail("version", "this cvarl reads version 1");
+  }
+  Results r;
+  if (root.contains("seed")) r.seed = static_cast<std::uint64_t>(a.integer(root, "", "seed"));
+  const json& t1 = a.array(root, "", "table1");
+  for (size_t i = 0; i < t1.size(); ++i) {
+    r.table1.push_back(parse_table1_row(a, t1[i], JsonAccess::index("table1", i)));
+  }
+  if (root.contains("evaluation")) {
+    const json& ev = a.object(root, "", "evaluation");
+    for (const auto& [k, v] : ev.items()) r.evaluation[k] = parse_metrics(a, ev, "evaluation", k);
+  }
+  if (root.contains("table2") && !root["table2"].is_null()) {
+    const json& t2 = a.object(root, "", "table2");
+    r.before = parse_metrics(a, t2, "table2", "before");
+    r.after = parse_metrics(a, t2, "table2", "after");
+  }
+  if (root.contains("comparison")) {
+    const json& c = a.object(root, "", "comparison");
+    if (c.contains("cva"))
+      r.comparison.emplace_back("cva", parse_metrics(a, c, "comparison", "cva"));
+    for (const auto& [k, v] : c.items()) {  // nlohmann objects iterate sorted by key
+      if (k != "cva") r.comparison.emplace_back(k, parse_metrics(a, c, "comparison", k));
+    }
+  }
+  if (root.contains("swap") && !root["swap"].is_null()) r.swap = a.object(root, "", "swap");
+  return r;
+}
+
+std::vector<CurveSeries> parse_curves_csv(const std::string& text, const std::string& source) {
+  std::istringstream in(text);
+  std::string line;
+  int lineno = 0;
+  auto fail = [&](const std::string& what) {
+    throw InputError(fmt::format("{}:{}: {}", source, lineno, what));
+  };
+  if (!std::getline(in, line)) {
+    lineno = 1;
+    fail("empty file, expected the header phase,metric,window_index,trial_end,value");
+  }
+  lineno = 1;
+  const std::vector<std::string> header = split_csv_line(line);
+  const std::vector<std::string> want = {"phase", "metric", "window_index", "trial_end", "value"};
+  if (header != want) fail("expected the header phase,metric,window_index,trial_end,value");
+  std::vector<CurveSeries> out;
+  std::map<std::pair<std::string, std::string>, std::size_t> index;
+  while (std::getline(in, line)) {
+    ++lineno;
+    if (line.empty() || line == "\r") continue;
+    auto f = split_csv_line(line);
+    if (f.size() != 5) fail(fmt::format("expected 5 fields, got {}", f.size()));
+    bool ok1 = false, ok2 = false;
+    const double trial_end = parse_double(f[3], ok1);
+    const double value = parse_double(f[4], ok2);
+    if (!ok1) fail("trial_end: not a number: '" + f[3] + "'");
+    if (!ok2) fail("value: not a number: '" + f[4] + "'");
+    if (f[0].empty()) fail("phase: empty");
+    auto key = std::make_pair(f[0], f[1]);
+    auto it = index.find(key);
+    if (it == index.end()) {
+      CurveSeries s;
+      auto colon = f[0].find(':');
+      s.method = colon == std::string::npos ? "cva" : f[0].substr(0, colon);
+      s.stage = colon == std::string::npos ? f[0] : f[0].substr(colon + 1);
+      s.metric = f[1];
+      it = index.emplace(key, out.size()).first;
+      out.push_back(std::move(s));
+    }
+    out[it->second].trial_end.push_back(trial_end);
+    out[it->second].value.push_back(value);
+  }
+  return out;
+}
+
+Replay parse_replay(const std::string& text, const std::string& source, const std::string& name) {
+  JsonAccess a(source);
+  const json root = a.parse(text);
+  Replay r;
+  r.name = name;
+  r.world = a.string(root, "", "world");
+  if (root.contains("field")) {
+    const json& f = a.object(root, "", "field");
+    r.field_length = a.number(f, "field", "length");
+    r.field_width = a.number(f, "field", "width");
+    if (r.field_length <= 0 || r.field_width <= 0) a.fail("field", "length and width must be > 0");
+  }
+  if (root.contains("goal")) r.goal_width = a.number(a.object(root, "", "goal"), "goal", "width");
+  if (root.contains("ball_radius")) r.ball_radius = a.number(root, "", "ball_radius");
+  const json& robots = a.array(root, "", "robots");
+  for (size_t i = 0; i < robots.size(); ++i) {
+    const std::string p = JsonAccess::index("robots", i);
+    ReplayRobot rb;
+    rb.name = a.string(robots[i], p, "name");
+    rb.role = robots[i].contains("role") ? a.string(robots[i], p, "role") : rb.name;
+    if (robots[i].contains("length")) rb.length = a.number(robots[i], p, "length");
+    if (robots[i].contains("width")) rb.width = a.number(robots[i], p, "width");
+    r.robots.push_back(rb);
+  }
+  const json& steps = a.array(root, "", "steps");
+  for (size_t i = 0; i < steps.size(); ++i) {
+    const std::string p = JsonAccess::index("steps", i);
+    ReplayStep s;
+    s.t = static_cast<int>(a.integer(steps[i], p, "t"));
+    const json& rs = a.array(steps[i], p, "robots");
+    if (rs.size() != r.robots.size()) {
+      a.fail(p + ".robots",
+             fmt::format("expected {} poses (one per robot), got {}", r.robots.size(), rs.size()));
+    }
+    for (size_t k = 0; k < rs.size(); ++k) {
+      const std::string rp = JsonAccess::index(p + ".robots", k);
+      if (!rs[k].is_array() || rs[k].size() != 3) a.fail(rp, "expected [x, y, theta]");
+      s.robots.push_back({a.as_number(rs[k][0], rp + "[0]"), a.as_number(rs[k][1], rp + "[1]"),
+                          a.as_number(rs[k][2], rp + "[2]")});
+    }
+    auto ball = parse_number_array(a, steps[i], p, "ball", 2);
+    s.ball_x = ball[0];
+    s.ball_y = ball[1];
+    if (steps[i].contains("events")) {
+      const json& ev = a.array(steps[i], p, "events");
+      for (size_t k = 0; k < ev.size(); ++k) {
+        if (!ev[k].is_string()) a.fail(JsonAccess::index(p + ".events", k), "expected a string");
+        s.events.push_back(ev[k].get<std::string>());
+      }
+    }
+    r.steps.push_back(std::move(s));
+  }
+  return r;
+}
+
+CameraTrial parse_frame_index(const std::string& text, const fs::path& index_file,
+                              const std::string& name) {
+  JsonAccess a(index_file.string());
+  const json root = a.parse(text);
+  if (!root.is_array()) a.fail("(top level)", "expected an array of frames");
+  CameraTrial trial;
+  trial.name = name;
+  for (size_t i = 0; i < root.size(); ++i) {
+    const std::string p = JsonAccess::index("", i);
+    CameraFrame f;
+    f.t = static_cast<int>(a.integer(root[i], p, "t"));
+    f.robot = a.string(root[i], p, "robot");
+    f.image = index_file.parent_path() / a.string(root[i], p, "image");
+    if (root[i].contains("targets")) {
+      const json& ts = a.array(root[i], p, "targets");
+      for (size_t k = 0; k < ts.size(); ++k) {
+        const std::string tp = JsonAccess::index(p + ".targets", k);
+        FrameTarget t;
+        t.kind = a.string(ts[k], tp, "kind");
+        t.visible = a.boolean(ts[k], tp, "visible");
+        const std::size_t need = t.kind == "ball"    ? 4
+                                 : t.kind == "goal"  ? 11
+                                 : t.kind == "robot" ? 5
+                                                     : 0;
+        if (need == 0) a.fail(tp + ".kind", "expected ball, goal or robot, got \"" + t.kind + "\"");
+        t.features = parse_number_array(a, ts[k], tp, "features", t.visible ? need : 0);
+        f.targets.push_back(std::move(t));
+      }
+    }
+    trial.frames.push_back(std::move(f));
+  }
+  return trial;
+}
+
+RunData load_run(const fs::path& dir) {
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec))
+    throw InputError(dir.string() + ": not a run directory (no such directory)");
+  RunData d;
+  d.dir = dir;
+  const fs::path results = dir / "results.json";
+  if (!fs::exists(results, ec))
+    throw InputError(results.string() + ": no such file (is this a run directory?)");
+  d.results = parse_results(read_text_file(results), results.string());
+  const fs::path curves = dir / "curves.csv";
+  if (fs::exists(curves, ec)) d.curves = parse_curves_csv(read_text_file(curves), curves.string());
+  d.replays = read_dir_files<Replay>(dir / "replays", ".json", [](const fs::path& f) {
+    return parse_replay(read_text_file(f), f.string(), f.stem().string());
+  });
+  if (fs::is_directory(dir / "frames", ec)) {
+    std::vector<fs::path> subs;
+    for (const auto& e : fs::directory_iterator(dir / "frames")) {
+      if (e.is_directory() && fs::exists(e.path() / "index.json")) subs.push_back(e.path());
+    }
+    std::sort(subs.begin(), subs.end());
+    for (const auto& s : subs) {
+      const fs::path idx = s / "index.json";
+      d.cameras.push_back(parse_frame_index(read_text_file(idx), idx, s.filename().string()));
+    }
+  }
+  if (fs::exists(dir / "config.toml", ec)) d.config_toml = read_text_file(dir / "config.toml");
+  const fs::path prov = dir / "provenance.json";
+  if (fs::exists(prov, ec)) d.provenance = JsonAccess(prov.string()).parse(read_text_file(prov));
+  return d;
+}
+
+}  // namespace cvarl::report

@@ -1,0 +1,40 @@
+// A small run directory written by the tests themselves, in the layout
+// `cvarl run` writes (docs/report.md), with known numbers to assert on.
+#pragma once
+
+#include <filesystem>
+#include <string>
+
+#include "cvarl/report/run_data.h"
+
+namespace cvarl::report::testing {
+
+struct FixtureOptions {
+  bool real = true;    // table1 real rows, table2, evaluation.real, real replay
+  bool frames = true;  // frames/real_after_0 (needs real)
+  int sim_steps = 40;  // steps of replays/sim_eval_0.json
+};
+
+// Creates (or empties) <tmp>/cvarl_report_tests/<name>/<leaf> and writes the
+// fixture into it; returns the run directory.
+std::filesystem::path make_fixture(const std::string& name, const FixtureOptions& options = {},
+                                   const std::string& leaf = "run");
+
+// The fixture's replays, also as parsed data (for figure tests).
+Replay fixture_sim_replay(int steps);
+CameraFrame fixture_camera_frame(const std::filesystem::path& png);
+
+// Writes a 160 x 120 PNG: a uniform (r, g, b) picture with an orange disc at
+// the normalised image point (bx, by).
+void write_camera_png(const std::filesystem::path& path, double r, double g, double b, double bx,
+                      double by);
+
+// Reads a PNG file into an image surface's pixels; returns false if unreadable.
+struct Pixels {
+  int width = 0, height = 0;
+  std::vector<std::uint32_t> argb;
+  std::uint32_t at(int x, int y) const { return argb[static_cast<std::size_t>(y * width + x)]; }
+};
+Pixels read_png(const std::string& bytes);
+
+}  // namespace cvarl::report::testing

@@ -1,0 +1,81 @@
+#include "cvarl/report/tables.h"
+
+#include <gtest/gtest.h>
+
+#include "cvarl/core/atomic_file.h"
+#include "report/fixture.h"
+
+namespace cvarl::report {
+namespace {
+
+Results fixture_results(const testing::FixtureOptions& o, const std::string& name) {
+  const auto dir = testing::make_fixture(name, o);
+  return parse_results(read_text_file(dir / "results.json"), "results.json");
+}
+
+TEST(Table1, RowsCarryCvarlsNumbersBesideThePapers) {
+  const std::string md = to_markdown(table1_doc(fixture_results({}, "table1")));
+  // Observer written once per group, as in the paper.
+  EXPECT_NE(md.find("| shooter | ball | 2 | 2 | 4 | 4 | 0.31 | 0.23 | 140 | 138 |"),
+            std::string::npos)
+      << md;
+  EXPECT_NE(md.find("|  | goal | 1 | 1 | 2 | 2 | -0.05 | -0.01 | 118 | 121 |"), std::string::npos)
+      << md;
+  EXPECT_NE(md.find("| passer | ball | 2 | 2 | 4 | 4 | 0.70 | 0.78 | 150 | 142 |"),
+            std::string::npos)
+      << md;
+  EXPECT_NE(md.find("## real experiments"), std::string::npos);
+  EXPECT_NE(md.find("| shooter | ball | 3 | 4 | 4 | 4 | 1.50 | 1.88 | 260 | 284 |"),
+            std::string::npos)
+      << md;
+  EXPECT_NE(md.find("|  | goal | 1 | 1 | 3 | 3 | -1.20 | -1.73 | -700 | -817 |"), std::string::npos)
+      << md;
+  // The paper's real shooter-passer row, which the fixture lacks.
+  EXPECT_NE(md.find("|  | passer | - | 5 | - | 4 | - | 3.43 | - | 329 |"), std::string::npos) << md;
+}
+
+TEST(Table1, WithoutTheRealWorldSaysSo) {
+  testing::FixtureOptions o;
+  o.real = false;
+  const std::string md = to_markdown(table1_doc(fixture_results(o, "table1_sim")));
+  EXPECT_NE(md.find("No real-environment results in this run"), std::string::npos) << md;
+  EXPECT_NE(md.find("| shooter | ball | - | 4 | - | 4 | - | 1.88 | - | 284 |"), std::string::npos)
+      << md;
+}
+
+TEST(Table2, BeforeAndAfterBesideThePaper) {
+  const std::string md = to_markdown(table2_doc(fixture_results({}, "table2")));
+  EXPECT_NE(md.find("| success of shooting | 40/100 | 57/100 | 30/50 | 32/50 |"), std::string::npos)
+      << md;
+  EXPECT_NE(md.find("| success of passing | 28/100 | 30/100 | 21/50 | 22/50 |"), std::string::npos)
+      << md;
+  EXPECT_NE(md.find("| number of collisions | 30/100 | 25/100 | 7/50 | 6/50 |"), std::string::npos)
+      << md;
+  EXPECT_NE(md.find("| average steps | 590 | 563 | 470 | 483 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| raw | 100 | 35/100 (35%) | 30/100 (30%) | 20/100 | 520.0 |"),
+            std::string::npos)
+      << md;
+  // cva first among the methods, then the others by name.
+  EXPECT_LT(md.find("| cva | 100"), md.find("| raw | 100"));
+  EXPECT_NE(md.find("| shooter_with_passer_models | 4.500 | 20 |"), std::string::npos) << md;
+}
+
+TEST(Table2, WithoutTheRealWorldShowsThePaperAndSaysSo) {
+  testing::FixtureOptions o;
+  o.real = false;
+  const std::string md = to_markdown(table2_doc(fixture_results(o, "table2_sim")));
+  EXPECT_NE(md.find("No real-environment results in this run"), std::string::npos) << md;
+  EXPECT_NE(md.find("| success of shooting | - | 57/100 | - | 32/50 |"), std::string::npos) << md;
+}
+
+TEST(TablesHtml, EscapesAndMarksThePaperColumns) {
+  TableDoc d;
+  d.heading = "a<b";
+  d.tables.push_back({"t", "", {"x", "x (paper)"}, {{"1&2", "3"}}});
+  const std::string html = to_html(d);
+  EXPECT_NE(html.find("<h2>a&lt;b</h2>"), std::string::npos);
+  EXPECT_NE(html.find("<td>1&amp;2</td><td class=\"paper\">3</td>"), std::string::npos) << html;
+}
+
+}  // namespace
+}  // namespace cvarl::report
