@@ -86,9 +86,9 @@ void BM_ModularStep(benchmark::State& state) {
   mods.push_back(Module::make("task", task_dims,
                               make_quantiser(gather_columns(xs, task_dims),
                                              QuantiserOptions::Method::kEqualFrequency, 960)));
-  mods.push_back(Module::make(
-      "avoid", avoid_dims,
-      make_quantiser(gather_columns(xs, avoid_dims), QuantiserOptions::Method::kEqualFrequency, 64)));
+  mods.push_back(Module::make("avoid", avoid_dims,
+                              make_quantiser(gather_columns(xs, avoid_dims),
+                                             QuantiserOptions::Method::kEqualFrequency, 64)));
   std::mt19937_64 rng(5);
   for (Module& m : mods) {  // learned-looking tables: some agreement, some conflict
     for (int s = 0; s < m.q.num_states(); ++s) {
@@ -124,9 +124,9 @@ void BM_ModularStepCells(benchmark::State& state) {
   mods.push_back(Module::make("task", task_dims,
                               make_quantiser(gather_columns(xs, task_dims),
                                              QuantiserOptions::Method::kEqualFrequency, 960)));
-  mods.push_back(Module::make(
-      "avoid", avoid_dims,
-      make_quantiser(gather_columns(xs, avoid_dims), QuantiserOptions::Method::kEqualFrequency, 64)));
+  mods.push_back(Module::make("avoid", avoid_dims,
+                              make_quantiser(gather_columns(xs, avoid_dims),
+                                             QuantiserOptions::Method::kEqualFrequency, 64)));
   std::mt19937_64 rng(5);
   for (Module& m : mods) {
     for (int s = 0; s < m.q.num_states(); ++s) {
@@ -171,8 +171,7 @@ void BM_QuantiserCell(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations());
   // Occupancy on the fresh data.
   Eigen::RowVectorXd mean = fresh.colwise().mean();
-  Eigen::RowVectorXd sd =
-      ((fresh.rowwise() - mean).colwise().squaredNorm() / 20000.0).cwiseSqrt();
+  Eigen::RowVectorXd sd = ((fresh.rowwise() - mean).colwise().squaredNorm() / 20000.0).cwiseSqrt();
   Eigen::MatrixXd z = (fresh.rowwise() - mean).array().rowwise() / sd.array();
   const int n = q.num_cells();
   std::vector<int> count(static_cast<size_t>(n), 0);
@@ -193,7 +192,8 @@ void BM_QuantiserCell(benchmark::State& state) {
     h -= p * std::log(p);
     sum.row(c) /= count[static_cast<size_t>(c)];
   }
-  for (int r = 0; r < 20000; ++r) dist += (z.row(r) - sum.row(cell[static_cast<size_t>(r)])).squaredNorm();
+  for (int r = 0; r < 20000; ++r)
+    dist += (z.row(r) - sum.row(cell[static_cast<size_t>(r)])).squaredNorm();
   state.counters["cells"] = n;
   state.counters["empty_share"] = empty / n;
   state.counters["entropy"] = h / std::log(static_cast<double>(n));

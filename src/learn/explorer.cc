@@ -13,8 +13,7 @@ ExplorerOptions ExplorerOptions::semi_uniform(double p) {
   return o;
 }
 
-ExplorerOptions ExplorerOptions::epsilon_greedy(double epsilon0, double epsilon_min,
-                                                double decay) {
+ExplorerOptions ExplorerOptions::epsilon_greedy(double epsilon0, double epsilon_min, double decay) {
   ExplorerOptions o;
   o.epsilon = {epsilon0, epsilon_min, decay};
   o.epsilon.validate("epsilon-greedy explorer");

@@ -28,14 +28,16 @@ nlohmann::json parse_json(const std::string& text, const std::string& where) {
 
 const nlohmann::json& member(const nlohmann::json& j, const std::string& where,
                              const std::string& key) {
-  if (!j.is_object()) throw InputError(where + ": expected a JSON object holding key '" + key + "'");
+  if (!j.is_object())
+    throw InputError(where + ": expected a JSON object holding key '" + key + "'");
   auto it = j.find(key);
   if (it == j.end()) fail(where, key, "missing");
   return *it;
 }
 
 double finite_number(const nlohmann::json& j, const std::string& where, const std::string& key) {
-  if (!j.is_number()) fail(where, key, "expected a finite number, got " + std::string(j.type_name()));
+  if (!j.is_number())
+    fail(where, key, "expected a finite number, got " + std::string(j.type_name()));
   double v = j.get<double>();
   if (!std::isfinite(v)) fail(where, key, "not a finite number (NaN or infinity)");
   return v;
@@ -91,13 +93,15 @@ void expect_format(const nlohmann::json& j, const std::string& where, const std:
   if (f != format) fail(where, "format", "expected \"" + format + "\", got \"" + f + "\"");
   long long v = integer_in(member(j, where, "version"), where, "version", 1, 1000000);
   if (v != version) {
-    fail(where, "version", "unsupported version " + std::to_string(v) + " (expected " +
-                               std::to_string(version) + ")");
+    fail(
+        where, "version",
+        "unsupported version " + std::to_string(v) + " (expected " + std::to_string(version) + ")");
   }
 }
 
 void require_finite_for_write(double v, const std::string& where, const std::string& key) {
-  if (!std::isfinite(v)) fail(where, key, "not a finite number (NaN or infinity), refusing to write");
+  if (!std::isfinite(v))
+    fail(where, key, "not a finite number (NaN or infinity), refusing to write");
 }
 
 }  // namespace cvarl::learn

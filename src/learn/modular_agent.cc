@@ -72,9 +72,8 @@ ModularAgent::ModularAgent(std::vector<Module> modules, CoordinationOptions opti
   if (!options_.module_margins.empty() && options_.module_margins.size() != modules_.size()) {
     throw InputError(where + ": key 'module_margins': expected one margin per module");
   }
-  margins_ = options_.module_margins.empty()
-                 ? std::vector<double>(modules_.size(), options_.margin)
-                 : options_.module_margins;
+  margins_ = options_.module_margins.empty() ? std::vector<double>(modules_.size(), options_.margin)
+                                             : options_.module_margins;
   for (double m : margins_) {
     if (!(m >= 0.0) || !std::isfinite(m)) {
       throw InputError(where + ": key 'margin': margins must be finite and >= 0");
@@ -330,9 +329,9 @@ nlohmann::json ModularAgent::to_json(const std::string& where) const {
     nlohmann::json vrow = nlohmann::json::array(), nrow = nlohmann::json::array();
     for (int a = 0; a < num_actions_; ++a) {
       const size_t i = static_cast<size_t>(r * num_actions_ + a);
-      require_finite_for_write(values_[i], where,
-                               "relearn.values[" + std::to_string(k) + "][" + std::to_string(a) +
-                                   "]");
+      require_finite_for_write(
+          values_[i], where,
+          "relearn.values[" + std::to_string(k) + "][" + std::to_string(a) + "]");
       vrow.push_back(values_[i]);
       nrow.push_back(visits_[i]);
     }

@@ -27,7 +27,9 @@ Module Module::make(std::string name, std::vector<int> dims, Quantiser quantiser
   return m;
 }
 
-int Module::max_dim() const { return dims.empty() ? -1 : *std::max_element(dims.begin(), dims.end()); }
+int Module::max_dim() const {
+  return dims.empty() ? -1 : *std::max_element(dims.begin(), dims.end());
+}
 
 nlohmann::json Module::to_json(const std::string& where) const {
   const std::string w = where + ": module '" + name + "'";

@@ -84,8 +84,8 @@ nlohmann::json QLearner::to_json() const {
 
 QLearner QLearner::from_json(const nlohmann::json& j, const std::string& where) {
   QLearnerOptions o = QLearnerOptions::from_json(member(j, where, "options"), where + ": options");
-  int ns = static_cast<int>(
-      integer_in(member(j, where, "num_states"), where, "num_states", 1, std::numeric_limits<int>::max()));
+  int ns = static_cast<int>(integer_in(member(j, where, "num_states"), where, "num_states", 1,
+                                       std::numeric_limits<int>::max()));
   int na = static_cast<int>(
       integer_in(member(j, where, "num_actions"), where, "num_actions", 1, 1 << 16));
   QLearner l(ns, na, o);
@@ -97,8 +97,8 @@ QLearner QLearner::from_json(const nlohmann::json& j, const std::string& where) 
   }
   for (int s = 0; s < ns; ++s) {
     std::string key = "visits[" + std::to_string(s) + "]";
-    std::vector<int> r = int_vector(rows[static_cast<size_t>(s)], where, key, 0,
-                                    std::numeric_limits<int>::max());
+    std::vector<int> r =
+        int_vector(rows[static_cast<size_t>(s)], where, key, 0, std::numeric_limits<int>::max());
     if (r.size() != static_cast<size_t>(na)) {
       throw InputError(where + ": key '" + key + "': expected " + std::to_string(na) + " counts");
     }

@@ -26,8 +26,7 @@ QTable::QTable(int num_states, int num_actions, double initial_value)
     throw InputError("Q table: " + std::to_string(num_states) + " x " +
                      std::to_string(num_actions) + " entries is too large");
   }
-  values_.assign(static_cast<size_t>(num_states) * static_cast<size_t>(num_actions),
-                 initial_value);
+  values_.assign(static_cast<size_t>(num_states) * static_cast<size_t>(num_actions), initial_value);
 }
 
 int QTable::best_action(int s) const {
@@ -59,8 +58,8 @@ nlohmann::json QTable::to_json(const std::string& where) const {
     nlohmann::json r = nlohmann::json::array();
     for (int a = 0; a < num_actions_; ++a) {
       double v = value(s, a);
-      require_finite_for_write(
-          v, where, "values[" + std::to_string(s) + "][" + std::to_string(a) + "]");
+      require_finite_for_write(v, where,
+                               "values[" + std::to_string(s) + "][" + std::to_string(a) + "]");
       r.push_back(v);
     }
     rows.push_back(std::move(r));
@@ -74,8 +73,8 @@ nlohmann::json QTable::to_json(const std::string& where) const {
 
 QTable QTable::from_json(const nlohmann::json& j, const std::string& where) {
   expect_format(j, where, kFormat, kVersion);
-  int ns = static_cast<int>(
-      integer_in(member(j, where, "num_states"), where, "num_states", 1, std::numeric_limits<int>::max()));
+  int ns = static_cast<int>(integer_in(member(j, where, "num_states"), where, "num_states", 1,
+                                       std::numeric_limits<int>::max()));
   int na = static_cast<int>(
       integer_in(member(j, where, "num_actions"), where, "num_actions", 1, 1 << 16));
   if (static_cast<long long>(ns) * na > kMaxEntries) {

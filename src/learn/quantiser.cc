@@ -49,12 +49,13 @@ void check_samples(const Eigen::Ref<const Eigen::MatrixXd>& x, int num_axes) {
 
 int used_axes(const QuantiserOptions& o, int dim) {
   int k = o.num_axes;
-  if (k < 0) k = (o.method != Method::kKMeans && !o.bins_per_axis.empty())
-                     ? static_cast<int>(o.bins_per_axis.size())
-                     : dim;
+  if (k < 0)
+    k = (o.method != Method::kKMeans && !o.bins_per_axis.empty())
+            ? static_cast<int>(o.bins_per_axis.size())
+            : dim;
   if (k < 1 || k > dim) {
-    throw InputError("quantiser options: key 'num_axes': " + std::to_string(k) +
-                     " is not in [1, " + std::to_string(dim) + "]");
+    throw InputError("quantiser options: key 'num_axes': " + std::to_string(k) + " is not in [1, " +
+                     std::to_string(dim) + "]");
   }
   return k;
 }
@@ -125,7 +126,8 @@ Eigen::MatrixXd kmeans(const Eigen::MatrixXd& z, int k, int iterations, std::mt1
   std::vector<int> assign(static_cast<size_t>(n), -1);
   Eigen::VectorXd best(n);
   for (int it = 0; it < iterations; ++it) {
-    Eigen::MatrixXd dist = (-2.0 * z * c.transpose()).rowwise() + c.rowwise().squaredNorm().transpose();
+    Eigen::MatrixXd dist =
+        (-2.0 * z * c.transpose()).rowwise() + c.rowwise().squaredNorm().transpose();
     bool changed = false;
     for (Eigen::Index i = 0; i < n; ++i) {
       Eigen::Index a;
@@ -183,14 +185,16 @@ Quantiser Quantiser::fit(const Eigen::Ref<const Eigen::MatrixXd>& samples,
       throw InputError("quantiser options: key 'clusters': must be in [1, number of samples = " +
                        std::to_string(samples.rows()) + "]");
     }
-    if (k > 64) throw InputError("quantiser options: key 'num_axes': k-means supports at most 64 axes");
+    if (k > 64)
+      throw InputError("quantiser options: key 'num_axes': k-means supports at most 64 axes");
     if (o.kmeans_iterations < 1) {
       throw InputError("quantiser options: key 'kmeans_iterations': must be >= 1");
     }
     Eigen::MatrixXd x = samples.leftCols(k);
     q.mean_ = x.colwise().mean().transpose();
     Eigen::MatrixXd centred = x.rowwise() - q.mean_.transpose();
-    q.scale_ = (centred.colwise().squaredNorm() / static_cast<double>(x.rows())).cwiseSqrt().transpose();
+    q.scale_ =
+        (centred.colwise().squaredNorm() / static_cast<double>(x.rows())).cwiseSqrt().transpose();
     for (Eigen::Index j = 0; j < q.scale_.size(); ++j) {
       if (!(q.scale_(j) > 1e-12)) q.scale_(j) = 1.0;
     }
@@ -201,7 +205,7 @@ Quantiser Quantiser::fit(const Eigen::Ref<const Eigen::MatrixXd>& samples,
   }
   for (int j = 0; j < k; ++j) {
     int b = j < static_cast<int>(o.bins_per_axis.size()) ? o.bins_per_axis[static_cast<size_t>(j)]
-                                                          : o.bins;
+                                                         : o.bins;
     if (b < 1 || b > 1 << 16) {
       throw InputError("quantiser options: key 'bins_per_axis[" + std::to_string(j) +
                        "]': bins must be in [1, 65536]");
@@ -328,8 +332,8 @@ int Quantiser::cell(const double* x, const int* index) const {
 
 int Quantiser::cell(const Eigen::Ref<const Eigen::VectorXd>& x) const {
   if (x.size() != input_dim_) {
-    throw InputError("quantiser: state has " + std::to_string(x.size()) +
-                     " dimensions, expected " + std::to_string(input_dim_));
+    throw InputError("quantiser: state has " + std::to_string(x.size()) + " dimensions, expected " +
+                     std::to_string(input_dim_));
   }
   return cell(x.data());
 }
@@ -401,7 +405,8 @@ Quantiser Quantiser::from_json(const nlohmann::json& j, const std::string& where
       if (row.size() != static_cast<size_t>(k)) {
         throw InputError(where + ": key '" + key + "': expected num_axes numbers");
       }
-      for (int a = 0; a < k; ++a) q.centroids_(static_cast<Eigen::Index>(c), a) = row[static_cast<size_t>(a)];
+      for (int a = 0; a < k; ++a)
+        q.centroids_(static_cast<Eigen::Index>(c), a) = row[static_cast<size_t>(a)];
     }
     q.finish_grid();
     return q;

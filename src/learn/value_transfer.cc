@@ -8,8 +8,8 @@ QTable transfer_values(const QTable& old_q, const std::vector<int>& old_cells,
                        const std::vector<int>& new_cells, int new_num_states) {
   if (old_cells.empty() || old_cells.size() != new_cells.size()) {
     throw InputError("transfer_values: need the same non-zero number of old and new cells (got " +
-                     std::to_string(old_cells.size()) + " and " +
-                     std::to_string(new_cells.size()) + ")");
+                     std::to_string(old_cells.size()) + " and " + std::to_string(new_cells.size()) +
+                     ")");
   }
   const int na = old_q.num_actions();
   QTable sum(new_num_states, na);
@@ -32,8 +32,8 @@ QTable transfer_values(const QTable& old_q, const std::vector<int>& old_cells,
   for (int c = 0; c < new_num_states; ++c) {
     const long long k = count[static_cast<size_t>(c)];
     for (int a = 0; a < na; ++a) {
-      sum.value(c, a) = k > 0 ? sum.value(c, a) / static_cast<double>(k)
-                              : overall[static_cast<size_t>(a)] / n;
+      sum.value(c, a) =
+          k > 0 ? sum.value(c, a) / static_cast<double>(k) : overall[static_cast<size_t>(a)] / n;
     }
   }
   return sum;

@@ -1,13 +1,14 @@
 // Explorer: the semi-uniform rule explores at rate p, random actions are
 // uniform, greedy ties are broken by chance or by index, epsilon decays, and
 // the same seed gives the same choices.
+#include "cvarl/learn/explorer.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <random>
 
 #include "cvarl/core/error.h"
-#include "cvarl/learn/explorer.h"
 #include "cvarl/learn/q_table.h"
 
 namespace cvarl::learn {

@@ -1,6 +1,8 @@
 // Modular RL: the area classification of a hand-built two-module case, the
 // re-learning initial values and bootstraps, acting, separate module
 // updates, and the file round trip.
+#include "cvarl/learn/modular_agent.h"
+
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -9,7 +11,6 @@
 
 #include "cvarl/core/atomic_file.h"
 #include "cvarl/core/error.h"
-#include "cvarl/learn/modular_agent.h"
 
 namespace cvarl::learn {
 namespace {

@@ -62,8 +62,8 @@ ModularAgent make_agent() {
   // Task: position only (it does not see the obstacle).
   mods.push_back(Module::make("task", {0}, Quantiser::from_edges(1, {steps(0.5, 6)}), lo));
   // Collision: relative position and same-lane flag.
-  mods.push_back(Module::make("avoid", {2, 3},
-                              Quantiser::from_edges(2, {steps(-5.5, 12), {0.5}}), lo));
+  mods.push_back(
+      Module::make("avoid", {2, 3}, Quantiser::from_edges(2, {steps(-5.5, 12), {0.5}}), lo));
   CoordinationOptions co;
   co.relearn = lo;
   return ModularAgent(std::move(mods), co);
@@ -75,8 +75,9 @@ std::pair<int, int> rollout(const ModularAgent& agent, int only_module) {
   int collisions = 0;
   for (int t = 0; t < 30; ++t) {
     auto x = w.state();
-    int a = only_module >= 0 ? agent.module(only_module).q.best_action(agent.module(only_module).cell(x.data()))
-                             : agent.act_greedy(x.data());
+    int a = only_module >= 0
+                ? agent.module(only_module).q.best_action(agent.module(only_module).cell(x.data()))
+                : agent.act_greedy(x.data());
     auto r = w.step(a);
     collisions += r.collision < 0.0;
     if (r.done) return {t + 1, collisions};

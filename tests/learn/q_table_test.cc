@@ -1,5 +1,7 @@
 // QTable: greedy queries, file round trip, and refusal of non-finite values
 // at write and at load.
+#include "cvarl/learn/q_table.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -10,7 +12,6 @@
 
 #include "cvarl/core/atomic_file.h"
 #include "cvarl/core/error.h"
-#include "cvarl/learn/q_table.h"
 #include "cvarl/learn/random.h"
 
 namespace cvarl::learn {

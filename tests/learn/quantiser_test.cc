@@ -1,5 +1,7 @@
 // Quantiser: equal-frequency bins, cell ranges and determinism, leading
 // axes, ties, k-means nearest-centroid lookups, and the JSON round trip.
+#include "cvarl/learn/quantiser.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -10,7 +12,6 @@
 
 #include "cvarl/core/atomic_file.h"
 #include "cvarl/core/error.h"
-#include "cvarl/learn/quantiser.h"
 #include "cvarl/learn/random.h"
 
 namespace cvarl::learn {
@@ -79,7 +80,8 @@ TEST(Quantiser, CellsAreInRangeAndDeterministic) {
     ASSERT_LT(c, q1.num_cells());
     EXPECT_EQ(c, q2.cell(v.data()));
     // Mixed radix, axis 0 fastest.
-    int expect = q1.bin(0, v(0)) + 5 * (q1.bin(1, v(1)) + 4 * (q1.bin(2, v(2)) + 3 * q1.bin(3, v(3))));
+    int expect =
+        q1.bin(0, v(0)) + 5 * (q1.bin(1, v(1)) + 4 * (q1.bin(2, v(2)) + 3 * q1.bin(3, v(3))));
     EXPECT_EQ(c, expect);
     seen.insert(c);
   }

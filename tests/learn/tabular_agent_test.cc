@@ -1,4 +1,6 @@
 // TabularAgent: learning through the quantiser and the file round trip.
+#include "cvarl/learn/tabular_agent.h"
+
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -6,7 +8,6 @@
 
 #include "cvarl/core/atomic_file.h"
 #include "cvarl/learn/random.h"
-#include "cvarl/learn/tabular_agent.h"
 
 namespace cvarl::learn {
 namespace {

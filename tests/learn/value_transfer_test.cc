@@ -1,9 +1,10 @@
 // transfer_values: per-cell means of the old values, the overall mean for
 // cells without samples.
+#include "cvarl/learn/value_transfer.h"
+
 #include <gtest/gtest.h>
 
 #include "cvarl/core/error.h"
-#include "cvarl/learn/value_transfer.h"
 
 namespace cvarl::learn {
 namespace {

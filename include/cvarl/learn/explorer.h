@@ -28,10 +28,9 @@
 #pragma once
 
 #include <cstdint>
+#include <nlohmann/json.hpp>
 #include <random>
 #include <string>
-
-#include <nlohmann/json.hpp>
 
 #include "cvarl/learn/q_table.h"
 #include "cvarl/learn/schedule.h"

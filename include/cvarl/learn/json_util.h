@@ -5,10 +5,9 @@
 // Q table or quantiser file is reported by file and key.
 #pragma once
 
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 namespace cvarl::learn {
 

@@ -54,15 +54,14 @@
 // re-learning state (one hash-map insertion).
 #pragma once
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <random>
 #include <string>
 #include <unordered_map>
 #include <vector>
-
-#include <Eigen/Core>
-#include <nlohmann/json.hpp>
 
 #include "cvarl/learn/explorer.h"
 #include "cvarl/learn/module.h"
@@ -125,8 +124,7 @@ class ModularAgent {
   // ---- (1) separate learning passes -------------------------------------
   // Equation (3) on module i's own table from full states x -> x_next with
   // that module's reward. Returns the TD error.
-  double update_module(int i, const double* x, int a, double r, const double* x_next,
-                       StepEnd end);
+  double update_module(int i, const double* x, int a, double r, const double* x_next, StepEnd end);
   // An action from module i alone (for its learning pass).
   int act_module(int i, const double* x, const Explorer& explorer, std::mt19937_64& rng) const;
 

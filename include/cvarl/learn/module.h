@@ -15,11 +15,10 @@
 //   int c = task.cell(x.data());                           // x: full state
 #pragma once
 
-#include <string>
-#include <vector>
-
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
 
 #include "cvarl/learn/q_learner.h"
 #include "cvarl/learn/q_table.h"

@@ -34,10 +34,9 @@
 #pragma once
 
 #include <cstdint>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "cvarl/learn/q_table.h"
 #include "cvarl/learn/schedule.h"

@@ -44,13 +44,12 @@
 //    k-means:   "mean": [k], "scale": [k], "centroids": [[k numbers], ...]}
 #pragma once
 
+#include <Eigen/Core>
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <random>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
-#include <nlohmann/json.hpp>
 
 namespace cvarl::learn {
 
@@ -139,7 +138,7 @@ class Quantiser {
   Eigen::MatrixXd centroids_;  // clusters x num_axes
   Eigen::VectorXd mean_;
   Eigen::VectorXd scale_;
-  Eigen::VectorXd centroid_sqnorm_;   // 0.5 |c|^2 per centroid
+  Eigen::VectorXd centroid_sqnorm_;    // 0.5 |c|^2 per centroid
   std::vector<double> centroid_rows_;  // centroids_, row-major, for lookups
 };
 

@@ -6,9 +6,8 @@
 #pragma once
 
 #include <cstdint>
-#include <string>
-
 #include <nlohmann/json.hpp>
+#include <string>
 
 namespace cvarl::learn {
 
@@ -27,10 +26,10 @@ namespace cvarl::learn {
 struct LearningRateSchedule {
   enum class Kind { kConstant, kVisitCount, kGlobalDecay };
   Kind kind = Kind::kVisitCount;
-  double alpha0 = 1.0;     // alpha of the first update, in (0, 1]
-  double exponent = 0.8;   // w, > 0
-  double alpha_min = 0.02; // floor, in [0, alpha0]
-  double half_life = 1e4;  // kGlobalDecay only: updates at which the decay starts to bite
+  double alpha0 = 1.0;      // alpha of the first update, in (0, 1]
+  double exponent = 0.8;    // w, > 0
+  double alpha_min = 0.02;  // floor, in [0, alpha0]
+  double half_life = 1e4;   // kGlobalDecay only: updates at which the decay starts to bite
 
   // alpha for an update that is the (n+1)-th of its (s, a) and the (t+1)-th
   // of the table.

@@ -19,10 +19,9 @@
 #pragma once
 
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <random>
 #include <string>
-
-#include <nlohmann/json.hpp>
 
 #include "cvarl/learn/explorer.h"
 #include "cvarl/learn/q_learner.h"
