@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <tuple>
 
 #include "cvarl/vision/pinhole_camera.h"
 #include "vision/real_fixture.h"
@@ -129,6 +130,30 @@ TEST(RenderedCameraGrey, DarkGreyRobotBodyIsFound) {
   // Looking at the goal with no robot in view: no grey pixels mistaken for one.
   rendered.observe(state_with({0, 0, 0}, {-1.5, 1.0, 0}, 1.0, 0.2), 0, got);
   EXPECT_FALSE(got.targets[2].visible);
+}
+
+TEST(RenderedCameraLighting, DimAndBrightScenesGiveTheSameFeatures) {
+  const world::WorldSpec spec = two_robot_spec();
+  const world::WorldState s = state_with({-0.5, 0, 0}, {1.0, 0.5, 2.0}, 0.6, -0.2);
+  world::RealSpec nominal;
+  RenderedCamera reference(spec, nominal);
+  world::Observation want;
+  reference.observe(s, 0, want);
+  for (const auto& [head, amb, top] : {std::tuple{0.5, 0.6, 0.5}, std::tuple{1.3, 1.4, 1.3}}) {
+    world::RealSpec lit;
+    lit.headlight = head;
+    lit.ambient = amb;
+    lit.top_light = top;
+    RenderedCamera camera(spec, lit);
+    world::Observation got;
+    camera.observe(s, 0, got);
+    for (int k = 0; k < 3; ++k) {
+      ASSERT_TRUE(want.targets[k].visible);
+      ASSERT_TRUE(got.targets[k].visible) << "target " << k << " light " << head;
+      EXPECT_NEAR(got.targets[k].v[0] * kHalfW, want.targets[k].v[0] * kHalfW, 1.0);
+      EXPECT_NEAR(got.targets[k].v[1] * kHalfH, want.targets[k].v[1] * kHalfH, 1.0);
+    }
+  }
 }
 
 TEST(RenderedCameraNoise, PixelNoiseIsSeededAndBounded) {
