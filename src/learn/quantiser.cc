@@ -68,7 +68,7 @@ double edge_at(const std::vector<double>& sorted, size_t i) {
 
 // Increasing edges strictly inside (min, max]: merges ties and drops edges
 // that would leave bin 0 empty.
-std::vector<double> clean_edges(std::vector<double> e, double lo) {
+std::vector<double> clean_edges(const std::vector<double>& e, double lo) {
   std::vector<double> out;
   for (double v : e) {
     if (v <= lo) continue;
@@ -94,7 +94,7 @@ std::vector<double> fit_axis(std::vector<double> col, int bins, Method m) {
     double lo = q(0.01), hi = q(0.99);
     for (int k = 1; k < bins; ++k) e.push_back(lo + (hi - lo) * k / bins);
   }
-  return clean_edges(std::move(e), col.front());
+  return clean_edges(e, col.front());
 }
 
 // k-means++ seeding followed by Lloyd iterations on z-scored data `z`.
