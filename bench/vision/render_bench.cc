@@ -54,8 +54,8 @@ void BM_RenderFrame(benchmark::State& state) {
     benchmark::DoNotOptimize(renderer.render(s, robot).data);
     robot ^= 1;
   }
-  state.counters["frames/s"] = benchmark::Counter(static_cast<double>(state.iterations()),
-                                                  benchmark::Counter::kIsRate);
+  state.counters["frames/s"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
   state.SetLabel(world::gl_backend_name(renderer.backend()));
 }
 BENCHMARK(BM_RenderFrame)->Arg(160)->Arg(320)->MeasureProcessCPUTime();
@@ -71,8 +71,8 @@ void BM_Segment(benchmark::State& state) {
     seg.extract(frame, 0, out);
     benchmark::DoNotOptimize(out.targets.data());
   }
-  state.counters["frames/s"] = benchmark::Counter(static_cast<double>(state.iterations()),
-                                                  benchmark::Counter::kIsRate);
+  state.counters["frames/s"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_Segment)->MeasureProcessCPUTime();
 
@@ -89,8 +89,8 @@ void BM_RenderedObserve(benchmark::State& state) {
     benchmark::DoNotOptimize(out.targets.data());
     robot ^= 1;
   }
-  state.counters["obs/s"] = benchmark::Counter(static_cast<double>(state.iterations()),
-                                               benchmark::Counter::kIsRate);
+  state.counters["obs/s"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_RenderedObserve)->Arg(0)->Arg(6)->MeasureProcessCPUTime();
 
@@ -104,13 +104,14 @@ void BM_MujocoControlStep(benchmark::State& state) {
   world::Action actions[2];
   std::int64_t steps = 0;
   for (auto _ : state) {
-    if (steps % 10 == 0) actions[0] = world::kActions[pick(rng)], actions[1] = world::kActions[pick(rng)];
+    if (steps % 10 == 0)
+      actions[0] = world::kActions[pick(rng)], actions[1] = world::kActions[pick(rng)];
     if (steps % 300 == 299) physics.reset(bench_state(), steps);
     physics.step(actions);
     ++steps;
   }
-  state.counters["control_steps/s"] = benchmark::Counter(static_cast<double>(state.iterations()),
-                                                         benchmark::Counter::kIsRate);
+  state.counters["control_steps/s"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
   state.counters["mujoco_steps/s"] = benchmark::Counter(
       static_cast<double>(state.iterations()) * physics.substeps(), benchmark::Counter::kIsRate);
 }

@@ -52,8 +52,8 @@ Palette palette_for(const world::WorldSpec& spec) {
   p.ball = colour_class(spec.ball.colour);
   p.goal = colour_class(spec.goal.colour);
   for (const world::RobotSpec& r : spec.robots) {
-    p.robots.push_back({colour_class(r.colour), colour_class(r.marker_front),
-                        colour_class(r.marker_back)});
+    p.robots.push_back(
+        {colour_class(r.colour), colour_class(r.marker_front), colour_class(r.marker_back)});
   }
   std::vector<ColourClass*> all = {&p.ball, &p.goal};
   for (Palette::Robot& r : p.robots) {

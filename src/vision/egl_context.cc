@@ -53,7 +53,8 @@ EGLDisplay surfaceless_display() {
     auto get_platform_display = reinterpret_cast<PFNEGLGETPLATFORMDISPLAYEXTPROC>(
         egl().GetProcAddress("eglGetPlatformDisplayEXT"));
     if (!get_platform_display) fail("eglGetPlatformDisplayEXT is not available");
-    EGLDisplay d = get_platform_display(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr);
+    EGLDisplay d =
+        get_platform_display(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr);
     if (d == EGL_NO_DISPLAY) fail("no surfaceless Mesa display");
     EGLint major = 0, minor = 0;
     if (!egl().Initialize(d, &major, &minor)) fail("eglInitialize failed");
@@ -66,9 +67,20 @@ class EglContext : public GlContext {
  public:
   EglContext() : display_(surfaceless_display()) {
     const EglApi& api = egl();
-    const EGLint attribs[] = {EGL_SURFACE_TYPE, EGL_PBUFFER_BIT, EGL_RED_SIZE, 8,
-                              EGL_GREEN_SIZE, 8, EGL_BLUE_SIZE, 8, EGL_ALPHA_SIZE, 8,
-                              EGL_DEPTH_SIZE, 24, EGL_RENDERABLE_TYPE, EGL_OPENGL_BIT,
+    const EGLint attribs[] = {EGL_SURFACE_TYPE,
+                              EGL_PBUFFER_BIT,
+                              EGL_RED_SIZE,
+                              8,
+                              EGL_GREEN_SIZE,
+                              8,
+                              EGL_BLUE_SIZE,
+                              8,
+                              EGL_ALPHA_SIZE,
+                              8,
+                              EGL_DEPTH_SIZE,
+                              24,
+                              EGL_RENDERABLE_TYPE,
+                              EGL_OPENGL_BIT,
                               EGL_NONE};
     EGLConfig config = nullptr;
     EGLint count = 0;

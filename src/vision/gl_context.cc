@@ -25,9 +25,9 @@ std::unique_ptr<GlContext> GlContext::create(world::GlBackend requested) {
   // llvmpipe renders a 160x120 frame faster on the calling thread than
   // split over worker threads (docs/real.md); a user's setting wins.
   setenv("LP_NUM_THREADS", "0", /*overwrite=*/0);
-  std::unique_ptr<GlContext> ctx = create_unpinned(
-      g_process_backend != world::GlBackend::Auto ? g_process_backend
-                                                  : resolve_gl_backend(requested));
+  std::unique_ptr<GlContext> ctx =
+      create_unpinned(g_process_backend != world::GlBackend::Auto ? g_process_backend
+                                                                  : resolve_gl_backend(requested));
   g_process_backend = ctx->backend();
   return ctx;
 }

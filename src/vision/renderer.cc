@@ -46,8 +46,8 @@ void SceneRenderer::drop_robot_geoms(int robot) {
   int kept = 0;
   for (int g = 0; g < scene_.ngeom; ++g) {
     const mjvGeom& geom = scene_.geoms[g];
-    const bool own = geom.objtype == mjOBJ_GEOM && geom.objid >= 0 &&
-                     index_.geom_robot[geom.objid] == robot;
+    const bool own =
+        geom.objtype == mjOBJ_GEOM && geom.objid >= 0 && index_.geom_robot[geom.objid] == robot;
     if (!own) scene_.geoms[kept++] = geom;
   }
   scene_.ngeom = kept;

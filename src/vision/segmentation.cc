@@ -87,7 +87,8 @@ void Segmenter::ball(world::Features& f) {
   }
   if (best < 0 || best_area < params_.min_ball_px) return set_invisible(f);
   const int x = stats_.at<int>(best, cv::CC_STAT_LEFT), y = stats_.at<int>(best, cv::CC_STAT_TOP);
-  const int w = stats_.at<int>(best, cv::CC_STAT_WIDTH), h = stats_.at<int>(best, cv::CC_STAT_HEIGHT);
+  const int w = stats_.at<int>(best, cv::CC_STAT_WIDTH),
+            h = stats_.at<int>(best, cv::CC_STAT_HEIGHT);
   f.visible = true;
   f.v.fill(0.0);
   f.v[0] = norm_x(x + 0.5 * w, mask_.cols);

@@ -101,7 +101,8 @@ void write_field(Writer& w, const WorldSpec& spec) {
 }
 
 void write_ball(Writer& w, const WorldSpec& spec, const RealSpec& real) {
-  const double decel = real.ball_deceleration >= 0 ? real.ball_deceleration : spec.ball.deceleration;
+  const double decel =
+      real.ball_deceleration >= 0 ? real.ball_deceleration : spec.ball.deceleration;
   const double r = spec.ball.radius;
   auto& o = w.out();
   o << "    <!-- the ball: free joint; condim 6 gives rolling friction, set so that a\n"
@@ -109,8 +110,8 @@ void write_ball(Writer& w, const WorldSpec& spec, const RealSpec& real) {
   o << "    <body name=\"ball\" pos=\"0 0 " << r << "\">\n";
   o << "      <freejoint name=\"ball\"/>\n";
   o << "      <geom name=\"ball\" type=\"sphere\" size=\"" << r << "\" mass=\"" << real.ball_mass
-    << "\" material=\"ball\" condim=\"6\" friction=\"0.8 0.002 "
-    << rolling_friction_for(decel, r) << "\" solref=\"0.01 0.3\" " << kBallBits << "/>\n";
+    << "\" material=\"ball\" condim=\"6\" friction=\"0.8 0.002 " << rolling_friction_for(decel, r)
+    << "\" solref=\"0.01 0.3\" " << kBallBits << "/>\n";
   o << "    </body>\n";
 }
 
@@ -128,7 +129,8 @@ void write_robot(Writer& w, const WorldSpec& spec, const RealSpec& real, int i) 
   const double mz = body_top + kMarkerHeight / 2;
   const double steer_range = r.steer_limit + 0.5;
   auto& o = w.out();
-  o << "    <!-- robot " << i << " (" << r.name << "): chassis on planar slide joints plus a\n"
+  o << "    <!-- robot " << i << " (" << r.name
+    << "): chassis on planar slide joints plus a\n"
        "         vertical slide (it rests on its wheels but never tips), 4-wheel\n"
        "         opposite-phase steering, all wheels driven -->\n";
   o << "    <body name=\"" << p << "\" pos=\"0 0 0\">\n";
@@ -141,8 +143,8 @@ void write_robot(Writer& w, const WorldSpec& spec, const RealSpec& real, int i) 
   o << "      <!-- two-colour marker: raised blocks on the front and back halves -->\n";
   w.box(p + "_marker_front", hl / 2, 0, mz, hl / 2, hwid, kMarkerHeight / 2, p + "_front",
         kWallBits, " mass=\"0.05\"");
-  w.box(p + "_marker_back", -hl / 2, 0, mz, hl / 2, hwid, kMarkerHeight / 2, p + "_back",
-        kWallBits, " mass=\"0.05\"");
+  w.box(p + "_marker_back", -hl / 2, 0, mz, hl / 2, hwid, kMarkerHeight / 2, p + "_back", kWallBits,
+        " mass=\"0.05\"");
   const double ct = std::cos(cam.tilt), st = std::sin(cam.tilt);
   o << "      <!-- camera: looks along +x pitched down by camera.tilt; fovy from hfov -->\n";
   o << "      <camera name=\"" << p << "_cam\" pos=\"" << cam.forward << " 0 " << cam.mount_height
@@ -209,8 +211,10 @@ std::string field_mjcf(const WorldSpec& spec, const RealSpec& real) {
   o << "  <option timestep=\"" << real.timestep << "\" integrator=\"Euler\" cone=\"pyramidal\"/>\n";
   o << "  <size nconmax=\"200\" njmax=\"600\"/>\n";
   o << "  <visual>\n";
-  o << "    <!-- no MSAA, no shadows: 3-10x faster on llvmpipe; coarse sphere and box\n         tessellation: 2x faster again, the ball outline within 0.3 px -->\n";
-  o << "    <quality offsamples=\"0\" shadowsize=\"0\" numslices=\"20\" numstacks=\"10\" numquads=\"1\"/>\n";
+  o << "    <!-- no MSAA, no shadows: 3-10x faster on llvmpipe; coarse sphere and box\n         "
+       "tessellation: 2x faster again, the ball outline within 0.3 px -->\n";
+  o << "    <quality offsamples=\"0\" shadowsize=\"0\" numslices=\"20\" numstacks=\"10\" "
+       "numquads=\"1\"/>\n";
   o << "    <global offwidth=\"" << real.render_width << "\" offheight=\"" << real.render_height
     << "\"/>\n";
   o << "    <!-- nominal light sums to at most 1 so that colours do not clip -->\n";
@@ -222,8 +226,8 @@ std::string field_mjcf(const WorldSpec& spec, const RealSpec& real) {
   o << "  <worldbody>\n";
   o << "    <light name=\"top\" directional=\"true\" castshadow=\"false\" pos=\"0 0 6\" "
        "dir=\"0.2 0.1 -1\" diffuse=\""
-    << 0.4 * top << " " << 0.4 * top << " " << 0.4 * top << "\" ambient=\"" << 0.1 * amb
-    << " " << 0.1 * amb << " " << 0.1 * amb << "\" specular=\"0 0 0\"/>\n";
+    << 0.4 * top << " " << 0.4 * top << " " << 0.4 * top << "\" ambient=\"" << 0.1 * amb << " "
+    << 0.1 * amb << " " << 0.1 * amb << "\" specular=\"0 0 0\"/>\n";
   write_field(w, spec);
   write_ball(w, spec, real);
   for (size_t i = 0; i < spec.robots.size(); ++i) write_robot(w, spec, real, static_cast<int>(i));

@@ -159,7 +159,8 @@ void MujocoPhysics::kick(int robot, const mjContact& contact) {
   const double yaw = d->qpos[r.qpos_yaw];
   const double c = std::cos(yaw), s = std::sin(yaw);
   const double speed = d->qvel[r.dof_x] * c + d->qvel[r.dof_y] * s;
-  const double local_x = (contact.pos[0] - d->qpos[r.qpos_x]) * c + (contact.pos[1] - d->qpos[r.qpos_y]) * s;
+  const double local_x =
+      (contact.pos[0] - d->qpos[r.qpos_x]) * c + (contact.pos[1] - d->qpos[r.qpos_y]) * s;
   if (speed <= 0.05 || local_x < spec_.robots[robot].length / 2 - 0.03) return;
   double* v = d->qvel + index_.ball_dof;
   const double along = v[0] * c + v[1] * s;

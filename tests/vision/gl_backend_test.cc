@@ -49,11 +49,11 @@ TEST(GlBackend, EglAndOsMesaRenderTheSameFrame) {
   cv::Mat frames[2];
   const char* names[2] = {"egl", "osmesa"};
   for (int k = 0; k < 2; ++k) {
-    const std::filesystem::path png = dir / ("cvarl_gl_" + std::string(names[k]) + "_" +
-                                            std::to_string(::getpid()) + ".png");
-    const std::string cmd = "CVARL_GL=" + std::string(names[k]) + " CVARL_RENDER_DUMP=" +
-                            png.string() +
-                            " " + self + " --gtest_filter=GlBackendChild.DumpFrame > /dev/null";
+    const std::filesystem::path png =
+        dir / ("cvarl_gl_" + std::string(names[k]) + "_" + std::to_string(::getpid()) + ".png");
+    const std::string cmd = "CVARL_GL=" + std::string(names[k]) +
+                            " CVARL_RENDER_DUMP=" + png.string() + " " + self +
+                            " --gtest_filter=GlBackendChild.DumpFrame > /dev/null";
     ASSERT_EQ(std::system(cmd.c_str()), 0) << names[k];
     frames[k] = cv::imread(png.string());
     std::filesystem::remove(png);

@@ -30,11 +30,13 @@ TEST(MujocoWithCameras, RandomRunStaysInsideTheFieldAndCamerasAgree) {
   world::Observation got, want;
   const double hx = spec.field.length / 2 + spec.goal.depth, hy = spec.field.width / 2;
   for (int t = 0; t < 1500; ++t) {
-    if (t % 8 == 0) actions[0] = world::kActions[pick(rng)], actions[1] = world::kActions[pick(rng)];
+    if (t % 8 == 0)
+      actions[0] = world::kActions[pick(rng)], actions[1] = world::kActions[pick(rng)];
     physics.step(actions);
     const world::WorldState& s = physics.state();
     for (const world::RobotState& r : s.robots) {
-      ASSERT_TRUE(std::isfinite(r.pose.x) && std::isfinite(r.pose.y) && std::isfinite(r.pose.theta));
+      ASSERT_TRUE(std::isfinite(r.pose.x) && std::isfinite(r.pose.y) &&
+                  std::isfinite(r.pose.theta));
       ASSERT_LT(std::abs(r.pose.x), hx) << "step " << t;
       ASSERT_LT(std::abs(r.pose.y), hy) << "step " << t;
     }

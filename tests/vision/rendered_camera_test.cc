@@ -23,7 +23,8 @@ constexpr double kHalfW = 80.0, kHalfH = 60.0;  // 160 x 120
 
 class RenderedCameraTest : public ::testing::Test {
  protected:
-  RenderedCameraTest() : spec_(two_robot_spec()), rendered_(spec_, world::RealSpec{}), pinhole_(spec_) {}
+  RenderedCameraTest()
+      : spec_(two_robot_spec()), rendered_(spec_, world::RealSpec{}), pinhole_(spec_) {}
 
   void observe_both(const world::WorldState& s, int robot) {
     rendered_.observe(s, robot, seen_);
@@ -88,7 +89,8 @@ TEST_F(RenderedCameraTest, OtherRobotBoxAndHeadingCueMatch) {
     EXPECT_NEAR(got.v[2] * 160, want.v[2] * 160, 3.0);
     EXPECT_NEAR(got.v[3] * 120, want.v[3] * 120, 3.0);
     // Facing left in the image (+y is to the camera's left) gives a negative cue.
-    EXPECT_EQ(std::signbit(got.v[4]), std::signbit(want.v[4])) << "cue " << got.v[4] << " vs " << want.v[4];
+    EXPECT_EQ(std::signbit(got.v[4]), std::signbit(want.v[4]))
+        << "cue " << got.v[4] << " vs " << want.v[4];
   }
 }
 

@@ -30,7 +30,8 @@ std::uint64_t run(const RealSpec& real, std::uint64_t seed, int action_offset) {
   MujocoPhysics p(two_robot_spec(), real);
   p.reset(state_with({-1, 0, 0}, {1, 0.5, 2.0}, 0.3, -0.2), seed);
   for (int t = 0; t < 40; ++t) {
-    const Action a[2] = {kActions[(t / 5 + action_offset) % kNumActions], kActions[(t / 7) % kNumActions]};
+    const Action a[2] = {kActions[(t / 5 + action_offset) % kNumActions],
+                         kActions[(t / 7) % kNumActions]};
     p.step(a);
   }
   return state_hash(p);

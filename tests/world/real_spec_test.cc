@@ -73,10 +73,12 @@ TEST(RealSpec, AbsentTableGivesDefaults) {
 
 TEST(RealSpec, BadKeysAndValuesNameTheKey) {
   EXPECT_NE(error_of("[real]\nlatency = 1\n").find("real.latency: unknown key"), std::string::npos);
-  EXPECT_NE(error_of("[real]\nlatency_steps = 1.5\n").find("real.latency_steps"), std::string::npos);
+  EXPECT_NE(error_of("[real]\nlatency_steps = 1.5\n").find("real.latency_steps"),
+            std::string::npos);
   EXPECT_NE(error_of("[real]\nlatency_steps = 99\n").find("real.latency_steps"), std::string::npos);
   EXPECT_NE(error_of("[real]\nmotor_gain = 1.0\n").find("real.motor_gain"), std::string::npos);
-  EXPECT_NE(error_of("[real]\nmotor_gain = [1.0, \"x\"]\n").find("real.motor_gain"), std::string::npos);
+  EXPECT_NE(error_of("[real]\nmotor_gain = [1.0, \"x\"]\n").find("real.motor_gain"),
+            std::string::npos);
   EXPECT_NE(error_of("[real]\ngl = \"vulkan\"\n").find("real.gl"), std::string::npos);
   EXPECT_NE(error_of("[real]\nheadlight = -1\n").find("real.headlight"), std::string::npos);
   EXPECT_NE(error_of("real = 3\n").find("real"), std::string::npos);

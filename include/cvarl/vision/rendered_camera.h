@@ -20,8 +20,7 @@ namespace cvarl::vision {
 class RenderedCamera final : public Camera {
  public:
   // Throws RunError when no GL backend starts.
-  RenderedCamera(const world::WorldSpec& spec, const world::RealSpec& real,
-                 std::uint64_t seed = 0);
+  RenderedCamera(const world::WorldSpec& spec, const world::RealSpec& real, std::uint64_t seed = 0);
   void observe(const world::WorldState& state, int robot, world::Observation& out) override;
   void reset(std::uint64_t seed) override;
 

@@ -21,10 +21,10 @@ namespace cvarl::world {
 // Geometry of the robot model that the spec leaves open (shared with tests).
 // The robot is robot.height tall: the chassis box up to height -
 // kMarkerHeight, the two marker blocks on top of it.
-inline constexpr double kMarkerHeight = 0.06;      // marker blocks on top, m
-inline constexpr double kWheelRadius = 0.05;       // sphere wheels, m
-inline constexpr double kWallHeight = 0.15;        // field walls, m
-inline constexpr double kWallThickness = 0.05;     // m, outside the field
+inline constexpr double kMarkerHeight = 0.06;   // marker blocks on top, m
+inline constexpr double kWheelRadius = 0.05;    // sphere wheels, m
+inline constexpr double kWallHeight = 0.15;     // field walls, m
+inline constexpr double kWallThickness = 0.05;  // m, outside the field
 
 // Wheel order everywhere: front-left, front-right, rear-left, rear-right.
 inline constexpr const char* kWheelNames[4] = {"fl", "fr", "rl", "rr"};

@@ -30,13 +30,13 @@ using MjDataPtr = std::unique_ptr<mjData, MjDataDeleter>;
 MjModelPtr compile_mjcf(const std::string& xml);
 
 struct RobotIndex {
-  int body = -1;                       // chassis body id
+  int body = -1;  // chassis body id
   int qpos_x = -1, qpos_y = -1, qpos_z = -1, qpos_yaw = -1;
   int dof_x = -1, dof_y = -1, dof_yaw = -1;
   std::array<int, 4> qpos_steer{}, dof_roll{};
   std::array<int, 4> act_steer{}, act_drive{};
   int camera = -1;
-  std::array<int, 3> geoms{};          // body, marker_front, marker_back
+  std::array<int, 3> geoms{};  // body, marker_front, marker_back
 };
 
 struct FieldIndex {

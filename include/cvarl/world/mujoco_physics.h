@@ -47,10 +47,10 @@ class MujocoPhysics : public Physics {
   FieldIndex index_;
   int substeps_ = 1;
   std::mt19937_64 rng_;
-  std::deque<std::vector<Action>> pending_;  // actions waiting out the latency
+  std::deque<std::vector<Action>> pending_;          // actions waiting out the latency
   std::vector<double> target_speed_, target_steer_;  // of the applied action
   std::vector<double> cmd_speed_, cmd_steer_;        // rate-limited commands
-  std::vector<char> touching_, touched_this_step_;    // ball contact, for the kicker
+  std::vector<char> touching_, touched_this_step_;   // ball contact, for the kicker
   double kick_speed_ = 0;
   WorldState state_;
 };

@@ -5,9 +5,10 @@
 // during a run, like WorldSpec.
 #pragma once
 
+#include <toml++/toml.h>
+
 #include <cstdint>
 #include <string>
-#include <toml++/toml.h>
 #include <vector>
 
 namespace cvarl::world {
