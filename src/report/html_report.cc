@@ -29,7 +29,7 @@ h3 { font-size: 16px; margin: 18px 0 6px; }
 table { border-collapse: collapse; margin: 6px 0 14px; font-variant-numeric: tabular-nums; }
 th, td { border: 1px solid var(--line); padding: 4px 10px; text-align: right; }
 th { background: #eef2f6; }
-td:first-child, th:first-child, td:nth-child(2) { text-align: left; }
+th.l, td.l { text-align: left; }
 th.paper, td.paper { color: var(--paper); background: #fdf8ea; }
 p.note { color: var(--muted); font-style: italic; }
 .figures { display: flex; flex-wrap: wrap; gap: 18px; }
@@ -124,7 +124,8 @@ std::string render_html(const HtmlReport& r) {
     flatten(r.provenance, "", rows);
     out += "<table>\n<tbody>\n";
     for (const auto& [k, v] : rows) {
-      out += "<tr><th>" + html_escape(k) + "</th><td>" + html_escape(v) + "</td></tr>\n";
+      out += "<tr><th class=\"l\">" + html_escape(k) + "</th><td class=\"l\">" + html_escape(v) +
+             "</td></tr>\n";
     }
     out += "</tbody>\n</table>\n";
   }

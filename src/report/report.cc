@@ -97,9 +97,10 @@ ReportOutput write_report(const fs::path& run_dir, const ReportOptions& options)
   tick();
 
   HtmlReport page;
-  const std::string dir_name = fs::absolute(run_dir).lexically_normal().filename().string();
+  fs::path abs_dir = fs::absolute(run_dir).lexically_normal();
+  if (abs_dir.filename().empty()) abs_dir = abs_dir.parent_path();
   page.title =
-      fmt::format("cvarl run {} (seed {})", dir_name.empty() ? "." : dir_name, d.results.seed);
+      fmt::format("cvarl report: {} (seed {})", abs_dir.filename().string(), d.results.seed);
   page.tables_html = to_html(t1) + to_html(t2);
   page.config_toml = d.config_toml;
   page.provenance = d.provenance;

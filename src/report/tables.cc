@@ -209,7 +209,10 @@ TableDoc table2_doc(const Results& r) {
     e.title = "Evaluation of the learned policies";
     e.header = {"world"};
     e.header.insert(e.header.end(), kMetricsHeader.begin(), kMetricsHeader.end());
-    for (const auto& [world, m] : r.evaluation) {
+    std::vector<std::pair<std::string, Metrics>> worlds(r.evaluation.begin(), r.evaluation.end());
+    std::stable_partition(worlds.begin(), worlds.end(),
+                          [](const auto& w) { return w.first == "sim"; });
+    for (const auto& [world, m] : worlds) {
       std::vector<std::string> row = {world == "sim" ? "simulation" : world};
       auto c = metrics_cells(m);
       row.insert(row.end(), c.begin(), c.end());
@@ -237,6 +240,11 @@ TableDoc table2_doc(const Results& r) {
 }
 
 namespace {
+// Names (the first column, Table 1's target) read left; numbers right.
+bool left_aligned(const TextTable& t, std::size_t column) {
+  return column == 0 || (column < t.header.size() && t.header[column] == "target");
+}
+
 std::string md_cell(const std::string& s) {
   std::string out;
   for (char c : s) {
@@ -262,7 +270,7 @@ std::string to_markdown(const TableDoc& doc) {
       out += " |";
     }
     out += "\n|";
-    for (size_t i = 0; i < t.header.size(); ++i) out += i < 2 ? " --- |" : " ---: |";
+    for (size_t i = 0; i < t.header.size(); ++i) out += left_aligned(t, i) ? " --- |" : " ---: |";
     out += "\n";
     for (const auto& row : t.rows) {
       out += "|";
@@ -278,6 +286,16 @@ std::string to_markdown(const TableDoc& doc) {
   return out;
 }
 
+namespace {
+std::string cell_open(const char* tag, const TextTable& t, std::size_t i) {
+  const bool paper = i < t.header.size() && t.header[i].find("(paper)") != std::string::npos;
+  std::string classes = paper ? "paper" : "";
+  if (left_aligned(t, i)) classes += classes.empty() ? "l" : " l";
+  return classes.empty() ? fmt::format("<{}>", tag)
+                         : fmt::format("<{} class=\"{}\">", tag, classes);
+}
+}  // namespace
+
 std::string to_html(const TableDoc& doc) {
   using internal::html_escape;
   std::string out = "<h2>" + html_escape(doc.heading) + "</h2>\n";
@@ -286,17 +304,15 @@ std::string to_html(const TableDoc& doc) {
     out += "<h3>" + html_escape(t.title) + "</h3>\n";
     if (!t.note.empty()) out += "<p class=\"note\">" + html_escape(t.note) + "</p>\n";
     out += "<table>\n<thead><tr>";
-    for (const auto& h : t.header) {
-      const bool paper = h.find("(paper)") != std::string::npos;
-      out += paper ? "<th class=\"paper\">" : "<th>";
-      out += html_escape(h) + "</th>";
+    for (std::size_t i = 0; i < t.header.size(); ++i) {
+      out += cell_open("th", t, i);
+      out += html_escape(t.header[i]) + "</th>";
     }
     out += "</tr></thead>\n<tbody>\n";
     for (const auto& row : t.rows) {
       out += "<tr>";
       for (size_t i = 0; i < row.size(); ++i) {
-        const bool paper = i < t.header.size() && t.header[i].find("(paper)") != std::string::npos;
-        out += paper ? "<td class=\"paper\">" : "<td>";
+        out += cell_open("td", t, i);
         out += html_escape(row[i]) + "</td>";
       }
       out += "</tr>\n";

@@ -74,7 +74,8 @@ TEST(TablesHtml, EscapesAndMarksThePaperColumns) {
   d.tables.push_back({"t", "", {"x", "x (paper)"}, {{"1&2", "3"}}});
   const std::string html = to_html(d);
   EXPECT_NE(html.find("<h2>a&lt;b</h2>"), std::string::npos);
-  EXPECT_NE(html.find("<td>1&amp;2</td><td class=\"paper\">3</td>"), std::string::npos) << html;
+  EXPECT_NE(html.find("<td class=\"l\">1&amp;2</td><td class=\"paper\">3</td>"), std::string::npos)
+      << html;
 }
 
 }  // namespace
