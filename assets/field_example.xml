@@ -13,8 +13,8 @@
   </visual>
   <asset>
     <material name="floor" rgba="0.3 0.42 0.32 1" specular="0.05" shininess="0.1" reflectance="0"/>
-    <material name="wall" rgba="0.85 0.85 0.85 1" specular="0.05" shininess="0.1" reflectance="0"/>
-    <material name="net" rgba="0.8 0.8 0.8 1" specular="0.05" shininess="0.1" reflectance="0"/>
+    <material name="wall" rgba="0.85 0.85 0.85 1" specular="0.05" shininess="0.1" reflectance="0" emission="0.4"/>
+    <material name="net" rgba="0.8 0.8 0.8 1" specular="0.05" shininess="0.1" reflectance="0" emission="0.4"/>
     <material name="wheel" rgba="0.08 0.08 0.08 1" specular="0.05" shininess="0.1" reflectance="0"/>
     <material name="goal" rgba="1 0.85 0 1" specular="0.05" shininess="0.1" reflectance="0"/>
     <material name="ball" rgba="1 0.45 0 1" specular="0.05" shininess="0.1" reflectance="0"/>

@@ -30,11 +30,12 @@ ColourClass colour_class(const std::array<double, 3>& rgb, int hue_tol, double s
   const double s = mx > 0 ? d / mx : 0;
   ColourClass c;
   if (s < kAchromaticSat) {
-    // Lit between the ambient floor (about 0.3) and full light (1.0).
+    // Lit between a face in shadow (ambient 0.3, less in dim scenes) and
+    // full light (1.0, more in bright scenes).
     c.achromatic = true;
     c.max_sat = 60;
     c.min_sat = 0;
-    c.min_val = std::max(8, static_cast<int>(std::lround(0.3 * 255.0 * mx)));
+    c.min_val = std::max(6, static_cast<int>(std::lround(0.2 * 255.0 * mx)));
     c.max_val = std::min(255, static_cast<int>(std::lround(1.15 * 255.0 * mx)) + 8);
     return c;
   }

@@ -58,8 +58,12 @@ void write_assets(Writer& w, const WorldSpec& spec) {
   };
   o << "  <asset>\n";
   mat("floor", kFloorColour);
-  mat("wall", kWallColour);
-  mat("net", kNetColour);
+  // Walls and net glow a little (emission): even their faces in shadow stay
+  // brighter than a dark grey robot body in full light.
+  o << "    <material name=\"wall\" rgba=\"" << rgb(kWallColour)
+    << "\" specular=\"0.05\" shininess=\"0.1\" reflectance=\"0\" emission=\"0.4\"/>\n";
+  o << "    <material name=\"net\" rgba=\"" << rgb(kNetColour)
+    << "\" specular=\"0.05\" shininess=\"0.1\" reflectance=\"0\" emission=\"0.4\"/>\n";
   mat("wheel", kWheelColour);
   mat("goal", spec.goal.colour);
   mat("ball", spec.ball.colour);
