@@ -1,7 +1,9 @@
 // The real environment's camera: renders each robot's view of the world
 // with MuJoCo (vision/renderer.h), adds the configured pixel noise, and
 // extracts the features by colour segmentation (vision/segmentation.h).
-// Works with the state of any physics (MuJoCo or kinematic).
+// Works with the state of any physics (MuJoCo or kinematic). Owns a GL
+// context: use each camera from one thread at a time (it makes its context
+// current before every frame, so several cameras may share a thread).
 #pragma once
 
 #include <cstdint>
