@@ -1,13 +1,13 @@
 // `cvarl identify`: CVA identification of a CSV record with AIC order
 // selection; prints the candidate table in the layout of the paper's Table 1
 // (docs/sysid.md).
+#include <fmt/format.h>
+
 #include <cmath>
 #include <cstdio>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <fmt/format.h>
-#include <nlohmann/json.hpp>
 
 #include "command.h"
 #include "cvarl/core/csv.h"
@@ -23,12 +23,14 @@ struct IdentifyArgs {
   bool json = false;
 };
 
-nlohmann::json number_or_null(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(); }
+nlohmann::json number_or_null(double x) {
+  return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json();
+}
 
 void print_table(const IdentifyArgs& a, const cvarl::sysid::IdentifyResult& r) {
   const auto& model = r.model;
-  std::string out = fmt::format("# {}: {} inputs, {} outputs, N = {} windows\n", a.data, model.m, model.q,
-                                r.samples);
+  std::string out = fmt::format("# {}: {} inputs, {} outputs, N = {} windows\n", a.data, model.m,
+                                model.q, r.samples);
   out += fmt::format("{:>4} {:>4} {:>12} {:>14}\n", "l", "n", "log|R|", "AIC");
   for (const auto& c : r.candidates) {
     const bool chosen = c.l == model.l && c.n == model.n;
@@ -36,26 +38,32 @@ void print_table(const IdentifyArgs& a, const cvarl::sysid::IdentifyResult& r) {
     out += fmt::format("{:>4} {:>4} {:>12.4f} {:>14.2f}", c.l, c.n, c.log_det_R, c.aic);
     out += note.empty() ? "\n" : "  " + note + "\n";
   }
-  out += fmt::format("chosen: l = {}, n = {}, log|R| = {:.4f}, AIC = {:.2f}; spectral radius of A {:.4f}, "
-                     "of A-KC {:.4f}{}\n",
-                     model.l, model.n, model.log_det_R, model.aic, r.spectral_radius, r.predictor_radius,
-                     r.stable() ? "" : " (UNSTABLE: no stable candidate)");
+  out += fmt::format(
+      "chosen: l = {}, n = {}, log|R| = {:.4f}, AIC = {:.2f}; spectral radius of A {:.4f}, "
+      "of A-KC {:.4f}{}\n",
+      model.l, model.n, model.log_det_R, model.aic, r.spectral_radius, r.predictor_radius,
+      r.stable() ? "" : " (UNSTABLE: no stable candidate)");
   std::fputs(out.c_str(), stdout);
 }
 
 void print_json(const cvarl::sysid::IdentifyResult& r) {
   nlohmann::json j;
   j["samples"] = r.samples;
-  j["chosen"] = {{"l", r.model.l}, {"n", r.model.n}, {"log_det_R", r.model.log_det_R}, {"aic", r.model.aic}};
+  j["chosen"] = {
+      {"l", r.model.l}, {"n", r.model.n}, {"log_det_R", r.model.log_det_R}, {"aic", r.model.aic}};
   j["spectral_radius"] = r.spectral_radius;
   j["predictor_radius"] = r.predictor_radius;
   j["stable"] = r.stable();
   j["canonical_correlations"] = r.canonical_correlations;
   nlohmann::json rows = nlohmann::json::array();
   for (const auto& c : r.candidates) {
-    rows.push_back({{"l", c.l}, {"n", c.n}, {"log_det_R", number_or_null(c.log_det_R)},
-                    {"aic", number_or_null(c.aic)}, {"spectral_radius", number_or_null(c.spectral_radius)},
-                    {"predictor_radius", number_or_null(c.predictor_radius)}, {"stable", c.stable()}});
+    rows.push_back({{"l", c.l},
+                    {"n", c.n},
+                    {"log_det_R", number_or_null(c.log_det_R)},
+                    {"aic", number_or_null(c.aic)},
+                    {"spectral_radius", number_or_null(c.spectral_radius)},
+                    {"predictor_radius", number_or_null(c.predictor_radius)},
+                    {"stable", c.stable()}});
   }
   j["candidates"] = std::move(rows);
   j["model"] = cvarl::sysid::model_to_json(r.model);
@@ -63,17 +71,21 @@ void print_json(const cvarl::sysid::IdentifyResult& r) {
 }
 
 cvarl::app::Command kIdentify(
-    "identify", "Identify a CVA state-space model from a CSV record (l and n by AIC)", [](CLI::App& sub) {
+    "identify", "Identify a CVA state-space model from a CSV record (l and n by AIC)",
+    [](CLI::App& sub) {
       auto a = std::make_shared<IdentifyArgs>();
       sub.add_option("--data", a->data, "CSV file with a header row")->required();
       sub.add_option("--inputs", a->inputs, "input columns, comma separated")->delimiter(',');
-      sub.add_option("--outputs", a->outputs, "output columns, comma separated")->delimiter(',')->required();
+      sub.add_option("--outputs", a->outputs, "output columns, comma separated")
+          ->delimiter(',')
+          ->required();
       sub.add_option("--episode-column", a->episode_column,
                      "column whose changes of value start a new episode (no window straddles two)");
       sub.add_option("--max-lag", a->max_lag, "largest history length l tried (default 10)");
       sub.add_option("--min-lag", a->min_lag, "smallest history length l tried (default 1)");
       sub.add_option("--max-order", a->max_order, "largest order n tried (default min(l q, 30))");
-      sub.add_option("--ridge", a->ridge, "covariance regularisation, relative to unit variance (default 1e-8)");
+      sub.add_option("--ridge", a->ridge,
+                     "covariance regularisation, relative to unit variance (default 1e-8)");
       sub.add_option("--save", a->save, "write the chosen model as JSON (docs/sysid.md)");
       sub.add_flag("--json", a->json, "print the result as JSON instead of the table");
       sub.footer(

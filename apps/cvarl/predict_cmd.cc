@@ -1,10 +1,10 @@
 // `cvarl predict`: one-step and free-run (simulation) errors of a saved model
 // on a CSV record with the model's column names.
-#include <cstdio>
-#include <string>
-
 #include <fmt/format.h>
+
+#include <cstdio>
 #include <nlohmann/json.hpp>
+#include <string>
 
 #include "command.h"
 #include "cvarl/core/csv.h"
@@ -18,13 +18,18 @@ struct PredictArgs {
 };
 
 cvarl::app::Command kPredict(
-    "predict", "One-step and free-run prediction errors of a model on a CSV record", [](CLI::App& sub) {
+    "predict", "One-step and free-run prediction errors of a model on a CSV record",
+    [](CLI::App& sub) {
       auto a = std::make_shared<PredictArgs>();
-      sub.add_option("--model", a->model, "model JSON written by cvarl identify --save")->required();
-      sub.add_option("--data", a->data, "CSV file with the model's input and output columns")->required();
-      sub.add_option("--episode-column", a->episode_column, "column whose changes of value start a new episode");
+      sub.add_option("--model", a->model, "model JSON written by cvarl identify --save")
+          ->required();
+      sub.add_option("--data", a->data, "CSV file with the model's input and output columns")
+          ->required();
+      sub.add_option("--episode-column", a->episode_column,
+                     "column whose changes of value start a new episode");
       sub.add_flag("--json", a->json, "print the errors as JSON");
-      sub.footer("Example:\n  cvarl predict --model dryer.json --data ../shared/data/daisy/dryer.csv");
+      sub.footer(
+          "Example:\n  cvarl predict --model dryer.json --data ../shared/data/daisy/dryer.csv");
       return [a] {
         const cvarl::sysid::Model model = cvarl::sysid::load_model(a->model);
         const cvarl::sysid::Dataset data = [&] {
@@ -44,14 +49,15 @@ cvarl::app::Command kPredict(
           std::fputs((j.dump(1) + "\n").c_str(), stdout);
           return 0;
         }
-        std::string out = fmt::format("# {} on {}: l = {}, n = {}, {} scored samples\n", a->model, a->data,
-                                      model.l, model.n, e.samples);
+        std::string out = fmt::format("# {} on {}: l = {}, n = {}, {} scored samples\n", a->model,
+                                      a->data, model.l, model.n, e.samples);
         out += fmt::format("{:<24} {:>14} {:>14}\n", "output", "one-step MSE", "free-run MSE");
         for (std::size_t i = 0; i < e.one_step_mse.size(); ++i) {
-          out += fmt::format("{:<24} {:>14.6g} {:>14.6g}\n", model.output_names[i], e.one_step_mse[i],
-                             e.free_run_mse[i]);
+          out += fmt::format("{:<24} {:>14.6g} {:>14.6g}\n", model.output_names[i],
+                             e.one_step_mse[i], e.free_run_mse[i]);
         }
-        out += fmt::format("{:<24} {:>14.6g} {:>14.6g}\n", "total (mean)", e.one_step_total, e.free_run_total);
+        out += fmt::format("{:<24} {:>14.6g} {:>14.6g}\n", "total (mean)", e.one_step_total,
+                           e.free_run_total);
         std::fputs(out.c_str(), stdout);
         return 0;
       };

@@ -102,9 +102,8 @@ CsvTable parse_stream(std::istream& in, const std::string& source) {
       continue;
     }
     if (fields.size() != table.columns.size()) {
-      throw InputError(where(source, line_no) + "expected " +
-                       std::to_string(table.columns.size()) + " fields, found " +
-                       std::to_string(fields.size()));
+      throw InputError(where(source, line_no) + "expected " + std::to_string(table.columns.size()) +
+                       " fields, found " + std::to_string(fields.size()));
     }
     for (std::size_t c = 0; c < fields.size(); ++c) {
       table.data[c].push_back(parse_number(fields[c], source, line_no, table.columns[c]));

@@ -3,13 +3,12 @@
 // reasons for each step are in docs/sysid.md.
 #include "cvarl/sysid/cva.h"
 
+#include <Eigen/Cholesky>
+#include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <string>
-
-#include <Eigen/Cholesky>
-#include <Eigen/SVD>
 
 #include "cvarl/core/error.h"
 #include "window_covariance.h"
@@ -112,7 +111,8 @@ LagFit fit_lag(const internal::WindowCovariance& wc, int m, int q, int l, int ma
   LagFit fit;
   fit.l = l;
   fit.correlations = svd.singularValues();
-  const Index cap = max_order < 0 ? std::min<Index>(rank, kDefaultOrderCap) : std::min<Index>(rank, max_order);
+  const Index cap =
+      max_order < 0 ? std::min<Index>(rank, kDefaultOrderCap) : std::min<Index>(rank, max_order);
   fit.max_n = static_cast<int>(cap);
   // J = V_n^T Lp^-1, i.e. J^T = Lp^-T V_n.
   fit.J = Lp.matrixU().solve(svd.matrixV().leftCols(cap)).transpose();
@@ -192,8 +192,8 @@ void unscale(Model* model, const internal::Scaling& s) {
 
 bool finite(const Model& m) {
   return m.A.allFinite() && m.B.allFinite() && m.C.allFinite() && m.D.allFinite() &&
-         m.K.allFinite() && m.R.allFinite() && m.state_map.allFinite() && std::isfinite(m.log_det_R) &&
-         std::isfinite(m.aic);
+         m.K.allFinite() && m.R.allFinite() && m.state_map.allFinite() &&
+         std::isfinite(m.log_det_R) && std::isfinite(m.aic);
 }
 
 void check_options(const IdentifyOptions& o) {
@@ -204,9 +204,11 @@ void check_options(const IdentifyOptions& o) {
   }
   if (o.max_lag > 200) throw InputError("max lag must be <= 200, got " + std::to_string(o.max_lag));
   if (o.max_order == 0 || o.max_order < -1) {
-    throw InputError("max order must be >= 1 (or -1 for automatic), got " + std::to_string(o.max_order));
+    throw InputError("max order must be >= 1 (or -1 for automatic), got " +
+                     std::to_string(o.max_order));
   }
-  if (!(o.ridge >= 0.0) || !std::isfinite(o.ridge)) throw InputError("ridge must be a finite number >= 0");
+  if (!(o.ridge >= 0.0) || !std::isfinite(o.ridge))
+    throw InputError("ridge must be a finite number >= 0");
   if (!(o.lag_price >= 0.0) || !std::isfinite(o.lag_price)) {
     throw InputError("lag price must be a finite number >= 0");
   }
@@ -265,7 +267,8 @@ IdentifyResult identify(const Dataset& data, const IdentifyOptions& options) {
   }
   // Best order per lag (among stable candidates if required and possible).
   auto best_per_lag = [&](bool stable_only) {
-    std::vector<std::pair<double, int>> best(fits.size(), {std::numeric_limits<double>::infinity(), 0});
+    std::vector<std::pair<double, int>> best(fits.size(),
+                                             {std::numeric_limits<double>::infinity(), 0});
     for (const Candidate& c : result.candidates) {
       auto& b = best[static_cast<std::size_t>(c.l - options.min_lag)];
       if (std::isfinite(c.aic) && (!stable_only || c.stable()) && c.aic < b.first) {
@@ -302,8 +305,9 @@ IdentifyResult identify(const Dataset& data, const IdentifyOptions& options) {
   model.log_det_R = fit.log_det[static_cast<std::size_t>(n - 1)] + log_scale;
   model.aic = aic_value(model.log_det_R, n, m, q, wc.windows);
   if (!finite(model)) {
-    throw InputError("identification gave a non-finite model (degenerate data); check for "
-                     "collinear or nearly constant channels");
+    throw InputError(
+        "identification gave a non-finite model (degenerate data); check for "
+        "collinear or nearly constant channels");
   }
   result.canonical_correlations.assign(fit.correlations.data(),
                                        fit.correlations.data() + fit.correlations.size());

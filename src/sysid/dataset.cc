@@ -18,7 +18,8 @@ namespace {
 
 Eigen::MatrixXd gather(const CsvTable& table, const std::vector<int>& cols, std::size_t begin,
                        std::size_t end) {
-  Eigen::MatrixXd out(static_cast<Eigen::Index>(end - begin), static_cast<Eigen::Index>(cols.size()));
+  Eigen::MatrixXd out(static_cast<Eigen::Index>(end - begin),
+                      static_cast<Eigen::Index>(cols.size()));
   for (std::size_t c = 0; c < cols.size(); ++c) {
     const auto& column = table.data[static_cast<std::size_t>(cols[c])];
     for (std::size_t r = begin; r < end; ++r) {
@@ -70,7 +71,8 @@ Dataset dataset_from_csv(const CsvTable& table, const std::vector<std::string>& 
     }
   }
   for (auto [begin, end] : ranges) {
-    data.episodes.push_back({gather(table, in_cols, begin, end), gather(table, out_cols, begin, end)});
+    data.episodes.push_back(
+        {gather(table, in_cols, begin, end), gather(table, out_cols, begin, end)});
   }
   return data;
 }

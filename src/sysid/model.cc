@@ -54,7 +54,8 @@ std::string prefix(const std::string& source, const std::string& key) {
 }
 
 double number(const json& v, const std::string& source, const std::string& key) {
-  if (!v.is_number()) throw InputError(prefix(source, key) + ": expected a number, found " + v.dump());
+  if (!v.is_number())
+    throw InputError(prefix(source, key) + ": expected a number, found " + v.dump());
   double x = v.get<double>();
   if (!std::isfinite(x)) throw InputError(prefix(source, key) + ": non-finite value");
   return x;
@@ -99,7 +100,8 @@ Eigen::MatrixXd matrix(const json& v, const std::string& source, const std::stri
 Eigen::VectorXd vector(const json& v, const std::string& source, const std::string& key) {
   if (!v.is_array()) throw InputError(prefix(source, key) + ": expected a list of numbers");
   Eigen::VectorXd out(static_cast<Eigen::Index>(v.size()));
-  for (std::size_t i = 0; i < v.size(); ++i) out(static_cast<Eigen::Index>(i)) = number(v[i], source, key);
+  for (std::size_t i = 0; i < v.size(); ++i)
+    out(static_cast<Eigen::Index>(i)) = number(v[i], source, key);
   return out;
 }
 
@@ -112,7 +114,8 @@ std::vector<std::string> names(const json& j, const std::string& source, const s
     return out;
   }
   if (!it->is_array() || static_cast<int>(it->size()) != count) {
-    throw InputError(prefix(source, key) + ": expected a list of " + std::to_string(count) + " names");
+    throw InputError(prefix(source, key) + ": expected a list of " + std::to_string(count) +
+                     " names");
   }
   for (const auto& s : *it) {
     if (!s.is_string()) throw InputError(prefix(source, key) + ": expected strings");
@@ -154,7 +157,8 @@ Model model_from_json(const json& j, const std::string& source) {
   model.y_mean = vector(required(j, source, "y_mean"), source, "y_mean");
   model.m = static_cast<int>(model.u_mean.size());
   model.q = static_cast<int>(model.y_mean.size());
-  if (model.q == 0) throw InputError(prefix(source, "y_mean") + ": the model needs at least one output");
+  if (model.q == 0)
+    throw InputError(prefix(source, "y_mean") + ": the model needs at least one output");
   for (const char* key : {"m", "q"}) {
     auto it = j.find(key);
     int expect = key[0] == 'm' ? model.m : model.q;

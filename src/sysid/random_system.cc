@@ -1,13 +1,12 @@
 #include "cvarl/sysid/random_system.h"
 
-#include <cmath>
-#include <cstdio>
-#include <string>
-#include <numbers>
-#include <random>
-
 #include <Eigen/Cholesky>
 #include <Eigen/QR>
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+#include <random>
+#include <string>
 
 namespace cvarl::sysid {
 
@@ -53,7 +52,8 @@ Model random_system(int n, int m, int q, std::uint64_t seed, const RandomSystemO
       i += 1;
     }
   }
-  const Eigen::MatrixXd Q = Eigen::HouseholderQR<Eigen::MatrixXd>(gaussian(rng, n, n)).householderQ();
+  const Eigen::MatrixXd Q =
+      Eigen::HouseholderQR<Eigen::MatrixXd>(gaussian(rng, n, n)).householderQ();
   Model s;
   s.l = 1;
   s.n = n;

@@ -46,8 +46,7 @@ Scaling channel_scaling(const Dataset& data) {
     const auto& e = data.episodes[k];
     if (e.u.cols() != m || e.y.cols() != q || e.u.rows() != e.y.rows()) {
       throw InputError("episode " + std::to_string(k) + ": expected " + std::to_string(m) +
-                       " input and " + std::to_string(q) +
-                       " output columns with equal row counts");
+                       " input and " + std::to_string(q) + " output columns with equal row counts");
     }
     if (!e.u.allFinite() || !e.y.allFinite()) {
       throw InputError("episode " + std::to_string(k) + ": data contain NaN or infinity");
@@ -77,7 +76,8 @@ Scaling channel_scaling(const Dataset& data) {
 
 long count_windows(const Dataset& data, int lag) {
   long n = 0;
-  for (const auto& e : data.episodes) n += std::max<long>(0, static_cast<long>(e.y.rows()) - 2 * lag + 1);
+  for (const auto& e : data.episodes)
+    n += std::max<long>(0, static_cast<long>(e.y.rows()) - 2 * lag + 1);
   return n;
 }
 
@@ -126,8 +126,8 @@ WindowCovariance window_covariance(const Dataset& data, const Scaling& scaling, 
       Eigen::MatrixXd head_acc = Eigen::MatrixXd::Zero(d, d);
       for (Eigen::Index b = 0; b < blocks; ++b) {
         const Eigen::Index a = b + delta;
-        Eigen::MatrixXd block = g[static_cast<std::size_t>(delta)] - head_acc -
-                                tails[static_cast<std::size_t>(b)];
+        Eigen::MatrixXd block =
+            g[static_cast<std::size_t>(delta)] - head_acc - tails[static_cast<std::size_t>(b)];
         out.S.block(a * d, b * d, d, d) += block;
         if (delta > 0) out.S.block(b * d, a * d, d, d) += block.transpose();
         head_acc.noalias() += head.row(b + delta).transpose() * head.row(b);

@@ -2,7 +2,6 @@
 // with one line on stderr and writes nothing.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
-
 #include <unistd.h>
 
 #include <algorithm>
@@ -45,8 +44,8 @@ class SysidCli : public ::testing::Test {
     return dir_ / name;
   }
   Outcome run(const std::string& args) {
-    const std::string cmd = std::string(CVARL_BINARY) + " " + args + " > " + (dir_ / "out").string() +
-                            " 2> " + (dir_ / "err").string();
+    const std::string cmd = std::string(CVARL_BINARY) + " " + args + " > " +
+                            (dir_ / "out").string() + " 2> " + (dir_ / "err").string();
     const int status = std::system(cmd.c_str());
     return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(dir_ / "out"), slurp(dir_ / "err")};
   }
@@ -59,7 +58,8 @@ class SysidCli : public ::testing::Test {
     for (std::size_t k = 0; k < data.episodes.size(); ++k) {
       const auto& e = data.episodes[k];
       for (long t = 0; t < e.y.rows(); ++t) {
-        s << k << "," << e.u(t, 0) << "," << e.u(t, 1) << "," << e.y(t, 0) << "," << e.y(t, 1) << "\n";
+        s << k << "," << e.u(t, 0) << "," << e.u(t, 1) << "," << e.y(t, 0) << "," << e.y(t, 1)
+          << "\n";
       }
     }
     return write("good.csv", s.str());
@@ -79,18 +79,21 @@ class SysidCli : public ::testing::Test {
 TEST_F(SysidCli, IdentifyThenPredictRecoversTheOrder) {
   const fs::path csv = good_csv(), model = dir_ / "m.json";
   Outcome r = run("identify --data " + csv.string() +
-              " --inputs u1,u2 --outputs y1,y2 --episode-column episode --max-lag 6 --save " + model.string());
+                  " --inputs u1,u2 --outputs y1,y2 --episode-column episode --max-lag 6 --save " +
+                  model.string());
   ASSERT_EQ(r.rc, 0) << r.err;
   EXPECT_NE(r.out.find("<- chosen"), std::string::npos) << r.out;
   const auto m = cvarl::sysid::load_model(model);
   EXPECT_EQ(m.n, 3);
   EXPECT_EQ(m.input_names, (std::vector<std::string>{"u1", "u2"}));
-  r = run("predict --model " + model.string() + " --data " + csv.string() + " --episode-column episode --json");
+  r = run("predict --model " + model.string() + " --data " + csv.string() +
+          " --episode-column episode --json");
   ASSERT_EQ(r.rc, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   const double floor = cvarl::sysid::random_system(3, 2, 2, 5).R.trace() / 2;
   EXPECT_LT(j["one_step_total"].get<double>(), 1.1 * floor);
-  r = run("identify --json --data " + csv.string() + " --inputs u1,u2 --outputs y1,y2 --episode-column episode --max-lag 4");
+  r = run("identify --json --data " + csv.string() +
+          " --inputs u1,u2 --outputs y1,y2 --episode-column episode --max-lag 4");
   ASSERT_EQ(r.rc, 0) << r.err;
   const auto k = nlohmann::json::parse(r.out);
   EXPECT_EQ(k["chosen"]["n"].get<int>(), 3);
@@ -100,13 +103,17 @@ TEST_F(SysidCli, IdentifyThenPredictRecoversTheOrder) {
 TEST_F(SysidCli, BadDataExitsTwoWithOneLineAndWritesNothing) {
   const std::string io = " --inputs u --outputs y --max-lag 2";
   std::string rows;
-  for (int i = 0; i < 100; ++i) rows += std::to_string(i % 7) + "," + std::to_string((i * 13) % 11) + "\n";
+  for (int i = 0; i < 100; ++i)
+    rows += std::to_string(i % 7) + "," + std::to_string((i * 13) % 11) + "\n";
   expect_bad_input("identify --data " + write("empty.csv", "").string() + io);
   expect_bad_input("identify --data " + write("nan.csv", "u,y\n" + rows + "1,nan\n").string() + io);
   expect_bad_input("identify --data " + write("inf.csv", "u,y\n" + rows + "inf,1\n").string() + io);
-  expect_bad_input("identify --data " + write("text.csv", "u,y\n" + rows + "1,abc\n").string() + io);
-  expect_bad_input("identify --data " + write("ragged.csv", "u,y\n" + rows + "1,2,3\n").string() + io);
-  expect_bad_input("identify --data " + write("ok.csv", "u,y\n" + rows).string() + " --inputs u --outputs zz");
+  expect_bad_input("identify --data " + write("text.csv", "u,y\n" + rows + "1,abc\n").string() +
+                   io);
+  expect_bad_input("identify --data " + write("ragged.csv", "u,y\n" + rows + "1,2,3\n").string() +
+                   io);
+  expect_bad_input("identify --data " + write("ok.csv", "u,y\n" + rows).string() +
+                   " --inputs u --outputs zz");
   expect_bad_input("identify --data " + (dir_ / "ok.csv").string() + io + " --episode-column ep");
   expect_bad_input("identify --data " + write("short.csv", "u,y\n1,2\n2,3\n3,1\n").string() + io);
   std::string constant;
@@ -118,8 +125,10 @@ TEST_F(SysidCli, BadDataExitsTwoWithOneLineAndWritesNothing) {
 
 TEST_F(SysidCli, PredictRejectsBadModelsAndDataWithoutTheModelsColumns) {
   const fs::path csv = good_csv(), model = dir_ / "m.json";
-  ASSERT_EQ(run("identify --data " + csv.string() + " --inputs u1,u2 --outputs y1,y2 --max-lag 3 --save " +
-                model.string()).rc, 0);
+  ASSERT_EQ(run("identify --data " + csv.string() +
+                " --inputs u1,u2 --outputs y1,y2 --max-lag 3 --save " + model.string())
+                .rc,
+            0);
   const fs::path other = write("other.csv", "a,b\n1,2\n2,3\n");
   for (const std::string& args :
        {"predict --model " + model.string() + " --data " + other.string(),

@@ -42,7 +42,8 @@ TEST(Csv, EveryKindOfBadInputNamesFileAndLine) {
   expect_error("a,b\n1,\n", "d.csv:2: empty value in column 'b'");
   expect_error("a,a\n1,2\n", "d.csv:1: duplicate column name 'a'");
   expect_error("a,b\n1,2\n\n3,4\n", "d.csv:3: blank line between data rows");
-  expect_error("a,b\n1,1e999\n", "d.csv:2: column 'b': value '1e999' is out of the range of a double");
+  expect_error("a,b\n1,1e999\n",
+               "d.csv:2: column 'b': value '1e999' is out of the range of a double");
 }
 
 TEST(Csv, MissingColumnAndMissingFile) {

@@ -14,8 +14,8 @@ Dataset sample(int episodes = 2, long rows = 1500) {
 }
 
 bool finite(const Model& m) {
-  return m.A.allFinite() && m.B.allFinite() && m.C.allFinite() && m.D.allFinite() && m.K.allFinite() &&
-         m.R.allFinite() && m.state_map.allFinite();
+  return m.A.allFinite() && m.B.allFinite() && m.C.allFinite() && m.D.allFinite() &&
+         m.K.allFinite() && m.R.allFinite() && m.state_map.allFinite();
 }
 
 void expect_error_mentioning(const Dataset& d, const IdentifyOptions& o, const std::string& word) {
@@ -75,7 +75,8 @@ TEST(Determinism, SameDataSameModelBitForBit) {
   const IdentifyResult b = identify(sample(), {});
   EXPECT_EQ(model_to_json(a.model).dump(), model_to_json(b.model).dump());
   ASSERT_EQ(a.candidates.size(), b.candidates.size());
-  for (std::size_t i = 0; i < a.candidates.size(); ++i) EXPECT_EQ(a.candidates[i].aic, b.candidates[i].aic);
+  for (std::size_t i = 0; i < a.candidates.size(); ++i)
+    EXPECT_EQ(a.candidates[i].aic, b.candidates[i].aic);
 }
 
 TEST(Aic, FormulaAndSmallSampleCorrection) {

@@ -41,10 +41,12 @@ TEST_P(Daisy, StableModelPredictsFarBetterThanTheMean) {
   // Predicting the mean: the variance of each judged output around y_mean.
   const Eigen::MatrixXd& y = judge.episodes[0].y;
   double mean_mse = 0;
-  for (int j = 0; j < y.cols(); ++j) mean_mse += (y.col(j).array() - r.model.y_mean(j)).square().mean();
+  for (int j = 0; j < y.cols(); ++j)
+    mean_mse += (y.col(j).array() - r.model.y_mean(j)).square().mean();
   mean_mse /= static_cast<double>(y.cols());
   std::printf("%s: l=%d n=%d rho(A)=%.3f one-step %.3g free-run %.3g mean %.3g\n", rec.file,
-              r.model.l, r.model.n, r.spectral_radius, err.one_step_total, err.free_run_total, mean_mse);
+              r.model.l, r.model.n, r.spectral_radius, err.one_step_total, err.free_run_total,
+              mean_mse);
   EXPECT_TRUE(r.stable());
   EXPECT_LT(err.one_step_total, 0.25 * mean_mse);
   if (rec.judge_free_run) {
@@ -54,14 +56,15 @@ TEST_P(Daisy, StableModelPredictsFarBetterThanTheMean) {
 
 INSTANTIATE_TEST_SUITE_P(
     Records, Daisy,
-    ::testing::Values(Record{"dryer", {"u_voltage"}, {"y_air_temp"}},
-                      Record{"ballbeam", {"u_beam_angle"}, {"y_ball_position"}, false},
-                      Record{"robot_arm", {"u_torque"}, {"y_arm_acceleration"}},
-                      Record{"CD_player_arm", {"u1_force", "u2_force"}, {"y1_tracking", "y2_tracking"}},
-                      Record{"glassfurnace", {"u1_heat", "u2_heat", "u3_heat"},
-                             {"y1_temp", "y2_temp", "y3_temp", "y4_temp", "y5_temp", "y6_temp"}},
-                      Record{"flutter", {"u"}, {"y"}},
-                      Record{"exchanger", {"u_liquid_rate"}, {"y_outlet_temp"}}),
+    ::testing::Values(
+        Record{"dryer", {"u_voltage"}, {"y_air_temp"}},
+        Record{"ballbeam", {"u_beam_angle"}, {"y_ball_position"}, false},
+        Record{"robot_arm", {"u_torque"}, {"y_arm_acceleration"}},
+        Record{"CD_player_arm", {"u1_force", "u2_force"}, {"y1_tracking", "y2_tracking"}},
+        Record{"glassfurnace",
+               {"u1_heat", "u2_heat", "u3_heat"},
+               {"y1_temp", "y2_temp", "y3_temp", "y4_temp", "y5_temp", "y6_temp"}},
+        Record{"flutter", {"u"}, {"y"}}, Record{"exchanger", {"u_liquid_rate"}, {"y_outlet_temp"}}),
     [](const auto& info) { return std::string(info.param.file); });
 
 }  // namespace

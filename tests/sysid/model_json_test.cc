@@ -37,7 +37,9 @@ TEST(ModelJson, SaveLoadRoundTripsBitForBit) {
 TEST(ModelJson, ContractKeysAlone) {
   const Model a = identified();
   nlohmann::json j = model_to_json(a);
-  for (const char* k : {"m", "q", "R", "state_map", "input_names", "output_names", "log_det_R", "aic"}) j.erase(k);
+  for (const char* k :
+       {"m", "q", "R", "state_map", "input_names", "output_names", "log_det_R", "aic"})
+    j.erase(k);
   const Model b = model_from_json(j, "min.json");
   EXPECT_TRUE(a.A == b.A && a.K == b.K);
   EXPECT_EQ(b.output_names[0], "y1");

@@ -34,8 +34,9 @@ TEST(RandomSystems, OrderRecoveredAndOneStepErrorAtNoiseFloor) {
     const PredictionErrors err = evaluate(r.model, fresh);
     const double floor = truth.R.trace() / c.q;
     const double ratio = err.one_step_total / floor;
-    std::printf("case %2d n=%d m=%d q=%d N=%ld: chose l=%d n=%d, one-step/floor %.4f rho %.3f\n", index,
-                c.n, c.m, c.q, c.episodes * c.rows, r.model.l, r.model.n, ratio, r.spectral_radius);
+    std::printf("case %2d n=%d m=%d q=%d N=%ld: chose l=%d n=%d, one-step/floor %.4f rho %.3f\n",
+                index, c.n, c.m, c.q, c.episodes * c.rows, r.model.l, r.model.n, ratio,
+                r.spectral_radius);
     exact += r.model.n == c.n;
     at_floor += ratio < 1.05;
   }

@@ -1,12 +1,13 @@
 // The covariance accumulated from lagged products equals the one of explicitly
 // stacked windows, and the model equals least squares on explicit CVA states.
+#include "sysid/window_covariance.h"
+
 #include <gtest/gtest.h>
 
 #include <Eigen/Cholesky>
 
 #include "cvarl/sysid/cva.h"
 #include "cvarl/sysid/random_system.h"
-#include "sysid/window_covariance.h"
 
 namespace cvarl::sysid {
 namespace {
@@ -30,7 +31,8 @@ TEST(WindowCovariance, EqualsExplicitWindowsAndSkipsEpisodeBoundaries) {
       Eigen::VectorXd z(2 * L * d);
       for (int a = 0; a < 2 * L; ++a) {
         z(a * d) = (e.u(t - L + a, 0) - s.mean(0)) / s.scale(0);
-        for (int c = 0; c < 2; ++c) z(a * d + 1 + c) = (e.y(t - L + a, c) - s.mean(1 + c)) / s.scale(1 + c);
+        for (int c = 0; c < 2; ++c)
+          z(a * d + 1 + c) = (e.y(t - L + a, c) - s.mean(1 + c)) / s.scale(1 + c);
       }
       sum += z * z.transpose();
       ++windows;
@@ -62,7 +64,8 @@ TEST(WindowCovariance, ModelEqualsLeastSquaresOnExplicitStates) {
     }
   }
   Eigen::MatrixXd Z(n + m, static_cast<long>(zs.size())), Y(n + q, static_cast<long>(ys.size()));
-  for (std::size_t i = 0; i < zs.size(); ++i) Z.col(static_cast<long>(i)) = zs[i], Y.col(static_cast<long>(i)) = ys[i];
+  for (std::size_t i = 0; i < zs.size(); ++i)
+    Z.col(static_cast<long>(i)) = zs[i], Y.col(static_cast<long>(i)) = ys[i];
   const Eigen::MatrixXd theta = (Z * Z.transpose()).ldlt().solve(Z * Y.transpose()).transpose();
   const Eigen::MatrixXd resid = Y - theta * Z;
   const Eigen::MatrixXd cov = resid * resid.transpose() / static_cast<double>(zs.size());
@@ -72,7 +75,8 @@ TEST(WindowCovariance, ModelEqualsLeastSquaresOnExplicitStates) {
   EXPECT_LT((theta.bottomLeftCorner(q, n) - model.C).cwiseAbs().maxCoeff(), tol);
   EXPECT_LT((theta.bottomRightCorner(q, m) - model.D).cwiseAbs().maxCoeff(), tol);
   EXPECT_LT((cov.bottomRightCorner(q, q) - model.R).cwiseAbs().maxCoeff(), tol);
-  const Eigen::MatrixXd K = cov.bottomRightCorner(q, q).ldlt().solve(cov.bottomLeftCorner(q, n)).transpose();
+  const Eigen::MatrixXd K =
+      cov.bottomRightCorner(q, q).ldlt().solve(cov.bottomLeftCorner(q, n)).transpose();
   EXPECT_LT((K - model.K).cwiseAbs().maxCoeff(), 1e-5);
 }
 

@@ -47,12 +47,12 @@ struct Candidate {
 };
 
 struct IdentifyResult {
-  Model model;                        // the chosen (l, n)
-  std::vector<Candidate> candidates;  // every (l, n) tried, by l then n
-  long samples = 0;                   // N: windows used (the same for every l)
+  Model model;                                 // the chosen (l, n)
+  std::vector<Candidate> candidates;           // every (l, n) tried, by l then n
+  long samples = 0;                            // N: windows used (the same for every l)
   std::vector<double> canonical_correlations;  // at the chosen l, largest first
-  double spectral_radius = 0.0;       // of the chosen A; >= 1 means unstable
-  double predictor_radius = 0.0;      // of the chosen A - K C
+  double spectral_radius = 0.0;                // of the chosen A; >= 1 means unstable
+  double predictor_radius = 0.0;               // of the chosen A - K C
   bool stable() const { return spectral_radius < 1.0 && predictor_radius < 1.0; }
 };
 

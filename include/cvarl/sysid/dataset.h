@@ -2,10 +2,9 @@
 // (sequences) of inputs u and outputs y sampled at the same instants.
 #pragma once
 
+#include <Eigen/Core>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "cvarl/core/csv.h"
 

@@ -2,10 +2,9 @@
 // the one-step and free-run prediction errors of a model on data.
 #pragma once
 
+#include <Eigen/Core>
 #include <deque>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "cvarl/sysid/dataset.h"
 #include "cvarl/sysid/model.h"

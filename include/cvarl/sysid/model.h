@@ -8,20 +8,19 @@
 // and outputs.
 #pragma once
 
+#include <Eigen/Core>
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
-#include <nlohmann/json.hpp>
 
 namespace cvarl::sysid {
 
 struct Model {
-  int l = 0;  // history length (lag) of the state map
-  int n = 0;  // state order
-  int m = 0;  // inputs
-  int q = 0;  // outputs
+  int l = 0;                         // history length (lag) of the state map
+  int n = 0;                         // state order
+  int m = 0;                         // inputs
+  int q = 0;                         // outputs
   Eigen::MatrixXd A, B, C, D, K, R;  // n x n, n x m, q x n, q x m, n x q, q x q
   Eigen::VectorXd u_mean, y_mean;    // m, q
   // n x l(m+q): x(t) = state_map * (p(t) - centring), with the past
