@@ -75,7 +75,8 @@ TEST(Chromium, ReportLoadsCleanlyAndEveryFigureHasASize) {
   EXPECT_EQ(c.errors, "0") << c.log;
   EXPECT_FALSE(console_error_in(c.log)) << c.log;
 
-  const fs::path shot = dir.parent_path() / "report_screenshot.png";
+  // Saved in the working directory (the build tree under ctest), kept.
+  const fs::path shot = fs::absolute("report_screenshot.png");
   fs::remove(shot);
   const int rc = std::system(
       (chromium_command(dir.parent_path() / "profile-shot",
@@ -93,7 +94,7 @@ TEST(Chromium, ReportLoadsCleanlyAndEveryFigureHasASize) {
 // The check itself can fail: a page with an image that does not decode.
 TEST(Chromium, TheCheckCatchesABrokenImage) {
   if (!fs::exists(kChromium)) GTEST_SKIP() << kChromium << " is not installed";
-  const fs::path work = fs::temp_directory_path() / "cvarl_report_tests" / "chromium_broken";
+  const fs::path work = testing::scratch_root() / "chromium_broken";
   fs::remove_all(work);
   fs::create_directories(work);
   HtmlReport r;

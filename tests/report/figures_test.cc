@@ -85,7 +85,7 @@ TEST(CurvesFigure, APanelPerMethodAndStage) {
 }
 
 TEST(CameraStrip, TheOverlayIsDrawnOverTheImage) {
-  const fs::path png = fs::temp_directory_path() / "cvarl_report_tests" / "camera" / "f.png";
+  const fs::path png = testing::scratch_root() / "camera" / "f.png";
   testing::write_camera_png(png, 0.2, 0.3, 0.8, -0.8, -0.8);
   const CameraFrame frame = testing::fixture_camera_frame(png);
   const std::string bytes =

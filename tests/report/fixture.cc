@@ -1,10 +1,14 @@
 #include "report/fixture.h"
 
 #include <cairo.h>
-#include <fmt/format.h>
+#include <unistd.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
+
+#include <fmt/format.h>
+#include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
 namespace cvarl::report::testing {
@@ -72,6 +76,25 @@ json replay_json(const std::string& world, int steps) {
 
 }  // namespace
 
+fs::path scratch_root() {
+  return fs::temp_directory_path() / ("cvarl_report_tests_" + std::to_string(::getpid()));
+}
+
+namespace {
+// Removes scratch_root() when the test program ends, unless
+// CVARL_KEEP_TEST_OUTPUT is set (to look at the reports the tests wrote).
+class ScratchCleanup : public ::testing::Environment {
+ public:
+  void TearDown() override {
+    if (std::getenv("CVARL_KEEP_TEST_OUTPUT") != nullptr) return;
+    std::error_code ec;
+    fs::remove_all(scratch_root(), ec);
+  }
+};
+[[maybe_unused]] ::testing::Environment* const kCleanup =
+    ::testing::AddGlobalTestEnvironment(new ScratchCleanup);
+}  // namespace
+
 void write_camera_png(const fs::path& path, double r, double g, double b, double bx, double by) {
   cairo_surface_t* s = cairo_image_surface_create(CAIRO_FORMAT_RGB24, 160, 120);
   cairo_t* cr = cairo_create(s);
@@ -102,7 +125,7 @@ CameraFrame fixture_camera_frame(const fs::path& png) {
 }
 
 fs::path make_fixture(const std::string& name, const FixtureOptions& o, const std::string& leaf) {
-  const fs::path dir = fs::temp_directory_path() / "cvarl_report_tests" / name / leaf;
+  const fs::path dir = scratch_root() / name / leaf;
   fs::remove_all(dir);
   fs::create_directories(dir);
 

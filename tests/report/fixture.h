@@ -15,8 +15,12 @@ struct FixtureOptions {
   int sim_steps = 40;  // steps of replays/sim_eval_0.json
 };
 
-// Creates (or empties) <tmp>/cvarl_report_tests/<name>/<leaf> and writes the
-// fixture into it; returns the run directory.
+// <tmp>/cvarl_report_tests_<pid>: every test's own folder lives below it, so
+// concurrent test processes (other build trees) never share files.
+std::filesystem::path scratch_root();
+
+// Creates (or empties) scratch_root()/<name>/<leaf> and writes the fixture
+// into it; returns the run directory.
 std::filesystem::path make_fixture(const std::string& name, const FixtureOptions& options = {},
                                    const std::string& leaf = "run");
 
