@@ -1,0 +1,22 @@
+// `cvarl run`: the paper's whole experiment into a run directory.
+#include <memory>
+
+#include "command.h"
+#include "cvarl/experiment/run.h"
+
+namespace {
+cvarl::app::Command kRun(
+    "run", "Run the paper's protocol (simulation, then the real world) into a run directory",
+    [](CLI::App& sub) {
+      auto opt = std::make_shared<cvarl::experiment::RunOptions>();
+      opt->config = CVARL_SOURCE_DIR "/configs/paper.toml";
+      sub.add_option("--config", opt->config, "Experiment config (TOML)")->check(CLI::ExistingFile);
+      sub.add_option("--seed", opt->seed, "Run seed; the same seed gives the same results.json");
+      sub.add_option("--out", opt->out, "Run directory to write")->required();
+      sub.add_option("--world", opt->world, "sim, real or both")
+          ->check(CLI::IsMember({"sim", "real", "both"}));
+      sub.add_flag("!--no-baselines", opt->baselines, "Skip the baseline comparison");
+      sub.footer("Example: cvarl run --config configs/paper.toml --seed 1 --out runs/paper");
+      return [opt] { return cvarl::experiment::run_experiment(*opt); };
+    });
+}  // namespace

@@ -1,0 +1,52 @@
+// A robot's decision maker over its state vector, as the protocol sees it:
+// act (greedy, or exploring with probability `explore`), learn from one
+// transition, and serialise. ModularAgent (the paper's method) and
+// TabularAgent (the baselines) adapt learn/'s pieces to this interface.
+#pragma once
+
+#include <memory>
+#include <random>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <nlohmann/json.hpp>
+
+#include "cvarl/experiment/config.h"
+#include "cvarl/experiment/state_source.h"
+
+namespace cvarl::experiment {
+
+// The reward of one step split by its origin, so that each module learns
+// from its own part (task: goal or pass; collision: robot-robot contact).
+struct StepReward {
+  double task = 0;
+  double collision = 0;
+  double total() const { return task + collision; }
+};
+
+class Agent {
+ public:
+  virtual ~Agent() = default;
+  virtual int act(const Eigen::VectorXd& s, std::mt19937_64& rng, double explore) = 0;
+  virtual void learn(const Eigen::VectorXd& s, int a, const StepReward& r,
+                     const Eigen::VectorXd& s_next, bool terminal) = 0;
+  // Called between the module-learning and the coordination stages.
+  virtual void coordinate() {}
+  virtual nlohmann::json to_json() const = 0;
+  // Values carried over to another state layout of the same segments (the
+  // transfer to the real environment), where possible.
+  virtual std::string describe() const = 0;
+};
+
+// The paper's agent: a task module over the task's targets and a collision
+// module over the other robot(s); quantisers fitted on `samples`.
+std::unique_ptr<Agent> make_modular_agent(const std::vector<Segment>& segments,
+                                          world::Role role, const Eigen::MatrixXd& samples,
+                                          const LearnConfig& cfg);
+
+// One Q table over the whole quantised state, learning the summed reward.
+std::unique_ptr<Agent> make_tabular_agent(const std::vector<Segment>& segments,
+                                          const Eigen::MatrixXd& samples, const LearnConfig& cfg);
+
+}  // namespace cvarl::experiment

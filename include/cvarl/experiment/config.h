@@ -1,0 +1,73 @@
+// The experiment config: one TOML file (configs/paper.toml is the default)
+// with the top-level tables [world] (world/spec.h), [real] (world/real_spec.h),
+// [sysid], [learn], [schedule], [evaluation] and [baselines] (below). Every
+// key is checked: unknown keys and bad values are InputError naming the key.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <toml++/toml.h>
+
+#include "cvarl/world/spec.h"
+
+namespace cvarl::experiment {
+
+// [sysid]: the estimating phase and the identification.
+struct SysidConfig {
+  int estimate_trials = 40;  // random-action trials in the estimating phase
+  int hold_min = 1;          // a random action is held for hold_min..hold_max steps
+  int hold_max = 8;
+  int max_lag = 6;           // history length l is searched in 1..max_lag
+  int max_order = 8;         // state order n is searched in 1..max_order
+};
+
+// [learn]: Q-learning and modular RL (learn/ documents each).
+struct LearnConfig {
+  double gamma = 0.95;        // discount
+  double alpha_min = 0.02;    // learning-rate floor of the visit-count schedule
+  double alpha_power = 0.6;   // alpha = max(alpha_min, visits^-power)
+  double epsilon_start = 0.3; // epsilon-greedy exploration while learning
+  double epsilon_end = 0.05;
+  double explore_real = 0.2;  // semi-uniform exploration in the real environment
+  int bins = 3;               // equal-frequency bins per state axis
+  int axes_per_target = 3;    // leading CVA axes kept per target (priority order)
+};
+
+// [schedule]: learning in turn (paper Fig. 2).
+struct ScheduleConfig {
+  int passer_trials = 1500;   // passer learns, shooter stands still
+  int shooter_trials = 1500;  // shooter learns, passer plays its frozen policy
+  int curve_window = 50;      // trials per point of the learning curves
+  int relearn_trials = 300;   // re-learning trials in the real environment
+};
+
+// [evaluation]
+struct EvaluationConfig {
+  int sim_trials = 100;
+  int real_before_trials = 100;
+  int real_after_trials = 50;
+};
+
+// [baselines]: the comparison methods run on the same harness and budget.
+struct BaselinesConfig {
+  std::vector<std::string> methods = {"raw", "window", "true_state", "random"};
+  int window = 2;  // window-Q: the last `window` observations and actions
+};
+
+struct ExperimentConfig {
+  std::string source;  // the file it came from
+  world::WorldSpec world;
+  SysidConfig sysid;
+  LearnConfig learn;
+  ScheduleConfig schedule;
+  EvaluationConfig evaluation;
+  BaselinesConfig baselines;
+  toml::table raw;  // the parsed document, for [real] and for the run directory
+};
+
+ExperimentConfig load_experiment_config(const std::filesystem::path& path);
+ExperimentConfig experiment_config_from_toml(const toml::table& root, const std::string& source);
+
+}  // namespace cvarl::experiment

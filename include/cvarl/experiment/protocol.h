@@ -1,0 +1,87 @@
+// The paper's protocol in the computer simulation (DESIGN phases 1-2 and
+// the simulation half of 4): estimate (random actions, one CVA model per
+// observer-target pair), learn in turn (passer with the shooter standing
+// still, then the shooter with the passer frozen), evaluate; and the same
+// learning harness and trial budget for each baseline.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "cvarl/env/env.h"
+#include "cvarl/experiment/agent.h"
+#include "cvarl/experiment/config.h"
+#include "cvarl/experiment/results.h"
+#include "cvarl/experiment/rollout.h"
+
+namespace cvarl::experiment {
+
+// A seed for trial `index` of phase `phase`, a pure function of the run seed.
+std::uint64_t trial_seed(std::uint64_t run_seed, int phase, int index);
+
+// Per robot: how its state is made and how it decides.
+struct Team {
+  std::vector<std::unique_ptr<StateSource>> sources;  // one per robot
+  std::vector<std::unique_ptr<Agent>> agents;         // one per robot (null: random policy)
+};
+
+// The identified models of one world: models[observer][k] for the k-th
+// modelled target of the observer (state_source.h's modelled_targets).
+using ModelSet = std::vector<std::vector<sysid::Model>>;
+
+struct Identification {
+  ModelSet models;
+  std::vector<Table1Row> rows;
+};
+Identification identify_all(const world::WorldSpec& spec, const std::vector<TrialRecord>& data,
+                            const SysidConfig& cfg, const std::string& phase);
+
+// Rows of state vectors obtained by replaying recorded trials through a source.
+Eigen::MatrixXd replay_states(StateSource& source, int robot, const std::vector<TrialRecord>& data);
+
+// How a robot behaves in a learning phase.
+enum class Behaviour { Learn, Greedy, Still, Random, Explore };
+
+struct TrialOptions {
+  int trials = 0;
+  std::uint64_t run_seed = 0;
+  int phase = 0;                 // seeds trials independently per phase
+  bool pass_ends_trial = false;  // the passer's phase stops a trial at a pass
+  double eps_start = 0.0;        // epsilon of Learn robots, linear over the trials
+  double eps_end = 0.0;
+  double explore_rate = 0.0;     // semi-uniform random rate of Explore robots
+  int hold_min = 1, hold_max = 8;  // Random robots' action holds
+  const char* label = "trials";
+};
+
+// Runs trials with each robot behaving as `behaviour[r]`; Learn robots update
+// their agent on every transition (s, a, r, s'), with no bootstrap at a
+// terminal step and bootstrapping at truncation. Records the trials when
+// `record` is given.
+std::vector<TrialOutcome> run_trials(env::Env& env, Team& team,
+                                     const std::vector<Behaviour>& behaviour,
+                                     const TrialOptions& opt,
+                                     std::vector<TrialRecord>* record = nullptr);
+
+struct MethodResult {
+  std::string method;
+  Evaluation evaluation;
+  std::vector<Curve> curves;
+};
+
+struct SimulationResult {
+  Identification identification;
+  MethodResult cva;
+  std::vector<MethodResult> comparison;  // baselines
+  Team team;                              // the paper's learned robots
+  std::vector<TrialRecord> estimate_data;
+};
+
+// The whole simulation protocol for one seed.
+SimulationResult run_simulation(const ExperimentConfig& cfg, std::uint64_t seed);
+
+}  // namespace cvarl::experiment

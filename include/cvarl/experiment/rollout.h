@@ -1,0 +1,73 @@
+// Running trials in an environment: the random behaviour of the estimating
+// phase, recording what every robot did and saw, and the per-trial outcome
+// counted in the paper's Table 2 (shooting and passing success, collisions,
+// steps).
+#pragma once
+
+#include <cstdint>
+#include <random>
+#include <vector>
+
+#include "cvarl/env/env.h"
+#include "cvarl/sysid/dataset.h"
+
+namespace cvarl::experiment {
+
+// What happened in one trial.
+struct TrialOutcome {
+  bool goal = false;
+  bool pass = false;
+  bool collision = false;  // at least one robot-robot collision
+  int steps = 0;
+};
+
+// Table 2's metrics over a set of trials.
+struct Evaluation {
+  int trials = 0;
+  int shoot_success = 0;
+  int pass_success = 0;
+  int collisions = 0;
+  double avg_steps = 0;
+};
+Evaluation summarise(const std::vector<TrialOutcome>& outcomes);
+void accumulate(TrialOutcome& outcome, const env::StepResult& r);
+
+// One step of one trial as the robots lived it.
+struct StepRecord {
+  std::vector<world::Observation> obs;  // what each robot saw at t
+  world::WorldState state;              // the true state at t
+  std::vector<world::Action> actions;   // u(t) of each robot
+};
+using TrialRecord = std::vector<StepRecord>;
+
+// The estimating phase's behaviour: each robot holds a uniformly drawn
+// action for a uniformly drawn hold_min..hold_max steps.
+class RandomHoldPolicy {
+ public:
+  RandomHoldPolicy(int robots, int hold_min, int hold_max);
+  void reset();
+  void act(std::mt19937_64& rng, std::vector<world::Action>& out);
+
+ private:
+  int hold_min_, hold_max_;
+  std::vector<world::Action> current_;
+  std::vector<int> left_;
+};
+
+// The index of `a` in world::kActions (the Q tables' action index).
+int action_index(const world::Action& a);
+
+// Uniform integer in [0, n) from a 64-bit engine, the same on every platform.
+int uniform_int(std::mt19937_64& rng, int n);
+// Uniform double in [0, 1), the same on every platform.
+double uniform01(std::mt19937_64& rng);
+
+// Runs `trials` random-action trials, seeded `seed`, `seed+1`, ..., recording each.
+std::vector<TrialRecord> record_random_trials(env::Env& env, int trials, std::uint64_t seed,
+                                              int hold_min, int hold_max, const char* label);
+
+// The identification data of one observer-target pair: the observer's own
+// actions as inputs and the target's features as outputs, one episode per trial.
+sysid::Dataset pair_dataset(const std::vector<TrialRecord>& trials, int observer, int target_index);
+
+}  // namespace cvarl::experiment

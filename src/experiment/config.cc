@@ -1,0 +1,116 @@
+#include "cvarl/experiment/config.h"
+
+#include <fmt/format.h>
+
+#include "cvarl/core/atomic_file.h"
+#include "cvarl/core/error.h"
+#include "cvarl/experiment/toml_reader.h"
+#include "cvarl/world/spec_toml.h"
+
+namespace cvarl::experiment {
+
+namespace {
+
+const toml::table* section(const toml::table& root, const char* name, const std::string& source) {
+  const toml::node* n = root.get(name);
+  if (n == nullptr) return nullptr;
+  if (!n->is_table()) {
+    throw InputError(fmt::format("{}:{}: {}: expected a table", source, n->source().begin.line, name));
+  }
+  return n->as_table();
+}
+
+SysidConfig read_sysid(const toml::table* t, const std::string& src) {
+  SysidConfig c;
+  TomlReader r(t, src, "sysid");
+  c.estimate_trials = r.integer("estimate_trials", c.estimate_trials, 1, 100000);
+  c.hold_min = r.integer("hold_min", c.hold_min, 1, 1000);
+  c.hold_max = r.integer("hold_max", c.hold_max, 1, 1000);
+  if (c.hold_max < c.hold_min) r.fail("hold_max", "must be >= sysid.hold_min");
+  c.max_lag = r.integer("max_lag", c.max_lag, 1, 30);
+  c.max_order = r.integer("max_order", c.max_order, 1, 60);
+  r.finish();
+  return c;
+}
+
+LearnConfig read_learn(const toml::table* t, const std::string& src) {
+  LearnConfig c;
+  TomlReader r(t, src, "learn");
+  c.gamma = r.number("gamma", c.gamma, 0.0, 0.999999);
+  c.alpha_min = r.number("alpha_min", c.alpha_min, 1e-6, 1.0);
+  c.alpha_power = r.number("alpha_power", c.alpha_power, 0.0, 1.0);
+  c.epsilon_start = r.number("epsilon_start", c.epsilon_start, 0.0, 1.0);
+  c.epsilon_end = r.number("epsilon_end", c.epsilon_end, 0.0, 1.0);
+  c.explore_real = r.number("explore_real", c.explore_real, 0.0, 1.0);
+  c.bins = r.integer("bins", c.bins, 1, 64);
+  c.axes_per_target = r.integer("axes_per_target", c.axes_per_target, 1, 60);
+  r.finish();
+  return c;
+}
+
+ScheduleConfig read_schedule(const toml::table* t, const std::string& src) {
+  ScheduleConfig c;
+  TomlReader r(t, src, "schedule");
+  c.passer_trials = r.integer("passer_trials", c.passer_trials, 1, 10000000);
+  c.shooter_trials = r.integer("shooter_trials", c.shooter_trials, 1, 10000000);
+  c.curve_window = r.integer("curve_window", c.curve_window, 1, 100000);
+  c.relearn_trials = r.integer("relearn_trials", c.relearn_trials, 0, 10000000);
+  r.finish();
+  return c;
+}
+
+EvaluationConfig read_evaluation(const toml::table* t, const std::string& src) {
+  EvaluationConfig c;
+  TomlReader r(t, src, "evaluation");
+  c.sim_trials = r.integer("sim_trials", c.sim_trials, 1, 1000000);
+  c.real_before_trials = r.integer("real_before_trials", c.real_before_trials, 1, 1000000);
+  c.real_after_trials = r.integer("real_after_trials", c.real_after_trials, 1, 1000000);
+  r.finish();
+  return c;
+}
+
+BaselinesConfig read_baselines(const toml::table* t, const std::string& src) {
+  BaselinesConfig c;
+  TomlReader r(t, src, "baselines");
+  c.methods = r.strings("methods", c.methods, {"raw", "window", "true_state", "random"});
+  c.window = r.integer("window", c.window, 1, 16);
+  r.finish();
+  return c;
+}
+
+}  // namespace
+
+ExperimentConfig experiment_config_from_toml(const toml::table& root, const std::string& source) {
+  static const char* kTables[] = {"world", "real", "sysid", "learn", "schedule", "evaluation",
+                                  "baselines"};
+  for (const auto& [k, v] : root) {
+    bool known = false;
+    for (const char* t : kTables) known = known || k.str() == t;
+    if (!known) {
+      throw InputError(fmt::format("{}:{}: unknown key {}", source, k.source().begin.line, k.str()));
+    }
+  }
+  ExperimentConfig c;
+  c.source = source;
+  c.world = world::world_spec_from_toml(root, source);
+  c.sysid = read_sysid(section(root, "sysid", source), source);
+  c.learn = read_learn(section(root, "learn", source), source);
+  c.schedule = read_schedule(section(root, "schedule", source), source);
+  c.evaluation = read_evaluation(section(root, "evaluation", source), source);
+  c.baselines = read_baselines(section(root, "baselines", source), source);
+  c.raw = root;
+  return c;
+}
+
+ExperimentConfig load_experiment_config(const std::filesystem::path& path) {
+  std::string text = read_text_file(path);
+  toml::table root;
+  try {
+    root = toml::parse(text, path.string());
+  } catch (const toml::parse_error& e) {
+    throw InputError(fmt::format("{}:{}: {}", path.string(), e.source().begin.line, e.description()));
+  }
+  return experiment_config_from_toml(root, path.string());
+}
+
+}  // namespace cvarl::experiment

@@ -1,0 +1,163 @@
+#include "cvarl/experiment/protocol.h"
+
+#include <fmt/format.h>
+
+#include "cvarl/core/error.h"
+#include "cvarl/core/progress.h"
+
+namespace cvarl::experiment {
+
+namespace {
+
+std::uint64_t splitmix(std::uint64_t x) {
+  x += 0x9e3779b97f4a7c15ULL;
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
+  return x ^ (x >> 31);
+}
+
+StepReward split_reward(const world::WorldSpec& spec, int robot, const env::StepResult& r) {
+  StepReward out;
+  const world::RobotSpec& rs = spec.robots[static_cast<size_t>(robot)];
+  if (r.events.collision) out.collision = spec.rewards.collision;
+  if (rs.role == world::Role::Shooter && r.events.goal) out.task = spec.rewards.goal;
+  if (rs.role == world::Role::Passer && r.events.pass) out.task = spec.rewards.pass;
+  return out;
+}
+
+}  // namespace
+
+std::uint64_t trial_seed(std::uint64_t run_seed, int phase, int index) {
+  return splitmix(splitmix(run_seed * 1315423911ULL + static_cast<std::uint64_t>(phase)) +
+                  static_cast<std::uint64_t>(index));
+}
+
+Identification identify_all(const world::WorldSpec& spec, const std::vector<TrialRecord>& data,
+                            const SysidConfig& cfg, const std::string& phase) {
+  Identification id;
+  int robots = static_cast<int>(spec.robots.size());
+  id.models.resize(static_cast<size_t>(robots));
+  sysid::IdentifyOptions opt;
+  opt.max_lag = cfg.max_lag;
+  opt.max_order = cfg.max_order;
+  int pairs = 0;
+  for (int r = 0; r < robots; ++r) pairs += static_cast<int>(modelled_targets(spec, r).size());
+  Progress progress(phase + ": identify", pairs, "models");
+  int done = 0;
+  for (int r = 0; r < robots; ++r) {
+    for (int t : modelled_targets(spec, r)) {
+      sysid::Dataset d = pair_dataset(data, r, t);
+      sysid::IdentifyResult res = sysid::identify(d, opt);
+      Table1Row row;
+      row.phase = phase;
+      row.observer = spec.robots[static_cast<size_t>(r)].name;
+      row.target = target_name(spec, r, t);
+      row.l = res.model.l;
+      row.n = res.model.n;
+      row.log_det_R = res.model.log_det_R;
+      row.aic = res.model.aic;
+      row.candidates = res.candidates;
+      id.rows.push_back(row);
+      id.models[static_cast<size_t>(r)].push_back(std::move(res.model));
+      progress.update(++done);
+    }
+  }
+  progress.finish();
+  return id;
+}
+
+Eigen::MatrixXd replay_states(StateSource& source, int robot, const std::vector<TrialRecord>& data) {
+  size_t rows = 0;
+  for (const auto& t : data) rows += t.size();
+  Eigen::MatrixXd out(static_cast<Eigen::Index>(rows), source.state().size());
+  Eigen::Index k = 0;
+  for (const auto& trial : data) {
+    source.reset();
+    for (const auto& step : trial) {
+      source.observe(step.obs[static_cast<size_t>(robot)], step.state);
+      out.row(k++) = source.state().transpose();
+      source.commit(step.actions[static_cast<size_t>(robot)]);
+    }
+  }
+  return out;
+}
+
+std::vector<TrialOutcome> run_trials(env::Env& env, Team& team,
+                                     const std::vector<Behaviour>& behaviour,
+                                     const TrialOptions& opt, std::vector<TrialRecord>* record) {
+  const int robots = env.num_robots();
+  const size_t nr = static_cast<size_t>(robots);
+  std::vector<TrialOutcome> outcomes;
+  outcomes.reserve(static_cast<size_t>(opt.trials));
+  std::vector<world::Action> random_actions(nr), actions(nr);
+  std::vector<int> chosen(nr, 0);
+  std::vector<Eigen::VectorXd> prev_state(nr);
+  std::vector<StepReward> prev_reward(nr);
+  RandomHoldPolicy random(robots, opt.hold_min, opt.hold_max);
+  Progress progress(opt.label, opt.trials);
+  auto learns = [&](size_t i) { return behaviour[i] == Behaviour::Learn && team.agents[i]; };
+  for (int k = 0; k < opt.trials; ++k) {
+    std::uint64_t s = trial_seed(opt.run_seed, opt.phase, k);
+    std::mt19937_64 rng(s);
+    double frac = opt.trials > 1 ? static_cast<double>(k) / (opt.trials - 1) : 1.0;
+    double eps = opt.eps_start + (opt.eps_end - opt.eps_start) * frac;
+    const env::StepResult* r = &env.reset(s);
+    random.reset();
+    for (auto& src : team.sources) src->reset();
+    TrialOutcome outcome;
+    TrialRecord rec;
+    bool pending = false;
+    while (true) {
+      random.act(rng, random_actions);
+      for (size_t i = 0; i < nr; ++i) {
+        StateSource& src = *team.sources[i];
+        src.observe(r->obs[i], env.state());
+        if (pending && learns(i)) {
+          team.agents[i]->learn(prev_state[i], chosen[i], prev_reward[i], src.state(), false);
+        }
+        switch (behaviour[i]) {
+          case Behaviour::Still:
+            chosen[i] = 0;
+            break;
+          case Behaviour::Random:
+            chosen[i] = action_index(random_actions[i]);
+            break;
+          case Behaviour::Learn:
+            chosen[i] = team.agents[i]->act(src.state(), rng, eps);
+            break;
+          case Behaviour::Explore:
+            chosen[i] = team.agents[i]->act(src.state(), rng, opt.explore_rate);
+            break;
+          case Behaviour::Greedy:
+            chosen[i] = team.agents[i]->act(src.state(), rng, 0.0);
+            break;
+        }
+        actions[i] = world::kActions[static_cast<size_t>(chosen[i])];
+        src.commit(actions[i]);
+        if (learns(i)) prev_state[i] = src.state();
+      }
+      if (record != nullptr) rec.push_back({r->obs, env.state(), actions});
+      r = &env.step(actions);
+      accumulate(outcome, *r);
+      for (size_t i = 0; i < nr; ++i) prev_reward[i] = split_reward(env.spec(), static_cast<int>(i), *r);
+      bool terminal = r->terminated || (opt.pass_ends_trial && r->events.pass);
+      if (terminal || r->truncated) {
+        for (size_t i = 0; i < nr; ++i) {
+          if (!learns(i)) continue;
+          StateSource& src = *team.sources[i];
+          src.observe(r->obs[i], env.state());  // s' to bootstrap a truncated trial
+          team.agents[i]->learn(prev_state[i], chosen[i], prev_reward[i], src.state(), terminal);
+        }
+        break;
+      }
+      pending = true;
+    }
+    outcomes.push_back(outcome);
+    if (record != nullptr) record->push_back(std::move(rec));
+    progress.update(k + 1);
+  }
+  progress.finish();
+  return outcomes;
+}
+
+}  // namespace cvarl::experiment

@@ -1,0 +1,60 @@
+#include "cvarl/experiment/results.h"
+
+#include <fmt/format.h>
+
+namespace cvarl::experiment {
+
+nlohmann::json to_json(const Evaluation& e) {
+  return {{"trials", e.trials},
+          {"shoot_success", e.shoot_success},
+          {"pass_success", e.pass_success},
+          {"collisions", e.collisions},
+          {"avg_steps", e.avg_steps}};
+}
+
+nlohmann::json to_json(const Table1Row& r, bool with_candidates) {
+  nlohmann::json j = {{"phase", r.phase}, {"observer", r.observer}, {"target", r.target},
+                      {"l", r.l},         {"n", r.n},               {"log_det_R", r.log_det_R},
+                      {"aic", r.aic}};
+  if (with_candidates) {
+    nlohmann::json c = nlohmann::json::array();
+    for (const auto& k : r.candidates) {
+      c.push_back({{"l", k.l}, {"n", k.n}, {"log_det_R", k.log_det_R}, {"aic", k.aic}});
+    }
+    j["candidates"] = std::move(c);
+  }
+  return j;
+}
+
+std::vector<Curve> curves_from_outcomes(const std::string& phase,
+                                        const std::vector<TrialOutcome>& outcomes, int window) {
+  Curve pass{phase, "pass_success", window, {}}, shoot{phase, "shoot_success", window, {}},
+      coll{phase, "collision", window, {}}, steps{phase, "avg_steps", window, {}};
+  for (size_t start = 0; start + static_cast<size_t>(window) <= outcomes.size();
+       start += static_cast<size_t>(window)) {
+    double p = 0, s = 0, c = 0, st = 0;
+    for (size_t k = start; k < start + static_cast<size_t>(window); ++k) {
+      p += outcomes[k].pass;
+      s += outcomes[k].goal;
+      c += outcomes[k].collision;
+      st += outcomes[k].steps;
+    }
+    pass.values.push_back(p / window);
+    shoot.values.push_back(s / window);
+    coll.values.push_back(c / window);
+    steps.values.push_back(st / window);
+  }
+  return {pass, shoot, coll, steps};
+}
+
+std::string curves_csv(const std::vector<Curve>& curves) {
+  std::string out = "phase,metric,window_index,trial_end,value\n";
+  for (const auto& c : curves) {
+    for (size_t i = 0; i < c.values.size(); ++i) {
+      out += fmt::format("{},{},{},{},{:.6f}\n", c.phase, c.metric, i, (i + 1) * c.window, c.values[i]);
+    }
+  }
+  return out;
+}
+
+}  // namespace cvarl::experiment

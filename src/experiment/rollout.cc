@@ -1,0 +1,114 @@
+#include "cvarl/experiment/rollout.h"
+
+#include <fmt/format.h>
+
+#include "cvarl/core/progress.h"
+
+namespace cvarl::experiment {
+
+int action_index(const world::Action& a) {
+  for (int i = 0; i < world::kNumActions; ++i) {
+    if (world::kActions[static_cast<size_t>(i)] == a) return i;
+  }
+  return 0;
+}
+
+int uniform_int(std::mt19937_64& rng, int n) {
+  return static_cast<int>(uniform01(rng) * n);
+}
+
+double uniform01(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
+
+void accumulate(TrialOutcome& o, const env::StepResult& r) {
+  o.goal = o.goal || r.events.goal;
+  o.pass = o.pass || r.events.pass;
+  o.collision = o.collision || r.events.collision;
+  o.steps += 1;
+}
+
+Evaluation summarise(const std::vector<TrialOutcome>& outcomes) {
+  Evaluation e;
+  e.trials = static_cast<int>(outcomes.size());
+  double steps = 0;
+  for (const auto& o : outcomes) {
+    e.shoot_success += o.goal ? 1 : 0;
+    e.pass_success += o.pass ? 1 : 0;
+    e.collisions += o.collision ? 1 : 0;
+    steps += o.steps;
+  }
+  e.avg_steps = e.trials > 0 ? steps / e.trials : 0.0;
+  return e;
+}
+
+RandomHoldPolicy::RandomHoldPolicy(int robots, int hold_min, int hold_max)
+    : hold_min_(hold_min), hold_max_(hold_max), current_(static_cast<size_t>(robots)),
+      left_(static_cast<size_t>(robots), 0) {}
+
+void RandomHoldPolicy::reset() {
+  for (auto& l : left_) l = 0;
+}
+
+void RandomHoldPolicy::act(std::mt19937_64& rng, std::vector<world::Action>& out) {
+  out.resize(current_.size());
+  for (size_t i = 0; i < current_.size(); ++i) {
+    if (left_[i] <= 0) {
+      current_[i] = world::kActions[static_cast<size_t>(uniform_int(rng, world::kNumActions))];
+      left_[i] = hold_min_ + uniform_int(rng, hold_max_ - hold_min_ + 1);
+    }
+    --left_[i];
+    out[i] = current_[i];
+  }
+}
+
+std::vector<TrialRecord> record_random_trials(env::Env& env, int trials, std::uint64_t seed,
+                                              int hold_min, int hold_max, const char* label) {
+  std::vector<TrialRecord> out;
+  out.reserve(static_cast<size_t>(trials));
+  RandomHoldPolicy policy(env.num_robots(), hold_min, hold_max);
+  std::vector<world::Action> actions;
+  Progress progress(label, trials);
+  for (int k = 0; k < trials; ++k) {
+    std::uint64_t s = seed + static_cast<std::uint64_t>(k);
+    std::mt19937_64 rng(s ^ 0x9e3779b97f4a7c15ULL);
+    policy.reset();
+    const env::StepResult* r = &env.reset(s);
+    TrialRecord rec;
+    while (true) {
+      policy.act(rng, actions);
+      rec.push_back({r->obs, env.state(), actions});
+      r = &env.step(actions);
+      if (r->terminated || r->truncated) break;
+    }
+    out.push_back(std::move(rec));
+    progress.update(k + 1);
+  }
+  progress.finish();
+  return out;
+}
+
+sysid::Dataset pair_dataset(const std::vector<TrialRecord>& trials, int observer, int target_index) {
+  sysid::Dataset d;
+  d.input_names = {"u_v", "u_phi"};
+  for (const auto& trial : trials) {
+    if (trial.empty()) continue;
+    const world::Features& f0 = trial[0].obs[static_cast<size_t>(observer)].targets[static_cast<size_t>(target_index)];
+    int q = f0.size();
+    sysid::Sequence seq;
+    seq.u.resize(static_cast<Eigen::Index>(trial.size()), 2);
+    seq.y.resize(static_cast<Eigen::Index>(trial.size()), q);
+    for (size_t t = 0; t < trial.size(); ++t) {
+      const world::Action& a = trial[t].actions[static_cast<size_t>(observer)];
+      seq.u(static_cast<Eigen::Index>(t), 0) = a.v;
+      seq.u(static_cast<Eigen::Index>(t), 1) = a.phi;
+      const world::Features& f = trial[t].obs[static_cast<size_t>(observer)].targets[static_cast<size_t>(target_index)];
+      for (int j = 0; j < q; ++j) seq.y(static_cast<Eigen::Index>(t), j) = f.v[static_cast<size_t>(j)];
+    }
+    d.episodes.push_back(std::move(seq));
+  }
+  if (!d.episodes.empty()) {
+    for (int j = 0; j < d.episodes[0].y.cols(); ++j) d.output_names.push_back(fmt::format("y{}", j));
+  }
+  return d;
+}
+
+}  // namespace cvarl::experiment

@@ -1,0 +1,126 @@
+#include "cvarl/experiment/run.h"
+
+#include <sys/utsname.h>
+
+#include <chrono>
+#include <cstdio>
+#include <sstream>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "cvarl/core/atomic_file.h"
+#include "cvarl/core/error.h"
+#include "cvarl/experiment/protocol.h"
+#include "cvarl/sysid/model.h"
+
+namespace cvarl::experiment {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+void make_dir(const fs::path& p) {
+  std::error_code ec;
+  fs::create_directories(p, ec);
+  if (ec || !fs::is_directory(p)) {
+    throw InputError(fmt::format("{}: cannot create the run directory: {}", p.string(), ec.message()));
+  }
+}
+
+std::string git_commit() {
+  std::string out;
+  FILE* f = ::popen("git -C " CVARL_SOURCE_DIR " rev-parse HEAD 2>/dev/null", "r");
+  if (f == nullptr) return "unknown";
+  char buf[128];
+  while (std::fgets(buf, sizeof buf, f) != nullptr) out += buf;
+  ::pclose(f);
+  while (!out.empty() && (out.back() == '\n' || out.back() == '\r')) out.pop_back();
+  return out.empty() ? "unknown" : out;
+}
+
+nlohmann::json method_json(const MethodResult& m) { return to_json(m.evaluation); }
+
+}  // namespace
+
+int run_experiment(const RunOptions& opt) {
+  using clock = std::chrono::steady_clock;
+  ExperimentConfig cfg = load_experiment_config(opt.config);
+  if (opt.world != "sim" && opt.world != "real" && opt.world != "both") {
+    throw InputError("--world: must be sim, real or both, got " + opt.world);
+  }
+  if (!opt.baselines) cfg.baselines.methods.clear();
+  make_dir(opt.out);
+  make_dir(opt.out / "models");
+  make_dir(opt.out / "agents");
+  {
+    std::ostringstream ss;
+    ss << cfg.raw;
+    write_file_atomic(opt.out / "config.toml", ss.str() + "\n");
+  }
+
+  nlohmann::json times;
+  auto t0 = clock::now();
+  SimulationResult sim = run_simulation(cfg, opt.seed);
+  times["simulation_s"] = std::chrono::duration<double>(clock::now() - t0).count();
+
+  nlohmann::json results;
+  results["format"] = "cvarl.results";
+  results["version"] = 1;
+  results["seed"] = opt.seed;
+  nlohmann::json table1 = nlohmann::json::array();
+  for (const auto& row : sim.identification.rows) table1.push_back(to_json(row, true));
+  results["table1"] = table1;
+  results["evaluation"]["sim"] = method_json(sim.cva);
+  nlohmann::json comparison;
+  comparison["cva"] = method_json(sim.cva);
+  for (const auto& m : sim.comparison) comparison[m.method] = method_json(m);
+  results["comparison"] = comparison;
+
+  // Models and agents, each in a file that loads back.
+  const auto& spec = cfg.world;
+  for (size_t r = 0; r < sim.identification.models.size(); ++r) {
+    auto targets = modelled_targets(spec, static_cast<int>(r));
+    for (size_t k = 0; k < targets.size(); ++k) {
+      std::string name = fmt::format("{}_{}_simulation.json", spec.robots[r].name,
+                                     target_name(spec, static_cast<int>(r), targets[k]));
+      sysid::save_model(sim.identification.models[r][k], opt.out / "models" / name);
+    }
+    if (sim.team.agents[r]) {
+      write_file_atomic(opt.out / "agents" / fmt::format("cva_{}.json", spec.robots[r].name),
+                        sim.team.agents[r]->to_json().dump() + "\n");
+    }
+  }
+  std::vector<Curve> curves = sim.cva.curves;
+  for (auto& m : sim.comparison) {
+    for (auto c : m.curves) {
+      c.phase = m.method + ":" + c.phase;
+      curves.push_back(c);
+    }
+  }
+  for (auto& c : curves) {
+    if (c.phase.find(':') == std::string::npos) c.phase = "cva:" + c.phase;
+  }
+  write_file_atomic(opt.out / "curves.csv", curves_csv(curves));
+
+  results["paper"] = {
+      {"table2", {{"before", {{"trials", 100}, {"shoot_success", 57}, {"pass_success", 30},
+                              {"collisions", 25}, {"avg_steps", 563}}},
+                  {"after", {{"trials", 50}, {"shoot_success", 32}, {"pass_success", 22},
+                             {"collisions", 6}, {"avg_steps", 483}}}}}};
+  write_file_atomic(opt.out / "results.json", results.dump(2) + "\n");
+
+  struct utsname u{};
+  ::uname(&u);
+  nlohmann::json prov = {{"git_commit", git_commit()},
+                         {"cvarl_version", CVARL_VERSION_STRING},
+                         {"seed", opt.seed},
+                         {"config", opt.config.string()},
+                         {"machine", fmt::format("{} {} {}", u.sysname, u.release, u.machine)},
+                         {"wall_times", times}};
+  write_file_atomic(opt.out / "provenance.json", prov.dump(2) + "\n");
+  std::fprintf(stderr, "cvarl run: wrote %s/results.json\n", opt.out.string().c_str());
+  return 0;
+}
+
+}  // namespace cvarl::experiment

@@ -1,0 +1,150 @@
+// The simulation protocol: estimate, identify, learn in turn, evaluate; the
+// baselines on the same harness and budget.
+#include <fmt/format.h>
+
+#include "cvarl/core/error.h"
+#include "cvarl/experiment/protocol.h"
+#include "cvarl/experiment/sim_env.h"
+
+namespace cvarl::experiment {
+
+namespace {
+
+constexpr int kPhaseEstimate = 1;
+constexpr int kPhasePasser = 2;
+constexpr int kPhaseShooter = 3;
+constexpr int kPhaseEvaluate = 4;
+
+std::vector<TrialRecord> estimate(env::Env& env, const ExperimentConfig& cfg, std::uint64_t seed) {
+  Team team;
+  for (int r = 0; r < env.num_robots(); ++r) {
+    team.sources.push_back(make_raw_source(env.spec(), r));
+    team.agents.push_back(nullptr);
+  }
+  TrialOptions opt;
+  opt.trials = cfg.sysid.estimate_trials;
+  opt.run_seed = seed;
+  opt.phase = kPhaseEstimate;
+  opt.hold_min = cfg.sysid.hold_min;
+  opt.hold_max = cfg.sysid.hold_max;
+  opt.label = "estimating phase";
+  std::vector<TrialRecord> data;
+  std::vector<Behaviour> random(static_cast<size_t>(env.num_robots()), Behaviour::Random);
+  run_trials(env, team, random, opt, &data);
+  return data;
+}
+
+// Learning in turn and the evaluation, for one way of making states.
+MethodResult learn_and_evaluate(env::Env& env, Team& team, const ExperimentConfig& cfg,
+                                std::uint64_t seed, const std::string& method) {
+  const world::WorldSpec& spec = env.spec();
+  const size_t passer = static_cast<size_t>(spec.robot_index(world::Role::Passer));
+  const size_t shooter = static_cast<size_t>(spec.robot_index(world::Role::Shooter));
+  const size_t nr = spec.robots.size();
+  MethodResult out;
+  out.method = method;
+  auto phase_label = [&](const char* what) { return fmt::format("{}: {}", method, what); };
+
+  bool learning = team.agents[passer] != nullptr;
+  if (learning) {
+    // The passer learns; the shooter stands still.
+    std::vector<Behaviour> b(nr, Behaviour::Still);
+    b[passer] = Behaviour::Learn;
+    TrialOptions opt;
+    opt.run_seed = seed;
+    opt.phase = kPhasePasser;
+    opt.pass_ends_trial = true;
+    opt.eps_start = cfg.learn.epsilon_start;
+    opt.eps_end = cfg.learn.epsilon_end;
+    int modules = cfg.schedule.passer_trials * 2 / 3;
+    std::string l1 = phase_label("passer modules"), l2 = phase_label("passer coordination");
+    opt.trials = modules;
+    opt.label = l1.c_str();
+    auto o1 = run_trials(env, team, b, opt);
+    team.agents[passer]->coordinate();
+    opt.trials = cfg.schedule.passer_trials - modules;
+    opt.phase = kPhasePasser + 10;
+    opt.label = l2.c_str();
+    auto o2 = run_trials(env, team, b, opt);
+    o1.insert(o1.end(), o2.begin(), o2.end());
+    auto c = curves_from_outcomes("passer", o1, cfg.schedule.curve_window);
+    out.curves.insert(out.curves.end(), c.begin(), c.end());
+
+    // The passer is frozen; the shooter learns.
+    b.assign(nr, Behaviour::Greedy);
+    b[shooter] = Behaviour::Learn;
+    opt.phase = kPhaseShooter;
+    opt.pass_ends_trial = false;
+    modules = cfg.schedule.shooter_trials * 2 / 3;
+    l1 = phase_label("shooter modules");
+    l2 = phase_label("shooter coordination");
+    opt.trials = modules;
+    opt.label = l1.c_str();
+    o1 = run_trials(env, team, b, opt);
+    team.agents[shooter]->coordinate();
+    opt.trials = cfg.schedule.shooter_trials - modules;
+    opt.phase = kPhaseShooter + 10;
+    opt.label = l2.c_str();
+    o2 = run_trials(env, team, b, opt);
+    o1.insert(o1.end(), o2.begin(), o2.end());
+    c = curves_from_outcomes("shooter", o1, cfg.schedule.curve_window);
+    out.curves.insert(out.curves.end(), c.begin(), c.end());
+  }
+
+  std::vector<Behaviour> eval(nr, learning ? Behaviour::Greedy : Behaviour::Random);
+  TrialOptions opt;
+  opt.trials = cfg.evaluation.sim_trials;
+  opt.run_seed = seed;
+  opt.phase = kPhaseEvaluate;
+  std::string l = phase_label("evaluation");
+  opt.label = l.c_str();
+  out.evaluation = summarise(run_trials(env, team, eval, opt));
+  return out;
+}
+
+Team make_team(const std::string& method, const world::WorldSpec& spec, const ModelSet* models,
+               const std::vector<TrialRecord>& data, const ExperimentConfig& cfg) {
+  Team team;
+  for (int r = 0; r < static_cast<int>(spec.robots.size()); ++r) {
+    std::unique_ptr<StateSource> src;
+    if (method == "cva") {
+      src = make_cva_source(spec, r, (*models)[static_cast<size_t>(r)], cfg.learn.axes_per_target);
+    } else if (method == "raw" || method == "random") {
+      src = make_raw_source(spec, r);
+    } else if (method == "window") {
+      src = make_window_source(spec, r, cfg.baselines.window);
+    } else if (method == "true_state") {
+      src = make_true_source(spec, r);
+    } else {
+      throw InputError("unknown method " + method);
+    }
+    std::unique_ptr<Agent> agent;
+    if (method != "random") {
+      Eigen::MatrixXd samples = replay_states(*src, r, data);
+      agent = make_modular_agent(src->segments(), spec.robots[static_cast<size_t>(r)].role, samples,
+                                 cfg.learn);
+    }
+    team.sources.push_back(std::move(src));
+    team.agents.push_back(std::move(agent));
+  }
+  return team;
+}
+
+}  // namespace
+
+SimulationResult run_simulation(const ExperimentConfig& cfg, std::uint64_t seed) {
+  const world::WorldSpec& spec = cfg.world;
+  auto env = make_sim_env(spec);
+  SimulationResult res;
+  res.estimate_data = estimate(*env, cfg, seed);
+  res.identification = identify_all(spec, res.estimate_data, cfg.sysid, "simulation");
+  res.team = make_team("cva", spec, &res.identification.models, res.estimate_data, cfg);
+  res.cva = learn_and_evaluate(*env, res.team, cfg, seed, "cva");
+  for (const auto& m : cfg.baselines.methods) {
+    Team t = make_team(m, spec, nullptr, res.estimate_data, cfg);
+    res.comparison.push_back(learn_and_evaluate(*env, t, cfg, seed, m));
+  }
+  return res;
+}
+
+}  // namespace cvarl::experiment
