@@ -2,6 +2,7 @@
 // steps of all robots with every camera feature under the random policy,
 // resetting at the end of each trial; prints steps per second.
 #include <chrono>
+#include <ctime>
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -32,6 +33,7 @@ int bench_world(const Options& o) {
   std::int64_t trials = 1;
   double checksum = 0;
   const auto t0 = std::chrono::steady_clock::now();
+  const std::clock_t c0 = std::clock();
   for (std::int64_t i = 0; i < o.steps; ++i) {
     policy.act(actions);
     const cvarl::env::StepResult& r = env.step(actions);
@@ -42,9 +44,15 @@ int bench_world(const Options& o) {
     }
   }
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  std::printf("world: %lld steps (%lld trials, %d robots, all camera features) in %.3f s: %.0f steps/s\n",
-              static_cast<long long>(o.steps), static_cast<long long>(trials), env.num_robots(),
-              secs, static_cast<double>(o.steps) / secs);
+  const double cpu = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
+  const double n = static_cast<double>(o.steps);
+  // Wall-clock rate first; the CPU-time rate is the single-core speed when
+  // the machine is shared with other work.
+  std::printf(
+      "world: %lld steps (%lld trials, %d robots, all camera features) in %.3f s: %.0f steps/s "
+      "(CPU %.3f s: %.0f steps/s per core)\n",
+      static_cast<long long>(o.steps), static_cast<long long>(trials), env.num_robots(), secs,
+      n / secs, cpu, cpu > 0 ? n / cpu : 0.0);
   if (checksum != checksum) return 1;  // keeps the loop from being optimised away
   return 0;
 }

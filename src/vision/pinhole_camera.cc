@@ -32,7 +32,11 @@ Box clip_box(Box b, double width, double height) {
 }  // namespace
 
 PinholeCamera::PinholeCamera(world::WorldSpec spec, std::uint64_t seed)
-    : spec_(std::move(spec)), rng_(seed) {
+    : spec_(std::move(spec)),
+      rng_(seed),
+      cos_tilt_(std::cos(spec_.camera.tilt)),
+      sin_tilt_(std::sin(spec_.camera.tilt)),
+      focal_px_(focal_length_px(spec_.camera)) {
   boxes_.resize(spec_.robots.size());
 }
 
@@ -43,7 +47,9 @@ void PinholeCamera::observe(const world::WorldState& state, int robot, world::Ob
   const size_t targets = static_cast<size_t>(2 + n - 1);
   if (out.targets.size() != targets) out.targets.resize(targets);
   for (int i = 0; i < n; ++i) boxes_[i] = world::body_box(spec_.robots[i], state.robots[i].pose);
-  frame_ = camera_frame(spec_.camera, state.robots[robot].pose);
+  const world::BodyBox& me = boxes_[robot];
+  frame_ = camera_frame(spec_.camera, state.robots[robot].pose, me.c, me.s, cos_tilt_, sin_tilt_,
+                        focal_px_);
 
   out.targets[0].kind = TargetKind::Ball;
   out.targets[0].robot = -1;

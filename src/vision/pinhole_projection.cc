@@ -5,10 +5,16 @@
 namespace cvarl::vision {
 
 CameraFrame camera_frame(const world::CameraSpec& camera, const world::Pose& robot) {
-  const double c = std::cos(robot.theta);
-  const double s = std::sin(robot.theta);
-  const double ct = std::cos(camera.tilt);
-  const double st = std::sin(camera.tilt);
+  return camera_frame(camera, robot, std::cos(robot.theta), std::sin(robot.theta),
+                      std::cos(camera.tilt), std::sin(camera.tilt), focal_length_px(camera));
+}
+
+double focal_length_px(const world::CameraSpec& camera) {
+  return 0.5 * camera.width / std::tan(0.5 * camera.hfov);
+}
+
+CameraFrame camera_frame(const world::CameraSpec& camera, const world::Pose& robot, double c,
+                         double s, double ct, double st, double focal_px) {
   CameraFrame f;
   f.origin[0] = robot.x + camera.forward * c;
   f.origin[1] = robot.y + camera.forward * s;
@@ -26,7 +32,7 @@ CameraFrame camera_frame(const world::CameraSpec& camera, const world::Pose& rob
   f.down[2] = -ct;
   f.width = camera.width;
   f.height = camera.height;
-  f.focal_px = 0.5 * camera.width / std::tan(0.5 * camera.hfov);
+  f.focal_px = focal_px;
   return f;
 }
 

@@ -30,6 +30,18 @@ double sinc(double a) {
   return std::sin(a) / a;
 }
 
+// sin and cos of an angle that is usually tiny (half a substep's turn).
+void small_sincos(double a, double& s, double& c) {
+  const double a2 = a * a;
+  if (a2 < 2.5e-3) {  // |a| < 0.05: Taylor terms to a^7 / a^6, error < 1e-15
+    s = a * (1.0 - a2 / 6.0 * (1.0 - a2 / 20.0 * (1.0 - a2 / 42.0)));
+    c = 1.0 - a2 / 2.0 * (1.0 - a2 / 12.0 * (1.0 - a2 / 30.0));
+    return;
+  }
+  s = std::sin(a);
+  c = std::cos(a);
+}
+
 }  // namespace
 
 KinematicPhysics::KinematicPhysics(WorldSpec spec) : spec_(std::move(spec)) {
@@ -38,6 +50,8 @@ KinematicPhysics::KinematicPhysics(WorldSpec spec) : spec_(std::move(spec)) {
   tan_steer_.assign(n, 0.0);
   cached_steer_.assign(n, 0.0);
   yaw_rate_.assign(n, 0.0);
+  cos_.assign(n, 1.0);
+  sin_.assign(n, 0.0);
 }
 
 void KinematicPhysics::reset(const WorldState& initial, std::uint64_t /*seed*/) {
@@ -48,6 +62,8 @@ void KinematicPhysics::reset(const WorldState& initial, std::uint64_t /*seed*/) 
   for (size_t i = 0; i < state_.robots.size(); ++i) {
     cached_steer_[i] = state_.robots[i].steer;
     tan_steer_[i] = std::tan(cached_steer_[i]);
+    cos_[i] = std::cos(state_.robots[i].pose.theta);
+    sin_[i] = std::sin(state_.robots[i].pose.theta);
   }
 }
 
@@ -92,12 +108,28 @@ void KinematicPhysics::drive_robot(int i, const Action& a, double dt) {
   }
   const double w = r.speed * tan_steer_[i] / (0.5 * rs.wheelbase);
   yaw_rate_[i] = w;
+  if (r.speed == 0.0) return;
   const double half = 0.5 * w * dt;
+  // Rotations by `half` from the cached heading: mid-arc and new heading.
+  double ch, sh;
+  small_sincos(half, sh, ch);
+  const double c0 = cos_[i], s0 = sin_[i];
+  const double cm = c0 * ch - s0 * sh;
+  const double sm = s0 * ch + c0 * sh;
   const double chord = r.speed * dt * sinc(half);
-  const double mid = r.pose.theta + half;
-  r.pose.x += chord * std::cos(mid);
-  r.pose.y += chord * std::sin(mid);
-  r.pose.theta = wrap_angle(r.pose.theta + w * dt);
+  r.pose.x += chord * cm;
+  r.pose.y += chord * sm;
+  if (half != 0.0) {
+    r.pose.theta = wrap_angle(r.pose.theta + w * dt);
+    cos_[i] = std::cos(r.pose.theta);
+    sin_[i] = std::sin(r.pose.theta);
+  }
+}
+
+BodyBox KinematicPhysics::box(int i) const {
+  const RobotSpec& rs = spec_.robots[i];
+  const Pose& p = state_.robots[i].pose;
+  return {p.x, p.y, cos_[i], sin_[i], 0.5 * rs.length, 0.5 * rs.width};
 }
 
 // Pairwise box overlap: each robot of a touching pair moves back half the
@@ -110,8 +142,7 @@ bool KinematicPhysics::separate_robots() {
     for (int j = i + 1; j < n; ++j) {
       RobotState& a = state_.robots[i];
       RobotState& b = state_.robots[j];
-      const Penetration p =
-          box_penetration(body_box(spec_.robots[i], a.pose), body_box(spec_.robots[j], b.pose));
+      const Penetration p = box_penetration(box(i), box(j));
       if (!p.hit) continue;
       state_.contacts.robot_robot = true;
       touched = true;
@@ -137,7 +168,7 @@ bool KinematicPhysics::separate_robots() {
 // in the wall for them).
 void KinematicPhysics::keep_robot_in_field(int i) {
   RobotState& r = state_.robots[i];
-  const BodyBox b = body_box(spec_.robots[i], r.pose);
+  const BodyBox b = box(i);
   const double ex = extent_x(b);
   const double ey = extent_y(b);
   const double hx = 0.5 * spec_.field.length;
@@ -177,11 +208,10 @@ void KinematicPhysics::roll_ball(double dt) {
 // forward whose front bumper makes the contact adds ball.kick_speed.
 // Tangential ball velocity is kept (no friction with robots).
 void KinematicPhysics::ball_robot_contact(int i) {
-  const RobotSpec& rs = spec_.robots[i];
   RobotState& r = state_.robots[i];
   BallState& ball = state_.ball;
   const double rad = spec_.ball.radius;
-  const BodyBox box = body_box(rs, r.pose);
+  const BodyBox box = this->box(i);
   const ClosestPoint q = closest_point(box, ball.x, ball.y);
   double nx, ny;
   bool front;

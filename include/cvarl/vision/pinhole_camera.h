@@ -47,6 +47,7 @@ class PinholeCamera final : public Camera {
   world::Rng rng_;
   CameraFrame frame_;                   // of the robot being observed from
   std::vector<world::BodyBox> boxes_;   // every robot's body this step
+  double cos_tilt_, sin_tilt_, focal_px_;
 };
 
 }  // namespace cvarl::vision

@@ -45,6 +45,12 @@ struct CameraFrame {
 };
 
 CameraFrame camera_frame(const world::CameraSpec& camera, const world::Pose& robot);
+// The same with cos/sin of the heading and of the tilt and the focal
+// length precomputed (the per-step fast path).
+CameraFrame camera_frame(const world::CameraSpec& camera, const world::Pose& robot, double c,
+                         double s, double ct, double st, double focal_px);
+// f = (W/2) / tan(hfov/2), px.
+double focal_length_px(const world::CameraSpec& camera);
 
 struct Pixel {
   double u = 0, v = 0;  // px, origin top-left, may lie outside the image

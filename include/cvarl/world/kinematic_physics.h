@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "cvarl/world/physics.h"
+#include "cvarl/world/robot_body.h"
 #include "cvarl/world/spec.h"
 
 namespace cvarl::world {
@@ -29,12 +30,14 @@ class KinematicPhysics final : public Physics {
   void roll_ball(double dt);
   void ball_robot_contact(int i);
   void ball_walls();
+  BodyBox box(int i) const;  // robot i's body from the cached heading trig
 
   WorldSpec spec_;
   WorldState state_;
   std::vector<double> tan_steer_;   // cache of tan(steer) per robot
   std::vector<double> cached_steer_;
   std::vector<double> yaw_rate_;    // this substep's yaw rate per robot, rad/s
+  std::vector<double> cos_, sin_;   // cos and sin of each robot's heading
 };
 
 }  // namespace cvarl::world

@@ -1,0 +1,50 @@
+// Speed of the whole computer simulation: physics, both robots' cameras
+// with every feature, and the referee, per control step; and the camera
+// alone.
+#include <vector>
+
+#include <benchmark/benchmark.h>
+
+#include "cvarl/env/random_policy.h"
+#include "cvarl/env/simulation_env.h"
+#include "cvarl/vision/pinhole_camera.h"
+#include "cvarl/world/spec_toml.h"
+
+namespace {
+
+using namespace cvarl;
+
+void BM_SimulationEnvStep(benchmark::State& st) {
+  env::Env e = env::make_simulation_env(world::default_world_spec());
+  env::RandomHoldPolicy policy(e.num_robots(), 1);
+  std::vector<world::Action> act(e.num_robots());
+  std::uint64_t seed = 1;
+  e.reset(seed);
+  for (auto _ : st) {
+    policy.act(act);
+    const env::StepResult& r = e.step(act);
+    benchmark::DoNotOptimize(r.obs[0].targets[0].v[0]);
+    if (r.terminated || r.truncated) e.reset(++seed);
+  }
+  st.SetItemsProcessed(st.iterations());
+}
+BENCHMARK(BM_SimulationEnvStep);
+
+void BM_PinholeObserveOneRobot(benchmark::State& st) {
+  const world::WorldSpec spec = world::default_world_spec();
+  vision::PinholeCamera cam(spec);
+  world::WorldState s;
+  s.robots.resize(2);
+  s.robots[0].pose = {-1.0, 0.0, 0.1};
+  s.robots[1].pose = {0.6, 0.2, 3.0};
+  s.ball = {-0.3, 0.1, 0, 0};
+  world::Observation o;
+  for (auto _ : st) {
+    cam.observe(s, 0, o);
+    benchmark::DoNotOptimize(o.targets[1].v[10]);
+  }
+  st.SetItemsProcessed(st.iterations());
+}
+BENCHMARK(BM_PinholeObserveOneRobot);
+
+}  // namespace
