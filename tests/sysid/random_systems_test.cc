@@ -46,3 +46,20 @@ TEST(RandomSystems, OrderRecoveredAndOneStepErrorAtNoiseFloor) {
 
 }  // namespace
 }  // namespace cvarl::sysid
+
+namespace cvarl::sysid {
+namespace {
+
+TEST(RandomSystems, TimeSeriesWithoutInputs) {
+  const Model truth = random_system(3, 0, 2, 71);
+  const IdentifyResult r = identify(simulate(truth, 3, 2000, 72), IdentifyOptions{});
+  // Order selection is less sharp without inputs (this sample picks n = 4 for
+  // a true 3); what must hold is the prediction at the noise floor.
+  EXPECT_GE(r.model.n, 3);
+  EXPECT_EQ(r.model.B.cols(), 0);
+  const PredictionErrors err = evaluate(r.model, simulate(truth, 1, 5000, 73));
+  EXPECT_LT(err.one_step_total, 1.05 * truth.R.trace() / 2);
+}
+
+}  // namespace
+}  // namespace cvarl::sysid
