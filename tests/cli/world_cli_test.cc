@@ -1,6 +1,7 @@
 // The program as a whole: `cvarl simulate` output and config errors.
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
@@ -10,16 +11,16 @@
 
 namespace {
 
-struct Run {
+struct CliRun {
   int code = -1;
   std::string err;
 };
 
-Run run(const std::string& args) {
+CliRun run_cvarl(const std::string& args) {
   const std::string err_path = testing::TempDir() + "/world_cli_stderr.txt";
   const std::string cmd = std::string(CVARL_BINARY) + " -q " + args + " 2>" + err_path;
   const int status = std::system(cmd.c_str());
-  Run r;
+  CliRun r;
   r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   std::ifstream in(err_path);
   std::stringstream ss;
@@ -40,7 +41,7 @@ const std::string kConfig = std::string(CVARL_SOURCE_DIR) + "/configs/paper.toml
 TEST(WorldCli, SimulateWritesTheDocumentedHeaderAndRows) {
   const std::string out = testing::TempDir() + "/sim.csv";
   std::remove(out.c_str());
-  const Run r = run("simulate --config " + kConfig + " --seed 3 --episodes 2 --policy random --out " + out);
+  const CliRun r = run_cvarl("simulate --config " + kConfig + " --seed 3 --episodes 2 --policy random --out " + out);
   ASSERT_EQ(r.code, 0) << r.err;
   const std::string text = read(out);
   const std::string header = text.substr(0, text.find('\n'));
@@ -75,7 +76,7 @@ TEST(WorldCli, SimulateWritesTheDocumentedHeaderAndRows) {
   EXPECT_TRUE(second_episode);
   // Same seed, same bytes.
   const std::string out2 = testing::TempDir() + "/sim2.csv";
-  ASSERT_EQ(run("simulate --config " + kConfig + " --seed 3 --episodes 2 --out " + out2).code, 0);
+  ASSERT_EQ(run_cvarl("simulate --config " + kConfig + " --seed 3 --episodes 2 --out " + out2).code, 0);
   EXPECT_EQ(read(out2), text);
 }
 
@@ -85,14 +86,14 @@ TEST(WorldCli, UnknownConfigKeyExitsTwoNamingTheKey) {
     std::ofstream f(cfg);
     f << "[world.ball]\nradus = 0.1\n";
   }
-  const Run r = run("simulate --config " + cfg + " --episodes 1 --out " + testing::TempDir() + "/x.csv");
+  const CliRun r = run_cvarl("simulate --config " + cfg + " --episodes 1 --out " + testing::TempDir() + "/x.csv");
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("world.ball.radus"), std::string::npos) << r.err;
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
 }
 
 TEST(WorldCli, BenchWorldPrintsStepsPerSecond) {
-  const Run r = run("bench world --steps 20000 --config " + kConfig + " > " + testing::TempDir() +
+  const CliRun r = run_cvarl("bench world --steps 20000 --config " + kConfig + " > " + testing::TempDir() +
                     "/bench.txt");
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(read(testing::TempDir() + "/bench.txt").find("steps/s"), std::string::npos);
