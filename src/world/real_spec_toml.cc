@@ -118,6 +118,18 @@ const char* gl_backend_name(GlBackend backend) {
   return "auto";
 }
 
+void check_real_spec(const RealSpec& real, const WorldSpec& world, const std::string& source) {
+  const size_t n = world.robots.size();
+  auto check = [&](const std::vector<double>& v, const char* key) {
+    if (v.size() > n) {
+      throw InputError(source + ": real." + key + ": " + std::to_string(v.size()) +
+                       " entries for " + std::to_string(n) + " robots");
+    }
+  };
+  check(real.motor_gain, "motor_gain");
+  check(real.steer_offset, "steer_offset");
+}
+
 RealSpec real_spec_from_toml(const toml::table& root, const std::string& source) {
   const toml::node* node = root.get("real");
   const toml::table* table = node ? node->as_table() : nullptr;

@@ -85,6 +85,22 @@ TEST(RealSpec, BadKeysAndValuesNameTheKey) {
   EXPECT_NE(error_of("[real]\nbogus = 1\n").find("cfg.toml:2: real.bogus"), std::string::npos);
 }
 
+TEST(RealSpec, PerRobotArraysMayNotExceedTheRobots) {
+  RealSpec s;
+  WorldSpec w;
+  w.robots.resize(2);
+  s.motor_gain = {1.0, 1.0};
+  EXPECT_NO_THROW(check_real_spec(s, w, "cfg.toml"));
+  s.steer_offset = {0.0, 0.0, 0.1};
+  try {
+    check_real_spec(s, w, "cfg.toml");
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("real.steer_offset: 3 entries for 2 robots"),
+              std::string::npos);
+  }
+}
+
 TEST(RealSpec, GlBackendNames) {
   EXPECT_EQ(parse_gl_backend("egl", "x"), GlBackend::Egl);
   EXPECT_STREQ(gl_backend_name(GlBackend::OsMesa), "osmesa");

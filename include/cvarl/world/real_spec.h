@@ -11,6 +11,8 @@
 #include <string>
 #include <vector>
 
+#include "cvarl/world/spec.h"
+
 namespace cvarl::world {
 
 // Which headless OpenGL implementation renders the cameras.
@@ -68,6 +70,11 @@ struct RealSpec {
 // `source` and the dotted key (e.g. "cfg.toml: real.latency_steps: ...").
 // Other top-level tables are ignored.
 RealSpec real_spec_from_toml(const toml::table& root, const std::string& source);
+
+// Checks `real` against the world it is used with: the per-robot arrays may
+// not be longer than world.robots. Throws InputError naming `source` and
+// the key.
+void check_real_spec(const RealSpec& real, const WorldSpec& world, const std::string& source);
 
 // "auto", "egl", "osmesa" <-> GlBackend; parse throws InputError naming `what`.
 GlBackend parse_gl_backend(const std::string& name, const std::string& what);
