@@ -107,14 +107,20 @@ class ModularAdapter final : public Agent {
   }
 
   void learn(const Eigen::VectorXd& s, int a, const StepReward& r, const Eigen::VectorXd& s2,
-             bool terminal) override {
+             bool terminal, int steps) override {
     auto end = terminal ? learn::StepEnd::kTerminated : learn::StepEnd::kContinue;
     if (!coordinated_) {
-      agent_.update_module(0, s.data(), a, r.task, s2.data(), end);
-      agent_.update_module(1, s.data(), a, r.collision, s2.data(), end);
+      agent_.update_module(0, s.data(), a, r.task, s2.data(), end, steps);
+      agent_.update_module(1, s.data(), a, r.collision, s2.data(), end, steps);
     } else {
-      agent_.update_relearn(s.data(), a, r.total(), s2.data(), end);
+      agent_.update_relearn(s.data(), a, r.total(), s2.data(), end, steps);
     }
+  }
+
+  std::uint64_t key(const Eigen::VectorXd& s) const override {
+    int c[learn::ModularAgent::kMaxModules];
+    agent_.cells(s.data(), c);
+    return agent_.combined_index(c);
   }
 
   void coordinate() override { coordinated_ = true; }
@@ -151,9 +157,12 @@ class TabularAdapter final : public Agent {
     return agent_.act(s.data(), ex, rng);
   }
   void learn(const Eigen::VectorXd& s, int a, const StepReward& r, const Eigen::VectorXd& s2,
-             bool terminal) override {
+             bool terminal, int steps) override {
     agent_.update(s.data(), a, r.total(), s2.data(),
-                  terminal ? learn::StepEnd::kTerminated : learn::StepEnd::kContinue);
+                  terminal ? learn::StepEnd::kTerminated : learn::StepEnd::kContinue, steps);
+  }
+  std::uint64_t key(const Eigen::VectorXd& s) const override {
+    return static_cast<std::uint64_t>(agent_.state(s.data()));
   }
   nlohmann::json to_json() const override { return agent_.to_json(); }
   std::string describe() const override {

@@ -87,15 +87,27 @@ std::vector<TrialOutcome> run_trials(env::Env& env, Team& team,
                                      const TrialOptions& opt, std::vector<TrialRecord>* record) {
   const int robots = env.num_robots();
   const size_t nr = static_cast<size_t>(robots);
+  // A robot's current decision: the action it holds since `state`.
+  struct Held {
+    bool active = false;
+    int action = 0;
+    std::uint64_t key = 0;
+    int steps = 0;
+    Eigen::VectorXd state;
+    StepReward reward;  // discounted sum since the decision
+    double discount = 1;
+  };
   std::vector<TrialOutcome> outcomes;
   outcomes.reserve(static_cast<size_t>(opt.trials));
   std::vector<world::Action> random_actions(nr), actions(nr);
-  std::vector<int> chosen(nr, 0);
-  std::vector<Eigen::VectorXd> prev_state(nr);
-  std::vector<StepReward> prev_reward(nr);
+  std::vector<Held> held(nr);
   RandomHoldPolicy random(robots, opt.hold_min, opt.hold_max);
   Progress progress(opt.label, opt.trials);
   auto learns = [&](size_t i) { return behaviour[i] == Behaviour::Learn && team.agents[i]; };
+  auto decides = [&](size_t i) {
+    return behaviour[i] == Behaviour::Learn || behaviour[i] == Behaviour::Explore ||
+           behaviour[i] == Behaviour::Greedy;
+  };
   for (int k = 0; k < opt.trials; ++k) {
     std::uint64_t s = trial_seed(opt.run_seed, opt.phase, k);
     std::mt19937_64 rng(s);
@@ -104,53 +116,62 @@ std::vector<TrialOutcome> run_trials(env::Env& env, Team& team,
     const env::StepResult* r = &env.reset(s);
     random.reset();
     for (auto& src : team.sources) src->reset();
+    for (auto& h : held) h.active = false;
     TrialOutcome outcome;
     TrialRecord rec;
-    bool pending = false;
     while (true) {
       random.act(rng, random_actions);
       for (size_t i = 0; i < nr; ++i) {
         StateSource& src = *team.sources[i];
         src.observe(r->obs[i], env.state());
-        if (pending && learns(i)) {
-          team.agents[i]->learn(prev_state[i], chosen[i], prev_reward[i], src.state(), false);
+        int chosen = 0;
+        if (behaviour[i] == Behaviour::Random) {
+          chosen = action_index(random_actions[i]);
+        } else if (decides(i)) {
+          Held& h = held[i];
+          Agent& agent = *team.agents[i];
+          std::uint64_t key = agent.key(src.state());
+          if (!h.active || key != h.key || h.steps >= opt.max_hold) {
+            if (h.active && learns(i)) agent.learn(h.state, h.action, h.reward, src.state(), false, h.steps);
+            double e = behaviour[i] == Behaviour::Learn
+                           ? eps
+                           : (behaviour[i] == Behaviour::Explore ? opt.explore_rate : 0.0);
+            h.action = agent.act(src.state(), rng, e);
+            h.key = key;
+            h.steps = 0;
+            h.state = src.state();
+            h.reward = {};
+            h.discount = 1;
+            h.active = true;
+          }
+          chosen = h.action;
         }
-        switch (behaviour[i]) {
-          case Behaviour::Still:
-            chosen[i] = 0;
-            break;
-          case Behaviour::Random:
-            chosen[i] = action_index(random_actions[i]);
-            break;
-          case Behaviour::Learn:
-            chosen[i] = team.agents[i]->act(src.state(), rng, eps);
-            break;
-          case Behaviour::Explore:
-            chosen[i] = team.agents[i]->act(src.state(), rng, opt.explore_rate);
-            break;
-          case Behaviour::Greedy:
-            chosen[i] = team.agents[i]->act(src.state(), rng, 0.0);
-            break;
-        }
-        actions[i] = world::kActions[static_cast<size_t>(chosen[i])];
+        actions[i] = world::kActions[static_cast<size_t>(chosen)];
         src.commit(actions[i]);
-        if (learns(i)) prev_state[i] = src.state();
       }
       if (record != nullptr) rec.push_back({r->obs, env.state(), actions});
       r = &env.step(actions);
       accumulate(outcome, *r);
-      for (size_t i = 0; i < nr; ++i) prev_reward[i] = split_reward(env.spec(), static_cast<int>(i), *r);
+      for (size_t i = 0; i < nr; ++i) {
+        if (!learns(i)) continue;
+        Held& h = held[i];
+        StepReward step = split_reward(env.spec(), static_cast<int>(i), *r);
+        h.reward.task += h.discount * step.task;
+        h.reward.collision += h.discount * step.collision;
+        h.discount *= opt.gamma;
+        h.steps += 1;
+      }
       bool terminal = r->terminated || (opt.pass_ends_trial && r->events.pass);
       if (terminal || r->truncated) {
         for (size_t i = 0; i < nr; ++i) {
           if (!learns(i)) continue;
           StateSource& src = *team.sources[i];
           src.observe(r->obs[i], env.state());  // s' to bootstrap a truncated trial
-          team.agents[i]->learn(prev_state[i], chosen[i], prev_reward[i], src.state(), terminal);
+          Held& h = held[i];
+          team.agents[i]->learn(h.state, h.action, h.reward, src.state(), terminal, h.steps);
         }
         break;
       }
-      pending = true;
     }
     outcomes.push_back(outcome);
     if (record != nullptr) record->push_back(std::move(rec));

@@ -86,9 +86,14 @@ int run_experiment(const RunOptions& opt) {
                                      target_name(spec, static_cast<int>(r), targets[k]));
       sysid::save_model(sim.identification.models[r][k], opt.out / "models" / name);
     }
-    if (sim.team.agents[r]) {
-      write_file_atomic(opt.out / "agents" / fmt::format("cva_{}.json", spec.robots[r].name),
-                        sim.team.agents[r]->to_json().dump() + "\n");
+  }
+  std::vector<const MethodResult*> methods = {&sim.cva};
+  for (const auto& m : sim.comparison) methods.push_back(&m);
+  for (const MethodResult* m : methods) {
+    for (size_t r = 0; r < m->agents.size(); ++r) {
+      if (m->agents[r].is_null()) continue;
+      write_file_atomic(opt.out / "agents" / fmt::format("{}_{}.json", m->method, spec.robots[r].name),
+                        m->agents[r].dump() + "\n");
     }
   }
   std::vector<Curve> curves = sim.cva.curves;

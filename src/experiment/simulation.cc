@@ -56,6 +56,8 @@ MethodResult learn_and_evaluate(env::Env& env, Team& team, const ExperimentConfi
     opt.pass_ends_trial = true;
     opt.eps_start = cfg.learn.epsilon_start;
     opt.eps_end = cfg.learn.epsilon_end;
+    opt.gamma = cfg.learn.gamma;
+    opt.max_hold = cfg.learn.max_hold;
     int modules = cfg.schedule.passer_trials * 2 / 3;
     std::string l1 = phase_label("passer modules"), l2 = phase_label("passer coordination");
     opt.trials = modules;
@@ -94,11 +96,16 @@ MethodResult learn_and_evaluate(env::Env& env, Team& team, const ExperimentConfi
   std::vector<Behaviour> eval(nr, learning ? Behaviour::Greedy : Behaviour::Random);
   TrialOptions opt;
   opt.trials = cfg.evaluation.sim_trials;
+  opt.max_hold = cfg.learn.max_hold;
   opt.run_seed = seed;
   opt.phase = kPhaseEvaluate;
   std::string l = phase_label("evaluation");
   opt.label = l.c_str();
   out.evaluation = summarise(run_trials(env, team, eval, opt));
+  for (const auto& a : team.agents) {
+    out.agents.push_back(a ? a->to_json() : nlohmann::json());
+    out.agent_notes.push_back(a ? a->describe() : "random");
+  }
   return out;
 }
 

@@ -100,11 +100,11 @@ int ModularAgent::find_module(const std::string& name) const {
 }
 
 double ModularAgent::update_module(int i, const double* x, int a, double r, const double* x_next,
-                                   StepEnd end) {
+                                   StepEnd end, int steps) {
   Module& m = module(i);
   int s = m.cell(x);
   int s2 = end == StepEnd::kTerminated ? s : m.cell(x_next);
-  return m.learner.update(m.q, s, a, r, s2, end);
+  return m.learner.update(m.q, s, a, r, s2, end, steps);
 }
 
 int ModularAgent::act_module(int i, const double* x, const Explorer& explorer,
@@ -244,7 +244,7 @@ double* ModularAgent::relearn_row_or_init(std::uint64_t combined, const int* c) 
 }
 
 double ModularAgent::update_relearn(const double* x, int a, double r, const double* x_next,
-                                    StepEnd end) {
+                                    StepEnd end, int steps) {
   int c[kMaxModules], c2[kMaxModules];
   cells(x, c);
   if (end != StepEnd::kTerminated) {
@@ -252,18 +252,18 @@ double ModularAgent::update_relearn(const double* x, int a, double r, const doub
   } else {
     std::copy(c, c + num_modules(), c2);
   }
-  return update_relearn_cells(c, a, r, c2, end);
+  return update_relearn_cells(c, a, r, c2, end, steps);
 }
 
 double ModularAgent::update_relearn_cells(const int* c, int a, double r, const int* c2,
-                                          StepEnd end) {
+                                          StepEnd end, int steps) {
   if (area_of_cells(c) != kRelearnArea) return 0.0;
   const double boot = end == StepEnd::kTerminated ? 0.0 : bootstrap_value(c2);
   const std::uint64_t idx = combined_index(c);
   double* row = relearn_row_or_init(idx, c);
   std::uint32_t& n = visits_[static_cast<size_t>(row - values_.data()) + static_cast<size_t>(a)];
   const double alpha = options_.relearn.alpha.alpha(n, relearn_updates_);
-  const double gamma = options_.relearn.gamma;
+  const double gamma = steps == 1 ? options_.relearn.gamma : std::pow(options_.relearn.gamma, steps);
   const double target = end == StepEnd::kTerminated ? r : r + gamma * boot;
   const double before = row[a];
   row[a] = (1.0 - alpha) * row[a] + alpha * target;  // equation (3)

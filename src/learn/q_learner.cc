@@ -1,5 +1,6 @@
 #include "cvarl/learn/q_learner.h"
 
+#include <cmath>
 #include <limits>
 
 #include "cvarl/core/error.h"
@@ -39,17 +40,18 @@ double QLearner::next_alpha(int s, int a) const {
   return options_.alpha.alpha(visits_[index(s, a)], num_updates_);
 }
 
-double QLearner::update(QTable& q, int s, int a, double r, int s_next, StepEnd end) {
+double QLearner::update(QTable& q, int s, int a, double r, int s_next, StepEnd end, int steps) {
   double boot = end == StepEnd::kTerminated ? 0.0 : q.max_value(s_next);
-  return update_with_bootstrap(q, s, a, r, boot, end);
+  return update_with_bootstrap(q, s, a, r, boot, end, steps);
 }
 
 double QLearner::update_with_bootstrap(QTable& q, int s, int a, double r, double bootstrap_value,
-                                       StepEnd end) {
+                                       StepEnd end, int steps) {
   bool terminal = end == StepEnd::kTerminated;
   double before = q.value(s, a);
-  double target = terminal ? r : r + options_.gamma * bootstrap_value;
-  q_update(q, s, a, r, bootstrap_value, terminal, next_alpha(s, a), options_.gamma);
+  const double discount = steps == 1 ? options_.gamma : std::pow(options_.gamma, steps);
+  double target = terminal ? r : r + discount * bootstrap_value;
+  q_update(q, s, a, r, bootstrap_value, terminal, next_alpha(s, a), discount);
   std::uint32_t& n = visits_[index(s, a)];
   if (n < std::numeric_limits<std::uint32_t>::max()) ++n;
   ++num_updates_;

@@ -11,10 +11,11 @@ TabularAgent::TabularAgent(Quantiser quantiser, QLearnerOptions options, int num
       q_(quantiser_.num_cells(), num_actions),
       learner_(quantiser_.num_cells(), num_actions, options) {}
 
-double TabularAgent::update(const double* x, int a, double r, const double* x_next, StepEnd end) {
+double TabularAgent::update(const double* x, int a, double r, const double* x_next, StepEnd end,
+                            int steps) {
   const int s = state(x);
   const int s2 = end == StepEnd::kTerminated ? s : state(x_next);
-  return learner_.update(q_, s, a, r, s2, end);
+  return learner_.update(q_, s, a, r, s2, end, steps);
 }
 
 nlohmann::json TabularAgent::to_json(const std::string& where) const {

@@ -29,8 +29,13 @@ class Agent {
  public:
   virtual ~Agent() = default;
   virtual int act(const Eigen::VectorXd& s, std::mt19937_64& rng, double explore) = 0;
+  // One (semi-Markov) transition: the action a was held for `steps` steps
+  // from s to s_next, `r` is the discounted reward collected over them.
   virtual void learn(const Eigen::VectorXd& s, int a, const StepReward& r,
-                     const Eigen::VectorXd& s_next, bool terminal) = 0;
+                     const Eigen::VectorXd& s_next, bool terminal, int steps) = 0;
+  // The discrete state the agent sees in s (its table row or combined cell);
+  // the protocol holds an action until it changes.
+  virtual std::uint64_t key(const Eigen::VectorXd& s) const = 0;
   // Called between the module-learning and the coordination stages.
   virtual void coordinate() {}
   virtual nlohmann::json to_json() const = 0;

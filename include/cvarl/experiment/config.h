@@ -33,6 +33,10 @@ struct LearnConfig {
   double explore_real = 0.2;  // semi-uniform exploration in the real environment
   int bins = 3;               // equal-frequency bins per state axis
   int axes_per_target = 3;    // leading CVA axes kept per target (priority order)
+  // Semi-Markov decisions (Asada et al.'s answer to the state-action
+  // deviation problem): a robot holds its action until its discrete state
+  // changes or max_hold steps pass; one Q update per decision with gamma^k.
+  int max_hold = 10;
 };
 
 // [schedule]: learning in turn (paper Fig. 2).

@@ -55,12 +55,16 @@ struct TrialOptions {
   double eps_end = 0.0;
   double explore_rate = 0.0;     // semi-uniform random rate of Explore robots
   int hold_min = 1, hold_max = 8;  // Random robots' action holds
+  double gamma = 0.95;             // discount of the rewards collected while an action is held
+  int max_hold = 10;               // a decision is re-taken at least this often
   const char* label = "trials";
 };
 
-// Runs trials with each robot behaving as `behaviour[r]`; Learn robots update
-// their agent on every transition (s, a, r, s'), with no bootstrap at a
-// terminal step and bootstrapping at truncation. Records the trials when
+// Runs trials with each robot behaving as `behaviour[r]`. Robots with an
+// agent decide at decision points: when the agent's discrete state changes
+// or max_hold steps have passed, and hold the action in between; Learn
+// robots update on each decision transition (s, a, discounted r, s', k), with
+// no bootstrap at a terminal step and bootstrapping at truncation. Records the trials when
 // `record` is given.
 std::vector<TrialOutcome> run_trials(env::Env& env, Team& team,
                                      const std::vector<Behaviour>& behaviour,
@@ -71,6 +75,8 @@ struct MethodResult {
   std::string method;
   Evaluation evaluation;
   std::vector<Curve> curves;
+  std::vector<nlohmann::json> agents;  // per robot (null when it had none)
+  std::vector<std::string> agent_notes;
 };
 
 struct SimulationResult {

@@ -124,7 +124,8 @@ class ModularAgent {
   // ---- (1) separate learning passes -------------------------------------
   // Equation (3) on module i's own table from full states x -> x_next with
   // that module's reward. Returns the TD error.
-  double update_module(int i, const double* x, int a, double r, const double* x_next, StepEnd end);
+  double update_module(int i, const double* x, int a, double r, const double* x_next, StepEnd end,
+                       int steps = 1);
   // An action from module i alone (for its learning pass).
   int act_module(int i, const double* x, const Explorer& explorer, std::mt19937_64& rng) const;
 
@@ -151,11 +152,13 @@ class ModularAgent {
   double bootstrap_value(const int* cells) const;
   // One re-learning update with the combined reward. Does nothing and
   // returns 0 when x lies in a no-more-learning area. Returns the TD error.
-  double update_relearn(const double* x, int a, double r, const double* x_next, StepEnd end);
+  // `steps`: as QLearner::update (semi-Markov discount gamma^steps).
+  double update_relearn(const double* x, int a, double r, const double* x_next, StepEnd end,
+                        int steps = 1);
   // The same on cells already computed (cells() of x and of x_next), so a
   // loop that keeps the next state's cells quantises each state once.
   double update_relearn_cells(const int* cells, int a, double r, const int* next_cells,
-                              StepEnd end);
+                              StepEnd end, int steps = 1);
   // The re-learned values of a combined state, or nullptr when it has not
   // been updated yet.
   const double* relearn_row(std::uint64_t combined) const;

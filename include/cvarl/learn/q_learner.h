@@ -77,13 +77,17 @@ class QLearner {
   // One update of q(s, a) from reward r and next state s_next (ignored when
   // end == kTerminated; pass any valid index, e.g. s). Returns the temporal-
   // difference error target - Q_t(s, a) before the update.
-  double update(QTable& q, int s, int a, double r, int s_next, StepEnd end);
+  //
+  // `steps` > 1 is the semi-Markov form used when an action is held until
+  // the state changes: r is the discounted reward of the `steps` steps and
+  // the bootstrap is discounted by gamma^steps. steps = 1 is equation (3).
+  double update(QTable& q, int s, int a, double r, int s_next, StepEnd end, int steps = 1);
 
   // As update() but with the bootstrap value max_u' Q(x', u') supplied by
   // the caller (used by modular re-learning, whose next state may lie in a
   // no-more-learning area).
   double update_with_bootstrap(QTable& q, int s, int a, double r, double bootstrap_value,
-                               StepEnd end);
+                               StepEnd end, int steps = 1);
 
   // The alpha the next update of (s, a) will use.
   double next_alpha(int s, int a) const;

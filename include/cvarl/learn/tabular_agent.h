@@ -45,7 +45,8 @@ class TabularAgent {
   int act_greedy(const double* x) const { return q_.best_action(state(x)); }
 
   // Equation (3) for x -> x_next (x_next ignored when terminated).
-  double update(const double* x, int a, double r, const double* x_next, StepEnd end);
+  double update(const double* x, int a, double r, const double* x_next, StepEnd end,
+                int steps = 1);
   // The same on cells already computed.
   double update_cells(int s, int a, double r, int s_next, StepEnd end) {
     return learner_.update(q_, s, a, r, s_next, end);
