@@ -2,8 +2,8 @@
 // steps of all robots with every camera feature under the random policy,
 // resetting at the end of each trial; prints steps per second.
 #include <chrono>
-#include <ctime>
 #include <cstdio>
+#include <ctime>
 #include <string>
 #include <vector>
 

@@ -56,8 +56,7 @@ int run(const Options& o) {
 }
 
 cvarl::app::Command kSimulate(
-    "simulate", "Run the simulated soccer world and write per-step CSV data",
-    [](CLI::App& sub) {
+    "simulate", "Run the simulated soccer world and write per-step CSV data", [](CLI::App& sub) {
       auto o = std::make_shared<Options>();
       sub.add_option("--config", o->config, "World config (TOML)")->capture_default_str();
       sub.add_option("--seed", o->seed, "Random seed")->capture_default_str();

@@ -1,9 +1,9 @@
 // Speed of the whole computer simulation: physics, both robots' cameras
 // with every feature, and the referee, per control step; and the camera
 // alone.
-#include <vector>
-
 #include <benchmark/benchmark.h>
+
+#include <vector>
 
 #include "cvarl/env/random_policy.h"
 #include "cvarl/env/simulation_env.h"

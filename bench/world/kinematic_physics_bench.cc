@@ -1,8 +1,8 @@
 // Speed of the kinematic world alone (no cameras): one control step of two
 // robots and the ball under held random actions.
-#include <vector>
-
 #include <benchmark/benchmark.h>
+
+#include <vector>
 
 #include "cvarl/world/kinematic_physics.h"
 #include "cvarl/world/random.h"

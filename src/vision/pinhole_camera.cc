@@ -108,7 +108,8 @@ void PinholeCamera::observe_ball(const world::WorldState& state, int robot, Feat
 void PinholeCamera::observe_goal(int robot, Features& f) const {
   const auto corners = world::goal_corners(spec_);
   CameraPoint cam[4];
-  for (int i = 0; i < 4; ++i) cam[i] = frame_.to_camera(corners[i][0], corners[i][1], corners[i][2]);
+  for (int i = 0; i < 4; ++i)
+    cam[i] = frame_.to_camera(corners[i][0], corners[i][1], corners[i][2]);
   const Polygon2 visible =
       clip_to_image(project_clipped(frame_, cam, 4), frame_.width, frame_.height);
   const AreaCentroid ac = area_centroid(visible);
@@ -203,7 +204,8 @@ void PinholeCamera::add_noise(Features& f) {
   if (spec_.camera.dropout > 0 && world::uniform01(rng_) < spec_.camera.dropout)
     return set_invisible(f);
   if (spec_.camera.noise_std > 0) {
-    for (int i = 0; i < f.size(); ++i) f.v[i] += spec_.camera.noise_std * world::standard_normal(rng_);
+    for (int i = 0; i < f.size(); ++i)
+      f.v[i] += spec_.camera.noise_std * world::standard_normal(rng_);
   }
 }
 

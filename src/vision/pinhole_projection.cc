@@ -36,8 +36,8 @@ CameraFrame camera_frame(const world::CameraSpec& camera, const world::Pose& rob
   return f;
 }
 
-std::optional<Pixel> project_point(const world::WorldSpec& spec, const world::Pose& robot,
-                                   double x, double y, double z) {
+std::optional<Pixel> project_point(const world::WorldSpec& spec, const world::Pose& robot, double x,
+                                   double y, double z) {
   const CameraFrame f = camera_frame(spec.camera, robot);
   const CameraPoint p = f.to_camera(x, y, z);
   if (p.z < kNearPlane) return std::nullopt;

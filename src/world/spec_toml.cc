@@ -175,7 +175,8 @@ void validate_world_spec(const WorldSpec& s, const std::string& src) {
   if (c.width <= 0) bad(src, "camera.width", "must be > 0");
   if (c.height <= 0) bad(src, "camera.height", "must be > 0");
   positive(src, "camera.mount_height", c.mount_height);
-  if (!(std::abs(c.tilt) < 0.5 * std::numbers::pi)) bad(src, "camera.tilt", "must be in (-pi/2, pi/2)");
+  if (!(std::abs(c.tilt) < 0.5 * std::numbers::pi))
+    bad(src, "camera.tilt", "must be in (-pi/2, pi/2)");
   non_negative(src, "camera.noise_std", c.noise_std);
   if (!(c.dropout >= 0 && c.dropout <= 1)) bad(src, "camera.dropout", "must be in [0, 1]");
   non_negative(src, "camera.min_pixels", c.min_pixels);
@@ -200,7 +201,8 @@ void validate_world_spec(const WorldSpec& s, const std::string& src) {
     const RobotSpec& r = s.robots[i];
     const std::string k = "robots[" + std::to_string(i) + "].";
     if (r.name.empty()) bad(src, k + "name", "must not be empty");
-    if (r.name == "ball" || r.name == "goal") bad(src, k + "name", "\"" + r.name + "\" is reserved");
+    if (r.name == "ball" || r.name == "goal")
+      bad(src, k + "name", "\"" + r.name + "\" is reserved");
     if (r.name.find_first_of(".,\" \t") != std::string::npos)
       bad(src, k + "name", "must not contain '.', ',', quotes or spaces");
     if (!names.insert(r.name).second) bad(src, k + "name", "\"" + r.name + "\" is used twice");

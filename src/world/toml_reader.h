@@ -4,11 +4,11 @@
 // world module (src/world/spec_toml.cc).
 #pragma once
 
+#include <toml++/toml.h>
+
 #include <array>
 #include <set>
 #include <string>
-
-#include <toml++/toml.h>
 
 namespace cvarl::world::detail {
 

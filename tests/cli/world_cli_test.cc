@@ -1,4 +1,5 @@
 // The program as a whole: `cvarl simulate` output and config errors.
+#include <gtest/gtest.h>
 #include <sys/wait.h>
 
 #include <algorithm>
@@ -6,8 +7,6 @@
 #include <fstream>
 #include <sstream>
 #include <string>
-
-#include <gtest/gtest.h>
 
 namespace {
 
@@ -41,7 +40,8 @@ const std::string kConfig = std::string(CVARL_SOURCE_DIR) + "/configs/paper.toml
 TEST(WorldCli, SimulateWritesTheDocumentedHeaderAndRows) {
   const std::string out = testing::TempDir() + "/sim.csv";
   std::remove(out.c_str());
-  const CliRun r = run_cvarl("simulate --config " + kConfig + " --seed 3 --episodes 2 --policy random --out " + out);
+  const CliRun r = run_cvarl("simulate --config " + kConfig +
+                             " --seed 3 --episodes 2 --policy random --out " + out);
   ASSERT_EQ(r.code, 0) << r.err;
   const std::string text = read(out);
   const std::string header = text.substr(0, text.find('\n'));
@@ -76,7 +76,8 @@ TEST(WorldCli, SimulateWritesTheDocumentedHeaderAndRows) {
   EXPECT_TRUE(second_episode);
   // Same seed, same bytes.
   const std::string out2 = testing::TempDir() + "/sim2.csv";
-  ASSERT_EQ(run_cvarl("simulate --config " + kConfig + " --seed 3 --episodes 2 --out " + out2).code, 0);
+  ASSERT_EQ(run_cvarl("simulate --config " + kConfig + " --seed 3 --episodes 2 --out " + out2).code,
+            0);
   EXPECT_EQ(read(out2), text);
 }
 
@@ -86,15 +87,16 @@ TEST(WorldCli, UnknownConfigKeyExitsTwoNamingTheKey) {
     std::ofstream f(cfg);
     f << "[world.ball]\nradus = 0.1\n";
   }
-  const CliRun r = run_cvarl("simulate --config " + cfg + " --episodes 1 --out " + testing::TempDir() + "/x.csv");
+  const CliRun r = run_cvarl("simulate --config " + cfg + " --episodes 1 --out " +
+                             testing::TempDir() + "/x.csv");
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("world.ball.radus"), std::string::npos) << r.err;
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
 }
 
 TEST(WorldCli, BenchWorldPrintsStepsPerSecond) {
-  const CliRun r = run_cvarl("bench world --steps 20000 --config " + kConfig + " > " + testing::TempDir() +
-                    "/bench.txt");
+  const CliRun r = run_cvarl("bench world --steps 20000 --config " + kConfig + " > " +
+                             testing::TempDir() + "/bench.txt");
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(read(testing::TempDir() + "/bench.txt").find("steps/s"), std::string::npos);
 }

@@ -2,9 +2,9 @@
 // trial ends.
 #include "cvarl/env/env.h"
 
-#include <vector>
-
 #include <gtest/gtest.h>
+
+#include <vector>
 
 #include "cvarl/env/feature_columns.h"
 #include "cvarl/env/random_policy.h"

@@ -1,10 +1,10 @@
 // The referee on the kinematic world: collisions, goals, balls out, passes.
 #include "cvarl/env/referee.h"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 #include "cvarl/world/kinematic_physics.h"
 #include "cvarl/world/spec_toml.h"

@@ -1,9 +1,9 @@
 // The analytic pinhole camera: hand-computed projections and features.
 #include "cvarl/vision/pinhole_camera.h"
 
-#include <cmath>
-
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 #include "cvarl/vision/pinhole_projection.h"
 #include "cvarl/world/spec_toml.h"
@@ -104,8 +104,8 @@ TEST(PinholeCamera, GoalCornersCentroidAndArea) {
   const world::Features& g = o.targets[1];
   ASSERT_TRUE(g.visible);
   const double d = 2.0 - 0.15;
-  const double nx = 0.5 * s.goal.width / d;                      // / tan(45 deg)
-  const double ny = 0.5 * s.goal.height / d * (160.0 / 120.0);  // square pixels
+  const double nx = 0.5 * s.goal.width / d;                       // / tan(45 deg)
+  const double ny = 0.5 * s.goal.height / d * (160.0 / 120.0);    // square pixels
   const double expect[8] = {-nx, ny, -nx, -ny, nx, -ny, nx, ny};  // BL TL TR BR
   for (int i = 0; i < 8; ++i) EXPECT_NEAR(g.v[i], expect[i], 1e-9) << i;
   EXPECT_NEAR(g.v[8], 0.0, 1e-9);

@@ -2,10 +2,10 @@
 // radius, ball rolling and bouncing, robots kept apart and inside.
 #include "cvarl/world/kinematic_physics.h"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 #include "cvarl/world/random.h"
 #include "cvarl/world/robot_body.h"
@@ -70,7 +70,8 @@ TEST(KinematicPhysics, SpeedAndSteerFollowCommandsWithRateLimits) {
   const std::vector<Action> act = {{1, -1}, {-1, 0}};
   physics.step(act);
   EXPECT_NEAR(physics.state().robots[0].speed, std::min(rs.top_speed, rs.accel * 0.1), 1e-12);
-  EXPECT_NEAR(physics.state().robots[0].steer, -std::min(rs.steer_limit, rs.steer_rate * 0.1), 1e-12);
+  EXPECT_NEAR(physics.state().robots[0].steer, -std::min(rs.steer_limit, rs.steer_rate * 0.1),
+              1e-12);
   EXPECT_LT(physics.state().robots[1].speed, 0.0);
   for (int k = 0; k < 20; ++k) physics.step(act);
   EXPECT_DOUBLE_EQ(physics.state().robots[0].speed, rs.top_speed);

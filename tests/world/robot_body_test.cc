@@ -1,8 +1,8 @@
 #include "cvarl/world/robot_body.h"
 
-#include <cmath>
-
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 namespace cvarl::world {
 namespace {

@@ -1,8 +1,8 @@
 #include "cvarl/world/spec_toml.h"
 
-#include <string>
-
 #include <gtest/gtest.h>
+
+#include <string>
 
 #include "cvarl/core/error.h"
 
@@ -46,9 +46,11 @@ TEST(SpecToml, BadValuesAreNamed) {
   EXPECT_NE(error_of("[world.ball]\nradius = -0.1\n").find("world.ball.radius"), std::string::npos);
   EXPECT_NE(error_of("[world.camera]\nhfov = 3.5\n").find("world.camera.hfov"), std::string::npos);
   EXPECT_NE(error_of("[world]\nstep_limit = 0\n").find("world.step_limit"), std::string::npos);
-  EXPECT_NE(error_of("[world.field]\nlength = \"long\"\n").find("world.field.length: must be a number"),
+  EXPECT_NE(
+      error_of("[world.field]\nlength = \"long\"\n").find("world.field.length: must be a number"),
+      std::string::npos);
+  EXPECT_NE(error_of("[world.camera]\nwidth = 160.5\n").find("world.camera.width"),
             std::string::npos);
-  EXPECT_NE(error_of("[world.camera]\nwidth = 160.5\n").find("world.camera.width"), std::string::npos);
 }
 
 TEST(SpecToml, RobotsNeedAPasserAndAShooter) {

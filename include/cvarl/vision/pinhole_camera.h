@@ -45,8 +45,8 @@ class PinholeCamera final : public Camera {
 
   world::WorldSpec spec_;
   world::Rng rng_;
-  CameraFrame frame_;                   // of the robot being observed from
-  std::vector<world::BodyBox> boxes_;   // every robot's body this step
+  CameraFrame frame_;                  // of the robot being observed from
+  std::vector<world::BodyBox> boxes_;  // every robot's body this step
   double cos_tilt_, sin_tilt_, focal_px_;
 };
 

@@ -34,8 +34,7 @@ struct CameraFrame {
   CameraPoint to_camera(double x, double y, double z) const {
     const double dx = x - origin[0], dy = y - origin[1], dz = z - origin[2];
     return {dx * right[0] + dy * right[1] + dz * right[2],
-            dx * down[0] + dy * down[1] + dz * down[2],
-            dx * fwd[0] + dy * fwd[1] + dz * fwd[2]};
+            dx * down[0] + dy * down[1] + dz * down[2], dx * fwd[0] + dy * fwd[1] + dz * fwd[2]};
   }
   // Pixel coordinates of a camera point with p.z > 0.
   double u(const CameraPoint& p) const { return 0.5 * width + focal_px * p.x / p.z; }
@@ -60,8 +59,8 @@ struct Pixel {
 // Projects the world point (x, y, z) into the camera of a robot at `robot`;
 // nullopt when the point is behind the near plane. The result may lie
 // outside the image; in_image() tells.
-std::optional<Pixel> project_point(const world::WorldSpec& spec, const world::Pose& robot,
-                                   double x, double y, double z);
+std::optional<Pixel> project_point(const world::WorldSpec& spec, const world::Pose& robot, double x,
+                                   double y, double z);
 
 inline bool in_image(const world::CameraSpec& camera, const Pixel& p) {
   return p.u >= 0 && p.u <= camera.width && p.v >= 0 && p.v <= camera.height;

@@ -34,10 +34,10 @@ class KinematicPhysics final : public Physics {
 
   WorldSpec spec_;
   WorldState state_;
-  std::vector<double> tan_steer_;   // cache of tan(steer) per robot
+  std::vector<double> tan_steer_;  // cache of tan(steer) per robot
   std::vector<double> cached_steer_;
-  std::vector<double> yaw_rate_;    // this substep's yaw rate per robot, rad/s
-  std::vector<double> cos_, sin_;   // cos and sin of each robot's heading
+  std::vector<double> yaw_rate_;   // this substep's yaw rate per robot, rad/s
+  std::vector<double> cos_, sin_;  // cos and sin of each robot's heading
 };
 
 }  // namespace cvarl::world

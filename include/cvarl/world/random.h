@@ -22,9 +22,7 @@ inline std::uint64_t mix_seed(std::uint64_t x) {
 }
 
 // Uniform in [0, 1) with 53 random bits.
-inline double uniform01(Rng& rng) {
-  return static_cast<double>(rng() >> 11) * 0x1.0p-53;
-}
+inline double uniform01(Rng& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
 
 inline double uniform(Rng& rng, double lo, double hi) { return lo + (hi - lo) * uniform01(rng); }
 

@@ -19,7 +19,7 @@ struct BodyBox {
 };
 
 inline BodyBox body_box(const RobotSpec& spec, const Pose& pose) {
-  return {pose.x, pose.y, std::cos(pose.theta), std::sin(pose.theta), 0.5 * spec.length,
+  return {pose.x,          pose.y, std::cos(pose.theta), std::sin(pose.theta), 0.5 * spec.length,
           0.5 * spec.width};
 }
 
@@ -43,7 +43,7 @@ Penetration box_penetration(const BodyBox& a, const BodyBox& b);
 // Closest point of the box (its footprint) to (px, py) and whether (px, py)
 // lies inside it.
 struct ClosestPoint {
-  double x = 0, y = 0;  // world coordinates of the closest point, m
+  double x = 0, y = 0;              // world coordinates of the closest point, m
   double local_x = 0, local_y = 0;  // the same point in the body frame
   bool inside = false;
 };

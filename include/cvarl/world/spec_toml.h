@@ -6,10 +6,10 @@
 // key, e.g. "configs/x.toml:12: unknown key world.ball.radus".
 #pragma once
 
+#include <toml++/toml.h>
+
 #include <filesystem>
 #include <string>
-
-#include <toml++/toml.h>
 
 #include "cvarl/world/spec.h"
 
