@@ -20,6 +20,11 @@ add_compile_options(-Wall -Wextra -Wpedantic)
 if(CVARL_WERROR)
   add_compile_options(-Werror)
 endif()
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  # GCC 12's -Wrestrict misfires on std::string concatenation at -O2/-O3
+  # (GCC bug 105329); nothing in cvarl calls memcpy on overlapping buffers.
+  add_compile_options(-Wno-restrict)
+endif()
 if(CVARL_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)

@@ -13,8 +13,9 @@ cvarl::app::Command kRun(
       sub.add_option("--config", opt->config, "Experiment config (TOML)")->check(CLI::ExistingFile);
       sub.add_option("--seed", opt->seed, "Run seed; the same seed gives the same results.json");
       sub.add_option("--out", opt->out, "Run directory to write")->required();
-      sub.add_option("--world", opt->world, "sim, real or both")
-          ->check(CLI::IsMember({"sim", "real", "both"}));
+      sub.add_option("--world", opt->world,
+                     "sim: the simulation only; both: then transfer to the real world (default)")
+          ->check(CLI::IsMember({"sim", "both"}));
       sub.add_flag("!--no-baselines", opt->baselines, "Skip the baseline comparison");
       sub.footer("Example: cvarl run --config configs/paper.toml --seed 1 --out runs/paper");
       return [opt] { return cvarl::experiment::run_experiment(*opt); };

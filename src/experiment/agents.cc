@@ -8,6 +8,7 @@
 #include "cvarl/experiment/agent.h"
 #include "cvarl/learn/modular_agent.h"
 #include "cvarl/learn/tabular_agent.h"
+#include "cvarl/learn/value_transfer.h"
 
 namespace cvarl::experiment {
 
@@ -73,6 +74,17 @@ learn::ExplorerOptions explorer_options(double explore) {
                      : learn::ExplorerOptions::greedy();
 }
 
+std::vector<int> cells_of(const learn::Quantiser& qz, const std::vector<int>& dims,
+                          const Eigen::MatrixXd& states) {
+  std::vector<int> out(static_cast<size_t>(states.rows()));
+  Eigen::VectorXd row;
+  for (Eigen::Index r = 0; r < states.rows(); ++r) {
+    row = states.row(r).transpose();
+    out[static_cast<size_t>(r)] = qz.cell(row.data(), dims.data());
+  }
+  return out;
+}
+
 class ModularAdapter final : public Agent {
  public:
   ModularAdapter(const std::vector<Segment>& segs, world::Role role, const Eigen::MatrixXd& samples,
@@ -98,6 +110,7 @@ class ModularAdapter final : public Agent {
     learn::CoordinationOptions co;
     co.relearn = lo;
     agent_ = learn::ModularAgent(std::move(modules), co);
+    role_ = role;
   }
 
   int act(const Eigen::VectorXd& s, std::mt19937_64& rng, double explore) override {
@@ -125,6 +138,21 @@ class ModularAdapter final : public Agent {
 
   void coordinate() override { coordinated_ = true; }
 
+  std::unique_ptr<Agent> transfer(const std::vector<Segment>& segs, const Eigen::MatrixXd& old_states,
+                                  const Eigen::MatrixXd& new_states,
+                                  const LearnConfig& cfg) const override {
+    auto out = std::make_unique<ModularAdapter>(segs, role_, new_states, cfg);
+    for (int i = 0; i < agent_.num_modules(); ++i) {
+      const learn::Module& old_m = agent_.module(i);
+      learn::Module& new_m = out->agent_.module(i);
+      new_m.q = learn::transfer_values(old_m.q, cells_of(old_m.quantiser, old_m.dims, old_states),
+                                       cells_of(new_m.quantiser, new_m.dims, new_states),
+                                       new_m.quantiser.num_cells());
+    }
+    out->coordinated_ = coordinated_;
+    return out;
+  }
+
   nlohmann::json to_json() const override {
     nlohmann::json j = agent_.to_json();
     j["coordinated"] = coordinated_;
@@ -139,6 +167,7 @@ class ModularAdapter final : public Agent {
 
  private:
   learn::ModularAgent agent_;
+  world::Role role_ = world::Role::Shooter;
   bool coordinated_ = false;
 };
 
@@ -167,6 +196,18 @@ class TabularAdapter final : public Agent {
   nlohmann::json to_json() const override { return agent_.to_json(); }
   std::string describe() const override {
     return fmt::format("tabular: {} cells", agent_.quantiser().num_cells());
+  }
+  std::unique_ptr<Agent> transfer(const std::vector<Segment>& segs, const Eigen::MatrixXd& old_states,
+                                  const Eigen::MatrixXd& new_states,
+                                  const LearnConfig& cfg) const override {
+    auto out = std::make_unique<TabularAdapter>(segs, new_states, cfg);
+    std::vector<int> old_dims, new_dims;
+    for (int k = 0; k < agent_.quantiser().input_dim(); ++k) old_dims.push_back(k);
+    for (int k = 0; k < out->agent_.quantiser().input_dim(); ++k) new_dims.push_back(k);
+    out->agent_.q() = learn::transfer_values(
+        agent_.q(), cells_of(agent_.quantiser(), old_dims, old_states),
+        cells_of(out->agent_.quantiser(), new_dims, new_states), out->agent_.quantiser().num_cells());
+    return out;
   }
 
  private:

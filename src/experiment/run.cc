@@ -12,6 +12,8 @@
 #include "cvarl/core/atomic_file.h"
 #include "cvarl/core/error.h"
 #include "cvarl/experiment/protocol.h"
+#include "cvarl/experiment/replay.h"
+#include "cvarl/experiment/transfer.h"
 #include "cvarl/sysid/model.h"
 
 namespace cvarl::experiment {
@@ -46,13 +48,14 @@ nlohmann::json method_json(const MethodResult& m) { return to_json(m.evaluation)
 int run_experiment(const RunOptions& opt) {
   using clock = std::chrono::steady_clock;
   ExperimentConfig cfg = load_experiment_config(opt.config);
-  if (opt.world != "sim" && opt.world != "real" && opt.world != "both") {
-    throw InputError("--world: must be sim, real or both, got " + opt.world);
+  if (opt.world != "sim" && opt.world != "both") {
+    throw InputError("--world: must be sim or both, got " + opt.world);
   }
   if (!opt.baselines) cfg.baselines.methods.clear();
   make_dir(opt.out);
   make_dir(opt.out / "models");
   make_dir(opt.out / "agents");
+  make_dir(opt.out / "replays");
   {
     std::ostringstream ss;
     ss << cfg.raw;
@@ -64,14 +67,29 @@ int run_experiment(const RunOptions& opt) {
   SimulationResult sim = run_simulation(cfg, opt.seed);
   times["simulation_s"] = std::chrono::duration<double>(clock::now() - t0).count();
 
+  std::unique_ptr<RealResult> real;
+  if (opt.world == "both") {
+    auto t1 = clock::now();
+    real = std::make_unique<RealResult>(run_real(cfg, opt.seed, sim));
+    times["real_s"] = std::chrono::duration<double>(clock::now() - t1).count();
+  }
+
   nlohmann::json results;
   results["format"] = "cvarl.results";
   results["version"] = 1;
   results["seed"] = opt.seed;
   nlohmann::json table1 = nlohmann::json::array();
   for (const auto& row : sim.identification.rows) table1.push_back(to_json(row, true));
+  if (real) {
+    for (const auto& row : real->identification.rows) table1.push_back(to_json(row, true));
+  }
   results["table1"] = table1;
   results["evaluation"]["sim"] = method_json(sim.cva);
+  if (real) {
+    results["evaluation"]["real"] = to_json(real->after);
+    results["table2"] = {{"before", to_json(real->before)}, {"after", to_json(real->after)}};
+    results["swap"] = real->swap;
+  }
   nlohmann::json comparison;
   comparison["cva"] = method_json(sim.cva);
   for (const auto& m : sim.comparison) comparison[m.method] = method_json(m);
@@ -86,6 +104,26 @@ int run_experiment(const RunOptions& opt) {
                                      target_name(spec, static_cast<int>(r), targets[k]));
       sysid::save_model(sim.identification.models[r][k], opt.out / "models" / name);
     }
+  }
+  if (real) {
+    for (size_t r = 0; r < real->identification.models.size(); ++r) {
+      auto targets = modelled_targets(spec, static_cast<int>(r));
+      for (size_t k = 0; k < targets.size(); ++k) {
+        std::string name = fmt::format("{}_{}_real.json", spec.robots[r].name,
+                                       target_name(spec, static_cast<int>(r), targets[k]));
+        sysid::save_model(real->identification.models[r][k], opt.out / "models" / name);
+      }
+      write_file_atomic(opt.out / "agents" / fmt::format("real_{}.json", spec.robots[r].name),
+                        real->agents[r].dump() + "\n");
+    }
+    for (size_t k = 0; k < real->samples.size(); ++k) {
+      write_replay(opt.out / "replays" / fmt::format("real_after_{}.json", k), spec, "real",
+                   real->samples[k]);
+    }
+  }
+  for (size_t k = 0; k < sim.cva.samples.size(); ++k) {
+    write_replay(opt.out / "replays" / fmt::format("sim_eval_{}.json", k), spec, "sim",
+                 sim.cva.samples[k]);
   }
   std::vector<const MethodResult*> methods = {&sim.cva};
   for (const auto& m : sim.comparison) methods.push_back(&m);
@@ -106,6 +144,7 @@ int run_experiment(const RunOptions& opt) {
   for (auto& c : curves) {
     if (c.phase.find(':') == std::string::npos) c.phase = "cva:" + c.phase;
   }
+  if (real) curves.insert(curves.end(), real->curves.begin(), real->curves.end());
   write_file_atomic(opt.out / "curves.csv", curves_csv(curves));
 
   results["paper"] = {

@@ -101,7 +101,9 @@ MethodResult learn_and_evaluate(env::Env& env, Team& team, const ExperimentConfi
   opt.phase = kPhaseEvaluate;
   std::string l = phase_label("evaluation");
   opt.label = l.c_str();
-  out.evaluation = summarise(run_trials(env, team, eval, opt));
+  std::vector<TrialRecord> recorded;
+  out.evaluation = summarise(run_trials(env, team, eval, opt, &recorded));
+  for (size_t k = 0; k < recorded.size() && k < 2; ++k) out.samples.push_back(std::move(recorded[k]));
   for (const auto& a : team.agents) {
     out.agents.push_back(a ? a->to_json() : nlohmann::json());
     out.agent_notes.push_back(a ? a->describe() : "random");

@@ -39,9 +39,15 @@ class Agent {
   // Called between the module-learning and the coordination stages.
   virtual void coordinate() {}
   virtual nlohmann::json to_json() const = 0;
-  // Values carried over to another state layout of the same segments (the
-  // transfer to the real environment), where possible.
   virtual std::string describe() const = 0;
+  // The same kind of agent over a new state layout (the real environment's
+  // re-identified models), quantisers fitted on `new_states`, action values
+  // carried over through paired samples: row t of `old_states` (this agent's
+  // layout) and of `new_states` are the same time step (learn/value_transfer.h).
+  virtual std::unique_ptr<Agent> transfer(const std::vector<Segment>& new_segments,
+                                          const Eigen::MatrixXd& old_states,
+                                          const Eigen::MatrixXd& new_states,
+                                          const LearnConfig& cfg) const = 0;
 };
 
 // The paper's agent: a task module over the task's targets and a collision

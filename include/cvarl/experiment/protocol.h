@@ -77,6 +77,7 @@ struct MethodResult {
   std::vector<Curve> curves;
   std::vector<nlohmann::json> agents;  // per robot (null when it had none)
   std::vector<std::string> agent_notes;
+  std::vector<TrialRecord> samples;  // the first evaluation trials, for replays
 };
 
 struct SimulationResult {

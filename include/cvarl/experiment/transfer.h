@@ -1,0 +1,33 @@
+// The real environment's half of the protocol (DESIGN phase 3): the
+// simulation's robots, models and policies move to the MuJoCo world with
+// rendered cameras; 100 trials with semi-uniform exploration (20 % random)
+// give Table 2's "before learning" column and the data to re-identify every
+// model; the action values are carried over to the new state layout
+// (learn/value_transfer.h, also when an estimated order grows); the robots
+// re-learn in turn, and 50 greedy trials give the "after learning" column.
+#pragma once
+
+#include <memory>
+
+#include <nlohmann/json.hpp>
+
+#include "cvarl/experiment/protocol.h"
+
+namespace cvarl::experiment {
+
+struct RealResult {
+  Identification identification;
+  Evaluation before, after;
+  std::vector<Curve> curves;
+  nlohmann::json swap;  // one-step errors of own vs swapped models
+  std::vector<nlohmann::json> agents;
+  std::vector<TrialRecord> samples;  // a few "after" trials, for replays
+};
+
+// The real environment: MuJoCo physics with the [real] gap, rendered cameras.
+std::unique_ptr<env::Env> make_real_env(const ExperimentConfig& cfg, std::uint64_t seed);
+
+// `sim`'s robots act (their sources keep per-trial state) but do not learn.
+RealResult run_real(const ExperimentConfig& cfg, std::uint64_t seed, SimulationResult& sim);
+
+}  // namespace cvarl::experiment

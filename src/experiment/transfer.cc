@@ -1,0 +1,136 @@
+#include "cvarl/experiment/transfer.h"
+
+#include <fmt/format.h>
+
+#include "cvarl/vision/rendered_camera.h"
+#include "cvarl/world/mujoco_physics.h"
+#include "cvarl/world/real_spec.h"
+
+namespace cvarl::experiment {
+
+namespace {
+
+constexpr int kPhaseRealBefore = 21;
+constexpr int kPhaseRealPasser = 22;
+constexpr int kPhaseRealShooter = 23;
+constexpr int kPhaseRealAfter = 24;
+
+// Index of `target` among the modelled targets of `robot`, or -1.
+int model_slot(const world::WorldSpec& spec, int robot, int target_index) {
+  auto t = modelled_targets(spec, robot);
+  for (size_t k = 0; k < t.size(); ++k) {
+    if (t[k] == target_index) return static_cast<int>(k);
+  }
+  return -1;
+}
+
+// The paper's swap check: each robot's own real data predicted by its own
+// model and by the other robot's model of the corresponding target (the
+// ball, and the other robot).
+nlohmann::json swap_check(const world::WorldSpec& spec, const Identification& id,
+                          const std::vector<TrialRecord>& data) {
+  nlohmann::json out = nlohmann::json::array();
+  int passer = spec.robot_index(world::Role::Passer);
+  int shooter = spec.robot_index(world::Role::Shooter);
+  constexpr int kBall = 0, kOther = 2;
+  for (int target : {kBall, kOther}) {
+    for (auto [user, owner] : {std::pair{shooter, passer}, std::pair{passer, shooter}}) {
+      int own_slot = model_slot(spec, user, target);
+      int other_slot = model_slot(spec, owner, target);
+      if (own_slot < 0 || other_slot < 0) continue;
+      sysid::Dataset d = pair_dataset(data, user, target);
+      const sysid::Model& own = id.models[static_cast<size_t>(user)][static_cast<size_t>(own_slot)];
+      const sysid::Model& other = id.models[static_cast<size_t>(owner)][static_cast<size_t>(other_slot)];
+      double e_own = sysid::evaluate(own, d).one_step_total;
+      double e_swap = sysid::evaluate(other, d).one_step_total;
+      out.push_back({{"user", spec.robots[static_cast<size_t>(user)].name},
+                     {"model_of", spec.robots[static_cast<size_t>(owner)].name},
+                     {"target", target == kBall ? "ball" : "other robot"},
+                     {"own_one_step_mse", e_own},
+                     {"swapped_one_step_mse", e_swap},
+                     {"ratio", e_own > 0 ? e_swap / e_own : 0.0}});
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+std::unique_ptr<env::Env> make_real_env(const ExperimentConfig& cfg, std::uint64_t seed) {
+  world::RealSpec real = world::real_spec_from_toml(cfg.raw, cfg.source);
+  return std::make_unique<env::Env>(cfg.world,
+                                    std::make_unique<world::MujocoPhysics>(cfg.world, real),
+                                    std::make_unique<vision::RenderedCamera>(cfg.world, real, seed));
+}
+
+RealResult run_real(const ExperimentConfig& cfg, std::uint64_t seed, SimulationResult& sim) {
+  const world::WorldSpec& spec = cfg.world;
+  const size_t nr = spec.robots.size();
+  const size_t passer = static_cast<size_t>(spec.robot_index(world::Role::Passer));
+  const size_t shooter = static_cast<size_t>(spec.robot_index(world::Role::Shooter));
+  auto env = make_real_env(cfg, seed);
+  RealResult res;
+
+  // The simulation's robots as they are, exploring 20 % of the time.
+  TrialOptions opt;
+  opt.run_seed = seed;
+  opt.max_hold = cfg.learn.max_hold;
+  opt.gamma = cfg.learn.gamma;
+  opt.explore_rate = cfg.learn.explore_real;
+  opt.trials = cfg.evaluation.real_before_trials;
+  opt.phase = kPhaseRealBefore;
+  opt.label = "real: before learning";
+  std::vector<TrialRecord> data;
+  res.before = summarise(run_trials(*env, sim.team,
+                                    std::vector<Behaviour>(nr, Behaviour::Explore), opt, &data));
+
+  // Re-identify every model on the real data, and the swap check.
+  res.identification = identify_all(spec, data, cfg.sysid, "real");
+  res.swap = swap_check(spec, res.identification, data);
+
+  // New state layout; action values carried over through paired samples.
+  Team team;
+  for (size_t r = 0; r < nr; ++r) {
+    auto src = make_cva_source(spec, static_cast<int>(r), res.identification.models[r],
+                               cfg.learn.axes_per_target);
+    auto old_src = sim.team.sources[r]->clone();
+    Eigen::MatrixXd old_states = replay_states(*old_src, static_cast<int>(r), data);
+    Eigen::MatrixXd new_states = replay_states(*src, static_cast<int>(r), data);
+    team.agents.push_back(
+        sim.team.agents[r]->transfer(src->segments(), old_states, new_states, cfg.learn));
+    team.sources.push_back(std::move(src));
+  }
+
+  // Re-learning in turn, as in the simulation, with semi-uniform exploration.
+  opt.eps_start = cfg.learn.explore_real;
+  opt.eps_end = cfg.learn.explore_real;
+  std::vector<Behaviour> b(nr, Behaviour::Greedy);
+  b[passer] = Behaviour::Learn;
+  opt.trials = cfg.schedule.relearn_trials;
+  opt.phase = kPhaseRealPasser;
+  opt.pass_ends_trial = true;
+  opt.label = "real: passer re-learns";
+  auto o = run_trials(*env, team, b, opt);
+  auto c = curves_from_outcomes("real:relearn_passer", o, std::max(1, cfg.schedule.curve_window / 5));
+  res.curves.insert(res.curves.end(), c.begin(), c.end());
+  b.assign(nr, Behaviour::Greedy);
+  b[shooter] = Behaviour::Learn;
+  opt.phase = kPhaseRealShooter;
+  opt.pass_ends_trial = false;
+  opt.label = "real: shooter re-learns";
+  o = run_trials(*env, team, b, opt);
+  c = curves_from_outcomes("real:relearn_shooter", o, std::max(1, cfg.schedule.curve_window / 5));
+  res.curves.insert(res.curves.end(), c.begin(), c.end());
+
+  // After learning: greedy trials.
+  opt.trials = cfg.evaluation.real_after_trials;
+  opt.phase = kPhaseRealAfter;
+  opt.label = "real: after learning";
+  std::vector<TrialRecord> after;
+  res.after = summarise(run_trials(*env, team, std::vector<Behaviour>(nr, Behaviour::Greedy), opt, &after));
+  for (size_t k = 0; k < after.size() && k < 2; ++k) res.samples.push_back(std::move(after[k]));
+  for (const auto& a : team.agents) res.agents.push_back(a->to_json());
+  return res;
+}
+
+}  // namespace cvarl::experiment
