@@ -192,6 +192,18 @@ void draw_axes(cairo_t* cr, const Axes& ax, const std::string& title, const std:
   const auto yt = nice_ticks(ax.y_min, ax.y_max, 5);
   const double xs = xt.size() > 1 ? xt[1] - xt[0] : 1;
   const double ys = yt.size() > 1 ? yt[1] - yt[0] : 1;
+  // Large numbers in thousands or millions, so labels stay short.
+  auto unit_of = [](const std::vector<double>& t, double& unit, const char*& suffix) {
+    double m = 0;
+    for (double v : t) m = std::max(m, std::fabs(v));
+    unit = m >= 1e6 ? 1e6 : m >= 1e4 ? 1e3 : 1;
+    suffix = m >= 1e6 ? "M" : m >= 1e4 ? "k" : "";
+  };
+  double xu = 1, yu = 1;
+  const char* xsuf = "";
+  const char* ysuf = "";
+  unit_of(xt, xu, xsuf);
+  unit_of(yt, yu, ysuf);
   for (double v : xt) {
     const double x = std::round(ax.px(v)) + 0.5;
     cairo_set_source_rgb(cr, 0.90, 0.90, 0.90);
@@ -199,7 +211,8 @@ void draw_axes(cairo_t* cr, const Axes& ax, const std::string& title, const std:
     cairo_line_to(cr, x, ax.top + ax.height);
     cairo_stroke(cr);
     cairo_set_source_rgb(cr, 0.25, 0.25, 0.25);
-    draw_text(cr, x, ax.top + ax.height + 13, tick_label(v, xs), 10, Align::kCentre);
+    draw_text(cr, x, ax.top + ax.height + 13, tick_label(v / xu, xs / xu).append(xsuf), 10,
+              Align::kCentre);
   }
   for (double v : yt) {
     const double y = std::round(ax.py(v)) + 0.5;
@@ -208,7 +221,8 @@ void draw_axes(cairo_t* cr, const Axes& ax, const std::string& title, const std:
     cairo_line_to(cr, ax.left + ax.width, y);
     cairo_stroke(cr);
     cairo_set_source_rgb(cr, 0.25, 0.25, 0.25);
-    draw_text(cr, ax.left - 4, y + 3.5, tick_label(v, ys), 10, Align::kRight);
+    draw_text(cr, ax.left - 4, y + 3.5, tick_label(v / yu, ys / yu).append(ysuf), 10,
+              Align::kRight);
   }
   cairo_set_source_rgb(cr, 0.35, 0.35, 0.35);
   cairo_rectangle(cr, std::round(ax.left) + 0.5, std::round(ax.top) + 0.5, std::round(ax.width),

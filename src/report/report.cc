@@ -202,6 +202,7 @@ ReportOutput write_report(const fs::path& run_dir, const ReportOptions& options)
   }
   page.sections = {std::move(curves), std::move(orders), std::move(trials), std::move(cameras)};
   w.text("report.html", render_html(page));
+  tick();
   progress.finish();
 
   ReportOutput out;

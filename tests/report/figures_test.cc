@@ -77,10 +77,10 @@ TEST(CurvesFigure, APanelPerMethodAndStage) {
   const auto d = load_run(testing::make_fixture("curves"));
   const Figure f = learning_curves_figure(d.curves);
   EXPECT_EQ(f.width, 2 * 400);
-  EXPECT_EQ(f.height, 40 + 2 * 250);  // cva/raw x passer/shooter
+  EXPECT_EQ(f.height, 56 + 2 * 250);  // cva/raw x passer/shooter
   const Figure s = learning_steps_figure(d.curves);
   EXPECT_EQ(s.width, 2 * 400);
-  EXPECT_EQ(s.height, 40 + 250);  // one panel per method
+  EXPECT_EQ(s.height, 56 + 250);  // one panel per method
   EXPECT_EQ(learning_curves_figure({}).width, 0);
 }
 
