@@ -46,7 +46,7 @@ Identification identify_all(const world::WorldSpec& spec, const std::vector<Tria
   int done = 0;
   for (int r = 0; r < robots; ++r) {
     for (int t : modelled_targets(spec, r)) {
-      sysid::Dataset d = pair_dataset(data, r, t);
+      sysid::Dataset d = pair_dataset(data, r, t, 2 * cfg.max_lag + 2);
       sysid::IdentifyResult res = sysid::identify(d, opt);
       Table1Row row;
       row.phase = phase;
@@ -119,13 +119,18 @@ std::vector<TrialOutcome> run_trials(env::Env& env, Team& team,
     for (auto& h : held) h.active = false;
     TrialOutcome outcome;
     TrialRecord rec;
+    bool passed = false;
     while (true) {
       random.act(rng, random_actions);
       for (size_t i = 0; i < nr; ++i) {
         StateSource& src = *team.sources[i];
         src.observe(r->obs[i], env.state());
         int chosen = 0;
-        if (behaviour[i] == Behaviour::Random) {
+        const bool done_passing = passed && opt.passer_stops_after_pass &&
+                                  env.spec().robots[i].role == world::Role::Passer;
+        if (done_passing) {
+          chosen = 0;  // the passer's task ended with its pass: it stops
+        } else if (behaviour[i] == Behaviour::Random) {
           chosen = action_index(random_actions[i]);
         } else if (decides(i)) {
           Held& h = held[i];
@@ -152,6 +157,7 @@ std::vector<TrialOutcome> run_trials(env::Env& env, Team& team,
       if (record != nullptr) rec.push_back({r->obs, env.state(), actions});
       r = &env.step(actions);
       accumulate(outcome, *r);
+      passed = passed || r->events.pass;
       for (size_t i = 0; i < nr; ++i) {
         if (!learns(i)) continue;
         Held& h = held[i];

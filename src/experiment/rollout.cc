@@ -86,28 +86,36 @@ std::vector<TrialRecord> record_random_trials(env::Env& env, int trials, std::ui
   return out;
 }
 
-sysid::Dataset pair_dataset(const std::vector<TrialRecord>& trials, int observer, int target_index) {
+sysid::Dataset pair_dataset(const std::vector<TrialRecord>& trials, int observer, int target_index,
+                            int min_run) {
   sysid::Dataset d;
   d.input_names = {"u_v", "u_phi"};
+  const size_t ob = static_cast<size_t>(observer), ti = static_cast<size_t>(target_index);
+  int q = 0;
   for (const auto& trial : trials) {
-    if (trial.empty()) continue;
-    const world::Features& f0 = trial[0].obs[static_cast<size_t>(observer)].targets[static_cast<size_t>(target_index)];
-    int q = f0.size();
-    sysid::Sequence seq;
-    seq.u.resize(static_cast<Eigen::Index>(trial.size()), 2);
-    seq.y.resize(static_cast<Eigen::Index>(trial.size()), q);
-    for (size_t t = 0; t < trial.size(); ++t) {
-      const world::Action& a = trial[t].actions[static_cast<size_t>(observer)];
-      seq.u(static_cast<Eigen::Index>(t), 0) = a.v;
-      seq.u(static_cast<Eigen::Index>(t), 1) = a.phi;
-      const world::Features& f = trial[t].obs[static_cast<size_t>(observer)].targets[static_cast<size_t>(target_index)];
-      for (int j = 0; j < q; ++j) seq.y(static_cast<Eigen::Index>(t), j) = f.v[static_cast<size_t>(j)];
+    size_t t = 0;
+    while (t < trial.size()) {
+      while (t < trial.size() && !trial[t].obs[ob].targets[ti].visible) ++t;
+      size_t start = t;
+      while (t < trial.size() && trial[t].obs[ob].targets[ti].visible) ++t;
+      size_t len = t - start;
+      if (len == 0 || len < static_cast<size_t>(min_run)) continue;
+      q = trial[start].obs[ob].targets[ti].size();
+      sysid::Sequence seq;
+      seq.u.resize(static_cast<Eigen::Index>(len), 2);
+      seq.y.resize(static_cast<Eigen::Index>(len), q);
+      for (size_t k = 0; k < len; ++k) {
+        const StepRecord& s = trial[start + k];
+        const world::Action& a = s.actions[ob];
+        const auto row = static_cast<Eigen::Index>(k);
+        seq.u(row, 0) = a.v;
+        seq.u(row, 1) = a.phi;
+        for (int j = 0; j < q; ++j) seq.y(row, j) = s.obs[ob].targets[ti].v[static_cast<size_t>(j)];
+      }
+      d.episodes.push_back(std::move(seq));
     }
-    d.episodes.push_back(std::move(seq));
   }
-  if (!d.episodes.empty()) {
-    for (int j = 0; j < d.episodes[0].y.cols(); ++j) d.output_names.push_back(fmt::format("y{}", j));
-  }
+  for (int j = 0; j < q; ++j) d.output_names.push_back(fmt::format("y{}", j));
   return d;
 }
 

@@ -28,6 +28,7 @@ std::vector<TrialRecord> estimate(env::Env& env, const ExperimentConfig& cfg, st
   opt.hold_min = cfg.sysid.hold_min;
   opt.hold_max = cfg.sysid.hold_max;
   opt.label = "estimating phase";
+  opt.passer_stops_after_pass = false;  // random wandering throughout
   std::vector<TrialRecord> data;
   std::vector<Behaviour> random(static_cast<size_t>(env.num_robots()), Behaviour::Random);
   run_trials(env, team, random, opt, &data);

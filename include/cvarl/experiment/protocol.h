@@ -57,6 +57,9 @@ struct TrialOptions {
   int hold_min = 1, hold_max = 8;  // Random robots' action holds
   double gamma = 0.95;             // discount of the rewards collected while an action is held
   int max_hold = 10;               // a decision is re-taken at least this often
+  // Once the ball has been passed, passers that do not learn stop: their
+  // task (and their learned policy, whose trials ended at the pass) is over.
+  bool passer_stops_after_pass = true;
   const char* label = "trials";
 };
 

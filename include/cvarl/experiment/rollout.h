@@ -67,7 +67,12 @@ std::vector<TrialRecord> record_random_trials(env::Env& env, int trials, std::ui
                                               int hold_min, int hold_max, const char* label);
 
 // The identification data of one observer-target pair: the observer's own
-// actions as inputs and the target's features as outputs, one episode per trial.
-sysid::Dataset pair_dataset(const std::vector<TrialRecord>& trials, int observer, int target_index);
+// actions as inputs and the target's features as outputs. Each run of
+// consecutive steps in which the target is in view becomes one episode, so
+// no CVA window mixes real features with the out-of-view encoding; runs
+// shorter than `min_run` steps are dropped. (While a target is out of view
+// the online estimator predicts open-loop, see state_source.h.)
+sysid::Dataset pair_dataset(const std::vector<TrialRecord>& trials, int observer, int target_index,
+                            int min_run = 1);
 
 }  // namespace cvarl::experiment
