@@ -26,8 +26,8 @@ TEST(SpecToml, PaperConfigLoads) {
   EXPECT_EQ(s.robots[1].role, Role::Shooter);
   EXPECT_DOUBLE_EQ(s.field.length, 4.0);
   EXPECT_DOUBLE_EQ(s.control_period, 0.1);
-  EXPECT_DOUBLE_EQ(s.robots[1].start.x_min, 0.2);
-  EXPECT_DOUBLE_EQ(s.ball_start.x_max, -0.1);
+  EXPECT_DOUBLE_EQ(s.robots[1].start.x_min, -0.5);
+  EXPECT_DOUBLE_EQ(s.ball_start.x_max, 0.95);
   EXPECT_EQ(s.camera.width, 160);
 }
 
