@@ -1,0 +1,212 @@
+// The experiment config (experiment/config.h): every key is checked, and a
+// bad one is an InputError naming the file, the line and the dotted key.
+#include "cvarl/experiment/config.h"
+
+#include <gtest/gtest.h>
+
+#include <sstream>
+#include <string>
+
+#include "cvarl/core/error.h"
+#include "experiment_fixture.h"
+
+namespace cvarl::experiment {
+namespace {
+
+using testing::set_table;
+using testing::TempDir;
+using testing::tiny_table;
+using testing::to_text;
+
+// The 1-based line of `key = ...` inside the table header `[table]` of `text`,
+// or 0 when it is not there.
+int line_of(const std::string& text, const std::string& table, const std::string& key) {
+  std::istringstream in(text);
+  std::string line;
+  int n = 0;
+  bool inside = table.empty();
+  while (std::getline(in, line)) {
+    ++n;
+    if (!line.empty() && line[0] == '[') {
+      inside = line == "[" + table + "]";
+      continue;
+    }
+    if (inside && line.rfind(key + " ", 0) == 0) return n;
+  }
+  return 0;
+}
+
+// Writes `root` to a file and loads it; returns the InputError's message
+// (an empty string and a test failure when it loads).
+std::string load_error(const TempDir& dir, const toml::table& root,
+                       std::string* path_out = nullptr) {
+  const auto path = dir.write("config.toml", root);
+  if (path_out != nullptr) *path_out = path.string();
+  try {
+    load_experiment_config(path);
+  } catch (const InputError& e) {
+    return e.what();
+  } catch (const std::exception& e) {
+    ADD_FAILURE() << "not an InputError: " << e.what();
+    return {};
+  }
+  ADD_FAILURE() << "the config loaded:\n" << to_text(root);
+  return {};
+}
+
+// `[table] key = value` replaces the table of the tiny config; the error must
+// name the file, the key's line and the dotted key.
+template <typename V>
+void expect_key_error(const std::string& table, const std::string& key, V value,
+                      const std::string& what = "") {
+  TempDir dir;
+  toml::table root = tiny_table();
+  toml::table t;
+  if (const toml::table* old = root.get_as<toml::table>(table)) t = *old;
+  t.insert_or_assign(key, value);
+  set_table(root, table, t);
+  std::string path;
+  const std::string msg = load_error(dir, root, &path);
+  const int line = line_of(to_text(root), table, key);
+  ASSERT_GT(line, 0) << to_text(root);
+  EXPECT_NE(msg.find(path + ":" + std::to_string(line) + ":"), std::string::npos)
+      << "file and line " << path << ":" << line << " not in: " << msg;
+  EXPECT_NE(msg.find(table + "." + key), std::string::npos) << msg;
+  if (!what.empty()) {
+    EXPECT_NE(msg.find(what), std::string::npos) << msg;
+  }
+  EXPECT_EQ(msg.find('\n'), std::string::npos) << "more than one line: " << msg;
+}
+
+TEST(ExperimentConfig, UnknownTopLevelKeyNamesFileAndKey) {
+  TempDir dir;
+  toml::table root = tiny_table();
+  root.insert_or_assign("learning", toml::table{{"gamma", 0.9}});
+  std::string path;
+  const std::string msg = load_error(dir, root, &path);
+  EXPECT_NE(msg.find(path), std::string::npos) << msg;
+  EXPECT_NE(msg.find("learning"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("unknown"), std::string::npos) << msg;
+}
+
+TEST(ExperimentConfig, UnknownKeyInLearnNamesDottedKeyAndLine) {
+  expect_key_error("learn", "gama", 0.9, "unknown");
+}
+
+TEST(ExperimentConfig, UnknownKeyInEachProtocolTableIsAnError) {
+  expect_key_error("sysid", "estimate_trial", 3, "unknown");
+  expect_key_error("schedule", "shooter", 3, "unknown");
+  expect_key_error("evaluation", "trials", 3, "unknown");
+  expect_key_error("baselines", "method", "raw", "unknown");
+}
+
+TEST(ExperimentConfig, WrongTypeNamesDottedKey) {
+  expect_key_error("learn", "gamma", "high", "number");
+  expect_key_error("schedule", "passer_trials", 2.5, "integer");
+  expect_key_error("sysid", "max_lag", true, "integer");
+  expect_key_error("baselines", "methods", "raw", "array");
+}
+
+TEST(ExperimentConfig, OutOfRangeValueNamesDottedKey) {
+  expect_key_error("learn", "gamma", 1.5);
+  expect_key_error("learn", "epsilon_start", -0.1);
+  expect_key_error("evaluation", "sim_trials", 0);
+  expect_key_error("sysid", "max_order", 1000);
+  expect_key_error("baselines", "methods", toml::array{"raw", "q_magic"}, "q_magic");
+}
+
+TEST(ExperimentConfig, HoldMaxBelowHoldMinIsAnError) {
+  TempDir dir;
+  toml::table root = tiny_table();
+  set_table(root, "sysid", toml::table{{"hold_min", 5}, {"hold_max", 2}});
+  const std::string msg = load_error(dir, root);
+  EXPECT_NE(msg.find("sysid.hold_max"), std::string::npos) << msg;
+}
+
+TEST(ExperimentConfig, SectionThatIsNotATableIsAnError) {
+  TempDir dir;
+  toml::table root = tiny_table();
+  root.insert_or_assign("learn", 3);
+  std::string path;
+  const std::string msg = load_error(dir, root, &path);
+  EXPECT_NE(msg.find(path), std::string::npos) << msg;
+  EXPECT_NE(msg.find("learn"), std::string::npos) << msg;
+}
+
+TEST(ExperimentConfig, UnknownKeyInWorldIsAnError) {
+  TempDir dir;
+  toml::table root = tiny_table();
+  root["world"].as_table()->insert_or_assign("step_limt", 10);
+  std::string path;
+  const std::string msg = load_error(dir, root, &path);
+  EXPECT_NE(msg.find(path), std::string::npos) << msg;
+  EXPECT_NE(msg.find("world.step_limt"), std::string::npos) << msg;
+}
+
+// config.h: "Every key is checked: unknown keys and bad values are InputError
+// naming the key", [real] included, whatever --world a run uses later.
+TEST(ExperimentConfig, UnknownKeyInRealIsAnErrorAtLoad) {
+  TempDir dir;
+  toml::table root = tiny_table();
+  root["real"].as_table()->insert_or_assign("motor_gian", toml::array{1.0, 1.0});
+  std::string path;
+  const std::string msg = load_error(dir, root, &path);
+  EXPECT_NE(msg.find(path), std::string::npos) << msg;
+  EXPECT_NE(msg.find("real.motor_gian"), std::string::npos) << msg;
+}
+
+TEST(ExperimentConfig, MissingFileNamesTheFile) {
+  TempDir dir;
+  const auto path = dir.path() / "no_such.toml";
+  try {
+    load_experiment_config(path);
+    FAIL() << "loaded a missing file";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(path.string()), std::string::npos) << e.what();
+  }
+}
+
+TEST(ExperimentConfig, SyntaxErrorNamesFileAndLine) {
+  TempDir dir;
+  const auto path = dir.write("bad.toml", "[learn]\ngamma = 0.9\nbins = = 3\n");
+  try {
+    load_experiment_config(path);
+    FAIL() << "loaded a broken file";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(path.string() + ":3"), std::string::npos) << e.what();
+  }
+}
+
+TEST(ExperimentConfig, ValidConfigLoadsTheGivenValues) {
+  TempDir dir;
+  toml::table root = tiny_table();
+  set_table(root, "learn", toml::table{{"gamma", 0.9}, {"bins", 4}, {"explore_real", 0.25}});
+  root["world"].as_table()->insert_or_assign("step_limit", 321);
+  const auto path = dir.write("config.toml", root);
+  const ExperimentConfig c = load_experiment_config(path);
+  EXPECT_EQ(c.source, path.string());
+  EXPECT_EQ(c.sysid.estimate_trials, 8);
+  EXPECT_EQ(c.sysid.max_lag, 3);
+  EXPECT_EQ(c.sysid.max_order, 4);
+  EXPECT_EQ(c.sysid.hold_max, SysidConfig{}.hold_max);  // not given: the default
+  EXPECT_DOUBLE_EQ(c.learn.gamma, 0.9);
+  EXPECT_EQ(c.learn.bins, 4);
+  EXPECT_DOUBLE_EQ(c.learn.explore_real, 0.25);
+  EXPECT_EQ(c.learn.max_hold, LearnConfig{}.max_hold);
+  EXPECT_EQ(c.schedule.passer_trials, 12);
+  EXPECT_EQ(c.schedule.shooter_trials, 12);
+  EXPECT_EQ(c.schedule.curve_window, 4);
+  EXPECT_EQ(c.schedule.relearn_trials, 2);
+  EXPECT_EQ(c.evaluation.sim_trials, 6);
+  EXPECT_EQ(c.evaluation.real_before_trials, 3);
+  EXPECT_EQ(c.evaluation.real_after_trials, 2);
+  EXPECT_EQ(c.baselines.methods, std::vector<std::string>{"random"});
+  EXPECT_EQ(c.world.step_limit, 321);
+  ASSERT_EQ(c.world.robots.size(), 2u);
+  EXPECT_EQ(c.world.robots[0].name, "passer");
+  EXPECT_EQ(c.world.robots[1].name, "shooter");
+  EXPECT_NE(c.raw.get("real"), nullptr);
+}
+
+}  // namespace
+}  // namespace cvarl::experiment

@@ -1,0 +1,100 @@
+// run_simulation (experiment/protocol.h) on a config cut to a few trials:
+// one identified model per observer-target pair, the learning curves of both
+// robots, the evaluation of the configured size, and the same seed giving
+// the same learned agents.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <set>
+#include <string>
+
+#include "cvarl/experiment/protocol.h"
+#include "experiment_fixture.h"
+
+namespace cvarl::experiment {
+namespace {
+
+ExperimentConfig tiny_config() {
+  toml::table root = testing::tiny_table();
+  root["world"].as_table()->insert_or_assign("step_limit", 300);
+  return experiment_config_from_toml(root, "tiny.toml");
+}
+
+std::string agents_text(const SimulationResult& r) {
+  std::string s;
+  for (const auto& a : r.cva.agents) s += a.dump() + "\n";
+  return s;
+}
+
+TEST(Simulation, IdentifiesEveryPairLearnsBothRobotsAndEvaluates) {
+  testing::QuietProgress quiet;
+  const ExperimentConfig cfg = tiny_config();
+  const SimulationResult r = run_simulation(cfg, 3);
+
+  EXPECT_EQ(r.estimate_data.size(), static_cast<size_t>(cfg.sysid.estimate_trials));
+  ASSERT_EQ(r.identification.models.size(), 2u);
+  std::set<std::pair<std::string, std::string>> pairs;
+  size_t row = 0;
+  for (int robot = 0; robot < 2; ++robot) {
+    const auto targets = modelled_targets(cfg.world, robot);
+    ASSERT_EQ(r.identification.models[static_cast<size_t>(robot)].size(), targets.size());
+    for (size_t k = 0; k < targets.size(); ++k, ++row) {
+      ASSERT_LT(row, r.identification.rows.size());
+      const Table1Row& t = r.identification.rows[row];
+      const sysid::Model& m = r.identification.models[static_cast<size_t>(robot)][k];
+      EXPECT_EQ(t.phase, "simulation");
+      EXPECT_EQ(t.observer, cfg.world.robots[static_cast<size_t>(robot)].name);
+      EXPECT_EQ(t.target, target_name(cfg.world, robot, targets[k]));
+      EXPECT_EQ(t.n, m.n);
+      EXPECT_EQ(t.l, m.l);
+      EXPECT_GE(t.n, 1);
+      EXPECT_LE(t.n, cfg.sysid.max_order);
+      EXPECT_GE(t.l, 1);
+      EXPECT_LE(t.l, cfg.sysid.max_lag);
+      EXPECT_TRUE(std::isfinite(t.log_det_R) && std::isfinite(t.aic));
+      EXPECT_FALSE(t.candidates.empty());
+      EXPECT_EQ(m.q, targets[k] == 0 ? 4 : (targets[k] == 1 ? 11 : 5));
+      EXPECT_TRUE(m.A.allFinite() && m.C.allFinite() && m.K.allFinite());
+      pairs.insert({t.observer, t.target});
+    }
+  }
+  EXPECT_EQ(r.identification.rows.size(), 5u);
+  EXPECT_EQ(pairs.size(), 5u);
+
+  EXPECT_EQ(r.cva.method, "cva");
+  EXPECT_EQ(r.cva.evaluation.trials, cfg.evaluation.sim_trials);
+  ASSERT_EQ(r.team.agents.size(), 2u);
+  for (const auto& a : r.team.agents) EXPECT_NE(a, nullptr);
+  ASSERT_EQ(r.cva.agents.size(), 2u);
+  for (const auto& a : r.cva.agents) EXPECT_EQ(a.value("coordinated", false), true) << a.dump();
+  // Per robot and metric, one point per curve_window trials of its phase.
+  int passer_points = -1, shooter_points = -1;
+  for (const auto& c : r.cva.curves) {
+    if (c.metric != "pass_success") continue;
+    if (c.phase == "passer") passer_points = static_cast<int>(c.values.size());
+    if (c.phase == "shooter") shooter_points = static_cast<int>(c.values.size());
+  }
+  EXPECT_EQ(passer_points, cfg.schedule.passer_trials / cfg.schedule.curve_window);
+  EXPECT_EQ(shooter_points, cfg.schedule.shooter_trials / cfg.schedule.curve_window);
+
+  ASSERT_EQ(r.comparison.size(), 1u);
+  EXPECT_EQ(r.comparison[0].method, "random");
+  EXPECT_EQ(r.comparison[0].evaluation.trials, cfg.evaluation.sim_trials);
+  EXPECT_TRUE(r.comparison[0].curves.empty()) << "the random policy does not learn";
+}
+
+TEST(Simulation, SameSeedSameAgentsOtherSeedOtherAgents) {
+  testing::QuietProgress quiet;
+  const ExperimentConfig cfg = tiny_config();
+  const SimulationResult a = run_simulation(cfg, 4), b = run_simulation(cfg, 4),
+                         c = run_simulation(cfg, 5);
+  EXPECT_EQ(agents_text(a), agents_text(b));
+  EXPECT_EQ(to_json(a.cva.evaluation), to_json(b.cva.evaluation));
+  for (size_t k = 0; k < a.identification.rows.size(); ++k) {
+    EXPECT_EQ(to_json(a.identification.rows[k], true), to_json(b.identification.rows[k], true));
+  }
+  EXPECT_NE(agents_text(a), agents_text(c));
+}
+
+}  // namespace
+}  // namespace cvarl::experiment
