@@ -29,7 +29,7 @@ int model_slot(const world::WorldSpec& spec, int robot, int target_index) {
 // ball, and the other robot).
 nlohmann::json swap_check(const world::WorldSpec& spec, const Identification& id,
                           const std::vector<TrialRecord>& data) {
-  nlohmann::json out = nlohmann::json::array();
+  nlohmann::json out = nlohmann::json::object();
   int passer = spec.robot_index(world::Role::Passer);
   int shooter = spec.robot_index(world::Role::Shooter);
   constexpr int kBall = 0, kOther = 2;
@@ -43,12 +43,16 @@ nlohmann::json swap_check(const world::WorldSpec& spec, const Identification& id
       const sysid::Model& other = id.models[static_cast<size_t>(owner)][static_cast<size_t>(other_slot)];
       double e_own = sysid::evaluate(own, d).one_step_total;
       double e_swap = sysid::evaluate(other, d).one_step_total;
-      out.push_back({{"user", spec.robots[static_cast<size_t>(user)].name},
+      const std::string& user_name = spec.robots[static_cast<size_t>(user)].name;
+      const std::string& owner_name = spec.robots[static_cast<size_t>(owner)].name;
+      std::string key = fmt::format("{}_with_{}_{}_model", user_name, owner_name,
+                                    target == kBall ? "ball" : "other_robot");
+      out[key] = {{"user", spec.robots[static_cast<size_t>(user)].name},
                      {"model_of", spec.robots[static_cast<size_t>(owner)].name},
                      {"target", target == kBall ? "ball" : "other robot"},
                      {"own_one_step_mse", e_own},
                      {"swapped_one_step_mse", e_swap},
-                     {"ratio", e_own > 0 ? e_swap / e_own : 0.0}});
+                     {"ratio", e_own > 0 ? e_swap / e_own : 0.0}};
     }
   }
   return out;
