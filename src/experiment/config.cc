@@ -94,6 +94,8 @@ ExperimentConfig experiment_config_from_toml(const toml::table& root, const std:
   ExperimentConfig c;
   c.source = source;
   c.world = world::world_spec_from_toml(root, source);
+  c.real = world::real_spec_from_toml(root, source);
+  world::check_real_spec(c.real, c.world, source);
   c.sysid = read_sysid(section(root, "sysid", source), source);
   c.learn = read_learn(section(root, "learn", source), source);
   c.schedule = read_schedule(section(root, "schedule", source), source);

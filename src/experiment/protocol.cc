@@ -127,6 +127,7 @@ std::vector<TrialOutcome> run_trials(env::Env& env, Team& team,
         src.observe(r->obs[i], env.state());
         int chosen = 0;
         const bool done_passing = passed && opt.passer_stops_after_pass &&
+                                  behaviour[i] != Behaviour::Learn &&
                                   env.spec().robots[i].role == world::Role::Passer;
         if (done_passing) {
           chosen = 0;  // the passer's task ended with its pass: it stops
@@ -159,13 +160,13 @@ std::vector<TrialOutcome> run_trials(env::Env& env, Team& team,
       accumulate(outcome, *r);
       passed = passed || r->events.pass;
       for (size_t i = 0; i < nr; ++i) {
-        if (!learns(i)) continue;
         Held& h = held[i];
+        if (decides(i)) h.steps += 1;
+        if (!learns(i)) continue;
         StepReward step = split_reward(env.spec(), static_cast<int>(i), *r);
         h.reward.task += h.discount * step.task;
         h.reward.collision += h.discount * step.collision;
         h.discount *= opt.gamma;
-        h.steps += 1;
       }
       bool terminal = r->terminated || (opt.pass_ends_trial && r->events.pass);
       if (terminal || r->truncated) {

@@ -61,10 +61,9 @@ nlohmann::json swap_check(const world::WorldSpec& spec, const Identification& id
 }  // namespace
 
 std::unique_ptr<env::Env> make_real_env(const ExperimentConfig& cfg, std::uint64_t seed) {
-  world::RealSpec real = world::real_spec_from_toml(cfg.raw, cfg.source);
   return std::make_unique<env::Env>(cfg.world,
-                                    std::make_unique<world::MujocoPhysics>(cfg.world, real),
-                                    std::make_unique<vision::RenderedCamera>(cfg.world, real, seed));
+                                    std::make_unique<world::MujocoPhysics>(cfg.world, cfg.real),
+                                    std::make_unique<vision::RenderedCamera>(cfg.world, cfg.real, seed));
 }
 
 RealResult run_real(const ExperimentConfig& cfg, std::uint64_t seed, SimulationResult& sim) {

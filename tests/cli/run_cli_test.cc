@@ -205,7 +205,7 @@ TEST_F(RunCli, TransferRunWritesBothTables) {
   // The swap check: each robot's own model against the other's, for the
   // ball and the other robot.
   const json& swap = res.at("swap");
-  ASSERT_TRUE(swap.is_array());
+  ASSERT_TRUE(swap.is_object());  // keyed by case, e.g. "shooter_with_passer_ball_model"
   EXPECT_EQ(swap.size(), 4u) << swap.dump();
   for (const auto& s : swap) {
     EXPECT_NE(s.at("user"), s.at("model_of")) << s.dump();

@@ -10,6 +10,7 @@
 
 #include <toml++/toml.h>
 
+#include "cvarl/world/real_spec.h"
 #include "cvarl/world/spec.h"
 
 namespace cvarl::experiment {
@@ -63,6 +64,7 @@ struct BaselinesConfig {
 struct ExperimentConfig {
   std::string source;  // the file it came from
   world::WorldSpec world;
+  world::RealSpec real;  // [real], checked at load even for --world sim
   SysidConfig sysid;
   LearnConfig learn;
   ScheduleConfig schedule;
