@@ -11,6 +11,7 @@
 
 #include "cvarl/core/atomic_file.h"
 #include "cvarl/core/error.h"
+#include "cvarl/experiment/frames.h"
 #include "cvarl/experiment/protocol.h"
 #include "cvarl/experiment/replay.h"
 #include "cvarl/experiment/transfer.h"
@@ -119,6 +120,7 @@ int run_experiment(const RunOptions& opt) {
     for (size_t k = 0; k < real->samples.size(); ++k) {
       write_replay(opt.out / "replays" / fmt::format("real_after_{}.json", k), spec, "real",
                    real->samples[k]);
+      if (k == 0) write_frames(opt.out / "frames" / "real_after_0", cfg, real->samples[k], 6);
     }
   }
   for (size_t k = 0; k < sim.cva.samples.size(); ++k) {
