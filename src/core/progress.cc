@@ -10,7 +10,14 @@ namespace cvarl {
 
 namespace {
 bool g_quiet = false;
+std::vector<Progress::Record>& records() {
+  static std::vector<Progress::Record> r;
+  return r;
 }
+}  // namespace
+
+const std::vector<Progress::Record>& Progress::history() { return records(); }
+void Progress::clear_history() { records().clear(); }
 
 void Progress::set_quiet(bool quiet) { g_quiet = quiet; }
 bool Progress::quiet() { return g_quiet; }
@@ -41,6 +48,8 @@ void Progress::update(std::int64_t done) {
 void Progress::finish() {
   if (finished_) return;
   finished_ = true;
+  records().push_back({label_, unit_, done_,
+                       std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count()});
   if (g_quiet) return;
   draw(true);
 }

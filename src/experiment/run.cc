@@ -6,11 +6,16 @@
 #include <cstdio>
 #include <sstream>
 
+#include <Eigen/Core>
 #include <fmt/format.h>
+#include <mujoco/mujoco.h>
+#include <opencv2/core/version.hpp>
+#include <toml++/toml.h>
 #include <nlohmann/json.hpp>
 
 #include "cvarl/core/atomic_file.h"
 #include "cvarl/core/error.h"
+#include "cvarl/core/progress.h"
 #include "cvarl/experiment/frames.h"
 #include "cvarl/experiment/protocol.h"
 #include "cvarl/experiment/replay.h"
@@ -44,6 +49,16 @@ std::string git_commit() {
 
 nlohmann::json method_json(const MethodResult& m) { return to_json(m.evaluation); }
 
+nlohmann::json library_versions() {
+  return {{"eigen", fmt::format("{}.{}.{}", EIGEN_WORLD_VERSION, EIGEN_MAJOR_VERSION, EIGEN_MINOR_VERSION)},
+          {"mujoco", mj_version()},
+          {"opencv", CV_VERSION},
+          {"tomlplusplus", fmt::format("{}.{}.{}", TOML_LIB_MAJOR, TOML_LIB_MINOR, TOML_LIB_PATCH)},
+          {"nlohmann_json", fmt::format("{}.{}.{}", NLOHMANN_JSON_VERSION_MAJOR, NLOHMANN_JSON_VERSION_MINOR,
+                                        NLOHMANN_JSON_VERSION_PATCH)},
+          {"fmt", FMT_VERSION}};
+}
+
 }  // namespace
 
 int run_experiment(const RunOptions& opt) {
@@ -65,6 +80,7 @@ int run_experiment(const RunOptions& opt) {
 
   nlohmann::json times;
   auto t0 = clock::now();
+  Progress::clear_history();
   SimulationResult sim = run_simulation(cfg, opt.seed);
   times["simulation_s"] = std::chrono::duration<double>(clock::now() - t0).count();
 
@@ -156,10 +172,21 @@ int run_experiment(const RunOptions& opt) {
                              {"collisions", 6}, {"avg_steps", 483}}}}}};
   write_file_atomic(opt.out / "results.json", results.dump(2) + "\n");
 
+  // The log of the run's phases, and their wall times.
+  std::string log;
+  nlohmann::json phases = nlohmann::json::array();
+  for (const auto& rec : Progress::history()) {
+    log += fmt::format("{}: {} {} in {:.2f} s\n", rec.label, rec.done, rec.unit, rec.seconds);
+    phases.push_back({{"phase", rec.label}, {"count", rec.done}, {"unit", rec.unit}, {"seconds", rec.seconds}});
+  }
+  times["phases"] = phases;
+  write_file_atomic(opt.out / "run.log", log);
+
   struct utsname u{};
   ::uname(&u);
   nlohmann::json prov = {{"git_commit", git_commit()},
                          {"cvarl_version", CVARL_VERSION_STRING},
+                         {"libraries", library_versions()},
                          {"seed", opt.seed},
                          {"config", opt.config.string()},
                          {"machine", fmt::format("{} {} {}", u.sysname, u.release, u.machine)},

@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cstdint>
 #include <string>
+#include <vector>
 
 namespace cvarl {
 
@@ -21,6 +22,16 @@ class Progress {
   void update(std::int64_t done);
   // Finishes the bar with a final line.
   void finish();
+
+  // Every finished bar of the process, in order: what `cvarl run` writes to
+  // its run.log and to the per-phase wall times of provenance.json.
+  struct Record {
+    std::string label, unit;
+    std::int64_t done = 0;
+    double seconds = 0;
+  };
+  static const std::vector<Record>& history();
+  static void clear_history();
 
   // Global switch set by --quiet.
   static void set_quiet(bool quiet);
