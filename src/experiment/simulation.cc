@@ -48,50 +48,40 @@ MethodResult learn_and_evaluate(env::Env& env, Team& team, const ExperimentConfi
 
   bool learning = team.agents[passer] != nullptr;
   if (learning) {
-    // The passer learns; the shooter stands still.
-    std::vector<Behaviour> b(nr, Behaviour::Still);
-    b[passer] = Behaviour::Learn;
-    TrialOptions opt;
-    opt.run_seed = seed;
-    opt.phase = kPhasePasser;
-    opt.pass_ends_trial = true;
-    opt.eps_start = cfg.learn.epsilon_start;
-    opt.eps_end = cfg.learn.epsilon_end;
-    opt.gamma = cfg.learn.gamma;
-    opt.max_hold = cfg.learn.max_hold;
-    int modules = cfg.schedule.passer_trials * 2 / 3;
-    std::string l1 = phase_label("passer modules"), l2 = phase_label("passer coordination");
-    opt.trials = modules;
-    opt.label = l1.c_str();
-    auto o1 = run_trials(env, team, b, opt);
-    team.agents[passer]->coordinate();
-    opt.trials = cfg.schedule.passer_trials - modules;
-    opt.phase = kPhasePasser + 10;
-    opt.label = l2.c_str();
-    auto o2 = run_trials(env, team, b, opt);
-    o1.insert(o1.end(), o2.begin(), o2.end());
-    auto c = curves_from_outcomes("passer", o1, cfg.schedule.curve_window);
-    out.curves.insert(out.curves.end(), c.begin(), c.end());
-
-    // The passer is frozen; the shooter learns.
-    b.assign(nr, Behaviour::Greedy);
-    b[shooter] = Behaviour::Learn;
-    opt.phase = kPhaseShooter;
-    opt.pass_ends_trial = false;
-    modules = cfg.schedule.shooter_trials * 2 / 3;
-    l1 = phase_label("shooter modules");
-    l2 = phase_label("shooter coordination");
-    opt.trials = modules;
-    opt.label = l1.c_str();
-    o1 = run_trials(env, team, b, opt);
-    team.agents[shooter]->coordinate();
-    opt.trials = cfg.schedule.shooter_trials - modules;
-    opt.phase = kPhaseShooter + 10;
-    opt.label = l2.c_str();
-    o2 = run_trials(env, team, b, opt);
-    o1.insert(o1.end(), o2.begin(), o2.end());
-    c = curves_from_outcomes("shooter", o1, cfg.schedule.curve_window);
-    out.curves.insert(out.curves.end(), c.begin(), c.end());
+    // One robot's turn: its modules learn for two thirds of its trials, then
+    // it coordinates them and re-learns for the rest; the others behave as `b`.
+    auto turn = [&](size_t robot, std::vector<Behaviour> b, int trials, int phase,
+                    bool pass_ends_trial, const char* name) {
+      b[robot] = Behaviour::Learn;
+      TrialOptions opt;
+      opt.run_seed = seed;
+      opt.pass_ends_trial = pass_ends_trial;
+      opt.eps_start = cfg.learn.epsilon_start;
+      opt.eps_end = cfg.learn.epsilon_end;
+      opt.gamma = cfg.learn.gamma;
+      opt.max_hold = cfg.learn.max_hold;
+      const int modules = trials * 2 / 3;
+      std::string l1 = phase_label(fmt::format("{} modules", name).c_str());
+      std::string l2 = phase_label(fmt::format("{} coordination", name).c_str());
+      opt.trials = modules;
+      opt.phase = phase;
+      opt.label = l1.c_str();
+      auto o = run_trials(env, team, b, opt);
+      team.agents[robot]->coordinate();
+      opt.trials = trials - modules;
+      opt.phase = phase + 10;
+      opt.label = l2.c_str();
+      auto o2 = run_trials(env, team, b, opt);
+      o.insert(o.end(), o2.begin(), o2.end());
+      auto c = curves_from_outcomes(name, o, cfg.schedule.curve_window);
+      out.curves.insert(out.curves.end(), c.begin(), c.end());
+    };
+    // The passer learns with the shooter standing still; then the passer is
+    // frozen and the shooter learns.
+    turn(passer, std::vector<Behaviour>(nr, Behaviour::Still), cfg.schedule.passer_trials,
+         kPhasePasser, true, "passer");
+    turn(shooter, std::vector<Behaviour>(nr, Behaviour::Greedy), cfg.schedule.shooter_trials,
+         kPhaseShooter, false, "shooter");
   }
 
   std::vector<Behaviour> eval(nr, learning ? Behaviour::Greedy : Behaviour::Random);
