@@ -10,10 +10,15 @@ find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 find_package(GIF REQUIRED)
+# libEGL and libOSMesa are required but never linked: vision/ loads them at
+# run time (src/vision/gl_library.h). Linking them would put
+# eglGetProcAddress in the global scope whenever the linker keeps unused
+# libraries (GCC drops --as-needed under -fsanitize, clang never passes it),
+# and MuJoCo's GL loader would then bind EGL for an OSMesa context.
 find_library(CVARL_EGL_LIB EGL REQUIRED)
 find_library(CVARL_OSMESA_LIB OSMesa REQUIRED)
 find_library(CVARL_GL_LIB GL REQUIRED)
-set(CVARL_GL_LIBS ${CVARL_EGL_LIB} ${CVARL_OSMESA_LIB} ${CVARL_GL_LIB})
+set(CVARL_GL_LIBS ${CVARL_GL_LIB})
 if(CVARL_BUILD_TESTS)
   find_package(GTest REQUIRED)
 endif()
