@@ -63,7 +63,7 @@ Judgement Referee::judge(const world::WorldState& state, std::span<double> rewar
   if (j.events.goal) {
     for (int i = 0; i < n; ++i)
       if (s.robots[i].role == Role::Shooter) rewards[i] += s.rewards.goal;
-  } else {
+  } else if (s.referee.goal_line_out) {
     const bool at_line = state.ball.x >= world::goal_line_x(s) - s.ball.radius - 1e-3 &&
                          std::abs(state.ball.y) >= 0.5 * s.goal.width;
     j.events.ball_out = c.ball_hit_goal_line || at_line;

@@ -103,6 +103,7 @@ void read_world(TomlReader& w, WorldSpec& s) {
   if (const toml::table* t = w.table("referee")) {
     TomlReader rd(*t, w.key_path("referee"), w.source());
     rd.number("pass_reach", s.referee.pass_reach);
+    rd.boolean("goal_line_out", s.referee.goal_line_out);
     rd.finish();
   }
   if (const toml::array* a = w.array("robots")) {

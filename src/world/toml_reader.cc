@@ -51,6 +51,13 @@ void TomlReader::text(const char* key, std::string& out) {
   out = n->as_string()->get();
 }
 
+void TomlReader::boolean(const char* key, bool& out) {
+  const toml::node* n = get(key);
+  if (n == nullptr) return;
+  if (!n->is_boolean()) fail(key, "must be true or false");
+  out = n->as_boolean()->get();
+}
+
 void TomlReader::colour(const char* key, std::array<double, 3>& out) {
   const toml::node* n = get(key);
   if (n == nullptr) return;

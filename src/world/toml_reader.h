@@ -20,6 +20,7 @@ class TomlReader {
   void number(const char* key, double& out);
   void integer(const char* key, int& out);
   void text(const char* key, std::string& out);
+  void boolean(const char* key, bool& out);
   void colour(const char* key, std::array<double, 3>& out);
   // A [min, max] pair of numbers or one number (min = max).
   void range(const char* key, double& lo, double& hi);

@@ -116,6 +116,29 @@ TEST(Referee, BallRolledPastThePostIsOutNotAGoal) {
   EXPECT_DOUBLE_EQ(t.rewards[0] + t.rewards[1], 0.0);
 }
 
+TEST(Referee, WithoutGoalLineOutTheBallBouncesBackIntoPlay) {
+  WorldSpec spec = world::default_world_spec();
+  spec.referee.goal_line_out = false;
+  WorldState s = start(spec);
+  s.ball = {1.0, 0.5 * spec.goal.width + 0.02, 1.5, 0.0};
+  world::KinematicPhysics physics(spec);
+  physics.reset(s, 0);
+  Referee ref(spec);
+  ref.reset(physics.state());
+  bool touched = false, ended = false;
+  for (int k = 0; k < 50 && !ended; ++k) {
+    physics.step(std::vector<Action>{{0, 0}, {0, 0}});
+    touched = touched || physics.state().contacts.ball_hit_goal_line;
+    std::vector<double> r(2, 0.0);
+    const Judgement j = ref.judge(physics.state(), r);
+    ended = j.terminated || j.events.ball_out || j.events.goal;
+  }
+  EXPECT_TRUE(touched);  // it did reach the goal-line wall
+  EXPECT_FALSE(ended);
+  // and rolled back into the field
+  EXPECT_LT(physics.state().ball.x, 0.5 * spec.field.length - spec.ball.radius - 0.3);
+}
+
 TEST(Referee, BallBouncingOffASideWallIsNotOut) {
   const WorldSpec spec = world::default_world_spec();
   WorldState s = start(spec);

@@ -51,6 +51,17 @@ TEST(SpecToml, BadValuesAreNamed) {
       std::string::npos);
   EXPECT_NE(error_of("[world.camera]\nwidth = 160.5\n").find("world.camera.width"),
             std::string::npos);
+  EXPECT_NE(error_of("[world.referee]\ngoal_line_out = 1\n")
+                .find("world.referee.goal_line_out: must be true or false"),
+            std::string::npos);
+}
+
+TEST(SpecToml, GoalLineOutIsReadAndDefaultsToTrue) {
+  const WorldSpec on = world_spec_from_toml(toml::parse("[world.ball]\nradius = 0.1\n"), "x");
+  EXPECT_TRUE(on.referee.goal_line_out);
+  const WorldSpec off =
+      world_spec_from_toml(toml::parse("[world.referee]\ngoal_line_out = false\n"), "x");
+  EXPECT_FALSE(off.referee.goal_line_out);
 }
 
 TEST(SpecToml, RobotsNeedAPasserAndAShooter) {

@@ -75,6 +75,10 @@ struct RefereeSpec {
   // touches the shooter or its centre comes within radius + pass_reach of
   // the shooter's body box, m.
   double pass_reach = 0.10;
+  // A ball touching the goal-line wall outside the mouth ends the trial as
+  // "ball out". When false the wall just bounces it and play goes on (the
+  // paper's field has walls all round; its trials run ~500 steps).
+  bool goal_line_out = true;
 };
 
 struct WorldSpec {
