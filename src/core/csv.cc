@@ -9,6 +9,7 @@
 #include <unordered_set>
 
 #include "cvarl/core/error.h"
+#include "cvarl/core/printable.h"
 
 namespace cvarl {
 
@@ -54,14 +55,14 @@ double parse_number(std::string_view field, const std::string& source, std::size
   if (ec != std::errc() || end != digits.data() + digits.size()) {
     if (ec == std::errc::result_out_of_range && end == digits.data() + digits.size()) {
       throw InputError(where(source, line) + "column '" + column + "': value '" +
-                       std::string(field) + "' is out of the range of a double");
+                       printable(field) + "' is out of the range of a double");
     }
-    throw InputError(where(source, line) + "column '" + column + "': '" + std::string(field) +
+    throw InputError(where(source, line) + "column '" + column + "': '" + printable(field) +
                      "' is not a number");
   }
   if (!std::isfinite(value)) {
     throw InputError(where(source, line) + "column '" + column + "': non-finite value '" +
-                     std::string(field) + "'");
+                     printable(field) + "'");
   }
   return value;
 }
@@ -92,8 +93,14 @@ CsvTable parse_stream(std::istream& in, const std::string& source) {
       for (auto f : fields) {
         std::string name(f);
         if (name.empty()) throw InputError(where(source, line_no) + "empty column name in header");
+        // Names reach JSON files and messages: they must be text.
+        if (!valid_utf8(name)) {
+          throw InputError(where(source, line_no) + "column name '" + printable(name) +
+                           "' is not valid UTF-8");
+        }
         if (!seen.insert(name).second) {
-          throw InputError(where(source, line_no) + "duplicate column name '" + name + "'");
+          throw InputError(where(source, line_no) + "duplicate column name '" + printable(name) +
+                           "'");
         }
         table.columns.push_back(std::move(name));
       }

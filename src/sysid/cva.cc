@@ -10,6 +10,8 @@
 #include <limits>
 #include <string>
 
+#include <fmt/format.h>
+
 #include "cvarl/core/error.h"
 #include "window_covariance.h"
 
@@ -305,6 +307,13 @@ IdentifyResult identify(const Dataset& data, const IdentifyOptions& options) {
   model.log_det_R = fit.log_det[static_cast<std::size_t>(n - 1)] + log_scale;
   model.aic = aic_value(model.log_det_R, n, m, q, wc.windows);
   if (!finite(model)) {
+    const double lo = scaling.scale.minCoeff(), hi = scaling.scale.maxCoeff();
+    if (hi / lo > 1e150) {
+      throw InputError(fmt::format(
+          "identification gave a non-finite model: the channels' spreads ({:.3g} to {:.3g}) are "
+          "too far apart for the model's matrices in data units; rescale the data",
+          lo, hi));
+    }
     throw InputError(
         "identification gave a non-finite model (degenerate data); check for "
         "collinear or nearly constant channels");

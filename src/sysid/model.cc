@@ -1,9 +1,12 @@
 #include "cvarl/sysid/model.h"
 
 #include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cstdint>
 
 #include "cvarl/core/atomic_file.h"
 #include "cvarl/core/error.h"
+#include "cvarl/core/printable.h"
 
 namespace cvarl::sysid {
 
@@ -33,6 +36,13 @@ double spectral_radius(const Eigen::MatrixXd& A) {
 
 namespace {
 
+// Bounds on what a model file may ask for: identify tries l <= 200 and
+// n <= l q; these leave room for hand-written models while keeping a small
+// file from asking for gigabytes.
+constexpr int kMaxLag = 1000;
+constexpr int kMaxOrder = 10000;
+constexpr double kMaxStateMapEntries = 5e7;
+
 json matrix_to_json(const Eigen::MatrixXd& a) {
   json rows = json::array();
   for (Eigen::Index r = 0; r < a.rows(); ++r) {
@@ -55,7 +65,7 @@ std::string prefix(const std::string& source, const std::string& key) {
 
 double number(const json& v, const std::string& source, const std::string& key) {
   if (!v.is_number())
-    throw InputError(prefix(source, key) + ": expected a number, found " + v.dump());
+    throw InputError(prefix(source, key) + ": expected a number, found " + printable(v.dump()));
   double x = v.get<double>();
   if (!std::isfinite(x)) throw InputError(prefix(source, key) + ": non-finite value");
   return x;
@@ -67,13 +77,20 @@ const json& required(const json& j, const std::string& source, const std::string
   return *it;
 }
 
-int integer(const json& j, const std::string& source, const std::string& key, int min) {
+int integer(const json& j, const std::string& source, const std::string& key, int min, int max) {
   const json& v = required(j, source, key);
-  if (!v.is_number_integer() || v.get<long>() < min || v.get<long>() > 100000) {
-    throw InputError(prefix(source, key) + ": expected an integer >= " + std::to_string(min) +
-                     ", found " + v.dump());
+  bool ok = false;
+  if (v.is_number_unsigned()) {  // nlohmann keeps non-negative integers unsigned
+    ok = v.get<std::uint64_t>() >= static_cast<std::uint64_t>(min) &&
+         v.get<std::uint64_t>() <= static_cast<std::uint64_t>(max);
+  } else if (v.is_number_integer()) {
+    ok = v.get<std::int64_t>() >= min && v.get<std::int64_t>() <= max;
   }
-  return v.get<int>();
+  if (!ok) {
+    throw InputError(prefix(source, key) + ": expected an integer in [" + std::to_string(min) +
+                     ", " + std::to_string(max) + "], found " + printable(v.dump()));
+  }
+  return static_cast<int>(v.get<std::int64_t>());
 }
 
 Eigen::MatrixXd matrix(const json& v, const std::string& source, const std::string& key,
@@ -83,13 +100,18 @@ Eigen::MatrixXd matrix(const json& v, const std::string& source, const std::stri
     throw InputError(prefix(source, key) + ": expected a " + shape + " matrix (a list of " +
                      std::to_string(rows) + " rows)");
   }
-  Eigen::MatrixXd a(rows, cols);
+  // Every row's length is checked before anything is allocated, so the size
+  // of the matrix is bounded by the size of the file.
   for (Eigen::Index r = 0; r < rows; ++r) {
     const json& row = v[static_cast<std::size_t>(r)];
     if (!row.is_array() || static_cast<Eigen::Index>(row.size()) != cols) {
       throw InputError(prefix(source, key) + ": expected a " + shape + " matrix; row " +
                        std::to_string(r) + " does not have " + std::to_string(cols) + " numbers");
     }
+  }
+  Eigen::MatrixXd a(rows, cols);
+  for (Eigen::Index r = 0; r < rows; ++r) {
+    const json& row = v[static_cast<std::size_t>(r)];
     for (Eigen::Index c = 0; c < cols; ++c) {
       a(r, c) = number(row[static_cast<std::size_t>(c)], source, key);
     }
@@ -150,9 +172,18 @@ json model_to_json(const Model& model) {
 
 Model model_from_json(const json& j, const std::string& source) {
   if (!j.is_object()) throw InputError(source + ": expected a JSON object with the model keys");
+  // A misspelt optional key would silently give its default: refuse it.
+  static const char* const kKeys[] = {"l", "n", "m", "q", "A", "B", "C", "D", "K", "R", "u_mean",
+                                      "y_mean", "state_map", "input_names", "output_names",
+                                      "log_det_R", "aic"};
+  for (const auto& item : j.items()) {
+    if (std::find(std::begin(kKeys), std::end(kKeys), item.key()) == std::end(kKeys)) {
+      throw InputError(prefix(source, printable(item.key())) + ": unknown key");
+    }
+  }
   Model model;
-  model.l = integer(j, source, "l", 1);
-  model.n = integer(j, source, "n", 0);
+  model.l = integer(j, source, "l", 1, kMaxLag);
+  model.n = integer(j, source, "n", 0, kMaxOrder);
   model.u_mean = vector(required(j, source, "u_mean"), source, "u_mean");
   model.y_mean = vector(required(j, source, "y_mean"), source, "y_mean");
   model.m = static_cast<int>(model.u_mean.size());
@@ -162,7 +193,7 @@ Model model_from_json(const json& j, const std::string& source) {
   for (const char* key : {"m", "q"}) {
     auto it = j.find(key);
     int expect = key[0] == 'm' ? model.m : model.q;
-    if (it != j.end() && (!it->is_number_integer() || it->get<int>() != expect)) {
+    if (it != j.end() && (!it->is_number_integer() || it->get<std::int64_t>() != expect)) {
       throw InputError(prefix(source, key) + ": does not match the length of " +
                        (key[0] == 'm' ? "u_mean" : "y_mean"));
     }
@@ -174,6 +205,12 @@ Model model_from_json(const json& j, const std::string& source) {
   model.D = matrix(required(j, source, "D"), source, "D", q, m);
   model.K = matrix(required(j, source, "K"), source, "K", n, q);
   if (j.contains("R")) model.R = matrix(j["R"], source, "R", q, q);
+  // A default state map is allocated from l alone: bound it.
+  if (static_cast<double>(n) * static_cast<double>(l) * static_cast<double>(m + q) >
+      kMaxStateMapEntries) {
+    throw InputError(prefix(source, "l") + ": a state map of n x l(m+q) = " + std::to_string(n) +
+                     " x " + std::to_string(l * (m + q)) + " coefficients is too large");
+  }
   if (j.contains("state_map")) {
     model.state_map = matrix(j["state_map"], source, "state_map", n, l * (m + q));
   } else {
@@ -190,19 +227,22 @@ void save_model(const Model& model, const std::filesystem::path& path) {
   write_file_atomic(path, model_to_json(model).dump(1) + "\n");
 }
 
-Model load_model(const std::filesystem::path& path) {
-  const std::string text = read_text_file(path);
+Model parse_model(const std::string& text, const std::string& source) {
   json j;
   try {
     j = json::parse(text);
   } catch (const json::parse_error& e) {
-    std::string what = e.what();
-    for (auto& ch : what) {
-      if (ch == '\n') ch = ' ';
-    }
-    throw InputError(path.string() + ": not valid JSON: " + what);
+    throw InputError(source + ": not valid JSON at byte " + std::to_string(e.byte) + ": " +
+                     printable(e.what(), 200));
+  } catch (const json::exception& e) {
+    // out_of_range.406: a number too large for a double ("1e999").
+    throw InputError(source + ": not a valid model file: " + printable(e.what(), 200));
   }
-  return model_from_json(j, path.string());
+  return model_from_json(j, source);
+}
+
+Model load_model(const std::filesystem::path& path) {
+  return parse_model(read_text_file(path), path.string());
 }
 
 }  // namespace cvarl::sysid

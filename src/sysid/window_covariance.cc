@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -14,6 +15,10 @@ namespace {
 // Rows processed per block when forming lagged products: small enough that a
 // block and its 2L - 1 extra rows stay in cache.
 constexpr Eigen::Index kChunkRows = 4096;
+
+// Largest output standard deviation whose square (the scale of R in data
+// units) stays below the largest double, with room for R~'s entries.
+constexpr double kMaxOutputSpread = 1e153;
 
 const std::string& channel_name(const Dataset& data, Eigen::Index c) {
   const auto m = static_cast<Eigen::Index>(data.input_names.size());
@@ -41,7 +46,8 @@ Scaling channel_scaling(const Dataset& data) {
   const Eigen::Index q = data.outputs();
   const Eigen::Index d = m + q;
   long rows = 0;
-  Eigen::VectorXd sum = Eigen::VectorXd::Zero(d);
+  // Pass 1: shapes, finiteness and each channel's largest magnitude.
+  Eigen::VectorXd amax = Eigen::VectorXd::Zero(d);
   for (std::size_t k = 0; k < data.episodes.size(); ++k) {
     const auto& e = data.episodes[k];
     if (e.u.cols() != m || e.y.cols() != q || e.u.rows() != e.y.rows()) {
@@ -52,23 +58,52 @@ Scaling channel_scaling(const Dataset& data) {
       throw InputError("episode " + std::to_string(k) + ": data contain NaN or infinity");
     }
     rows += static_cast<long>(e.y.rows());
-    sum.head(m) += e.u.colwise().sum().transpose();
-    sum.tail(q) += e.y.colwise().sum().transpose();
+    if (e.y.rows() == 0) continue;
+    if (m > 0) amax.head(m) = amax.head(m).cwiseMax(e.u.cwiseAbs().colwise().maxCoeff().transpose());
+    amax.tail(q) = amax.tail(q).cwiseMax(e.y.cwiseAbs().colwise().maxCoeff().transpose());
   }
   if (rows < 2) throw InputError("too few rows: " + std::to_string(rows));
-  Scaling s;
-  s.mean = sum / static_cast<double>(rows);
+  // Passes 2 and 3 work on x / amax (in [-1, 1]), so that neither the sums
+  // overflow for values near 1e300 nor the squares underflow for values near
+  // 1e-170 (docs/sysid.md, "Edge cases").
+  const Eigen::VectorXd unit = amax.unaryExpr([](double a) { return a > 0 ? a : 1.0; });
+  const Eigen::VectorXd inv = unit.cwiseInverse();
+  Eigen::VectorXd sum = Eigen::VectorXd::Zero(d);
+  for (const auto& e : data.episodes) {
+    sum.head(m) += (e.u * inv.head(m).asDiagonal()).colwise().sum().transpose();
+    sum.tail(q) += (e.y * inv.tail(q).asDiagonal()).colwise().sum().transpose();
+  }
+  const Eigen::VectorXd mean_z = sum / static_cast<double>(rows);
   Eigen::VectorXd sq = Eigen::VectorXd::Zero(d);
   for (const auto& e : data.episodes) {
-    sq.head(m) += (e.u.rowwise() - s.mean.head(m).transpose()).colwise().squaredNorm().transpose();
-    sq.tail(q) += (e.y.rowwise() - s.mean.tail(q).transpose()).colwise().squaredNorm().transpose();
+    sq.head(m) += ((e.u * inv.head(m).asDiagonal()).rowwise() - mean_z.head(m).transpose())
+                      .colwise()
+                      .squaredNorm()
+                      .transpose();
+    sq.tail(q) += ((e.y * inv.tail(q).asDiagonal()).rowwise() - mean_z.tail(q).transpose())
+                      .colwise()
+                      .squaredNorm()
+                      .transpose();
   }
-  s.scale = (sq / static_cast<double>(rows)).cwiseSqrt();
+  Scaling s;
+  s.mean = mean_z.cwiseProduct(unit);
+  s.scale = (sq / static_cast<double>(rows)).cwiseSqrt().cwiseProduct(unit);
   for (Eigen::Index c = 0; c < d; ++c) {
     // A spread below 1e-12 of the level is rounding noise, not a signal.
     if (!(s.scale(c) > 1e-12 * std::abs(s.mean(c))) || s.scale(c) == 0.0) {
+      std::ostringstream value;
+      value << s.mean(c);
       throw InputError("channel '" + channel_name(data, c) + "' is constant (value " +
-                       std::to_string(s.mean(c)) + "): it carries no information");
+                       value.str() + "): it carries no information");
+    }
+    // The model holds R = S_y R~ S_y in data units (R~ <= 1 after scaling):
+    // an output spread beyond 1e153 would overflow it.
+    if (c >= m && s.scale(c) > kMaxOutputSpread) {
+      std::ostringstream spread;
+      spread << s.scale(c);
+      throw InputError("channel '" + channel_name(data, c) + "' has a spread of " + spread.str() +
+                       ", too large for the model's covariances in data units (at most 1e153); "
+                       "rescale the data");
     }
   }
   return s;

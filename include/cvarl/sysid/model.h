@@ -56,8 +56,12 @@ nlohmann::json model_to_json(const Model& model);
 // u1.., y1.., 0).
 Model model_from_json(const nlohmann::json& j, const std::string& source);
 
-// Writes the model file atomically / reads and validates it.
+// Writes the model file atomically / reads and validates it. Every problem
+// with the file (not JSON, a number beyond a double, a bad key, l > 1000,
+// n > 10000, a state map over 5e7 coefficients) is an InputError naming it.
 void save_model(const Model& model, const std::filesystem::path& path);
 Model load_model(const std::filesystem::path& path);
+// load_model on text already read; `source` names it in messages.
+Model parse_model(const std::string& text, const std::string& source);
 
 }  // namespace cvarl::sysid
