@@ -6,6 +6,7 @@
 
 #include "cvarl/core/error.h"
 #include "cvarl/experiment/agent.h"
+#include "cvarl/learn/json_util.h"
 #include "cvarl/learn/modular_agent.h"
 #include "cvarl/learn/tabular_agent.h"
 #include "cvarl/learn/value_transfer.h"
@@ -113,6 +114,14 @@ class ModularAdapter final : public Agent {
     role_ = role;
   }
 
+  // The agent of a to_json() document (a checkpoint), acting as `role`.
+  ModularAdapter(const nlohmann::json& j, world::Role role)
+      : agent_(learn::ModularAgent::from_json(j, "modular agent")), role_(role) {
+    const nlohmann::json& c = learn::member(j, "modular agent", "coordinated");
+    if (!c.is_boolean()) throw InputError("modular agent: key 'coordinated': expected true or false");
+    coordinated_ = c.get<bool>();
+  }
+
   int act(const Eigen::VectorXd& s, std::mt19937_64& rng, double explore) override {
     learn::Explorer ex(explorer_options(explore));
     if (!coordinated_) return agent_.act_module(0, s.data(), ex, rng);
@@ -181,6 +190,9 @@ class TabularAdapter final : public Agent {
     }
     agent_ = learn::TabularAgent(fit_quantiser(samples, dims, cfg), learner_options(cfg));
   }
+  // The agent of a to_json() document (a checkpoint).
+  explicit TabularAdapter(const nlohmann::json& j)
+      : agent_(learn::TabularAgent::from_json(j, "tabular agent")) {}
   int act(const Eigen::VectorXd& s, std::mt19937_64& rng, double explore) override {
     learn::Explorer ex(explorer_options(explore));
     return agent_.act(s.data(), ex, rng);
@@ -224,6 +236,13 @@ std::unique_ptr<Agent> make_modular_agent(const std::vector<Segment>& segments, 
 std::unique_ptr<Agent> make_tabular_agent(const std::vector<Segment>& segments,
                                           const Eigen::MatrixXd& samples, const LearnConfig& cfg) {
   return std::make_unique<TabularAdapter>(segments, samples, cfg);
+}
+
+std::unique_ptr<Agent> load_agent(const nlohmann::json& j, world::Role role) {
+  if (j.is_object() && j.contains("format") && j["format"] == "cvarl.tabular_agent") {
+    return std::make_unique<TabularAdapter>(j);
+  }
+  return std::make_unique<ModularAdapter>(j, role);
 }
 
 }  // namespace cvarl::experiment

@@ -99,6 +99,15 @@ std::vector<TrialOutcome> run_trials(env::Env& env, Team& team,
   };
   std::vector<TrialOutcome> outcomes;
   outcomes.reserve(static_cast<size_t>(opt.trials));
+  int first = 0;
+  if (opt.resume != nullptr) {
+    if (static_cast<int>(opt.resume->size()) > opt.trials) {
+      throw InputError(fmt::format("{}: resuming after {} trials of {}", opt.label,
+                                   opt.resume->size(), opt.trials));
+    }
+    outcomes = *opt.resume;
+    first = static_cast<int>(outcomes.size());
+  }
   std::vector<world::Action> random_actions(nr), actions(nr);
   std::vector<Held> held(nr);
   RandomHoldPolicy random(robots, opt.hold_min, opt.hold_max);
@@ -108,7 +117,8 @@ std::vector<TrialOutcome> run_trials(env::Env& env, Team& team,
     return behaviour[i] == Behaviour::Learn || behaviour[i] == Behaviour::Explore ||
            behaviour[i] == Behaviour::Greedy;
   };
-  for (int k = 0; k < opt.trials; ++k) {
+  if (first > 0) progress.update(first);
+  for (int k = first; k < opt.trials; ++k) {
     std::uint64_t s = trial_seed(opt.run_seed, opt.phase, k);
     std::mt19937_64 rng(s);
     double frac = opt.trials > 1 ? static_cast<double>(k) / (opt.trials - 1) : 1.0;
@@ -183,6 +193,7 @@ std::vector<TrialOutcome> run_trials(env::Env& env, Team& team,
     outcomes.push_back(outcome);
     if (record != nullptr) record->push_back(std::move(rec));
     progress.update(k + 1);
+    if (opt.after_trial) opt.after_trial(k + 1, outcomes);
   }
   progress.finish();
   return outcomes;

@@ -59,42 +59,177 @@ nlohmann::json library_versions() {
           {"fmt", FMT_VERSION}};
 }
 
+std::string config_text(const ExperimentConfig& cfg) {
+  std::ostringstream ss;
+  ss << cfg.raw;
+  return ss.str() + "\n";
+}
+
+// Temporaries a killed process left beside the files it was writing
+// (core/atomic_file.h names them <file>.tmp.<pid>).
+void remove_temporaries(const fs::path& dir) {
+  std::error_code ec;
+  std::vector<fs::path> found;
+  for (auto it = fs::recursive_directory_iterator(dir, ec); !ec && it != fs::end(it);
+       it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    const size_t k = name.rfind(".tmp.");
+    if (k == std::string::npos || k + 5 == name.size()) continue;
+    if (name.find_first_not_of("0123456789", k + 5) != std::string::npos) continue;
+    if (it->is_regular_file(ec)) found.push_back(it->path());
+  }
+  for (const auto& p : found) fs::remove(p, ec);
+}
+
+// What `cvarl run` needs to know about the run it is doing.
+struct RunPlan {
+  ExperimentConfig cfg;
+  std::uint64_t seed = 1;
+  std::string world;
+  bool baselines = true;
+  std::string config_path;  // as given when the run started
+};
+
+[[noreturn]] void refuse(const fs::path& dir, const std::string& what) {
+  throw InputError(fmt::format("{}: cannot resume: {}", dir.string(), what));
+}
+
+// The plan of a resumed run: its checkpoint's, after checking that the run
+// directory's config and every option given agree with it.
+RunPlan resume_plan(const RunOptions& opt, const Checkpoint& ck) {
+  const nlohmann::json& id = ck.identity();
+  const fs::path state = opt.out / "checkpoint" / "state.json";
+  auto field = [&](const char* key) -> const nlohmann::json& {
+    auto it = id.find(key);
+    if (it == id.end()) {
+      throw InputError(fmt::format("{}: key 'identity.{}': missing", state.string(), key));
+    }
+    return *it;
+  };
+  RunPlan plan;
+  const nlohmann::json& text = field("config");
+  const nlohmann::json& seed = field("seed");
+  const nlohmann::json& world = field("world");
+  const nlohmann::json& baselines = field("baselines");
+  const nlohmann::json& path = field("config_path");
+  if (!text.is_string() || !seed.is_number_unsigned() || !world.is_string() ||
+      !baselines.is_boolean() || !path.is_string()) {
+    throw InputError(state.string() + ": key 'identity': damaged (config, seed, world, baselines)");
+  }
+  const fs::path config_file = opt.out / "config.toml";
+  if (read_text_file(config_file) != text.get<std::string>()) {
+    throw InputError(config_file.string() +
+                     ": cannot resume: differs from the config the run started with "
+                     "(checkpoint/state.json)");
+  }
+  plan.cfg = load_experiment_config(config_file);
+  plan.seed = seed.get<std::uint64_t>();
+  plan.world = world.get<std::string>();
+  plan.baselines = baselines.get<bool>();
+  plan.config_path = path.get<std::string>();
+  if (opt.config_given && config_text(load_experiment_config(opt.config)) != text.get<std::string>()) {
+    throw InputError(opt.config.string() + ": cannot resume " + opt.out.string() +
+                     ": differs from the run's config.toml");
+  }
+  if (opt.seed_given && opt.seed != plan.seed) {
+    refuse(opt.out, fmt::format("--seed {} differs from the run's seed {}", opt.seed, plan.seed));
+  }
+  if (opt.world_given && opt.world != plan.world) {
+    refuse(opt.out, fmt::format("--world {} differs from the run's --world {}", opt.world, plan.world));
+  }
+  if (opt.baselines_given && opt.baselines != plan.baselines) {
+    refuse(opt.out, plan.baselines ? "--no-baselines differs from the run (with baselines)"
+                                   : "the run was started with --no-baselines");
+  }
+  if (!plan.baselines) plan.cfg.baselines.methods.clear();
+  const nlohmann::json version = id.value("cvarl_version", nlohmann::json());
+  const nlohmann::json commit = id.value("git_commit", nlohmann::json());
+  if (version != CVARL_VERSION_STRING || commit != git_commit()) {
+    std::fprintf(stderr,
+                 "cvarl run: warning: resuming a run started by another cvarl build (%s, %s); "
+                 "results may differ from an uninterrupted run\n",
+                 version.dump().c_str(), commit.dump().c_str());
+  }
+  return plan;
+}
+
 }  // namespace
+
+bool run_is_complete(const fs::path& dir) {
+  const fs::path ckdir = dir / "checkpoint";
+  if (!Checkpoint::exists(ckdir)) return false;
+  return Checkpoint::open(ckdir, {})->is_complete();
+}
 
 int run_experiment(const RunOptions& opt) {
   using clock = std::chrono::steady_clock;
-  ExperimentConfig cfg = load_experiment_config(opt.config);
-  if (opt.world != "sim" && opt.world != "both") {
-    throw InputError("--world: must be sim or both, got " + opt.world);
+  const fs::path ckdir = opt.out / "checkpoint";
+  RunPlan plan;
+  std::unique_ptr<Checkpoint> ck;
+  if (opt.resume) {
+    if (!opt.checkpoints) throw InputError("--resume: cannot resume with --no-checkpoint");
+    if (!Checkpoint::exists(ckdir)) {
+      refuse(opt.out, fmt::format("no checkpoint ({} is missing)", (ckdir / "state.json").string()));
+    }
+    ck = Checkpoint::open(ckdir, opt.checkpoint);
+    if (ck->is_complete()) {
+      std::fprintf(stderr, "cvarl run: %s is already finished (results.json); nothing to resume\n",
+                   opt.out.string().c_str());
+      return 0;
+    }
+    plan = resume_plan(opt, *ck);
+    remove_temporaries(opt.out);
+  } else {
+    plan.cfg = load_experiment_config(opt.config);
+    plan.seed = opt.seed;
+    plan.world = opt.world;
+    plan.baselines = opt.baselines;
+    plan.config_path = opt.config.string();
+    if (opt.world != "sim" && opt.world != "both") {
+      throw InputError("--world: must be sim or both, got " + opt.world);
+    }
+    if (!opt.baselines) plan.cfg.baselines.methods.clear();
   }
-  if (!opt.baselines) cfg.baselines.methods.clear();
+  const ExperimentConfig& cfg = plan.cfg;
   make_dir(opt.out);
   make_dir(opt.out / "models");
   make_dir(opt.out / "agents");
   make_dir(opt.out / "replays");
-  {
-    std::ostringstream ss;
-    ss << cfg.raw;
-    write_file_atomic(opt.out / "config.toml", ss.str() + "\n");
+  Progress::clear_history();
+  if (!opt.resume) {
+    const std::string text = config_text(cfg);
+    write_file_atomic(opt.out / "config.toml", text);
+    if (opt.checkpoints) {
+      nlohmann::json identity = {{"seed", plan.seed},
+                                 {"world", plan.world},
+                                 {"baselines", plan.baselines},
+                                 {"config", text},
+                                 {"config_path", plan.config_path},
+                                 {"cvarl_version", CVARL_VERSION_STRING},
+                                 {"git_commit", git_commit()}};
+      ck = Checkpoint::create(ckdir, std::move(identity), opt.checkpoint);
+    } else {
+      std::error_code ec;
+      fs::remove_all(ckdir, ec);  // an old run's checkpoint would not match these results
+    }
   }
 
   nlohmann::json times;
   auto t0 = clock::now();
-  Progress::clear_history();
-  SimulationResult sim = run_simulation(cfg, opt.seed);
+  SimulationResult sim = run_simulation(cfg, plan.seed, ck.get());
   times["simulation_s"] = std::chrono::duration<double>(clock::now() - t0).count();
 
   std::unique_ptr<RealResult> real;
-  if (opt.world == "both") {
+  if (plan.world == "both") {
     auto t1 = clock::now();
-    real = std::make_unique<RealResult>(run_real(cfg, opt.seed, sim));
+    real = std::make_unique<RealResult>(run_real(cfg, plan.seed, sim, ck.get()));
     times["real_s"] = std::chrono::duration<double>(clock::now() - t1).count();
   }
 
   nlohmann::json results;
   results["format"] = "cvarl.results";
   results["version"] = 1;
-  results["seed"] = opt.seed;
+  results["seed"] = plan.seed;
   nlohmann::json table1 = nlohmann::json::array();
   for (const auto& row : sim.identification.rows) table1.push_back(to_json(row, true));
   if (real) {
@@ -172,14 +307,23 @@ int run_experiment(const RunOptions& opt) {
                              {"collisions", 6}, {"avg_steps", 483}}}}}};
   write_file_atomic(opt.out / "results.json", results.dump(2) + "\n");
 
-  // The log of the run's phases, and their wall times.
+  // The log of the run's phases, and their wall times (a resumed run's
+  // begins with those of the processes before it).
   std::string log;
   nlohmann::json phases = nlohmann::json::array();
-  for (const auto& rec : Progress::history()) {
+  auto add = [&](const Progress::Record& rec) {
     log += fmt::format("{}: {} {} in {:.2f} s\n", rec.label, rec.done, rec.unit, rec.seconds);
     phases.push_back({{"phase", rec.label}, {"count", rec.done}, {"unit", rec.unit}, {"seconds", rec.seconds}});
+  };
+  if (opt.resume) {
+    for (const auto& rec : ck->earlier_history()) add(rec);
+    const std::string partial = ck->resumed_partial();
+    log += fmt::format("resumed from the checkpoint: {} steps finished{}\n", ck->resumed_steps(),
+                       partial.empty() ? "" : ", " + partial + " in progress");
   }
+  for (const auto& rec : Progress::history()) add(rec);
   times["phases"] = phases;
+  if (opt.resume) times["resumed"] = true;
   write_file_atomic(opt.out / "run.log", log);
 
   struct utsname u{};
@@ -187,11 +331,12 @@ int run_experiment(const RunOptions& opt) {
   nlohmann::json prov = {{"git_commit", git_commit()},
                          {"cvarl_version", CVARL_VERSION_STRING},
                          {"libraries", library_versions()},
-                         {"seed", opt.seed},
-                         {"config", opt.config.string()},
+                         {"seed", plan.seed},
+                         {"config", plan.config_path},
                          {"machine", fmt::format("{} {} {}", u.sysname, u.release, u.machine)},
                          {"wall_times", times}};
   write_file_atomic(opt.out / "provenance.json", prov.dump(2) + "\n");
+  if (ck && !opt.defer_complete) ck->complete();
   std::fprintf(stderr, "cvarl run: wrote %s/results.json\n", opt.out.string().c_str());
   return 0;
 }

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include "cvarl/core/error.h"
+#include "cvarl/experiment/checkpoint.h"
 #include "cvarl/experiment/protocol.h"
 #include "cvarl/experiment/sim_env.h"
 
@@ -15,7 +16,10 @@ constexpr int kPhasePasser = 2;
 constexpr int kPhaseShooter = 3;
 constexpr int kPhaseEvaluate = 4;
 
-std::vector<TrialRecord> estimate(env::Env& env, const ExperimentConfig& cfg, std::uint64_t seed) {
+int sim_interval(const Checkpoint* ck) { return ck != nullptr ? ck->options().every_sim : 0; }
+
+std::vector<TrialRecord> estimate(env::Env& env, const ExperimentConfig& cfg, std::uint64_t seed,
+                                  Checkpoint* ck) {
   Team team;
   for (int r = 0; r < env.num_robots(); ++r) {
     team.sources.push_back(make_raw_source(env.spec(), r));
@@ -31,13 +35,15 @@ std::vector<TrialRecord> estimate(env::Env& env, const ExperimentConfig& cfg, st
   opt.passer_stops_after_pass = false;  // random wandering throughout
   std::vector<TrialRecord> data;
   std::vector<Behaviour> random(static_cast<size_t>(env.num_robots()), Behaviour::Random);
-  run_trials(env, team, random, opt, &data);
+  checkpointed_trials(
+      ck, "sim.estimate", [&]() -> env::Env& { return env; }, env.spec(), team, random, opt,
+      sim_interval(ck), &data);
   return data;
 }
 
 // Learning in turn and the evaluation, for one way of making states.
 MethodResult learn_and_evaluate(env::Env& env, Team& team, const ExperimentConfig& cfg,
-                                std::uint64_t seed, const std::string& method) {
+                                std::uint64_t seed, const std::string& method, Checkpoint* ck) {
   const world::WorldSpec& spec = env.spec();
   const size_t passer = static_cast<size_t>(spec.robot_index(world::Role::Passer));
   const size_t shooter = static_cast<size_t>(spec.robot_index(world::Role::Shooter));
@@ -45,12 +51,19 @@ MethodResult learn_and_evaluate(env::Env& env, Team& team, const ExperimentConfi
   MethodResult out;
   out.method = method;
   auto phase_label = [&](const char* what) { return fmt::format("{}: {}", method, what); };
+  auto get_env = [&]() -> env::Env& { return env; };
+  // Checkpointed steps are named "<method>.<robot>.<stage>" and "<method>.evaluation".
+  auto trials = [&](const std::string& step, const std::vector<Behaviour>& b,
+                    const TrialOptions& opt, std::vector<TrialRecord>* record, int keep) {
+    return checkpointed_trials(ck, method + "." + step, get_env, spec, team, b, opt,
+                               sim_interval(ck), record, keep);
+  };
 
   bool learning = team.agents[passer] != nullptr;
   if (learning) {
     // One robot's turn: its modules learn for two thirds of its trials, then
     // it coordinates them and re-learns for the rest; the others behave as `b`.
-    auto turn = [&](size_t robot, std::vector<Behaviour> b, int trials, int phase,
+    auto turn = [&](size_t robot, std::vector<Behaviour> b, int n, int phase,
                     bool pass_ends_trial, const char* name) {
       b[robot] = Behaviour::Learn;
       TrialOptions opt;
@@ -60,18 +73,18 @@ MethodResult learn_and_evaluate(env::Env& env, Team& team, const ExperimentConfi
       opt.eps_end = cfg.learn.epsilon_end;
       opt.gamma = cfg.learn.gamma;
       opt.max_hold = cfg.learn.max_hold;
-      const int modules = trials * 2 / 3;
+      const int modules = n * 2 / 3;
       std::string l1 = phase_label(fmt::format("{} modules", name).c_str());
       std::string l2 = phase_label(fmt::format("{} coordination", name).c_str());
       opt.trials = modules;
       opt.phase = phase;
       opt.label = l1.c_str();
-      auto o = run_trials(env, team, b, opt);
+      auto o = trials(fmt::format("{}.modules", name), b, opt, nullptr, 0);
       team.agents[robot]->coordinate();
-      opt.trials = trials - modules;
+      opt.trials = n - modules;
       opt.phase = phase + 10;
       opt.label = l2.c_str();
-      auto o2 = run_trials(env, team, b, opt);
+      auto o2 = trials(fmt::format("{}.coordination", name), b, opt, nullptr, 0);
       o.insert(o.end(), o2.begin(), o2.end());
       auto c = curves_from_outcomes(name, o, cfg.schedule.curve_window);
       out.curves.insert(out.curves.end(), c.begin(), c.end());
@@ -93,7 +106,7 @@ MethodResult learn_and_evaluate(env::Env& env, Team& team, const ExperimentConfi
   std::string l = phase_label("evaluation");
   opt.label = l.c_str();
   std::vector<TrialRecord> recorded;
-  out.evaluation = summarise(run_trials(env, team, eval, opt, &recorded));
+  out.evaluation = summarise(trials("evaluation", eval, opt, &recorded, 2));
   for (size_t k = 0; k < recorded.size() && k < 2; ++k) out.samples.push_back(std::move(recorded[k]));
   for (const auto& a : team.agents) {
     out.agents.push_back(a ? a->to_json() : nlohmann::json());
@@ -132,17 +145,24 @@ Team make_team(const std::string& method, const world::WorldSpec& spec, const Mo
 
 }  // namespace
 
-SimulationResult run_simulation(const ExperimentConfig& cfg, std::uint64_t seed) {
+SimulationResult run_simulation(const ExperimentConfig& cfg, std::uint64_t seed, Checkpoint* ck) {
   const world::WorldSpec& spec = cfg.world;
   auto env = make_sim_env(spec);
   SimulationResult res;
-  res.estimate_data = estimate(*env, cfg, seed);
-  res.identification = identify_all(spec, res.estimate_data, cfg.sysid, "simulation");
+  res.estimate_data = estimate(*env, cfg, seed, ck);
+  const std::string id_step = "sim.identify";
+  if (ck != nullptr && ck->finished(id_step)) {
+    res.identification =
+        identification_from_json(ck->load(id_step), "checkpoint step " + id_step);
+  } else {
+    res.identification = identify_all(spec, res.estimate_data, cfg.sysid, "simulation");
+    if (ck != nullptr) ck->finish(id_step, identification_to_json(res.identification));
+  }
   res.team = make_team("cva", spec, &res.identification.models, res.estimate_data, cfg);
-  res.cva = learn_and_evaluate(*env, res.team, cfg, seed, "cva");
+  res.cva = learn_and_evaluate(*env, res.team, cfg, seed, "cva", ck);
   for (const auto& m : cfg.baselines.methods) {
     Team t = make_team(m, spec, nullptr, res.estimate_data, cfg);
-    res.comparison.push_back(learn_and_evaluate(*env, t, cfg, seed, m));
+    res.comparison.push_back(learn_and_evaluate(*env, t, cfg, seed, m, ck));
   }
   return res;
 }

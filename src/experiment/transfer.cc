@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include "cvarl/experiment/checkpoint.h"
 #include "cvarl/vision/rendered_camera.h"
 #include "cvarl/world/mujoco_physics.h"
 #include "cvarl/world/real_spec.h"
@@ -66,12 +67,20 @@ std::unique_ptr<env::Env> make_real_env(const ExperimentConfig& cfg, std::uint64
                                     std::make_unique<vision::RenderedCamera>(cfg.world, cfg.real, seed));
 }
 
-RealResult run_real(const ExperimentConfig& cfg, std::uint64_t seed, SimulationResult& sim) {
+RealResult run_real(const ExperimentConfig& cfg, std::uint64_t seed, SimulationResult& sim,
+                    Checkpoint* ck) {
   const world::WorldSpec& spec = cfg.world;
   const size_t nr = spec.robots.size();
   const size_t passer = static_cast<size_t>(spec.robot_index(world::Role::Passer));
   const size_t shooter = static_cast<size_t>(spec.robot_index(world::Role::Shooter));
-  auto env = make_real_env(cfg, seed);
+  // The MuJoCo world and its GL context start only when a trial runs (a
+  // resumed run whose real trials are all done never needs them).
+  std::unique_ptr<env::Env> env;
+  auto get_env = [&]() -> env::Env& {
+    if (!env) env = make_real_env(cfg, seed);
+    return *env;
+  };
+  const int every = ck != nullptr ? ck->options().every_real : 0;
   RealResult res;
 
   // The simulation's robots as they are, exploring 20 % of the time.
@@ -84,25 +93,52 @@ RealResult run_real(const ExperimentConfig& cfg, std::uint64_t seed, SimulationR
   opt.phase = kPhaseRealBefore;
   opt.label = "real: before learning";
   std::vector<TrialRecord> data;
-  res.before = summarise(run_trials(*env, sim.team,
-                                    std::vector<Behaviour>(nr, Behaviour::Explore), opt, &data));
+  const bool need_data = ck == nullptr || !ck->finished("real.transfer");
+  res.before = summarise(checkpointed_trials(ck, "real.before", get_env, spec, sim.team,
+                                             std::vector<Behaviour>(nr, Behaviour::Explore), opt,
+                                             every, &data, need_data ? -1 : 0));
 
   // Re-identify every model on the real data, and the swap check.
-  res.identification = identify_all(spec, data, cfg.sysid, "real");
-  res.swap = swap_check(spec, res.identification, data);
+  if (ck != nullptr && ck->finished("real.identify")) {
+    nlohmann::json p = ck->load("real.identify");
+    res.identification = identification_from_json(p, "checkpoint step real.identify");
+    res.swap = p.at("swap");
+  } else {
+    res.identification = identify_all(spec, data, cfg.sysid, "real");
+    res.swap = swap_check(spec, res.identification, data);
+    if (ck != nullptr) {
+      nlohmann::json p = identification_to_json(res.identification);
+      p["swap"] = res.swap;
+      ck->finish("real.identify", p);
+    }
+  }
 
   // New state layout; action values carried over through paired samples.
   Team team;
   for (size_t r = 0; r < nr; ++r) {
-    auto src = make_cva_source(spec, static_cast<int>(r), res.identification.models[r],
-                               cfg.learn.axes_per_target);
-    auto old_src = sim.team.sources[r]->clone();
-    Eigen::MatrixXd old_states = replay_states(*old_src, static_cast<int>(r), data);
-    Eigen::MatrixXd new_states = replay_states(*src, static_cast<int>(r), data);
-    team.agents.push_back(
-        sim.team.agents[r]->transfer(src->segments(), old_states, new_states, cfg.learn));
-    team.sources.push_back(std::move(src));
+    team.sources.push_back(make_cva_source(spec, static_cast<int>(r), res.identification.models[r],
+                                           cfg.learn.axes_per_target));
   }
+  if (!need_data) {
+    team.agents.resize(nr);
+    restore_agents(ck->load("real.transfer").at("agents"), spec, team,
+                   "checkpoint step real.transfer");
+  } else {
+    for (size_t r = 0; r < nr; ++r) {
+      auto old_src = sim.team.sources[r]->clone();
+      Eigen::MatrixXd old_states = replay_states(*old_src, static_cast<int>(r), data);
+      Eigen::MatrixXd new_states = replay_states(*team.sources[r], static_cast<int>(r), data);
+      team.agents.push_back(sim.team.agents[r]->transfer(team.sources[r]->segments(), old_states,
+                                                         new_states, cfg.learn));
+    }
+    if (ck != nullptr) {
+      std::vector<size_t> all(nr);
+      for (size_t r = 0; r < nr; ++r) all[r] = r;
+      ck->finish("real.transfer", {{"agents", agents_to_json(team, all)}});
+    }
+  }
+  data.clear();
+  data.shrink_to_fit();
 
   // Re-learning in turn, as in the simulation, with semi-uniform exploration.
   opt.eps_start = cfg.learn.explore_real;
@@ -113,7 +149,7 @@ RealResult run_real(const ExperimentConfig& cfg, std::uint64_t seed, SimulationR
   opt.phase = kPhaseRealPasser;
   opt.pass_ends_trial = true;
   opt.label = "real: passer re-learns";
-  auto o = run_trials(*env, team, b, opt);
+  auto o = checkpointed_trials(ck, "real.relearn_passer", get_env, spec, team, b, opt, every);
   auto c = curves_from_outcomes("real:relearn_passer", o, std::max(1, cfg.schedule.curve_window / 5));
   res.curves.insert(res.curves.end(), c.begin(), c.end());
   b.assign(nr, Behaviour::Greedy);
@@ -121,7 +157,7 @@ RealResult run_real(const ExperimentConfig& cfg, std::uint64_t seed, SimulationR
   opt.phase = kPhaseRealShooter;
   opt.pass_ends_trial = false;
   opt.label = "real: shooter re-learns";
-  o = run_trials(*env, team, b, opt);
+  o = checkpointed_trials(ck, "real.relearn_shooter", get_env, spec, team, b, opt, every);
   c = curves_from_outcomes("real:relearn_shooter", o, std::max(1, cfg.schedule.curve_window / 5));
   res.curves.insert(res.curves.end(), c.begin(), c.end());
 
@@ -130,7 +166,9 @@ RealResult run_real(const ExperimentConfig& cfg, std::uint64_t seed, SimulationR
   opt.phase = kPhaseRealAfter;
   opt.label = "real: after learning";
   std::vector<TrialRecord> after;
-  res.after = summarise(run_trials(*env, team, std::vector<Behaviour>(nr, Behaviour::Greedy), opt, &after));
+  res.after = summarise(checkpointed_trials(ck, "real.after", get_env, spec, team,
+                                            std::vector<Behaviour>(nr, Behaviour::Greedy), opt,
+                                            every, &after, 2));
   for (size_t k = 0; k < after.size() && k < 2; ++k) res.samples.push_back(std::move(after[k]));
   for (const auto& a : team.agents) res.agents.push_back(a->to_json());
   return res;

@@ -60,4 +60,9 @@ std::unique_ptr<Agent> make_modular_agent(const std::vector<Segment>& segments,
 std::unique_ptr<Agent> make_tabular_agent(const std::vector<Segment>& segments,
                                           const Eigen::MatrixXd& samples, const LearnConfig& cfg);
 
+// The agent a to_json() document describes (a checkpoint's): quantisers,
+// Q tables, visit counts and stage exactly as saved; a modular agent acts as
+// `role`. InputError naming the key when the document is not one.
+std::unique_ptr<Agent> load_agent(const nlohmann::json& j, world::Role role);
+
 }  // namespace cvarl::experiment

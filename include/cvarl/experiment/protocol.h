@@ -7,6 +7,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <memory>
 #include <string>
@@ -61,6 +62,12 @@ struct TrialOptions {
   // task (and their learned policy, whose trials ended at the pass) is over.
   bool passer_stops_after_pass = true;
   const char* label = "trials";
+  // Resuming a phase (checkpoint.h): the outcomes of its trials
+  // 0 .. size-1, already run; the run continues with the next trial.
+  const std::vector<TrialOutcome>* resume = nullptr;
+  // Called after every trial with the number of trials done and every
+  // outcome so far (checkpoints are taken there).
+  std::function<void(int, const std::vector<TrialOutcome>&)> after_trial;
 };
 
 // Runs trials with each robot behaving as `behaviour[r]`. Robots with an
@@ -68,7 +75,8 @@ struct TrialOptions {
 // or max_hold steps have passed, and hold the action in between; Learn
 // robots update on each decision transition (s, a, discounted r, s', k), with
 // no bootstrap at a terminal step and bootstrapping at truncation. Records the trials when
-// `record` is given.
+// `record` is given. When resuming, runs trials opt.resume->size() ..
+// opt.trials - 1 and returns the outcomes of all of them.
 std::vector<TrialOutcome> run_trials(env::Env& env, Team& team,
                                      const std::vector<Behaviour>& behaviour,
                                      const TrialOptions& opt,
@@ -91,7 +99,11 @@ struct SimulationResult {
   std::vector<TrialRecord> estimate_data;
 };
 
-// The whole simulation protocol for one seed.
-SimulationResult run_simulation(const ExperimentConfig& cfg, std::uint64_t seed);
+class Checkpoint;
+
+// The whole simulation protocol for one seed; with a checkpoint, its steps
+// are saved and a resumed run continues from them (checkpoint.h).
+SimulationResult run_simulation(const ExperimentConfig& cfg, std::uint64_t seed,
+                                Checkpoint* checkpoint = nullptr);
 
 }  // namespace cvarl::experiment

@@ -5,12 +5,15 @@
 //   DIR/models/<observer>_<target>_<phase>.json   the identified models
 //   DIR/agents/<method>_<robot>.json              the learned agents (Q tables)
 //   DIR/provenance.json    git commit, seed, versions, machine, wall times
+//   DIR/checkpoint/        the state to resume a killed run (checkpoint.h)
 // results.json holds no times or paths, so the same seed gives the same bytes.
 #pragma once
 
 #include <cstdint>
 #include <filesystem>
 #include <string>
+
+#include "cvarl/experiment/checkpoint.h"
 
 namespace cvarl::experiment {
 
@@ -20,9 +23,24 @@ struct RunOptions {
   std::uint64_t seed = 1;
   std::string world = "both";  // "sim", "real" or "both"
   bool baselines = true;
+
+  // Resume the run in `out` from its checkpoint: config, seed, world and
+  // baselines come from it. An option marked given below must then agree
+  // with the run's (InputError otherwise).
+  bool resume = false;
+  bool config_given = false, seed_given = false, world_given = false, baselines_given = false;
+  // Checkpoints into out/checkpoint (intervals, test hooks); none when false.
+  bool checkpoints = true;
+  CheckpointOptions checkpoint;
+  // Leave the checkpoint incomplete after the results (the caller writes
+  // more, e.g. the report, then calls complete_checkpoint).
+  bool defer_complete = false;
 };
 
 // Returns the process exit code.
 int run_experiment(const RunOptions& opt);
+
+// True when `dir` holds a run whose checkpoint is marked complete.
+bool run_is_complete(const std::filesystem::path& dir);
 
 }  // namespace cvarl::experiment

@@ -28,6 +28,8 @@ struct RealResult {
 std::unique_ptr<env::Env> make_real_env(const ExperimentConfig& cfg, std::uint64_t seed);
 
 // `sim`'s robots act (their sources keep per-trial state) but do not learn.
-RealResult run_real(const ExperimentConfig& cfg, std::uint64_t seed, SimulationResult& sim);
+// With a checkpoint, its steps are saved and resumed (checkpoint.h).
+RealResult run_real(const ExperimentConfig& cfg, std::uint64_t seed, SimulationResult& sim,
+                    Checkpoint* checkpoint = nullptr);
 
 }  // namespace cvarl::experiment

@@ -1,0 +1,164 @@
+// Crash safety for `cvarl run` (docs/formats.md, "Checkpoint directory"):
+// the run checkpoints into DIR/checkpoint/ between phases and every few
+// trials inside the long ones, and `cvarl run --resume DIR` finishes it with
+// the same results.json bytes as an uninterrupted run.
+//
+// Why that works: every trial has its own engine seeded by trial_seed(), and
+// every environment and state source is reset at a trial's start, so the
+// state of a run at a trial boundary is only (a) the agents' quantisers,
+// Q tables and visit counts, (b) the trials recorded so far and (c) the
+// outcomes so far. A checkpoint holds exactly these, bit-exactly: doubles in
+// JSON are written with nlohmann's round-trip formatting and parsed back by
+// strtod (the same bits), recorded trials in a little-endian binary file.
+//
+// The run is a fixed sequence of named steps ("sim.estimate",
+// "cva.passer.modules", ..., "real.after"). A finished step's payload goes
+// to steps/<name>.json once; the step in progress lives in the manifest
+// state.json, rewritten every `every` trials. Every file is written to a
+// temporary and renamed (core/atomic_file.h), and the manifest is written
+// last, so a kill -9 at any moment leaves either the old or the new
+// checkpoint. Resuming replays the finished steps from their payloads and
+// continues the step in progress from its last saved trial.
+#pragma once
+
+#include <cstdint>
+#include <exception>
+#include <filesystem>
+#include <functional>
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "cvarl/core/progress.h"
+#include "cvarl/experiment/protocol.h"
+
+namespace cvarl::experiment {
+
+// Thrown by Checkpoint after its `stop_after`-th checkpoint: the in-process
+// stand-in for a kill (tests).
+struct CheckpointStop : std::exception {
+  const char* what() const noexcept override { return "stopped after a checkpoint (test hook)"; }
+};
+
+struct CheckpointOptions {
+  // Trials between checkpoints inside a phase: simulation phases (a trial
+  // takes about a millisecond) and the real world's (about a second).
+  int every_sim = 250;
+  int every_real = 10;
+  // Test hook: throw CheckpointStop right after this many checkpoints (0: never).
+  int stop_after = 0;
+  // Test hook: raise SIGKILL right after this many checkpoints (0: never);
+  // `cvarl run` reads it from the environment variable CVARL_TEST_KILL_AT.
+  int kill_at = 0;
+};
+
+class Checkpoint {
+ public:
+  // A new checkpoint in `dir` (any old one there is removed). `identity`
+  // (seed, world, config text, ...) is stored in the manifest for --resume.
+  static std::unique_ptr<Checkpoint> create(const std::filesystem::path& dir,
+                                            nlohmann::json identity, CheckpointOptions options);
+  // Opens the checkpoint in `dir` to resume it. InputError (one line naming
+  // the file and key) when there is none or it is damaged.
+  static std::unique_ptr<Checkpoint> open(const std::filesystem::path& dir,
+                                          CheckpointOptions options);
+  // True when dir/state.json exists.
+  static bool exists(const std::filesystem::path& dir);
+
+  const nlohmann::json& identity() const { return identity_; }
+  const CheckpointOptions& options() const { return options_; }
+  // The run finished (complete() was called); nothing is left to resume.
+  bool is_complete() const { return complete_; }
+
+  // ---- steps ----------------------------------------------------------
+  bool finished(const std::string& step) const;
+  // The payload of a finished step (read from steps/<step>.json).
+  nlohmann::json load(const std::string& step) const;
+  // Marks `step` finished with `payload`; writes the manifest (a checkpoint).
+  void finish(const std::string& step, const nlohmann::json& payload);
+  // The saved state of `step` when it is the step in progress, else null.
+  const nlohmann::json* partial(const std::string& step) const;
+  // Saves the state of the step in progress; writes the manifest (a checkpoint).
+  void save_partial(const std::string& step, nlohmann::json payload);
+
+  // ---- recorded trials (binary side files) ----------------------------
+  // Writes trials [from, to) of `trials` to records/<name>.bin; returns the name.
+  std::string write_records(const std::string& name, const std::vector<TrialRecord>& trials,
+                            size_t from, size_t to);
+  // Appends the trials of records/<name>.bin to `out`.
+  void read_records(const std::string& name, std::vector<TrialRecord>& out) const;
+
+  // ---- the run's log --------------------------------------------------
+  // The Progress records of the processes before this one (run.log).
+  const std::vector<Progress::Record>& earlier_history() const { return earlier_history_; }
+  // Steps finished when this process opened the checkpoint, and the step in progress.
+  int resumed_steps() const { return resumed_steps_; }
+  std::string resumed_partial() const { return resumed_partial_; }
+
+  // Checkpoints written by this process / by every process of the run.
+  int written() const { return written_; }
+  int total_written() const { return total_written_; }
+
+  // The run is finished: the manifest says so and every other file goes.
+  void complete();
+
+ private:
+  Checkpoint() = default;
+  void commit();
+
+  std::filesystem::path dir_;
+  nlohmann::json identity_;
+  CheckpointOptions options_;
+  std::vector<std::string> finished_;
+  nlohmann::json partial_;  // {"step": name, "payload": {...}} or null
+  std::vector<Progress::Record> earlier_history_;
+  nlohmann::json history_ = nlohmann::json::array();  // as in the last manifest
+  int resumed_steps_ = 0;
+  std::string resumed_partial_;
+  int written_ = 0;
+  int total_written_ = 0;
+  bool complete_ = false;
+};
+
+// Marks the checkpoint in `dir` complete (when `cvarl run` writes its report
+// after the results, it completes the checkpoint only after the report).
+void complete_checkpoint(const std::filesystem::path& dir);
+
+// ---- exact serialisation ----------------------------------------------
+
+// Recorded trials, bit-exact (format in docs/formats.md).
+std::string encode_trials(const std::vector<TrialRecord>& trials, size_t from, size_t to);
+void decode_trials(std::string_view bytes, const std::string& where, std::vector<TrialRecord>& out);
+
+nlohmann::json outcomes_to_json(const std::vector<TrialOutcome>& outcomes);
+std::vector<TrialOutcome> outcomes_from_json(const nlohmann::json& j, const std::string& where);
+
+nlohmann::json identification_to_json(const Identification& id);
+Identification identification_from_json(const nlohmann::json& j, const std::string& where);
+
+// ---- checkpointed steps of the protocol ----------------------------------
+
+// run_trials as the checkpointed step `step`: with no checkpoint exactly
+// run_trials; with one, a finished step is restored from its payload (its
+// outcomes, the agents of its learning robots and up to `keep_records`
+// recorded trials, all when negative), a step in progress continues from
+// its last saved trial, and the state is saved every `every` trials and at
+// the end. `env` is called only when trials are run. `record` must be empty.
+std::vector<TrialOutcome> checkpointed_trials(Checkpoint* ck, const std::string& step,
+                                              const std::function<env::Env&()>& env,
+                                              const world::WorldSpec& spec, Team& team,
+                                              const std::vector<Behaviour>& behaviour,
+                                              TrialOptions opt, int every,
+                                              std::vector<TrialRecord>* record = nullptr,
+                                              int keep_records = -1);
+
+// The agents of `robots` as a payload ({"<robot index>": agent JSON}), and
+// back into a team (each robot acting in its role in `spec`).
+nlohmann::json agents_to_json(const Team& team, const std::vector<size_t>& robots);
+void restore_agents(const nlohmann::json& j, const world::WorldSpec& spec, Team& team,
+                    const std::string& where);
+
+}  // namespace cvarl::experiment
