@@ -6,7 +6,6 @@
 
 #include "cvarl/core/error.h"
 #include "cvarl/experiment/agent.h"
-#include "cvarl/learn/json_util.h"
 #include "cvarl/learn/modular_agent.h"
 #include "cvarl/learn/tabular_agent.h"
 #include "cvarl/learn/value_transfer.h"
@@ -37,37 +36,109 @@ bool is_binary(const Eigen::MatrixXd& samples, int col) {
   return true;
 }
 
-// Equal-frequency bins per dimension: two for 0/1 entries (visibility),
-// cfg.bins for the others, coarsened from the last dimension backwards while
-// the grid is too big.
-learn::Quantiser fit_quantiser(const Eigen::MatrixXd& samples, const std::vector<int>& dims,
-                               const LearnConfig& cfg) {
-  Eigen::MatrixXd part = learn::gather_columns(samples, dims);
-  learn::QuantiserOptions o;
-  o.method = learn::QuantiserOptions::Method::kEqualFrequency;
-  for (size_t j = 0; j < dims.size(); ++j) {
-    o.bins_per_axis.push_back(is_binary(samples, dims[j]) ? 2 : cfg.bins);
-  }
-  auto cells = [&] {
-    double c = 1;
-    for (int b : o.bins_per_axis) c *= b;
-    return c;
-  };
-  for (int j = static_cast<int>(o.bins_per_axis.size()) - 1; j >= 0 && cells() > kMaxCells; --j) {
-    if (o.bins_per_axis[static_cast<size_t>(j)] > 2) o.bins_per_axis[static_cast<size_t>(j)] = 2;
-  }
-  while (cells() > kMaxCells && o.bins_per_axis.size() > 1) o.bins_per_axis.pop_back();
-  o.num_axes = static_cast<int>(o.bins_per_axis.size());
-  return learn::Quantiser::fit(part, o);
+// One state entry a module reads, and the visibility entry of its target
+// (-1: none, or the entry is itself the visibility).
+struct Axis {
+  int dim = 0;
+  int vis = -1;
+};
+
+bool in_view(const Eigen::MatrixXd& samples, Eigen::Index r, int vis) {
+  return vis < 0 || samples(r, vis) > 0.5;
 }
 
-std::vector<int> dims_of(const std::vector<Segment>& segs, const std::set<std::string>& targets) {
-  std::vector<int> d;
+// Lag-1 autocorrelation of column `col` over consecutive rows with the
+// target in view at both (replayed trials are back to back; the few pairs
+// that straddle two trials do not matter).
+double lag1_autocorrelation(const Eigen::MatrixXd& samples, int col, int vis) {
+  double n = 0, sx = 0, sy = 0, sxx = 0, syy = 0, sxy = 0;
+  for (Eigen::Index r = 1; r < samples.rows(); ++r) {
+    if (!in_view(samples, r, vis) || !in_view(samples, r - 1, vis)) continue;
+    const double x = samples(r - 1, col), y = samples(r, col);
+    n += 1;
+    sx += x;
+    sy += y;
+    sxx += x * x;
+    syy += y * y;
+    sxy += x * y;
+  }
+  if (n < 3) return 1.0;
+  const double cov = sxy / n - (sx / n) * (sy / n);
+  const double vx = sxx / n - (sx / n) * (sx / n), vy = syy / n - (sy / n) * (sy / n);
+  return vx > 0 && vy > 0 ? cov / std::sqrt(vx * vy) : 1.0;
+}
+
+// The entries a module over `targets` reads: per target its leading
+// continuous entries while their lag-1 autocorrelation is at least
+// cfg.min_autocorrelation (at least one; for the goal at most
+// cfg.goal_axes, none and no visibility when that is -1), then its
+// visibility entry.
+std::vector<Axis> module_axes(const std::vector<Segment>& segs,
+                              const std::set<std::string>& targets, const Eigen::MatrixXd& samples,
+                              const LearnConfig& cfg) {
+  std::vector<Axis> out;
   for (const auto& s : segs) {
     if (!targets.count(s.target)) continue;
-    for (int k = 0; k < s.size; ++k) d.push_back(s.offset + k);
+    const int cap = s.target == "goal" ? cfg.goal_axes : s.size;
+    if (cap < 0) continue;
+    int kept = 0;
+    for (int k = 0; k < s.size && kept < cap; ++k) {
+      const int d = s.offset + k;
+      if (d == s.visibility) continue;
+      if (kept > 0 && lag1_autocorrelation(samples, d, s.visibility) < cfg.min_autocorrelation) break;
+      out.push_back({d, s.visibility});
+      ++kept;
+    }
+    if (s.visibility >= 0) out.push_back({s.visibility, -1});
   }
+  return out;
+}
+
+std::vector<int> dims_of(const std::vector<Axis>& axes) {
+  std::vector<int> d;
+  for (const auto& a : axes) d.push_back(a.dim);
   return d;
+}
+
+// Equal-frequency bins per entry: two for 0/1 entries (visibility),
+// cfg.bins for the others, with the quantiles taken over the rows where the
+// entry's target is in view (out of view, an estimator runs on its own
+// prediction, and those rows would pull the edges away from what the robot
+// sees). Coarsened from the last entry backwards while the grid is too big.
+learn::Quantiser fit_quantiser(const Eigen::MatrixXd& samples, const std::vector<Axis>& axes,
+                               const LearnConfig& cfg) {
+  std::vector<int> bins;
+  for (const auto& a : axes) bins.push_back(is_binary(samples, a.dim) ? 2 : cfg.bins);
+  auto cells = [&] {
+    double c = 1;
+    for (int b : bins) c *= b;
+    return c;
+  };
+  for (int j = static_cast<int>(bins.size()) - 1; j >= 0 && cells() > kMaxCells; --j) {
+    if (bins[static_cast<size_t>(j)] > 2) bins[static_cast<size_t>(j)] = 2;
+  }
+  while (cells() > kMaxCells && bins.size() > 1) bins.pop_back();
+  std::vector<std::vector<double>> edges;
+  for (size_t j = 0; j < bins.size(); ++j) {
+    const Axis& a = axes[j];
+    if (is_binary(samples, a.dim)) {  // 0/1: one edge between them, whatever the shares
+      edges.push_back({0.5});
+      continue;
+    }
+    std::vector<double> col;
+    for (Eigen::Index r = 0; r < samples.rows(); ++r) {
+      if (in_view(samples, r, a.vis)) col.push_back(samples(r, a.dim));
+    }
+    if (col.size() < static_cast<size_t>(4 * bins[j])) {  // hardly ever seen: all rows
+      col.assign(samples.col(a.dim).data(), samples.col(a.dim).data() + samples.rows());
+    }
+    learn::QuantiserOptions o;
+    o.method = learn::QuantiserOptions::Method::kEqualFrequency;
+    o.bins_per_axis = {bins[j]};
+    Eigen::Map<const Eigen::MatrixXd> m(col.data(), static_cast<Eigen::Index>(col.size()), 1);
+    edges.push_back(learn::Quantiser::fit(m, o).edges(0));
+  }
+  return learn::Quantiser::from_edges(static_cast<int>(axes.size()), edges);
 }
 
 learn::ExplorerOptions explorer_options(double explore) {
@@ -99,28 +170,22 @@ class ModularAdapter final : public Agent {
     } else {
       task_targets.insert(others.begin(), others.end());
     }
-    std::vector<int> task_dims = dims_of(segs, task_targets);
-    std::vector<int> coll_dims = dims_of(segs, others);
-    if (coll_dims.empty()) coll_dims = task_dims;
+    std::vector<Axis> task = module_axes(segs, task_targets, samples, cfg);
+    std::vector<Axis> coll = module_axes(segs, others, samples, cfg);
+    if (coll.empty()) coll = task;
     std::vector<learn::Module> modules;
     auto lo = learner_options(cfg);
-    modules.push_back(learn::Module::make(role == world::Role::Shooter ? "shoot" : "pass", task_dims,
-                                          fit_quantiser(samples, task_dims, cfg), lo));
+    modules.push_back(learn::Module::make(role == world::Role::Shooter ? "shoot" : "pass",
+                                          dims_of(task), fit_quantiser(samples, task, cfg), lo));
     modules.push_back(
-        learn::Module::make("avoid", coll_dims, fit_quantiser(samples, coll_dims, cfg), lo));
+        learn::Module::make("avoid", dims_of(coll), fit_quantiser(samples, coll, cfg), lo));
     learn::CoordinationOptions co;
     co.relearn = lo;
     agent_ = learn::ModularAgent(std::move(modules), co);
     role_ = role;
   }
-
-  // The agent of a to_json() document (a checkpoint), acting as `role`.
-  ModularAdapter(const nlohmann::json& j, world::Role role)
-      : agent_(learn::ModularAgent::from_json(j, "modular agent")), role_(role) {
-    const nlohmann::json& c = learn::member(j, "modular agent", "coordinated");
-    if (!c.is_boolean()) throw InputError("modular agent: key 'coordinated': expected true or false");
-    coordinated_ = c.get<bool>();
-  }
+  ModularAdapter(learn::ModularAgent agent, world::Role role, bool coordinated)
+      : agent_(std::move(agent)), role_(role), coordinated_(coordinated) {}
 
   int act(const Eigen::VectorXd& s, std::mt19937_64& rng, double explore) override {
     learn::Explorer ex(explorer_options(explore));
@@ -184,15 +249,16 @@ class TabularAdapter final : public Agent {
  public:
   TabularAdapter(const std::vector<Segment>& segs, const Eigen::MatrixXd& samples,
                  const LearnConfig& cfg) {
-    std::vector<int> dims;
+    std::vector<Axis> axes;
     for (const auto& s : segs) {
-      for (int k = 0; k < s.size; ++k) dims.push_back(s.offset + k);
+      for (int k = 0; k < s.size; ++k) {
+        const int d = s.offset + k;
+        axes.push_back({d, d == s.visibility ? -1 : s.visibility});
+      }
     }
-    agent_ = learn::TabularAgent(fit_quantiser(samples, dims, cfg), learner_options(cfg));
+    agent_ = learn::TabularAgent(fit_quantiser(samples, axes, cfg), learner_options(cfg));
   }
-  // The agent of a to_json() document (a checkpoint).
-  explicit TabularAdapter(const nlohmann::json& j)
-      : agent_(learn::TabularAgent::from_json(j, "tabular agent")) {}
+  explicit TabularAdapter(learn::TabularAgent agent) : agent_(std::move(agent)) {}
   int act(const Eigen::VectorXd& s, std::mt19937_64& rng, double explore) override {
     learn::Explorer ex(explorer_options(explore));
     return agent_.act(s.data(), ex, rng);
@@ -233,16 +299,23 @@ std::unique_ptr<Agent> make_modular_agent(const std::vector<Segment>& segments, 
   return std::make_unique<ModularAdapter>(segments, role, samples, cfg);
 }
 
+std::unique_ptr<Agent> load_agent(const nlohmann::json& j, world::Role role) {
+  if (!j.is_object() || !j.contains("format") || !j["format"].is_string()) {
+    throw InputError("agent: expected an object with a string key 'format'");
+  }
+  if (j["format"] == "cvarl.modular_agent") {
+    if (!j.contains("coordinated") || !j["coordinated"].is_boolean()) {
+      throw InputError("agent: key 'coordinated': expected true or false");
+    }
+    return std::make_unique<ModularAdapter>(learn::ModularAgent::from_json(j), role,
+                                            j["coordinated"].get<bool>());
+  }
+  return std::make_unique<TabularAdapter>(learn::TabularAgent::from_json(j));
+}
+
 std::unique_ptr<Agent> make_tabular_agent(const std::vector<Segment>& segments,
                                           const Eigen::MatrixXd& samples, const LearnConfig& cfg) {
   return std::make_unique<TabularAdapter>(segments, samples, cfg);
-}
-
-std::unique_ptr<Agent> load_agent(const nlohmann::json& j, world::Role role) {
-  if (j.is_object() && j.contains("format") && j["format"] == "cvarl.tabular_agent") {
-    return std::make_unique<TabularAdapter>(j);
-  }
-  return std::make_unique<ModularAdapter>(j, role);
 }
 
 }  // namespace cvarl::experiment

@@ -44,6 +44,8 @@ LearnConfig read_learn(const toml::table* t, const std::string& src) {
   c.explore_real = r.number("explore_real", c.explore_real, 0.0, 1.0);
   c.bins = r.integer("bins", c.bins, 1, 64);
   c.axes_per_target = r.integer("axes_per_target", c.axes_per_target, 1, 60);
+  c.min_autocorrelation = r.number("min_autocorrelation", c.min_autocorrelation, -1.0, 1.0);
+  c.goal_axes = r.integer("goal_axes", c.goal_axes, -1, 60);
   c.max_hold = r.integer("max_hold", c.max_hold, 1, 10000);
   r.finish();
   return c;

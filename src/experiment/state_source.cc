@@ -22,7 +22,7 @@ std::vector<Segment> layout(const world::WorldSpec& spec, int robot, const std::
   std::vector<Segment> segs;
   int off = 0;
   for (size_t i = 0; i < targets.size(); ++i) {
-    segs.push_back({target_name(spec, robot, targets[i]), off, sizes[i]});
+    segs.push_back({target_name(spec, robot, targets[i]), off, sizes[i], -1});
     off += sizes[i];
   }
   return segs;
@@ -47,6 +47,7 @@ class CvaSource final : public StateSource {
       sizes.push_back(axes_.back() + 1);
     }
     segments_ = layout(spec, robot, targets_, sizes);
+    for (auto& seg : segments_) seg.visibility = seg.offset + seg.size - 1;
     state_ = Eigen::VectorXd::Zero(total_size(segments_));
     u_ = Eigen::VectorXd::Zero(2);
   }
@@ -118,6 +119,7 @@ class RawSource : public StateSource {
     std::vector<int> sizes;
     for (int t : targets_) sizes.push_back(static_cast<int>(raw_picks(kind_of(t)).size()) + 1);
     segments_ = layout(spec, robot, targets_, sizes);
+    for (auto& seg : segments_) seg.visibility = seg.offset + seg.size - 1;
     state_ = Eigen::VectorXd::Zero(total_size(segments_));
   }
   void reset() override { state_.setZero(); }
@@ -153,6 +155,9 @@ class WindowSource final : public StateSource {
     for (size_t i = 0; i < rs.size(); ++i) sizes.push_back(rs[i].size * window_);
     sizes.back() += 2;  // last action (v, phi) rides with the last target
     segments_ = layout(spec, robot, targets, sizes);
+    for (size_t i = 0; i < rs.size(); ++i) {
+      segments_[i].visibility = segments_[i].offset + rs[i].size - 1;  // the newest copy's
+    }
     state_ = Eigen::VectorXd::Zero(total_size(segments_));
     history_.assign(static_cast<size_t>(window_), Eigen::VectorXd::Zero(raw_.state().size()));
   }
@@ -196,12 +201,13 @@ class TrueSource final : public StateSource {
   TrueSource(const world::WorldSpec& spec, int robot)
       : spec_(spec), robot_(robot), targets_(modelled_targets(spec, robot)) {
     std::vector<int> sizes;
-    for (int t : targets_) sizes.push_back(t >= 2 ? 3 : 2);
+    for (int t : targets_) sizes.push_back(t >= 2 ? 4 : 3);
     segments_ = layout(spec, robot, targets_, sizes);
+    for (auto& seg : segments_) seg.visibility = seg.offset + seg.size - 1;
     state_ = Eigen::VectorXd::Zero(total_size(segments_));
   }
   void reset() override { state_.setZero(); }
-  void observe(const world::Observation&, const world::WorldState& ws) override {
+  void observe(const world::Observation& obs, const world::WorldState& ws) override {
     const world::Pose& me = ws.robots[static_cast<size_t>(robot_)].pose;
     for (size_t i = 0; i < targets_.size(); ++i) {
       int t = targets_[i];
@@ -223,6 +229,7 @@ class TrueSource final : public StateSource {
       state_[off] = std::hypot(dx, dy);
       state_[off + 1] = std::remainder(std::atan2(dy, dx) - me.theta, 2 * M_PI);
       if (t >= 2) state_[off + 2] = rel_heading;
+      state_[segments_[i].visibility] = obs.targets[static_cast<size_t>(t)].visible ? 1.0 : 0.0;
     }
   }
   void commit(const world::Action&) override {}

@@ -34,6 +34,13 @@ struct LearnConfig {
   double explore_real = 0.2;  // semi-uniform exploration in the real environment
   int bins = 3;               // equal-frequency bins per state axis
   int axes_per_target = 3;    // leading CVA axes kept per target (priority order)
+  // Of those, a module keeps the leading axes whose lag-1 autocorrelation
+  // over the in-view estimating data is at least this (at least one axis);
+  // an axis below it flickers from step to step, mostly noise (agents.cc).
+  double min_autocorrelation = -1.0;  // -1: keep every axis
+  // The shoot module reads at most this many of the goal's axes besides its
+  // visibility entry; -1: it does not read the goal at all.
+  int goal_axes = 60;
   // Semi-Markov decisions (Asada et al.'s answer to the state-action
   // deviation problem): a robot holds its action until its discrete state
   // changes or max_hold steps pass; one Q update per decision with gamma^k.

@@ -25,7 +25,10 @@ namespace cvarl::experiment {
 struct Segment {
   std::string target;  // "ball", "goal" or a robot's name
   int offset = 0;      // first entry in the state vector
-  int size = 0;        // number of continuous entries
+  int size = 0;        // entries, the visibility entry (if any) included
+  // Index in the state vector of the target's visibility entry (1 in view,
+  // 0 not; the segment's last entry), or -1 for sources without one.
+  int visibility = -1;
 };
 
 class StateSource {
@@ -66,7 +69,9 @@ std::unique_ptr<StateSource> make_window_source(const world::WorldSpec& spec, in
                                                 int window);
 
 // True relative state: per target its distance and bearing in the robot's
-// frame (for robots also their relative heading), from the simulator.
+// frame (for robots also their relative heading), from the simulator, and
+// the camera's visibility entry (so quantiles can be taken where the robot
+// sees the target, as for the other sources).
 std::unique_ptr<StateSource> make_true_source(const world::WorldSpec& spec, int robot);
 
 }  // namespace cvarl::experiment
