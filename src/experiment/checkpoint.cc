@@ -584,7 +584,13 @@ std::vector<TrialOutcome> checkpointed_trials(Checkpoint* ck, const std::string&
     if (static_cast<int>(out.size()) > opt.trials) {
       damaged(where, fmt::format("{} outcomes for a phase of {} trials", out.size(), opt.trials));
     }
-    restore_agents(learn::member(p, where, "agents"), spec, team, where);
+    const json& agents = learn::member(p, where, "agents");
+    for (size_t r : learners) {
+      if (!agents.is_object() || !agents.contains(std::to_string(r))) {
+        damaged(where, fmt::format("key 'agents': no agent of robot {}, which learns in it", r));
+      }
+    }
+    restore_agents(agents, spec, team, where);
     const json& names = learn::member(p, where, "records");
     if (!names.is_array()) damaged(where, "key 'records': expected an array");
     for (size_t k = 0; k < names.size(); ++k) {

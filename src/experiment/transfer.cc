@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include "cvarl/core/error.h"
 #include "cvarl/experiment/checkpoint.h"
 #include "cvarl/vision/rendered_camera.h"
 #include "cvarl/world/mujoco_physics.h"
@@ -102,7 +103,8 @@ RealResult run_real(const ExperimentConfig& cfg, std::uint64_t seed, SimulationR
   if (ck != nullptr && ck->finished("real.identify")) {
     nlohmann::json p = ck->load("real.identify");
     res.identification = identification_from_json(p, "checkpoint step real.identify");
-    res.swap = p.at("swap");
+    if (!p.contains("swap")) throw InputError("checkpoint step real.identify: key 'swap': missing");
+    res.swap = p["swap"];
   } else {
     res.identification = identify_all(spec, data, cfg.sysid, "real");
     res.swap = swap_check(spec, res.identification, data);
@@ -121,8 +123,15 @@ RealResult run_real(const ExperimentConfig& cfg, std::uint64_t seed, SimulationR
   }
   if (!need_data) {
     team.agents.resize(nr);
-    restore_agents(ck->load("real.transfer").at("agents"), spec, team,
-                   "checkpoint step real.transfer");
+    const std::string where = "checkpoint step real.transfer";
+    const nlohmann::json p = ck->load("real.transfer");
+    if (!p.is_object() || !p.contains("agents")) {
+      throw InputError(where + ": key 'agents': missing");
+    }
+    restore_agents(p["agents"], spec, team, where);
+    for (size_t r = 0; r < nr; ++r) {
+      if (!team.agents[r]) throw InputError(fmt::format("{}: key 'agents': no agent of robot {}", where, r));
+    }
   } else {
     for (size_t r = 0; r < nr; ++r) {
       auto old_src = sim.team.sources[r]->clone();

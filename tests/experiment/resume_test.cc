@@ -1,0 +1,422 @@
+// Checkpoints and resume (experiment/checkpoint.h, `cvarl run --resume`):
+// what a checkpoint holds round-trips bit-exactly (recorded trials, doubles,
+// agents, identification), and a run stopped right after any of its
+// checkpoints -- mid-phase in each simulation phase, between phases, and
+// twice in a row -- finishes with the same results.json bytes (and the same
+// agents, models, curves and replays) as an uninterrupted run. Resuming
+// refuses a directory without a checkpoint or with another config, and a
+// finished run is left alone.
+#include <gtest/gtest.h>
+
+#include <bit>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <limits>
+#include <map>
+#include <random>
+#include <set>
+#include <sstream>
+#include <string>
+
+#include "cvarl/core/error.h"
+#include "cvarl/experiment/checkpoint.h"
+#include "cvarl/experiment/run.h"
+#include "cvarl/experiment/sim_env.h"
+#include "experiment_fixture.h"
+
+namespace cvarl::experiment {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// Every output of a run that must not depend on interruptions: all files
+// but the log, the provenance (wall times) and the checkpoint itself.
+std::map<std::string, std::string> outputs(const fs::path& dir) {
+  std::map<std::string, std::string> out;
+  for (const auto& e : fs::recursive_directory_iterator(dir)) {
+    if (!e.is_regular_file()) continue;
+    const std::string rel = fs::relative(e.path(), dir).string();
+    if (rel == "run.log" || rel == "provenance.json" || rel.rfind("checkpoint", 0) == 0) continue;
+    out[rel] = slurp(e.path());
+  }
+  return out;
+}
+
+json manifest(const fs::path& run) {
+  return json::parse(slurp(run / "checkpoint" / "state.json"));
+}
+
+// The tiny config with a learning baseline besides the random one, so the
+// baselines' learning phases are checkpointed too.
+toml::table resume_table() {
+  toml::table root = testing::tiny_table();
+  root["world"].as_table()->insert_or_assign("step_limit", 300);
+  testing::set_table(root, "baselines", toml::table{{"methods", toml::array{"raw", "random"}}});
+  return root;
+}
+
+class Resume : public ::testing::Test {
+ protected:
+  void SetUp() override { config_ = tmp_.write("tiny.toml", resume_table()); }
+
+  RunOptions options(const fs::path& out) const {
+    RunOptions o;
+    o.config = config_;
+    o.out = out;
+    o.seed = 11;
+    o.world = "sim";
+    o.checkpoint.every_sim = 3;
+    return o;
+  }
+  RunOptions resume_options(const fs::path& out) const {
+    RunOptions o = options(out);
+    o.resume = true;
+    o.config = fs::path();
+    return o;
+  }
+
+  testing::QuietProgress quiet_;
+  testing::TempDir tmp_;
+  fs::path config_;
+};
+
+// ---- what a checkpoint holds ---------------------------------------------------
+
+TEST(CheckpointFormat, DoublesRoundTripBitExactlyThroughJson) {
+  // The premise of the JSON payloads (Q tables, quantiser edges, models):
+  // nlohmann's dump and parse give back the same bits for every finite double.
+  std::mt19937_64 rng(5);
+  std::vector<double> values = {0.0,
+                                -0.0,
+                                0.1,
+                                1.0 / 3.0,
+                                std::numeric_limits<double>::min(),
+                                std::numeric_limits<double>::denorm_min(),
+                                std::numeric_limits<double>::max(),
+                                -std::numeric_limits<double>::max(),
+                                std::nextafter(1.0, 2.0),
+                                123456789.123456789};
+  while (values.size() < 200000) {
+    const double v = std::bit_cast<double>(rng());
+    if (std::isfinite(v)) values.push_back(v);
+  }
+  for (int k = 0; k < 20000; ++k) values.push_back(std::ldexp(static_cast<double>(rng() >> 11), -60));
+  const json back = json::parse(json(values).dump());
+  ASSERT_EQ(back.size(), values.size());
+  size_t differ = 0;
+  for (size_t k = 0; k < values.size(); ++k) {
+    if (std::bit_cast<std::uint64_t>(back[k].get<double>()) != std::bit_cast<std::uint64_t>(values[k])) {
+      ++differ;
+    }
+  }
+  EXPECT_EQ(differ, 0u);
+}
+
+TEST(CheckpointFormat, RecordedTrialsRoundTripBitExactly) {
+  testing::QuietProgress quiet;
+  const ExperimentConfig cfg = experiment_config_from_toml(resume_table(), "tiny.toml");
+  auto env = make_sim_env(cfg.world);
+  const std::vector<TrialRecord> trials = record_random_trials(*env, 3, 42, 1, 8, "random");
+  const std::string bytes = encode_trials(trials, 1, 3);
+  std::vector<TrialRecord> back;
+  decode_trials(bytes, "test.bin", back);
+  ASSERT_EQ(back.size(), 2u);
+  size_t steps = 0, visible = 0;
+  for (size_t t = 0; t < 2; ++t) {
+    const TrialRecord& a = trials[t + 1];
+    const TrialRecord& b = back[t];
+    ASSERT_EQ(a.size(), b.size());
+    for (size_t s = 0; s < a.size(); ++s, ++steps) {
+      ASSERT_EQ(a[s].obs.size(), b[s].obs.size());
+      for (size_t r = 0; r < a[s].obs.size(); ++r) {
+        ASSERT_EQ(a[s].obs[r].targets.size(), b[s].obs[r].targets.size());
+        for (size_t k = 0; k < a[s].obs[r].targets.size(); ++k) {
+          const world::Features& fa = a[s].obs[r].targets[k];
+          const world::Features& fb = b[s].obs[r].targets[k];
+          EXPECT_EQ(fa.kind, fb.kind);
+          EXPECT_EQ(fa.robot, fb.robot);
+          EXPECT_EQ(fa.visible, fb.visible);
+          visible += fa.visible ? 1 : 0;
+          EXPECT_EQ(std::memcmp(fa.v.data(), fb.v.data(), sizeof fa.v), 0);
+        }
+      }
+      const world::WorldState& wa = a[s].state;
+      const world::WorldState& wb = b[s].state;
+      ASSERT_EQ(wa.robots.size(), wb.robots.size());
+      for (size_t r = 0; r < wa.robots.size(); ++r) {
+        EXPECT_EQ(std::memcmp(&wa.robots[r], &wb.robots[r], sizeof wa.robots[r]), 0);
+      }
+      EXPECT_EQ(std::memcmp(&wa.ball, &wb.ball, sizeof wa.ball), 0);
+      EXPECT_EQ(wa.contacts.robot_robot, wb.contacts.robot_robot);
+      EXPECT_EQ(wa.contacts.ball_touched_by, wb.contacts.ball_touched_by);
+      EXPECT_EQ(wa.step, wb.step);
+      EXPECT_EQ(a[s].actions, b[s].actions);
+    }
+  }
+  EXPECT_GT(steps, 10u);
+  EXPECT_GT(visible, 0u);
+  EXPECT_EQ(encode_trials(back, 0, 2), bytes);  // and encoding is a function of the trials
+
+  // A truncated or foreign file is refused with the file named.
+  std::vector<TrialRecord> sink;
+  try {
+    decode_trials(std::string_view(bytes).substr(0, bytes.size() / 2), "half.bin", sink);
+    ADD_FAILURE() << "a truncated file was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("half.bin"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(decode_trials("not a trials file at all", "x.bin", sink), InputError);
+  EXPECT_THROW(decode_trials(bytes + "x", "x.bin", sink), InputError);
+}
+
+TEST(CheckpointFormat, OutcomesAndIdentificationRoundTrip) {
+  const std::vector<TrialOutcome> o = {{true, false, true, 17}, {false, true, false, 300}};
+  const auto back = outcomes_from_json(json::parse(outcomes_to_json(o).dump()), "x");
+  ASSERT_EQ(back.size(), 2u);
+  EXPECT_TRUE(back[0].goal && !back[0].pass && back[0].collision && back[0].steps == 17);
+  EXPECT_TRUE(!back[1].goal && back[1].pass && !back[1].collision && back[1].steps == 300);
+  EXPECT_THROW(outcomes_from_json(json::parse("[[1,0,2,5]]"), "x"), InputError);
+
+  Identification id;
+  Table1Row row;
+  row.phase = "simulation";
+  row.observer = "shooter";
+  row.target = "ball";
+  row.l = 2;
+  row.n = 3;
+  row.log_det_R = -12.345678901234567;
+  row.aic = std::numeric_limits<double>::infinity();
+  sysid::Candidate c{1, 2, -3.25, std::nan("")};
+  c.spectral_radius = 0.9;
+  row.candidates = {c};
+  id.rows = {row};
+  const Identification b = identification_from_json(json::parse(identification_to_json(id).dump()), "x");
+  ASSERT_EQ(b.rows.size(), 1u);
+  EXPECT_EQ(b.rows[0].observer, "shooter");
+  EXPECT_EQ(b.rows[0].log_det_R, row.log_det_R);
+  EXPECT_TRUE(std::isinf(b.rows[0].aic));
+  ASSERT_EQ(b.rows[0].candidates.size(), 1u);
+  EXPECT_TRUE(std::isnan(b.rows[0].candidates[0].aic));
+  EXPECT_EQ(b.rows[0].candidates[0].spectral_radius, 0.9);
+}
+
+TEST(CheckpointFormat, LearnedAgentsRoundTripAndActTheSame) {
+  testing::QuietProgress quiet;
+  const ExperimentConfig cfg = experiment_config_from_toml(resume_table(), "tiny.toml");
+  const SimulationResult sim = run_simulation(cfg, 2);
+  for (size_t r = 0; r < sim.team.agents.size(); ++r) {
+    const Agent& a = *sim.team.agents[r];
+    const json j = json::parse(a.to_json().dump());
+    auto b = load_agent(j, cfg.world.robots[r].role);
+    EXPECT_EQ(b->to_json().dump(), a.to_json().dump());
+    EXPECT_EQ(b->describe(), a.describe());
+    // The same keys and greedy actions on every replayed state.
+    Eigen::MatrixXd states = replay_states(*sim.team.sources[r], static_cast<int>(r), sim.estimate_data);
+    ASSERT_GT(states.rows(), 10);
+    std::mt19937_64 ra(1), rb(1);
+    int same = 0;
+    for (Eigen::Index k = 0; k < states.rows(); ++k) {
+      const Eigen::VectorXd s = states.row(k).transpose();
+      same += a.key(s) == b->key(s) ? 1 : 0;
+      same += sim.team.agents[r]->act(s, ra, 0.3) == b->act(s, rb, 0.3) ? 1 : 0;
+    }
+    EXPECT_EQ(same, 2 * states.rows());
+  }
+  EXPECT_THROW(load_agent(json::parse(R"({"format": "cvarl.modular_agent"})"), world::Role::Passer),
+               InputError);
+}
+
+// ---- resuming a run ------------------------------------------------------------
+
+TEST_F(Resume, CheckpointingLeavesResultsUnchangedAndCompletes) {
+  const fs::path plain = tmp_.path() / "plain", ckpt = tmp_.path() / "ckpt";
+  RunOptions a = options(plain);
+  a.checkpoints = false;
+  ASSERT_EQ(run_experiment(a), 0);
+  ASSERT_EQ(run_experiment(options(ckpt)), 0);
+  EXPECT_EQ(outputs(plain), outputs(ckpt));
+  EXPECT_FALSE(fs::exists(plain / "checkpoint"));
+  const json m = manifest(ckpt);
+  EXPECT_TRUE(m.at("complete").get<bool>());
+  EXPECT_GT(m.at("checkpoints").get<int>(), 20);
+  // Complete: only the manifest is left.
+  EXPECT_FALSE(fs::exists(ckpt / "checkpoint" / "steps"));
+  EXPECT_FALSE(fs::exists(ckpt / "checkpoint" / "records"));
+  EXPECT_TRUE(run_is_complete(ckpt));
+  EXPECT_FALSE(run_is_complete(plain));
+}
+
+TEST_F(Resume, ResumedFromEveryCheckpointFinishesWithTheSameBytes) {
+  const fs::path ref = tmp_.path() / "ref";
+  ASSERT_EQ(run_experiment(options(ref)), 0);
+  const auto expected = outputs(ref);
+  ASSERT_TRUE(expected.count("results.json"));
+  ASSERT_TRUE(expected.count("agents/cva_passer.json"));
+  ASSERT_TRUE(expected.count("agents/raw_shooter.json"));
+  const int total = manifest(ref).at("checkpoints").get<int>();
+
+  // A chain of runs, each resumed from the checkpoint the one before it
+  // stopped at and stopped right after its own first: the run is resumed
+  // from every one of its checkpoints, and still ends with the same bytes.
+  const fs::path chain = tmp_.path() / "chain";
+  RunOptions first = options(chain);
+  first.checkpoint.stop_after = 1;
+  EXPECT_THROW(run_experiment(first), CheckpointStop);
+  std::map<std::string, int> partial_at;  // step in progress -> the first checkpoint showing it
+  std::set<std::string> finished_last;
+  int k = 1;
+  for (;; ++k) {
+    ASSERT_LE(k, total) << "more checkpoints than the uninterrupted run's";
+    const json m = manifest(chain);
+    EXPECT_FALSE(m.at("complete").get<bool>());
+    EXPECT_EQ(m.at("checkpoints").get<int>(), k);
+    EXPECT_FALSE(fs::exists(chain / "results.json"));
+    if (!m.at("partial").is_null()) {
+      partial_at.emplace(m["partial"]["step"].get<std::string>(), k);
+    } else if (!m.at("finished").empty()) {
+      finished_last.insert(m["finished"].back().get<std::string>());
+    }
+    RunOptions next = resume_options(chain);
+    next.checkpoint.stop_after = 1;
+    try {
+      ASSERT_EQ(run_experiment(next), 0);
+      break;  // nothing was left after checkpoint k but the results
+    } catch (const CheckpointStop&) {
+    }
+  }
+  EXPECT_EQ(k, total);
+  EXPECT_TRUE(outputs(chain) == expected);
+  EXPECT_TRUE(run_is_complete(chain));
+  // Mid-phase in every simulation phase, the baselines' included, and
+  // between phases (identification has no trials).
+  for (const char* step : {"sim.estimate", "cva.passer.modules", "cva.passer.coordination",
+                           "cva.shooter.modules", "cva.shooter.coordination", "cva.evaluation",
+                           "raw.passer.modules", "raw.passer.coordination", "raw.shooter.modules",
+                           "raw.shooter.coordination", "raw.evaluation", "random.evaluation"}) {
+    EXPECT_TRUE(partial_at.count(step)) << step << " was never checkpointed mid-phase";
+  }
+  EXPECT_TRUE(finished_last.count("sim.identify"));
+  EXPECT_TRUE(finished_last.count("cva.evaluation"));
+
+  // And single interruptions, mid-way through some phases, resumed to the end.
+  for (const char* step : {"sim.estimate", "cva.passer.coordination", "cva.shooter.modules",
+                           "cva.evaluation", "raw.shooter.coordination", "random.evaluation"}) {
+    if (!partial_at.count(step)) continue;
+    const fs::path dir = tmp_.path() / step;
+    RunOptions o = options(dir);
+    o.checkpoint.stop_after = partial_at[step];
+    EXPECT_THROW(run_experiment(o), CheckpointStop) << step;
+    EXPECT_EQ(manifest(dir).at("partial").at("step"), step);
+    ASSERT_EQ(run_experiment(resume_options(dir)), 0) << step;
+    EXPECT_TRUE(outputs(dir) == expected) << "resumed mid-way through " << step;
+  }
+}
+
+TEST_F(Resume, StoppedTwiceFinishesWithTheSameBytes) {
+  const fs::path ref = tmp_.path() / "ref", dir = tmp_.path() / "twice";
+  ASSERT_EQ(run_experiment(options(ref)), 0);
+  RunOptions first = options(dir);
+  first.checkpoint.stop_after = 9;
+  EXPECT_THROW(run_experiment(first), CheckpointStop);
+  RunOptions second = resume_options(dir);
+  second.checkpoint.stop_after = 7;
+  second.checkpoint.every_sim = 3;  // intervals may change between processes
+  EXPECT_THROW(run_experiment(second), CheckpointStop);
+  EXPECT_EQ(manifest(dir).at("checkpoints").get<int>(), 16);
+  ASSERT_EQ(run_experiment(resume_options(dir)), 0);
+  EXPECT_TRUE(outputs(dir) == outputs(ref));
+  // run.log tells the story: the phases of all three processes and the resumes.
+  const std::string log = slurp(dir / "run.log");
+  EXPECT_NE(log.find("estimating phase"), std::string::npos) << log;
+  EXPECT_NE(log.find("resumed from the checkpoint"), std::string::npos) << log;
+  EXPECT_NE(log.find("random: evaluation"), std::string::npos) << log;
+}
+
+TEST_F(Resume, RefusesWithoutCheckpointOrWithAnotherConfig) {
+  // No checkpoint at all.
+  const fs::path none = tmp_.path() / "none";
+  fs::create_directories(none);
+  try {
+    run_experiment(resume_options(none));
+    ADD_FAILURE() << "resumed a directory without a checkpoint";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("no checkpoint"), std::string::npos) << e.what();
+  }
+  // A run stopped early, whose config.toml was then edited.
+  const fs::path dir = tmp_.path() / "edited";
+  RunOptions o = options(dir);
+  o.checkpoint.stop_after = 5;
+  EXPECT_THROW(run_experiment(o), CheckpointStop);
+  const std::string original = slurp(dir / "config.toml");
+  std::ofstream(dir / "config.toml", std::ios::app) << "# edited\n";
+  try {
+    run_experiment(resume_options(dir));
+    ADD_FAILURE() << "resumed with an edited config";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("config.toml"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("differs"), std::string::npos) << e.what();
+  }
+  std::ofstream(dir / "config.toml", std::ios::trunc) << original;
+  // Options that disagree with the run's.
+  RunOptions seed = resume_options(dir);
+  seed.seed = 12;
+  seed.seed_given = true;
+  EXPECT_THROW(run_experiment(seed), InputError);
+  RunOptions world = resume_options(dir);
+  world.world = "both";
+  world.world_given = true;
+  EXPECT_THROW(run_experiment(world), InputError);
+  RunOptions other = resume_options(dir);
+  toml::table t = resume_table();
+  t["sysid"].as_table()->insert_or_assign("estimate_trials", 9);
+  other.config = tmp_.write("other.toml", t);
+  other.config_given = true;
+  EXPECT_THROW(run_experiment(other), InputError);
+  // The same options as the run's are fine, and it finishes.
+  RunOptions same = resume_options(dir);
+  same.config = config_;
+  same.config_given = same.seed_given = same.world_given = true;
+  EXPECT_FALSE(fs::exists(dir / "results.json"));
+  EXPECT_EQ(run_experiment(same), 0);
+  EXPECT_TRUE(fs::exists(dir / "results.json"));
+}
+
+TEST_F(Resume, DamagedManifestIsAnInputErrorNamingIt) {
+  const fs::path dir = tmp_.path() / "damaged";
+  RunOptions o = options(dir);
+  o.checkpoint.stop_after = 6;
+  EXPECT_THROW(run_experiment(o), CheckpointStop);
+  const fs::path state = dir / "checkpoint" / "state.json";
+  const std::string text = slurp(state);
+  std::ofstream(state, std::ios::trunc) << text.substr(0, text.size() / 2);
+  try {
+    run_experiment(resume_options(dir));
+    ADD_FAILURE() << "resumed from a truncated manifest";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("state.json"), std::string::npos) << e.what();
+  }
+}
+
+TEST_F(Resume, AFinishedRunIsLeftAlone) {
+  const fs::path dir = tmp_.path() / "done";
+  ASSERT_EQ(run_experiment(options(dir)), 0);
+  const auto before = outputs(dir);
+  const std::string log = slurp(dir / "run.log");
+  const auto stamp = fs::last_write_time(dir / "results.json");
+  EXPECT_EQ(run_experiment(resume_options(dir)), 0);
+  EXPECT_EQ(fs::last_write_time(dir / "results.json"), stamp);
+  EXPECT_EQ(slurp(dir / "run.log"), log);
+  EXPECT_TRUE(outputs(dir) == before);
+}
+
+}  // namespace
+}  // namespace cvarl::experiment
