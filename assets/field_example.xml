@@ -2,7 +2,7 @@
 <mujoco model="cvarl_field">
   <compiler angle="radian"/>
   <option timestep="0.005" integrator="Euler" cone="pyramidal"/>
-  <size nconmax="200" njmax="600"/>
+  <size nconmax="200" njmax="600" nuser_cam="1"/>
   <visual>
     <!-- no MSAA, no shadows: 3-10x faster on llvmpipe; coarse sphere and box
          tessellation: 2x faster again, the ball outline within 0.3 px -->
@@ -60,8 +60,10 @@
       <!-- two-colour marker: raised blocks on the front and back halves -->
     <geom name="r0_marker_front" type="box" pos="0.1125 0 0.27" size="0.1125 0.175 0.03" material="r0_front" contype="2" conaffinity="2" mass="0.05"/>
     <geom name="r0_marker_back" type="box" pos="-0.1125 0 0.27" size="0.1125 0.175 0.03" material="r0_back" contype="2" conaffinity="2" mass="0.05"/>
-      <!-- camera: looks along +x pitched down by camera.tilt; fovy from hfov -->
-      <camera name="r0_cam" pos="0.15 0 0.35" xyaxes="0 -1 0 0.342898 0 0.939373" fovy="54.325"/>
+      <!-- camera as mounted on this robot (real.camera_*): tilt 0.35, roll 0,
+           hfov 1.2 (fovy from it and the render aspect); user = lens offset
+           (principal point right of centre, fraction of the width) -->
+      <camera name="r0_cam" pos="0.15 0 0.35" xyaxes="0 -1 0 0.342898 0 0.939373" fovy="54.325" user="0"/>
       <body name="r0_fl_steer" pos="0.15 0.115 0.05">
         <joint name="r0_steer_fl" type="hinge" axis="0 0 1" limited="true" range="-0.95 0.95" armature="0.01" damping="0.2"/>
         <geom type="cylinder" size="0.01 0.005" mass="0.05" material="wheel" contype="0" conaffinity="0"/>
@@ -107,8 +109,10 @@
       <!-- two-colour marker: raised blocks on the front and back halves -->
     <geom name="r1_marker_front" type="box" pos="0.1125 0 0.27" size="0.1125 0.175 0.03" material="r1_front" contype="2" conaffinity="2" mass="0.05"/>
     <geom name="r1_marker_back" type="box" pos="-0.1125 0 0.27" size="0.1125 0.175 0.03" material="r1_back" contype="2" conaffinity="2" mass="0.05"/>
-      <!-- camera: looks along +x pitched down by camera.tilt; fovy from hfov -->
-      <camera name="r1_cam" pos="0.15 0 0.35" xyaxes="0 -1 0 0.342898 0 0.939373" fovy="54.325"/>
+      <!-- camera as mounted on this robot (real.camera_*): tilt 0.45, roll 0.04,
+           hfov 1.1 (fovy from it and the render aspect); user = lens offset
+           (principal point right of centre, fraction of the width) -->
+      <camera name="r1_cam" pos="0.15 0 0.38" xyaxes="0.017394 -0.9992 0.0360083 0.434618 0.0399893 0.899727" fovy="49.3887" user="0.03"/>
       <body name="r1_fl_steer" pos="0.15 0.115 0.05">
         <joint name="r1_steer_fl" type="hinge" axis="0 0 1" limited="true" range="-0.95 0.95" armature="0.01" damping="0.2"/>
         <geom type="cylinder" size="0.01 0.005" mass="0.05" material="wheel" contype="0" conaffinity="0"/>

@@ -1,11 +1,14 @@
 // Speed of the real environment's pieces on one core (docs/real.md):
 // camera frames rendered per second (target >= 800 at 160x120 on llvmpipe),
-// colour segmentation per frame, a whole rendered observation, and MuJoCo
+// colour segmentation per frame, a whole rendered observation, both robots'
+// observations of a step sequentially and on two threads, and MuJoCo
 // physics steps per second.
 #include <benchmark/benchmark.h>
 
 #include <cmath>
 #include <random>
+#include <string>
+#include <vector>
 
 #include "cvarl/vision/rendered_camera.h"
 #include "cvarl/vision/renderer.h"
@@ -93,6 +96,49 @@ void BM_RenderedObserve(benchmark::State& state) {
       benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_RenderedObserve)->Arg(0)->Arg(6)->MeasureProcessCPUTime();
+
+// Both robots' observations of one step, as Env takes them every step
+// (render + noise + segmentation of two 160x120 frames): with
+// render_threads = 1 on this thread, with 2 the second robot on the camera's
+// worker lane (its own GL context) at the same time. Wall-clock time is the
+// measure here (UseRealTime): process CPU time counts both threads.
+void BM_ObserveAllTwoRobots(benchmark::State& state) {
+  world::RealSpec real;
+  real.render_threads = static_cast<int>(state.range(0));
+  real.pixel_noise = static_cast<double>(state.range(1));
+  RenderedCamera camera(bench_spec(), real, 1);
+  const world::WorldState s = bench_state();
+  std::vector<world::Observation> out(2);
+  for (auto& o : out) o.targets.resize(3);
+  for (auto _ : state) {
+    camera.observe_all(s, out);
+    benchmark::DoNotOptimize(out[1].targets.data());
+  }
+  state.counters["frames/s"] = benchmark::Counter(2.0 * static_cast<double>(state.iterations()),
+                                                  benchmark::Counter::kIsRate);
+  state.SetLabel(std::to_string(camera.lanes()) + " lane(s)");
+}
+BENCHMARK(BM_ObserveAllTwoRobots)
+    ->ArgsProduct({{1, 2}, {0, 4}})
+    ->ArgNames({"threads", "noise"})
+    ->MeasureProcessCPUTime()
+    ->UseRealTime();
+
+// One camera's frames at 160x120 in wall-clock time, for comparison with
+// the two-camera case above.
+void BM_RenderFrameWall(benchmark::State& state) {
+  world::RealSpec real;
+  SceneRenderer renderer(bench_spec(), real);
+  const world::WorldState s = bench_state();
+  int robot = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(renderer.render(s, robot).data);
+    robot ^= 1;
+  }
+  state.counters["frames/s"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_RenderFrameWall)->MeasureProcessCPUTime()->UseRealTime();
 
 // One control period (0.1 s = 20 MuJoCo steps) of two robots and the ball
 // under random actions.

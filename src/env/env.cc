@@ -21,9 +21,7 @@ Env::Env(world::WorldSpec spec, std::unique_ptr<world::Physics> physics,
   for (auto& o : result_.obs) o.targets.resize(n + 1);
 }
 
-void Env::observe_all() {
-  for (int i = 0; i < num_robots(); ++i) camera_->observe(physics_->state(), i, result_.obs[i]);
-}
+void Env::observe_all() { camera_->observe_all(physics_->state(), result_.obs); }
 
 const StepResult& Env::reset(std::uint64_t seed) {
   world::Rng rng(seed);

@@ -61,6 +61,16 @@ const cv::Mat& SceneRenderer::render(const world::WorldState& state, int robot) 
   world::place_state(model_.get(), data_.get(), index_, state, ball_radius_);
   camera_.fixedcamid = index_.robots[robot].camera;
   mjv_updateScene(model_.get(), data_.get(), &option_, nullptr, &camera_, mjCAT_ALL, &scene_);
+  // The lens offset (the camera's MJCF user value): an off-axis frustum whose
+  // principal point lies lens_offset x width right of the image centre.
+  // mjr_render spans the near plane from frustum_center - w/2 to
+  // frustum_center + w/2, w = (width/height) (top - bottom).
+  if (const double off = index_.robots[robot].lens_offset; off != 0) {
+    for (mjvGLCamera& c : scene_.camera) {
+      const double w = static_cast<double>(width_) / height_ * (c.frustum_top - c.frustum_bottom);
+      c.frustum_center = static_cast<float>(-off * w);
+    }
+  }
   drop_robot_geoms(robot);
   const mjrRect viewport = {0, 0, width_, height_};
   mjr_setBuffer(mjFB_OFFSCREEN, &context_);

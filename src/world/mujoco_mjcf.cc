@@ -121,7 +121,6 @@ void write_ball(Writer& w, const WorldSpec& spec, const RealSpec& real) {
 
 void write_robot(Writer& w, const WorldSpec& spec, const RealSpec& real, int i) {
   const RobotSpec& r = spec.robots[i];
-  const CameraSpec& cam = spec.camera;
   const std::string p = robot_prefix(i);
   const double hl = r.length / 2, hwid = r.width / 2;
   const double rw = kWheelRadius;
@@ -149,11 +148,23 @@ void write_robot(Writer& w, const WorldSpec& spec, const RealSpec& real, int i) 
         kWallBits, " mass=\"0.05\"");
   w.box(p + "_marker_back", -hl / 2, 0, mz, hl / 2, hwid, kMarkerHeight / 2, p + "_back", kWallBits,
         " mass=\"0.05\"");
+  // Without roll the image's right axis is -y and its up axis (sin t, 0, cos t):
+  // the optical axis (cos t, 0, -sin t) looks along +x pitched down by t. Roll
+  // turns both about the optical axis (+: the right side up). (+ 0.0: no "-0".)
+  const MountedCamera cam = real.camera(spec.camera, i);
   const double ct = std::cos(cam.tilt), st = std::sin(cam.tilt);
-  o << "      <!-- camera: looks along +x pitched down by camera.tilt; fovy from hfov -->\n";
+  const double cr = std::cos(cam.roll), sr = std::sin(cam.roll);
+  const double right[3] = {sr * st + 0.0, -cr + 0.0, sr * ct + 0.0};
+  const double up[3] = {cr * st + 0.0, sr + 0.0, cr * ct + 0.0};
+  o << "      <!-- camera as mounted on this robot (real.camera_*): tilt " << cam.tilt << ", roll "
+    << cam.roll << ",\n           hfov " << cam.hfov
+    << " (fovy from it and the render aspect); user = lens offset\n"
+       "           (principal point right of centre, fraction of the width) -->\n";
   o << "      <camera name=\"" << p << "_cam\" pos=\"" << cam.forward << " 0 " << cam.mount_height
-    << "\" xyaxes=\"0 -1 0 " << st << " 0 " << ct << "\" fovy=\""
-    << fovy_degrees(cam.hfov, real.render_width, real.render_height) << "\"/>\n";
+    << "\" xyaxes=\"" << right[0] << " " << right[1] << " " << right[2] << " " << up[0] << " "
+    << up[1] << " " << up[2] << "\" fovy=\""
+    << fovy_degrees(cam.hfov, real.render_width, real.render_height) << "\" user=\""
+    << cam.lens_offset + 0.0 << "\"/>\n";
   const double track = hwid - rw - 0.01;
   for (int k = 0; k < 4; ++k) {
     const double x = (k < 2 ? 1 : -1) * r.wheelbase / 2;
@@ -213,7 +224,7 @@ std::string field_mjcf(const WorldSpec& spec, const RealSpec& real) {
   o << "<mujoco model=\"cvarl_field\">\n";
   o << "  <compiler angle=\"radian\"/>\n";
   o << "  <option timestep=\"" << real.timestep << "\" integrator=\"Euler\" cone=\"pyramidal\"/>\n";
-  o << "  <size nconmax=\"200\" njmax=\"600\"/>\n";
+  o << "  <size nconmax=\"200\" njmax=\"600\" nuser_cam=\"1\"/>\n";
   o << "  <visual>\n";
   o << "    <!-- no MSAA, no shadows: 3-10x faster on llvmpipe; coarse sphere and box\n         "
        "tessellation: 2x faster again, the ball outline within 0.3 px -->\n";

@@ -71,6 +71,7 @@ FieldIndex index_field_model(const mjModel* m, int num_robots) {
       r.act_drive[k] = id_of(m, mjOBJ_ACTUATOR, p + "_drive_" + w);
     }
     r.camera = id_of(m, mjOBJ_CAMERA, p + "_cam");
+    if (m->nuser_cam > 0) r.lens_offset = m->cam_user[r.camera * m->nuser_cam];
     r.geoms = {id_of(m, mjOBJ_GEOM, p + "_body"), id_of(m, mjOBJ_GEOM, p + "_marker_front"),
                id_of(m, mjOBJ_GEOM, p + "_marker_back")};
     idx.robots.push_back(r);

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "cvarl/core/error.h"
+#include "cvarl/core/printable.h"
 #include "cvarl/world/real_spec.h"
 
 namespace cvarl::world {
@@ -56,9 +57,12 @@ class RealTableReader {
     if (!arr) fail(key, "expected an array of numbers (one per robot)");
     std::vector<double> out;
     for (const toml::node& e : *arr) {
-      if (!(e.is_floating_point() || e.is_integer())) fail(key, "expected an array of numbers");
+      const std::string entry = "entry " + std::to_string(out.size() + 1) + ": ";
+      if (!(e.is_floating_point() || e.is_integer())) {
+        fail(key, entry + "expected a number (an array of numbers, one per robot)");
+      }
       const double v = *e.value<double>();
-      check_range(key, v, lo, hi);
+      check_range(key, v, lo, hi, entry);
       out.push_back(v);
     }
     return out;
@@ -84,10 +88,11 @@ class RealTableReader {
     seen_.insert(key);
     return table_ ? table_->get(key) : nullptr;
   }
-  void check_range(const std::string& key, double v, double lo, double hi) const {
+  void check_range(const std::string& key, double v, double lo, double hi,
+                   const std::string& prefix = "") const {
     if (!std::isfinite(v) || v < lo || v > hi) {
       std::ostringstream what;
-      what << "must be in [" << lo << ", " << hi << "], got " << v;
+      what << prefix << "must be in [" << lo << ", " << hi << "], got " << v;
       fail(key, what.str());
     }
   }
@@ -118,6 +123,20 @@ const char* gl_backend_name(GlBackend backend) {
   return "auto";
 }
 
+MountedCamera RealSpec::camera(const CameraSpec& nominal, int robot) const {
+  auto pick = [robot](const std::vector<double>& v, double def) {
+    return robot >= 0 && robot < static_cast<int>(v.size()) ? v[static_cast<size_t>(robot)] : def;
+  };
+  MountedCamera c;
+  c.hfov = pick(camera_hfov, nominal.hfov);
+  c.tilt = pick(camera_tilt, nominal.tilt);
+  c.mount_height = pick(camera_height, nominal.mount_height);
+  c.forward = nominal.forward;
+  c.roll = pick(camera_roll, 0.0);
+  c.lens_offset = pick(camera_lens_offset, 0.0);
+  return c;
+}
+
 void check_real_spec(const RealSpec& real, const WorldSpec& world, const std::string& source) {
   const size_t n = world.robots.size();
   auto check = [&](const std::vector<double>& v, const char* key) {
@@ -128,6 +147,11 @@ void check_real_spec(const RealSpec& real, const WorldSpec& world, const std::st
   };
   check(real.motor_gain, "motor_gain");
   check(real.steer_offset, "steer_offset");
+  check(real.camera_tilt, "camera_tilt");
+  check(real.camera_height, "camera_height");
+  check(real.camera_hfov, "camera_hfov");
+  check(real.camera_roll, "camera_roll");
+  check(real.camera_lens_offset, "camera_lens_offset");
 }
 
 RealSpec real_spec_from_toml(const toml::table& root, const std::string& source) {
@@ -138,6 +162,13 @@ RealSpec real_spec_from_toml(const toml::table& root, const std::string& source)
   RealSpec s;
   s.motor_gain = r.numbers("motor_gain", 0.1, 3.0);
   s.steer_offset = r.numbers("steer_offset", -0.5, 0.5);
+  // Camera mounts: ranges of what a camera can be, not of what is plausible
+  // (docs/real.md gives manufacturing tolerances).
+  s.camera_tilt = r.numbers("camera_tilt", -1.5, 1.5);
+  s.camera_height = r.numbers("camera_height", 0.01, 5.0);
+  s.camera_hfov = r.numbers("camera_hfov", 0.1, 3.0);
+  s.camera_roll = r.numbers("camera_roll", -0.5, 0.5);
+  s.camera_lens_offset = r.numbers("camera_lens_offset", -0.25, 0.25);
   s.latency_steps = r.integer("latency_steps", s.latency_steps, 0, 10);
   s.motor_noise = r.number("motor_noise", s.motor_noise, 0.0, 1.0);
   s.ball_deceleration = r.number("ball_deceleration", s.ball_deceleration, -1.0, 10.0);
@@ -156,11 +187,12 @@ RealSpec real_spec_from_toml(const toml::table& root, const std::string& source)
   s.pixel_noise = r.number("pixel_noise", s.pixel_noise, 0.0, 100.0);
   s.render_width = r.integer("render_width", s.render_width, 16, 4096);
   s.render_height = r.integer("render_height", s.render_height, 16, 4096);
+  s.render_threads = r.integer("render_threads", s.render_threads, 1, 16);
   const std::string gl = r.string("gl", "auto");
   try {
     s.gl = parse_gl_backend(gl, source + ": real.gl");
   } catch (const InputError&) {
-    r.fail("gl", "expected \"auto\", \"egl\" or \"osmesa\", got \"" + gl + "\"");
+    r.fail("gl", "expected \"auto\", \"egl\" or \"osmesa\", got \"" + printable(gl) + "\"");
   }
   r.finish();
   return s;

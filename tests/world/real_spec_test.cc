@@ -1,7 +1,13 @@
 #include "cvarl/world/real_spec.h"
 
 #include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <string>
 
 #include "cvarl/core/error.h"
@@ -43,6 +49,12 @@ pixel_noise = 4
 render_width = 320
 render_height = 240
 gl = "osmesa"
+render_threads = 2
+camera_tilt = [0.35, 0.45]
+camera_height = [0.35, 0.38]
+camera_hfov = [1.2, 1]
+camera_roll = [0.0, 0.05]
+camera_lens_offset = [-0.01, 0.03]
 )");
   EXPECT_EQ(s.motor_gain, (std::vector<double>{0.9, 1.1}));
   EXPECT_DOUBLE_EQ(s.offset(1), -0.03);
@@ -60,6 +72,68 @@ gl = "osmesa"
   EXPECT_EQ(s.render_width, 320);
   EXPECT_EQ(s.render_height, 240);
   EXPECT_EQ(s.gl, GlBackend::OsMesa);
+  EXPECT_EQ(s.render_threads, 2);
+  EXPECT_EQ(s.camera_tilt, (std::vector<double>{0.35, 0.45}));
+  EXPECT_EQ(s.camera_height, (std::vector<double>{0.35, 0.38}));
+  EXPECT_EQ(s.camera_hfov, (std::vector<double>{1.2, 1.0}));  // an integer entry is a number
+  EXPECT_EQ(s.camera_roll, (std::vector<double>{0.0, 0.05}));
+  EXPECT_EQ(s.camera_lens_offset, (std::vector<double>{-0.01, 0.03}));
+}
+
+TEST(RealSpec, MountedCameraTakesEachRobotsEntriesElseTheNominal) {
+  CameraSpec nominal;
+  nominal.hfov = 1.3;
+  nominal.tilt = 0.3;
+  nominal.mount_height = 0.4;
+  nominal.forward = 0.12;
+  RealSpec s;
+  s.camera_tilt = {0.35, 0.45};
+  s.camera_hfov = {1.1};
+  s.camera_roll = {0.0, -0.04};
+  s.camera_lens_offset = {0.02};
+  const MountedCamera c0 = s.camera(nominal, 0), c1 = s.camera(nominal, 1);
+  EXPECT_DOUBLE_EQ(c0.tilt, 0.35);
+  EXPECT_DOUBLE_EQ(c1.tilt, 0.45);
+  EXPECT_DOUBLE_EQ(c0.hfov, 1.1);
+  EXPECT_DOUBLE_EQ(c1.hfov, 1.3);  // missing entry: [world.camera]
+  EXPECT_DOUBLE_EQ(c0.mount_height, 0.4);
+  EXPECT_DOUBLE_EQ(c1.mount_height, 0.4);
+  EXPECT_DOUBLE_EQ(c1.forward, 0.12);
+  EXPECT_DOUBLE_EQ(c1.roll, -0.04);
+  EXPECT_DOUBLE_EQ(c0.lens_offset, 0.02);
+  EXPECT_DOUBLE_EQ(c1.lens_offset, 0.0);  // missing entry: none
+  const MountedCamera neutral = RealSpec{}.camera(nominal, 1);
+  EXPECT_DOUBLE_EQ(neutral.tilt, 0.3);
+  EXPECT_DOUBLE_EQ(neutral.roll, 0.0);
+}
+
+// Each bad camera key gives one message naming the file, its line and the key.
+TEST(RealSpec, BadCameraKeysNameTheKey) {
+  struct Case {
+    const char* text;
+    const char* want;
+  } cases[] = {
+      {"[real]\ncamera_tilt = 0.4\n", "cfg.toml:2: real.camera_tilt: expected an array"},
+      {"[real]\ncamera_tilt = [0.35, 1.6]\n",
+       "cfg.toml:2: real.camera_tilt: entry 2: must be in [-1.5, 1.5], got 1.6"},
+      {"[real]\ncamera_height = [0.35, 0]\n",
+       "cfg.toml:2: real.camera_height: entry 2: must be in"},
+      {"[real]\ncamera_hfov = [1.2, 3.5]\n", "cfg.toml:2: real.camera_hfov: entry 2: must be in"},
+      {"[real]\ncamera_hfov = [\"wide\"]\n",
+       "cfg.toml:2: real.camera_hfov: entry 1: expected a number"},
+      {"[real]\ncamera_roll = [0.0, -0.6]\n", "cfg.toml:2: real.camera_roll: entry 2: must be in"},
+      {"[real]\ncamera_roll = [nan]\n", "cfg.toml:2: real.camera_roll: entry 1: must be in"},
+      {"[real]\ncamera_lens_offset = [0.3]\n", "cfg.toml:2: real.camera_lens_offset: entry 1"},
+      {"[real]\ncamera_lens_offset = true\n", "cfg.toml:2: real.camera_lens_offset: expected"},
+      {"[real]\ncamera_pan = [0.1, 0.0]\n", "cfg.toml:2: real.camera_pan: unknown key"},
+      {"[real]\nrender_threads = 0\n", "cfg.toml:2: real.render_threads: must be in [1, 16]"},
+      {"[real]\nrender_threads = 2.0\n", "cfg.toml:2: real.render_threads: expected an integer"},
+  };
+  for (const Case& c : cases) {
+    const std::string err = error_of(c.text);
+    EXPECT_NE(err.find(c.want), std::string::npos) << c.text << " gave: " << err;
+    EXPECT_EQ(err.find('\n'), std::string::npos) << err;
+  }
 }
 
 TEST(RealSpec, AbsentTableGivesDefaults) {
@@ -99,6 +173,26 @@ TEST(RealSpec, PerRobotArraysMayNotExceedTheRobots) {
     EXPECT_NE(std::string(e.what()).find("real.steer_offset: 3 entries for 2 robots"),
               std::string::npos);
   }
+  // Every per-robot camera array is checked the same way.
+  const std::vector<double> three = {0.1, 0.1, 0.1};
+  auto with = [&](auto field, const char* key) {
+    RealSpec r;
+    r.*field = three;
+    try {
+      check_real_spec(r, w, "cfg.toml");
+      ADD_FAILURE() << key << ": no error";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(std::string("cfg.toml: real.") + key +
+                                           ": 3 entries for 2 robots"),
+                std::string::npos)
+          << e.what();
+    }
+  };
+  with(&RealSpec::camera_tilt, "camera_tilt");
+  with(&RealSpec::camera_height, "camera_height");
+  with(&RealSpec::camera_hfov, "camera_hfov");
+  with(&RealSpec::camera_roll, "camera_roll");
+  with(&RealSpec::camera_lens_offset, "camera_lens_offset");
 }
 
 TEST(RealSpec, GlBackendNames) {
@@ -120,6 +214,49 @@ TEST(RealSpec, PaperConfigSectionParses) {
   EXPECT_EQ(s.render_height, 120);
   EXPECT_EQ(s.motor_gain.size(), 2u);
   EXPECT_GE(s.ball_deceleration, 0.0);
+  // The two real robots' cameras are mounted differently.
+  ASSERT_EQ(s.camera_tilt.size(), 2u);
+  EXPECT_NE(s.camera_tilt[0], s.camera_tilt[1]);
+}
+
+// The program's contract for a bad [real] camera key: exit 2, one line on
+// stderr naming the file and the key, no run directory left behind.
+TEST(RealSpec, CliRejectsABadCameraKeyWithExitTwo) {
+  namespace fs = std::filesystem;
+  if (!fs::exists(CVARL_BINARY)) GTEST_SKIP() << CVARL_BINARY << " not built";
+  std::ifstream in(std::string(CVARL_SOURCE_DIR) + "/configs/paper.toml");
+  std::stringstream paper;
+  paper << in.rdbuf();
+  const fs::path dir = fs::temp_directory_path() / ("cvarl_real_spec_" + std::to_string(getpid()));
+  fs::create_directories(dir);
+  struct Case {
+    std::string line, names;
+  } cases[] = {{"camera_tilt = [0.35, 2.0]", "real.camera_tilt: entry 2: must be in"},
+               {"camera_hfov = [1.2, 1.1, 1.0]", "real.camera_hfov: 3 entries for 2 robots"},
+               {"camera_roll = \"level\"", "real.camera_roll: expected an array"}};
+  for (const Case& c : cases) {
+    std::string text = paper.str();
+    const size_t at = text.find("\n[real]\n");
+    ASSERT_NE(at, std::string::npos);
+    text.insert(at + 8, c.line + "\n");
+    const fs::path cfg = dir / "bad.toml", out = dir / "run", err = dir / "stderr.txt";
+    std::ofstream(cfg) << text;
+    fs::remove_all(out);
+    const std::string cmd = std::string(CVARL_BINARY) + " -q run --config " + cfg.string() +
+                            " --seed 1 --out " + out.string() + " --no-report > /dev/null 2> " +
+                            err.string();
+    const int status = std::system(cmd.c_str());
+    std::ifstream e(err);
+    std::stringstream msg;
+    msg << e.rdbuf();
+    const std::string m = msg.str();
+    EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 2) << c.line << ": " << m;
+    EXPECT_EQ(std::count(m.begin(), m.end(), '\n'), 1) << m;
+    EXPECT_NE(m.find("bad.toml"), std::string::npos) << m;
+    EXPECT_NE(m.find(c.names), std::string::npos) << m;
+    EXPECT_FALSE(fs::exists(out)) << c.line;
+  }
+  fs::remove_all(dir);
 }
 
 }  // namespace

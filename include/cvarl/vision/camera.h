@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstdint>
+#include <span>
 
 #include "cvarl/world/types.h"
 
@@ -15,6 +16,12 @@ class Camera {
   virtual ~Camera() = default;
   // Fills `out` (targets in the order of world::Observation) for robot `robot`.
   virtual void observe(const world::WorldState& state, int robot, world::Observation& out) = 0;
+  // Fills out[i] for every robot i < out.size(): what Env does every step.
+  // The default observes them in order; a camera may work on them in
+  // parallel but must give the same result as that loop.
+  virtual void observe_all(const world::WorldState& state, std::span<world::Observation> out) {
+    for (size_t i = 0; i < out.size(); ++i) observe(state, static_cast<int>(i), out[i]);
+  }
   // Reseeds the camera's own noise/dropout engine (Env::reset calls it with a
   // seed derived from the episode seed). Cameras without randomness ignore it.
   virtual void reset(std::uint64_t /*seed*/) {}

@@ -8,7 +8,9 @@
 //   r<i> (robot i's chassis: slide joints r<i>_x, r<i>_y, r<i>_z and hinge
 //   r<i>_yaw), r<i>_body, r<i>_marker_front, r<i>_marker_back,
 //   r<i>_steer_<w> / r<i>_roll_<w> for wheels w in fl, fr, rl, rr, actuators
-//   r<i>_steer_<w> (position) and r<i>_drive_<w> (velocity), camera r<i>_cam.
+//   r<i>_steer_<w> (position) and r<i>_drive_<w> (velocity), camera r<i>_cam
+//   (as mounted on robot i: RealSpec::camera(); its one user value is the
+//   lens offset, which MJCF cannot express and the renderer applies).
 #pragma once
 
 #include <string>
@@ -36,7 +38,8 @@ inline std::string robot_prefix(int i) {
   return p;
 }
 
-// The whole MJCF document. Render size and lighting come from `real`.
+// The whole MJCF document. Render size, lighting and each robot's camera
+// mount (tilt, height, hfov, roll, lens offset) come from `real`.
 std::string field_mjcf(const WorldSpec& spec, const RealSpec& real);
 
 // MuJoCo rolling-friction coefficient (m) that makes a solid ball of radius

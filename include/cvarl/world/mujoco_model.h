@@ -36,6 +36,9 @@ struct RobotIndex {
   std::array<int, 4> qpos_steer{}, dof_roll{};
   std::array<int, 4> act_steer{}, act_drive{};
   int camera = -1;
+  // The camera's principal point right of the image centre, a fraction of
+  // the image width (its MJCF user value; the renderer shifts the frustum).
+  double lens_offset = 0.0;
   std::array<int, 3> geoms{};  // body, marker_front, marker_back
 };
 

@@ -18,6 +18,17 @@ namespace cvarl::world {
 // Which headless OpenGL implementation renders the cameras.
 enum class GlBackend { Auto, Egl, OsMesa };
 
+// One real robot's camera as it is mounted: the nominal [world.camera]
+// values with that robot's [real] camera_* entries applied (docs/real.md).
+struct MountedCamera {
+  double hfov = 1.2;           // horizontal field of view, rad
+  double tilt = 0.35;          // pitched down, rad
+  double mount_height = 0.35;  // optical centre above the floor, m
+  double forward = 0.15;       // ahead of the body centre, m
+  double roll = 0.0;           // about the optical axis, rad; + = right side up
+  double lens_offset = 0.0;    // principal point right of the image centre, fraction of the width
+};
+
 struct RealSpec {
   // --- actuation (per robot, indexed like WorldSpec::robots; a missing
   // entry means the neutral value) ---
@@ -30,6 +41,16 @@ struct RealSpec {
   // Relative Gaussian jitter of the wheel speed, redrawn every control
   // period from the episode's seed (0 = none).
   double motor_noise = 0.0;
+
+  // --- cameras (per robot like the actuation; a missing entry means the
+  // [world.camera] value, or 0 for roll and lens offset): manufacturing
+  // and mounting tolerances of each robot's camera ---
+  std::vector<double> camera_tilt;    // pitched down, rad (absolute)
+  std::vector<double> camera_height;  // optical centre above the floor, m (absolute)
+  std::vector<double> camera_hfov;    // horizontal field of view, rad (absolute)
+  std::vector<double> camera_roll;    // about the optical axis, rad; + = right side up
+  std::vector<double>
+      camera_lens_offset;  // principal point shift, fraction of the width; + = right
 
   // --- ball ---
   // Rolling deceleration of the ball on the carpet, m/s^2; negative means
@@ -56,6 +77,9 @@ struct RealSpec {
   int render_width = 160;    // px; the camera's hfov is kept, fovy follows the aspect
   int render_height = 120;
   GlBackend gl = GlBackend::Auto;  // the CVARL_GL environment variable overrides it
+  // Threads that render the robots' cameras of one step (each with its own GL
+  // context; 1 = all on the calling thread). Frames are byte-identical either way.
+  int render_threads = 1;
 
   double gain(int robot) const {
     return robot >= 0 && robot < static_cast<int>(motor_gain.size()) ? motor_gain[robot] : 1.0;
@@ -63,6 +87,8 @@ struct RealSpec {
   double offset(int robot) const {
     return robot >= 0 && robot < static_cast<int>(steer_offset.size()) ? steer_offset[robot] : 0.0;
   }
+  // Robot `robot`'s camera: `nominal` ([world.camera]) with its camera_* entries.
+  MountedCamera camera(const CameraSpec& nominal, int robot) const;
 };
 
 // Reads the table [real] of a parsed config. Absent table: every default.
