@@ -421,6 +421,7 @@ std::unique_ptr<Checkpoint> Checkpoint::open(const fs::path& dir, CheckpointOpti
   json m = learn::parse_json(read_text_file(file), where);
   learn::expect_format(m, where, kFormat, kVersion);
   std::unique_ptr<Checkpoint> ck(new Checkpoint());
+  std::error_code ec;
   ck->dir_ = dir;
   ck->options_ = options;
   ck->identity_ = learn::member(m, where, "identity");
@@ -461,6 +462,11 @@ std::unique_ptr<Checkpoint> Checkpoint::open(const fs::path& dir, CheckpointOpti
     remove_temporaries(dir);
     make_dir(dir / "steps");
     make_dir(dir / "records");
+  } else if (fs::exists(dir / "steps", ec) || fs::exists(dir / "records", ec)) {
+    // Killed while complete() was removing them.
+    fs::remove_all(dir / "steps", ec);
+    fs::remove_all(dir / "records", ec);
+    remove_temporaries(dir);
   }
   return ck;
 }

@@ -200,13 +200,14 @@ TEST_F(ResumeCli, KilledTwiceAndAtRandomMomentsResumesToTheSameBytes) {
 }
 
 TEST_F(ResumeCli, TransferRunKilledInTheRealWorldResumesToTheSameBytes) {
-  // Fewer rendered trials: 4 before (the least the real identification
-  // accepts), 2 + 2 re-learning, 2 after.
+  // Few rendered trials: 6 before (with max_lag 2, enough for the real
+  // identification), 2 + 2 re-learning, 2 after.
   toml::table t = tiny_config();
   t.insert_or_assign("evaluation", toml::table{{"sim_trials", 10},
-                                               {"real_before_trials", 4},
+                                               {"real_before_trials", 6},
                                                {"real_after_trials", 2}});
   t["schedule"].as_table()->insert_or_assign("relearn_trials", 2);
+  t["sysid"].as_table()->insert_or_assign("max_lag", 2);
   {
     std::ostringstream ss;
     ss << t << "\n";
@@ -228,7 +229,7 @@ TEST_F(ResumeCli, TransferRunKilledInTheRealWorldResumesToTheSameBytes) {
   const json m = json::parse(slurp(out / "checkpoint" / "state.json"));
   ASSERT_FALSE(m.at("partial").is_null()) << m.dump();
   EXPECT_EQ(m["partial"]["step"], "real.before");
-  EXPECT_EQ(run(resume(out), 4).signal, SIGKILL);
+  EXPECT_EQ(run(resume(out), 5).signal, SIGKILL);
   const json m2 = json::parse(slurp(out / "checkpoint" / "state.json"));
   const std::string last = m2.at("partial").is_null() ? m2["finished"].back().get<std::string>()
                                                       : m2["partial"]["step"].get<std::string>();
