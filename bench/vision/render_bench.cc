@@ -124,6 +124,41 @@ BENCHMARK(BM_ObserveAllTwoRobots)
     ->MeasureProcessCPUTime()
     ->UseRealTime();
 
+// A whole real-environment step as Env takes it (MuJoCo control period +
+// both robots' rendered observations with paper.toml's pixel noise, random
+// actions), with the cameras on 1 or 2 threads: what render_threads buys
+// the real phases. Wall-clock time.
+void BM_RealStep(benchmark::State& state) {
+  world::RealSpec real;
+  real.render_threads = static_cast<int>(state.range(0));
+  real.pixel_noise = 4.0;
+  real.latency_steps = 1;
+  real.motor_noise = 0.05;
+  const world::WorldSpec spec = bench_spec();
+  world::MujocoPhysics physics(spec, real);
+  RenderedCamera camera(spec, real, 1);
+  physics.reset(bench_state(), 1);
+  std::vector<world::Observation> out(2);
+  for (auto& o : out) o.targets.resize(3);
+  std::mt19937_64 rng(3);
+  std::uniform_int_distribution<int> pick(0, world::kNumActions - 1);
+  world::Action actions[2];
+  std::int64_t steps = 0;
+  for (auto _ : state) {
+    if (steps % 10 == 0)
+      actions[0] = world::kActions[pick(rng)], actions[1] = world::kActions[pick(rng)];
+    if (steps % 300 == 299) physics.reset(bench_state(), steps);
+    physics.step(actions);
+    camera.observe_all(physics.state(), out);
+    benchmark::DoNotOptimize(out[1].targets.data());
+    ++steps;
+  }
+  state.counters["steps/s"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  state.SetLabel(std::to_string(camera.lanes()) + " lane(s)");
+}
+BENCHMARK(BM_RealStep)->Arg(1)->Arg(2)->ArgName("threads")->MeasureProcessCPUTime()->UseRealTime();
+
 // One camera's frames at 160x120 in wall-clock time, for comparison with
 // the two-camera case above.
 void BM_RenderFrameWall(benchmark::State& state) {

@@ -235,10 +235,16 @@ TEST(RealSpec, CliRejectsABadCameraKeyWithExitTwo) {
                {"camera_hfov = [1.2, 1.1, 1.0]", "real.camera_hfov: 3 entries for 2 robots"},
                {"camera_roll = \"level\"", "real.camera_roll: expected an array"}};
   for (const Case& c : cases) {
+    // paper.toml's own line for the key is replaced, or the line added.
     std::string text = paper.str();
-    const size_t at = text.find("\n[real]\n");
-    ASSERT_NE(at, std::string::npos);
-    text.insert(at + 8, c.line + "\n");
+    const size_t real = text.find("\n[real]\n");
+    ASSERT_NE(real, std::string::npos);
+    const std::string key = "\n" + c.line.substr(0, c.line.find(' ')) + " = ";
+    if (const size_t at = text.find(key, real); at != std::string::npos) {
+      text.replace(at + 1, text.find('\n', at + 1) - at - 1, c.line);
+    } else {
+      text.insert(real + 8, c.line + "\n");
+    }
     const fs::path cfg = dir / "bad.toml", out = dir / "run", err = dir / "stderr.txt";
     std::ofstream(cfg) << text;
     fs::remove_all(out);
