@@ -46,7 +46,7 @@ struct CheckpointStop : std::exception {
 struct CheckpointOptions {
   // Trials between checkpoints inside a phase: simulation phases (a trial
   // takes about a millisecond) and the real world's (about a second).
-  int every_sim = 250;
+  int every_sim = 500;
   int every_real = 10;
   // Test hook: throw CheckpointStop right after this many checkpoints (0: never).
   int stop_after = 0;
