@@ -1,5 +1,6 @@
 #include "cvarl/experiment/checkpoint.h"
 
+#include <fmt/format.h>
 #include <unistd.h>
 
 #include <bit>
@@ -8,8 +9,6 @@
 #include <cstring>
 #include <limits>
 #include <set>
-
-#include <fmt/format.h>
 
 #include "cvarl/core/atomic_file.h"
 #include "cvarl/core/error.h"
@@ -72,13 +71,15 @@ class Reader {
   std::uint32_t u32() {
     need(4);
     std::uint32_t v = 0;
-    for (int k = 0; k < 4; ++k) v |= std::uint32_t{static_cast<std::uint8_t>(in_[pos_++])} << (8 * k);
+    for (int k = 0; k < 4; ++k)
+      v |= std::uint32_t{static_cast<std::uint8_t>(in_[pos_++])} << (8 * k);
     return v;
   }
   std::uint64_t u64() {
     need(8);
     std::uint64_t v = 0;
-    for (int k = 0; k < 8; ++k) v |= std::uint64_t{static_cast<std::uint8_t>(in_[pos_++])} << (8 * k);
+    for (int k = 0; k < 8; ++k)
+      v |= std::uint64_t{static_cast<std::uint8_t>(in_[pos_++])} << (8 * k);
     return v;
   }
   int i32() { return static_cast<int>(u32()); }
@@ -139,7 +140,8 @@ void remove_temporaries(const fs::path& dir) {
   if (!fs::is_directory(dir, ec)) return;
   for (auto it = fs::recursive_directory_iterator(dir, ec); !ec && it != fs::end(it);
        it.increment(ec)) {
-    if (it->is_regular_file(ec) && it->path().filename().string().find(".tmp.") != std::string::npos) {
+    if (it->is_regular_file(ec) &&
+        it->path().filename().string().find(".tmp.") != std::string::npos) {
       fs::remove(it->path(), ec);
     }
   }
@@ -149,8 +151,8 @@ void make_dir(const fs::path& p) {
   std::error_code ec;
   fs::create_directories(p, ec);
   if (ec || !fs::is_directory(p)) {
-    throw InputError(fmt::format("{}: cannot create the checkpoint directory: {}", p.string(),
-                                 ec.message()));
+    throw InputError(
+        fmt::format("{}: cannot create the checkpoint directory: {}", p.string(), ec.message()));
   }
 }
 
@@ -206,7 +208,8 @@ std::string encode_trials(const std::vector<TrialRecord>& trials, size_t from, s
   return w.take();
 }
 
-void decode_trials(std::string_view bytes, const std::string& where, std::vector<TrialRecord>& out) {
+void decode_trials(std::string_view bytes, const std::string& where,
+                   std::vector<TrialRecord>& out) {
   Reader r(bytes, where);
   if (r.bytes(sizeof kTrialsMagic) != std::string_view(kTrialsMagic, sizeof kTrialsMagic)) {
     damaged(where, "not a cvarl trials file");
@@ -347,7 +350,8 @@ Identification identification_from_json(const json& j, const std::string& where)
   const json& models = learn::member(j, where, "models");
   if (!models.is_array()) damaged(where, "key 'models': expected an array");
   for (size_t r = 0; r < models.size(); ++r) {
-    if (!models[r].is_array()) damaged(where, fmt::format("key 'models[{}]': expected an array", r));
+    if (!models[r].is_array())
+      damaged(where, fmt::format("key 'models[{}]': expected an array", r));
     std::vector<sysid::Model> per_robot;
     for (size_t k = 0; k < models[r].size(); ++k) {
       per_robot.push_back(
@@ -403,7 +407,9 @@ std::unique_ptr<Checkpoint> Checkpoint::create(const fs::path& dir, json identit
                                                CheckpointOptions options) {
   std::error_code ec;
   fs::remove_all(dir, ec);
-  if (ec) throw InputError(fmt::format("{}: cannot remove the old checkpoint: {}", dir.string(), ec.message()));
+  if (ec)
+    throw InputError(
+        fmt::format("{}: cannot remove the old checkpoint: {}", dir.string(), ec.message()));
   make_dir(dir / "steps");
   make_dir(dir / "records");
   std::unique_ptr<Checkpoint> ck(new Checkpoint());
@@ -433,12 +439,12 @@ std::unique_ptr<Checkpoint> Checkpoint::open(const fs::path& dir, CheckpointOpti
   const json& finished = learn::member(m, where, "finished");
   if (!finished.is_array()) damaged(where, "key 'finished': expected an array");
   for (size_t k = 0; k < finished.size(); ++k) {
-    ck->finished_.push_back(
-        learn::string_in(finished[k], where, fmt::format("finished[{}]", k)));
+    ck->finished_.push_back(learn::string_in(finished[k], where, fmt::format("finished[{}]", k)));
   }
   ck->partial_ = learn::member(m, where, "partial");
   if (!ck->partial_.is_null()) {
-    learn::string_in(learn::member(ck->partial_, where + ": partial", "step"), where, "partial.step");
+    learn::string_in(learn::member(ck->partial_, where + ": partial", "step"), where,
+                     "partial.step");
     if (!learn::member(ck->partial_, where + ": partial", "payload").is_object()) {
       damaged(where, "key 'partial.payload': expected an object");
     }
@@ -490,7 +496,8 @@ json Checkpoint::load(const std::string& step) const {
 }
 
 void Checkpoint::finish(const std::string& step, const json& payload) {
-  const json j = {{"format", kStepFormat}, {"version", kVersion}, {"step", step}, {"payload", payload}};
+  const json j = {
+      {"format", kStepFormat}, {"version", kVersion}, {"step", step}, {"payload", payload}};
   write_file_atomic(dir_ / "steps" / step_file_name(step), j.dump() + "\n");
   if (!finished(step)) finished_.push_back(step);
   partial_ = nullptr;
@@ -637,9 +644,9 @@ std::vector<TrialOutcome> checkpointed_trials(Checkpoint* ck, const std::string&
   opt.after_trial = [&](int done, const std::vector<TrialOutcome>& o) {
     if (every > 0 && done < total && done % every == 0) ck->save_partial(step, payload(o));
   };
-  std::vector<TrialOutcome> out =
-      static_cast<int>(prior.size()) < total ? run_trials(env(), team, behaviour, opt, record)
-                                             : prior;
+  std::vector<TrialOutcome> out = static_cast<int>(prior.size()) < total
+                                      ? run_trials(env(), team, behaviour, opt, record)
+                                      : prior;
   ck->finish(step, payload(out));
   return out;
 }

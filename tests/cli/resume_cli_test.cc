@@ -126,13 +126,30 @@ class ResumeCli : public ::testing::Test {
     return o;
   }
   std::vector<std::string> fresh(const fs::path& out, const std::string& world = "sim") const {
-    return {"run",    "--config",           config_.string(), "--seed", "5", "--world", world,
-            "--out",  out.string(),         "--no-report",    "--checkpoint-every", "4",
-            "--checkpoint-every-real", "2"};
+    return {"run",
+            "--config",
+            config_.string(),
+            "--seed",
+            "5",
+            "--world",
+            world,
+            "--out",
+            out.string(),
+            "--no-report",
+            "--checkpoint-every",
+            "4",
+            "--checkpoint-every-real",
+            "2"};
   }
   static std::vector<std::string> resume(const fs::path& out) {
-    return {"run", "--resume", out.string(), "--no-report", "--checkpoint-every", "4",
-            "--checkpoint-every-real", "2"};
+    return {"run",
+            "--resume",
+            out.string(),
+            "--no-report",
+            "--checkpoint-every",
+            "4",
+            "--checkpoint-every-real",
+            "2"};
   }
   static int checkpoints(const fs::path& out) {
     return json::parse(slurp(out / "checkpoint" / "state.json")).at("checkpoints").get<int>();
@@ -192,7 +209,8 @@ TEST_F(ResumeCli, KilledTwiceAndAtRandomMomentsResumesToTheSameBytes) {
     if (killed.signal != SIGKILL) {
       EXPECT_EQ(killed.rc, 0) << killed.err;  // it finished before the kill
     }
-    if (!fs::exists(out / "checkpoint" / "state.json")) continue;  // killed before its first checkpoint
+    if (!fs::exists(out / "checkpoint" / "state.json"))
+      continue;  // killed before its first checkpoint
     const Outcome resumed = run(resume(out));
     ASSERT_EQ(resumed.rc, 0) << "delay " << delay << ": " << resumed.err;
     EXPECT_TRUE(outputs(out) == expected) << "killed after " << delay << " ms";
@@ -203,9 +221,9 @@ TEST_F(ResumeCli, TransferRunKilledInTheRealWorldResumesToTheSameBytes) {
   // Few rendered trials: 6 before (with max_lag 2, enough for the real
   // identification), 2 + 2 re-learning, 2 after.
   toml::table t = tiny_config();
-  t.insert_or_assign("evaluation", toml::table{{"sim_trials", 10},
-                                               {"real_before_trials", 6},
-                                               {"real_after_trials", 2}});
+  t.insert_or_assign(
+      "evaluation",
+      toml::table{{"sim_trials", 10}, {"real_before_trials", 6}, {"real_after_trials", 2}});
   t["schedule"].as_table()->insert_or_assign("relearn_trials", 2);
   t["sysid"].as_table()->insert_or_assign("max_lag", 2);
   {

@@ -51,9 +51,7 @@ std::map<std::string, std::string> outputs(const fs::path& dir) {
   return out;
 }
 
-json manifest(const fs::path& run) {
-  return json::parse(slurp(run / "checkpoint" / "state.json"));
-}
+json manifest(const fs::path& run) { return json::parse(slurp(run / "checkpoint" / "state.json")); }
 
 // The tiny config with a learning baseline besides the random one, so the
 // baselines' learning phases are checkpointed too.
@@ -109,12 +107,14 @@ TEST(CheckpointFormat, DoublesRoundTripBitExactlyThroughJson) {
     const double v = std::bit_cast<double>(rng());
     if (std::isfinite(v)) values.push_back(v);
   }
-  for (int k = 0; k < 20000; ++k) values.push_back(std::ldexp(static_cast<double>(rng() >> 11), -60));
+  for (int k = 0; k < 20000; ++k)
+    values.push_back(std::ldexp(static_cast<double>(rng() >> 11), -60));
   const json back = json::parse(json(values).dump());
   ASSERT_EQ(back.size(), values.size());
   size_t differ = 0;
   for (size_t k = 0; k < values.size(); ++k) {
-    if (std::bit_cast<std::uint64_t>(back[k].get<double>()) != std::bit_cast<std::uint64_t>(values[k])) {
+    if (std::bit_cast<std::uint64_t>(back[k].get<double>()) !=
+        std::bit_cast<std::uint64_t>(values[k])) {
       ++differ;
     }
   }
@@ -199,7 +199,8 @@ TEST(CheckpointFormat, OutcomesAndIdentificationRoundTrip) {
   c.spectral_radius = 0.9;
   row.candidates = {c};
   id.rows = {row};
-  const Identification b = identification_from_json(json::parse(identification_to_json(id).dump()), "x");
+  const Identification b =
+      identification_from_json(json::parse(identification_to_json(id).dump()), "x");
   ASSERT_EQ(b.rows.size(), 1u);
   EXPECT_EQ(b.rows[0].observer, "shooter");
   EXPECT_EQ(b.rows[0].log_det_R, row.log_det_R);
@@ -220,7 +221,8 @@ TEST(CheckpointFormat, LearnedAgentsRoundTripAndActTheSame) {
     EXPECT_EQ(b->to_json().dump(), a.to_json().dump());
     EXPECT_EQ(b->describe(), a.describe());
     // The same keys and greedy actions on every replayed state.
-    Eigen::MatrixXd states = replay_states(*sim.team.sources[r], static_cast<int>(r), sim.estimate_data);
+    Eigen::MatrixXd states =
+        replay_states(*sim.team.sources[r], static_cast<int>(r), sim.estimate_data);
     ASSERT_GT(states.rows(), 10);
     std::mt19937_64 ra(1), rb(1);
     int same = 0;

@@ -26,11 +26,10 @@
 #include <filesystem>
 #include <functional>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <string_view>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "cvarl/core/progress.h"
 #include "cvarl/experiment/protocol.h"
@@ -147,13 +146,10 @@ Identification identification_from_json(const nlohmann::json& j, const std::stri
 // recorded trials, all when negative), a step in progress continues from
 // its last saved trial, and the state is saved every `every` trials and at
 // the end. `env` is called only when trials are run. `record` must be empty.
-std::vector<TrialOutcome> checkpointed_trials(Checkpoint* ck, const std::string& step,
-                                              const std::function<env::Env&()>& env,
-                                              const world::WorldSpec& spec, Team& team,
-                                              const std::vector<Behaviour>& behaviour,
-                                              TrialOptions opt, int every,
-                                              std::vector<TrialRecord>* record = nullptr,
-                                              int keep_records = -1);
+std::vector<TrialOutcome> checkpointed_trials(
+    Checkpoint* ck, const std::string& step, const std::function<env::Env&()>& env,
+    const world::WorldSpec& spec, Team& team, const std::vector<Behaviour>& behaviour,
+    TrialOptions opt, int every, std::vector<TrialRecord>* record = nullptr, int keep_records = -1);
 
 // The agents of `robots` as a payload ({"<robot index>": agent JSON}), and
 // back into a team (each robot acting in its role in `spec`).
