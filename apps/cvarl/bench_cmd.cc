@@ -62,7 +62,9 @@ cvarl::app::Command kBench("bench", "Measure the speed of a part of the system",
   sub.add_option("what", o->what, "What to measure: world")->required();
   sub.add_option("--config", o->config, "World config (TOML)")->capture_default_str();
   sub.add_option("--steps", o->steps, "Steps to run")->capture_default_str();
-  sub.add_option("--seed", o->seed, "Random seed")->capture_default_str();
+  sub.add_option("--seed", o->seed, "Random seed")
+      ->check(cvarl::app::seed_validator())
+      ->capture_default_str();
   sub.footer("Example: cvarl bench world --steps 1000000");
   return [o] {
     if (o->what == "world") return bench_world(*o);

@@ -29,6 +29,22 @@ struct CommandInfo {
 
 std::vector<CommandInfo>& command_registry();
 
+// --seed: decimal digits only, at most 2^64 - 1. CLI11 alone would wrap "-1"
+// and clamp "99999999999999999999" into seeds that look valid.
+inline CLI::Validator seed_validator() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        const std::string max = "18446744073709551615";
+        const bool digits =
+            !text.empty() && text.find_first_not_of("0123456789") == std::string::npos;
+        if (!digits || text.size() > max.size() || (text.size() == max.size() && text > max)) {
+          return "expected a whole number in [0, " + max + "], got " + text;
+        }
+        return "";
+      },
+      "SEED");
+}
+
 struct Command {
   Command(std::string name, std::string description, Setup setup) {
     command_registry().push_back({std::move(name), std::move(description), std::move(setup)});

@@ -11,9 +11,21 @@
 
 #include "command.h"
 #include "cvarl/core/csv.h"
+#include "cvarl/core/error.h"
 #include "cvarl/sysid/cva.h"
 
 namespace {
+
+// --ridge: CLI::Range lets NaN through (every comparison with it is false).
+const CLI::Validator kFiniteNonNegative(
+    [](std::string& text) -> std::string {
+      double v = 0;
+      if (!CLI::detail::lexical_cast(text, v) || !std::isfinite(v) || v < 0) {
+        return "must be a finite number >= 0, got " + text;
+      }
+      return "";
+    },
+    "FINITE>=0");
 
 struct IdentifyArgs {
   std::string data, episode_column, save;
@@ -81,17 +93,25 @@ cvarl::app::Command kIdentify(
           ->required();
       sub.add_option("--episode-column", a->episode_column,
                      "column whose changes of value start a new episode (no window straddles two)");
-      sub.add_option("--max-lag", a->max_lag, "largest history length l tried (default 10)");
-      sub.add_option("--min-lag", a->min_lag, "smallest history length l tried (default 1)");
-      sub.add_option("--max-order", a->max_order, "largest order n tried (default min(l q, 30))");
+      sub.add_option("--max-lag", a->max_lag, "largest history length l tried (default 10)")
+          ->check(CLI::Range(1, 200));
+      sub.add_option("--min-lag", a->min_lag, "smallest history length l tried (default 1)")
+          ->check(CLI::Range(1, 200));
+      sub.add_option("--max-order", a->max_order, "largest order n tried (default min(l q, 30))")
+          ->check(CLI::Range(1, 10000));
       sub.add_option("--ridge", a->ridge,
-                     "covariance regularisation, relative to unit variance (default 1e-8)");
+                     "covariance regularisation, relative to unit variance (default 1e-8)")
+          ->check(kFiniteNonNegative);
       sub.add_option("--save", a->save, "write the chosen model as JSON (docs/sysid.md)");
       sub.add_flag("--json", a->json, "print the result as JSON instead of the table");
       sub.footer(
           "Example:\n  cvarl identify --data ../shared/data/daisy/dryer.csv --inputs u_voltage "
           "--outputs y_air_temp --save dryer.json");
       return [a] {
+        if (a->min_lag > a->max_lag) {
+          throw cvarl::InputError("--min-lag: " + std::to_string(a->min_lag) +
+                                  " is above --max-lag " + std::to_string(a->max_lag));
+        }
         cvarl::sysid::Dataset data = [&] {
           const cvarl::CsvTable table = cvarl::read_csv(a->data);
           return cvarl::sysid::dataset_from_csv(table, a->inputs, a->outputs, a->episode_column);
@@ -101,7 +121,15 @@ cvarl::app::Command kIdentify(
         opt.max_lag = a->max_lag;
         opt.max_order = a->max_order;
         opt.ridge = a->ridge;
-        const cvarl::sysid::IdentifyResult r = cvarl::sysid::identify(data, opt);
+        // The flags are checked above, so what identify() refuses is the
+        // data: name the file.
+        const cvarl::sysid::IdentifyResult r = [&] {
+          try {
+            return cvarl::sysid::identify(data, opt);
+          } catch (const cvarl::InputError& e) {
+            throw cvarl::InputError(a->data + ": " + e.what());
+          }
+        }();
         if (!a->save.empty()) cvarl::sysid::save_model(r.model, a->save);
         if (a->json) {
           print_json(r);

@@ -2,12 +2,14 @@
 // on a CSV record with the model's column names.
 #include <fmt/format.h>
 
+#include <cmath>
 #include <cstdio>
 #include <nlohmann/json.hpp>
 #include <string>
 
 #include "command.h"
 #include "cvarl/core/csv.h"
+#include "cvarl/core/error.h"
 #include "cvarl/sysid/estimator.h"
 
 namespace {
@@ -37,7 +39,22 @@ cvarl::app::Command kPredict(
           return cvarl::sysid::dataset_from_csv(table, model.input_names, model.output_names,
                                                 a->episode_column);
         }();
-        const cvarl::sysid::PredictionErrors e = cvarl::sysid::evaluate(model, data);
+        const cvarl::sysid::PredictionErrors e = [&] {
+          try {
+            return cvarl::sysid::evaluate(model, data);
+          } catch (const cvarl::InputError& err) {
+            throw cvarl::InputError(a->data + ": " + err.what());
+          }
+        }();
+        // A finite model can still overflow (entries near 1e300, or a free
+        // run of an unstable model over a long record): no inf or NaN is
+        // printed as if it were a result.
+        if (!std::isfinite(e.one_step_total) || !std::isfinite(e.free_run_total)) {
+          throw cvarl::InputError(a->model + ": the predictions on " + a->data +
+                                  " overflow (one-step MSE " + fmt::format("{}", e.one_step_total) +
+                                  ", free-run MSE " + fmt::format("{}", e.free_run_total) +
+                                  "): the model is unstable or its values are too large");
+        }
         if (a->json) {
           nlohmann::json j;
           j["samples"] = e.samples;

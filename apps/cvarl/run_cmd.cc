@@ -8,6 +8,7 @@
 #include "cvarl/core/error.h"
 #include "cvarl/experiment/run.h"
 #include "cvarl/report/report.h"
+#include "cvarl/world/spec_toml.h"
 
 namespace {
 
@@ -33,7 +34,8 @@ cvarl::app::Command kRun(
       auto* config =
           sub.add_option("--config", opt->config, "Experiment config (TOML)")->check(CLI::ExistingFile);
       auto* seed = sub.add_option("--seed", opt->seed,
-                                  "Run seed; the same seed gives the same results.json");
+                                  "Run seed; the same seed gives the same results.json")
+                       ->check(cvarl::app::seed_validator());
       auto* out = sub.add_option("--out", opt->out, "Run directory to write");
       auto* resume = sub.add_option(
           "--resume", opt->out,
@@ -65,6 +67,10 @@ cvarl::app::Command kRun(
         if (!opt->resume && out->count() == 0) {
           throw cvarl::InputError("run: --out DIR (a new run) or --resume DIR is required");
         }
+        // An empty (or comment-only) config is refused rather than taken for
+        // the defaults (world/spec_toml.h); load_experiment_config reads it
+        // again. TODO(experiment): parse with world::parse_config_file there.
+        if (!opt->resume) cvarl::world::parse_config_file(opt->config);
         opt->config_given = config->count() > 0;
         opt->seed_given = seed->count() > 0;
         opt->world_given = world->count() > 0;

@@ -59,7 +59,9 @@ cvarl::app::Command kSimulate(
     "simulate", "Run the simulated soccer world and write per-step CSV data", [](CLI::App& sub) {
       auto o = std::make_shared<Options>();
       sub.add_option("--config", o->config, "World config (TOML)")->capture_default_str();
-      sub.add_option("--seed", o->seed, "Random seed")->capture_default_str();
+      sub.add_option("--seed", o->seed, "Random seed")
+          ->check(cvarl::app::seed_validator())
+          ->capture_default_str();
       sub.add_option("--episodes", o->episodes, "Number of trials")->capture_default_str();
       sub.add_option("--policy", o->policy, "Policy: random (hold a random action 1-10 steps)")
           ->capture_default_str();

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "cvarl/core/error.h"
+#include "cvarl/core/printable.h"
 
 namespace cvarl::report::internal {
 
@@ -13,6 +14,9 @@ nlohmann::json JsonAccess::parse(const std::string& text) const {
     return nlohmann::json::parse(text);
   } catch (const nlohmann::json::parse_error& e) {
     throw InputError(fmt::format("{}: not valid JSON at byte {}", source_, e.byte));
+  } catch (const nlohmann::json::exception& e) {
+    // out_of_range.406: a number too large for a double ("1e999").
+    throw InputError(fmt::format("{}: not a valid cvarl file: {}", source_, printable(e.what())));
   }
 }
 

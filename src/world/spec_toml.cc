@@ -1,11 +1,13 @@
 #include "cvarl/world/spec_toml.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <set>
 
 #include "cvarl/core/atomic_file.h"
 #include "cvarl/core/error.h"
+#include "cvarl/core/printable.h"
 #include "world/toml_reader.h"
 
 namespace cvarl::world {
@@ -128,12 +130,25 @@ void read_world(TomlReader& w, WorldSpec& s) {
   throw InputError(source + ": world." + key + ": " + why);
 }
 
+// Lengths, speeds and rates beyond this are typos (a field of 1e300 m
+// overflows the physics); the paper's field is 4 m long.
+constexpr double kMaxMagnitude = 1e6;
+constexpr int kMaxSubsteps = 10000;
+constexpr int kMaxStepLimit = 10000000;
+constexpr int kMaxImageSide = 16384;
+
 void positive(const std::string& source, const std::string& key, double v) {
   if (!(v > 0)) bad(source, key, "must be > 0");
+  if (!(v <= kMaxMagnitude)) bad(source, key, "must be at most 1e6");
+}
+
+void bounded(const std::string& source, const std::string& key, double v) {
+  if (!(std::abs(v) <= kMaxMagnitude)) bad(source, key, "must be in [-1e6, 1e6]");
 }
 
 void non_negative(const std::string& source, const std::string& key, double v) {
   if (!(v >= 0)) bad(source, key, "must be >= 0");
+  if (!(v <= kMaxMagnitude)) bad(source, key, "must be at most 1e6");
 }
 
 }  // namespace
@@ -173,18 +188,29 @@ void validate_world_spec(const WorldSpec& s, const std::string& src) {
   non_negative(src, "ball.kick_speed", s.ball.kick_speed);
   const CameraSpec& c = s.camera;
   if (!(c.hfov > 0 && c.hfov < std::numbers::pi)) bad(src, "camera.hfov", "must be in (0, pi)");
-  if (c.width <= 0) bad(src, "camera.width", "must be > 0");
-  if (c.height <= 0) bad(src, "camera.height", "must be > 0");
+  if (c.width <= 0 || c.width > kMaxImageSide)
+    bad(src, "camera.width", "must be in [1, " + std::to_string(kMaxImageSide) + "]");
+  if (c.height <= 0 || c.height > kMaxImageSide)
+    bad(src, "camera.height", "must be in [1, " + std::to_string(kMaxImageSide) + "]");
   positive(src, "camera.mount_height", c.mount_height);
   if (!(std::abs(c.tilt) < 0.5 * std::numbers::pi))
     bad(src, "camera.tilt", "must be in (-pi/2, pi/2)");
   non_negative(src, "camera.noise_std", c.noise_std);
   if (!(c.dropout >= 0 && c.dropout <= 1)) bad(src, "camera.dropout", "must be in [0, 1]");
   non_negative(src, "camera.min_pixels", c.min_pixels);
+  bounded(src, "camera.forward", c.forward);
   non_negative(src, "referee.pass_reach", s.referee.pass_reach);
+  // Rewards feed the Q tables: a reward of 1e300 would overflow them.
+  bounded(src, "rewards.goal", s.rewards.goal);
+  bounded(src, "rewards.pass", s.rewards.pass);
+  bounded(src, "rewards.collision", s.rewards.collision);
   positive(src, "control_period", s.control_period);
-  if (s.substeps <= 0) bad(src, "substeps", "must be > 0");
-  if (s.step_limit <= 0) bad(src, "step_limit", "must be > 0");
+  // Upper bounds keep a typo from turning a run into a hang or an
+  // allocation of gigabytes: far beyond any useful value, far below trouble.
+  if (s.substeps <= 0 || s.substeps > kMaxSubsteps)
+    bad(src, "substeps", "must be in [1, " + std::to_string(kMaxSubsteps) + "]");
+  if (s.step_limit <= 0 || s.step_limit > kMaxStepLimit)
+    bad(src, "step_limit", "must be in [1, " + std::to_string(kMaxStepLimit) + "]");
   if (s.robots.empty()) bad(src, "robots", "needs at least one passer and one shooter");
   if (s.robot_index(Role::Passer) < 0) bad(src, "robots", "needs a robot with role \"passer\"");
   if (s.robot_index(Role::Shooter) < 0) bad(src, "robots", "needs a robot with role \"shooter\"");
@@ -195,6 +221,8 @@ void validate_world_spec(const WorldSpec& s, const std::string& src) {
       bad(src, key, "min must not exceed max");
     if (r.x_min < -hx || r.x_max > hx || r.y_min < -hy || r.y_max > hy)
       bad(src, key, "must lie inside the field");
+    if (r.theta_min < -2 * std::numbers::pi || r.theta_max > 2 * std::numbers::pi)
+      bad(src, key + ".theta", "must lie in [-2 pi, 2 pi]");
   };
   check_region("ball_start", s.ball_start);
   std::set<std::string> names;
@@ -204,9 +232,13 @@ void validate_world_spec(const WorldSpec& s, const std::string& src) {
     if (r.name.empty()) bad(src, k + "name", "must not be empty");
     if (r.name == "ball" || r.name == "goal")
       bad(src, k + "name", "\"" + r.name + "\" is reserved");
-    if (r.name.find_first_of(".,\" \t") != std::string::npos)
-      bad(src, k + "name", "must not contain '.', ',', quotes or spaces");
-    if (!names.insert(r.name).second) bad(src, k + "name", "\"" + r.name + "\" is used twice");
+    // Names become CSV column prefixes and JSON keys.
+    if (r.name.find_first_of(".,\" \t") != std::string::npos ||
+        std::any_of(r.name.begin(), r.name.end(),
+                    [](char ch) { return static_cast<unsigned char>(ch) < 0x20 || ch == 0x7f; }))
+      bad(src, k + "name", "must not contain '.', ',', quotes, spaces or control characters");
+    if (!names.insert(r.name).second)
+      bad(src, k + "name", "\"" + printable(r.name) + "\" is used twice");
     positive(src, k + "length", r.length);
     positive(src, k + "width", r.width);
     positive(src, k + "height", r.height);
@@ -234,16 +266,26 @@ WorldSpec world_spec_from_toml(const toml::table& root, const std::string& sourc
   return s;
 }
 
-WorldSpec load_world_spec(const std::filesystem::path& path) {
+toml::table parse_config_file(const std::filesystem::path& path) {
   const std::string text = read_text_file(path);
   const std::string source = path.string();
+  toml::table root;
   try {
-    const toml::table root = toml::parse(text, source);
-    return world_spec_from_toml(root, source);
+    root = toml::parse(text, source);
   } catch (const toml::parse_error& e) {
     throw InputError(source + ":" + std::to_string(e.source().begin.line) + ": " +
-                     std::string(e.description()));
+                     printable(e.description(), 200));
   }
+  if (root.empty()) {
+    throw InputError(source +
+                     ": the config is empty (no tables or keys); an empty or truncated file is "
+                     "not taken for the defaults (omit --config for configs/paper.toml)");
+  }
+  return root;
+}
+
+WorldSpec load_world_spec(const std::filesystem::path& path) {
+  return world_spec_from_toml(parse_config_file(path), path.string());
 }
 
 }  // namespace cvarl::world

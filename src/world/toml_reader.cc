@@ -65,7 +65,8 @@ void TomlReader::colour(const char* key, std::array<double, 3>& out) {
   if (a == nullptr || a->size() != 3) fail(key, "must be an array of 3 numbers in [0, 1]");
   for (size_t i = 0; i < 3; ++i) {
     auto v = (*a)[i].value<double>();
-    if (!v || !((*a)[i].is_number()) || *v < 0 || *v > 1)
+    // Written so that NaN fails too.
+    if (!v || !((*a)[i].is_number()) || !(*v >= 0 && *v <= 1))
       fail(key, "must be an array of 3 numbers in [0, 1]");
     out[i] = *v;
   }
@@ -76,6 +77,7 @@ void TomlReader::range(const char* key, double& lo, double& hi) {
   if (n == nullptr) return;
   if (n->is_number()) {
     lo = hi = *n->value<double>();
+    if (!std::isfinite(lo)) fail(key, "must be finite");
     return;
   }
   const toml::array* a = n->as_array();

@@ -19,15 +19,23 @@ namespace cvarl::world {
 // the defaults of spec.h plus the two default robots (passer, shooter).
 WorldSpec world_spec_from_toml(const toml::table& root, const std::string& source);
 
-// Parses the file (syntax errors -> InputError "file:line: ...").
+// Reads and parses a config file: InputError "file:line: ..." for a syntax
+// error or invalid UTF-8, "file: the config is empty ..." for a document
+// without a single key (an empty or truncated file is not taken for the
+// defaults). Every config reader of the program should start here.
+toml::table parse_config_file(const std::filesystem::path& path);
+
+// parse_config_file + world_spec_from_toml.
 WorldSpec load_world_spec(const std::filesystem::path& path);
 
 // The spec used when no config is given: the paper's two robots.
 WorldSpec default_world_spec();
 
 // Throws InputError ("<source>: world.<key>: <reason>") for a spec that
-// cannot run: non-positive sizes, hfov outside (0, pi), no passer or no
-// shooter, start regions outside the field, ...
+// cannot run: non-positive sizes, lengths and speeds above 1e6, substeps
+// above 10000, step_limit above 1e7, images above 16384 px a side, hfov
+// outside (0, pi), no passer or no shooter, start regions outside the
+// field, robot names with separators or control characters, ...
 void validate_world_spec(const WorldSpec& spec, const std::string& source);
 
 }  // namespace cvarl::world
