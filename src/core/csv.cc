@@ -54,8 +54,8 @@ double parse_number(std::string_view field, const std::string& source, std::size
   auto [end, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), value);
   if (ec != std::errc() || end != digits.data() + digits.size()) {
     if (ec == std::errc::result_out_of_range && end == digits.data() + digits.size()) {
-      throw InputError(where(source, line) + "column '" + column + "': value '" +
-                       printable(field) + "' is out of the range of a double");
+      throw InputError(where(source, line) + "column '" + column + "': value '" + printable(field) +
+                       "' is out of the range of a double");
     }
     throw InputError(where(source, line) + "column '" + column + "': '" + printable(field) +
                      "' is not a number");

@@ -3,14 +3,14 @@
 // reasons for each step are in docs/sysid.md.
 #include "cvarl/sysid/cva.h"
 
+#include <fmt/format.h>
+
 #include <Eigen/Cholesky>
 #include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <string>
-
-#include <fmt/format.h>
 
 #include "cvarl/core/error.h"
 #include "window_covariance.h"

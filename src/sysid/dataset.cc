@@ -85,8 +85,13 @@ void split_episodes(const Dataset& data, double fraction, Dataset* first, Datase
   for (const auto& e : data.episodes) {
     const Eigen::Index rows = e.y.rows();
     const auto cut = static_cast<Eigen::Index>(std::floor(fraction * static_cast<double>(rows)));
-    first->episodes.push_back({e.u.topRows(cut), e.y.topRows(cut)});
-    second->episodes.push_back({e.u.bottomRows(rows - cut), e.y.bottomRows(rows - cut)});
+    // An input matrix without columns has a null data pointer; no blocks of it.
+    const bool inputs = e.u.cols() > 0;
+    first->episodes.push_back(
+        {inputs ? Eigen::MatrixXd(e.u.topRows(cut)) : Eigen::MatrixXd(cut, 0), e.y.topRows(cut)});
+    second->episodes.push_back(
+        {inputs ? Eigen::MatrixXd(e.u.bottomRows(rows - cut)) : Eigen::MatrixXd(rows - cut, 0),
+         e.y.bottomRows(rows - cut)});
   }
 }
 

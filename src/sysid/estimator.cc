@@ -80,7 +80,9 @@ PredictionErrors evaluate(const Model& model, const Dataset& data) {
     Eigen::VectorXd xf = Eigen::VectorXd::Zero(model.n);
     for (Eigen::Index t = 0; t < T; ++t) {
       const Eigen::VectorXd y = e.y.row(t).transpose();
-      const Eigen::VectorXd u = e.u.row(t).transpose();
+      // (m = 0: no row block of an empty matrix, whose data pointer is null)
+      const Eigen::VectorXd u =
+          model.m > 0 ? Eigen::VectorXd(e.u.row(t).transpose()) : Eigen::VectorXd();
       if (t >= model.l) {
         const Eigen::VectorXd du = u - model.u_mean;
         if (t == model.l) xf = window_state(model, e.u, e.y, t);

@@ -17,7 +17,7 @@ Eigen::VectorXd centred_past(const Model& model, const Eigen::MatrixXd& u, const
   const Eigen::Index m = model.m, q = model.q, l = model.l;
   Eigen::VectorXd p(l * (m + q));
   for (Eigen::Index i = 1; i <= l; ++i) {
-    p.segment((i - 1) * m, m) = u.row(t - i).transpose() - model.u_mean;
+    if (m > 0) p.segment((i - 1) * m, m) = u.row(t - i).transpose() - model.u_mean;
     p.segment(l * m + (i - 1) * q, q) = y.row(t - i).transpose() - model.y_mean;
   }
   return p;
@@ -173,9 +173,11 @@ json model_to_json(const Model& model) {
 Model model_from_json(const json& j, const std::string& source) {
   if (!j.is_object()) throw InputError(source + ": expected a JSON object with the model keys");
   // A misspelt optional key would silently give its default: refuse it.
-  static const char* const kKeys[] = {"l", "n", "m", "q", "A", "B", "C", "D", "K", "R", "u_mean",
-                                      "y_mean", "state_map", "input_names", "output_names",
-                                      "log_det_R", "aic"};
+  static const char* const kKeys[] = {
+      "l",         "n",      "m",         "q",           "A",
+      "B",         "C",      "D",         "K",           "R",
+      "u_mean",    "y_mean", "state_map", "input_names", "output_names",
+      "log_det_R", "aic"};
   for (const auto& item : j.items()) {
     if (std::find(std::begin(kKeys), std::end(kKeys), item.key()) == std::end(kKeys)) {
       throw InputError(prefix(source, printable(item.key())) + ": unknown key");

@@ -96,7 +96,9 @@ Dataset simulate(const Model& s, int episodes, long rows, std::uint64_t seed) {
       const Eigen::VectorXd y = s.C * x + s.D * u + e;
       x = s.A * x + s.B * u + s.K * e;
       if (t >= 0) {
-        seq.u.row(t) = (u + s.u_mean).transpose();
+        // No row blocks of an input matrix without columns: Eigen would
+        // offset its null data pointer (UB that clang's UBSan reports).
+        if (s.m > 0) seq.u.row(t) = (u + s.u_mean).transpose();
         seq.y.row(t) = (y + s.y_mean).transpose();
       }
     }

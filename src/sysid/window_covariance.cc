@@ -32,7 +32,7 @@ Eigen::MatrixXd scaled_rows(const Sequence& e, const Scaling& s, Eigen::Index be
   const Eigen::Index m = e.u.cols();
   const Eigen::Index d = m + e.y.cols();
   Eigen::MatrixXd w(end - begin, d);
-  w.leftCols(m) = e.u.middleRows(begin, end - begin);
+  if (m > 0) w.leftCols(m) = e.u.middleRows(begin, end - begin);  // (m = 0: null data)
   w.rightCols(d - m) = e.y.middleRows(begin, end - begin);
   w.rowwise() -= s.mean.transpose();
   w.array().rowwise() /= s.scale.transpose().array();
@@ -59,7 +59,8 @@ Scaling channel_scaling(const Dataset& data) {
     }
     rows += static_cast<long>(e.y.rows());
     if (e.y.rows() == 0) continue;
-    if (m > 0) amax.head(m) = amax.head(m).cwiseMax(e.u.cwiseAbs().colwise().maxCoeff().transpose());
+    if (m > 0)
+      amax.head(m) = amax.head(m).cwiseMax(e.u.cwiseAbs().colwise().maxCoeff().transpose());
     amax.tail(q) = amax.tail(q).cwiseMax(e.y.cwiseAbs().colwise().maxCoeff().transpose());
   }
   if (rows < 2) throw InputError("too few rows: " + std::to_string(rows));
@@ -93,8 +94,8 @@ Scaling channel_scaling(const Dataset& data) {
     if (!(s.scale(c) > 1e-12 * std::abs(s.mean(c))) || s.scale(c) == 0.0) {
       std::ostringstream value;
       value << s.mean(c);
-      throw InputError("channel '" + channel_name(data, c) + "' is constant (value " +
-                       value.str() + "): it carries no information");
+      throw InputError("channel '" + channel_name(data, c) + "' is constant (value " + value.str() +
+                       "): it carries no information");
     }
     // The model holds R = S_y R~ S_y in data units (R~ <= 1 after scaling):
     // an output spread beyond 1e153 would overflow it.

@@ -23,9 +23,8 @@ Dataset sample(long rows = 1500, std::uint64_t seed = 71) {
 
 bool finite(const Model& m) {
   return m.A.allFinite() && m.B.allFinite() && m.C.allFinite() && m.D.allFinite() &&
-         m.K.allFinite() && m.R.allFinite() && m.state_map.allFinite() &&
-         m.u_mean.allFinite() && m.y_mean.allFinite() && std::isfinite(m.log_det_R) &&
-         std::isfinite(m.aic);
+         m.K.allFinite() && m.R.allFinite() && m.state_map.allFinite() && m.u_mean.allFinite() &&
+         m.y_mean.allFinite() && std::isfinite(m.log_det_R) && std::isfinite(m.aic);
 }
 
 // identify() must either succeed with a finite model or throw an InputError
