@@ -1,11 +1,12 @@
 // Adapters from learn/'s agents to the protocol's Agent interface.
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <set>
 
-#include <fmt/format.h>
-
 #include "cvarl/core/error.h"
 #include "cvarl/experiment/agent.h"
+#include "cvarl/learn/eligibility_traces.h"
 #include "cvarl/learn/modular_agent.h"
 #include "cvarl/learn/tabular_agent.h"
 #include "cvarl/learn/value_transfer.h"
@@ -85,7 +86,8 @@ std::vector<Axis> module_axes(const std::vector<Segment>& segs,
     for (int k = 0; k < s.size && kept < cap; ++k) {
       const int d = s.offset + k;
       if (d == s.visibility) continue;
-      if (kept > 0 && lag1_autocorrelation(samples, d, s.visibility) < cfg.min_autocorrelation) break;
+      if (kept > 0 && lag1_autocorrelation(samples, d, s.visibility) < cfg.min_autocorrelation)
+        break;
       out.push_back({d, s.visibility});
       ++kept;
     }
@@ -181,8 +183,11 @@ class ModularAdapter final : public Agent {
         learn::Module::make("avoid", dims_of(coll), fit_quantiser(samples, coll, cfg), lo));
     learn::CoordinationOptions co;
     co.relearn = lo;
+    co.margin = cfg.margin;
     agent_ = learn::ModularAgent(std::move(modules), co);
     role_ = role;
+    margin_relative_ = cfg.margin_relative;
+    set_traces(cfg);
   }
   ModularAdapter(learn::ModularAgent agent, world::Role role, bool coordinated)
       : agent_(std::move(agent)), role_(role), coordinated_(coordinated) {}
@@ -197,8 +202,14 @@ class ModularAdapter final : public Agent {
              bool terminal, int steps) override {
     auto end = terminal ? learn::StepEnd::kTerminated : learn::StepEnd::kContinue;
     if (!coordinated_) {
-      agent_.update_module(0, s.data(), a, r.task, s2.data(), end, steps);
-      agent_.update_module(1, s.data(), a, r.collision, s2.data(), end, steps);
+      const double rewards[2] = {r.task, r.collision};
+      for (int i = 0; i < 2; ++i) {
+        const double delta =
+            agent_.update_module(i, s.data(), a, rewards[i], s2.data(), end, steps);
+        learn::Module& m = agent_.module(i);
+        traces_[static_cast<size_t>(i)].propagate(m.q, m.learner, m.cell(s.data()), a, delta,
+                                                  std::pow(gamma_ * traces_[0].lambda(), steps));
+      }
     } else {
       agent_.update_relearn(s.data(), a, r.total(), s2.data(), end, steps);
     }
@@ -210,12 +221,36 @@ class ModularAdapter final : public Agent {
     return agent_.combined_index(c);
   }
 
-  void coordinate() override { coordinated_ = true; }
+  void end_trial() override {
+    for (auto& t : traces_) t.clear();
+  }
+  double gamma() const { return agent_.module(0).learner.options().gamma; }
+  void set_margin_relative(bool on) { margin_relative_ = on; }
 
-  std::unique_ptr<Agent> transfer(const std::vector<Segment>& segs, const Eigen::MatrixXd& old_states,
+  // Q(lambda) for the module passes. Only lambda is saved (traces live
+  // within one trial, and checkpoints fall between trials).
+  void set_traces(const LearnConfig& cfg) { set_traces(cfg.gamma, cfg.lambda); }
+  void set_traces(double gamma, double lambda) {
+    gamma_ = gamma;
+    traces_.assign(2, learn::EligibilityTraces(lambda));
+  }
+
+  void coordinate() override {
+    if (margin_relative_) {
+      std::vector<double> m;
+      for (int i = 0; i < agent_.num_modules(); ++i) {
+        m.push_back(agent_.options().margin * agent_.median_spread(i));
+      }
+      agent_.set_margins(m);
+    }
+    coordinated_ = true;
+  }
+
+  std::unique_ptr<Agent> transfer(const std::vector<Segment>& segs,
+                                  const Eigen::MatrixXd& old_states,
                                   const Eigen::MatrixXd& new_states,
                                   const LearnConfig& cfg) const override {
-    auto out = std::make_unique<ModularAdapter>(segs, role_, new_states, cfg);
+    auto out = std::make_unique<ModularAdapter>(segs, role_, new_states, cfg);  // cfg's lambda
     for (int i = 0; i < agent_.num_modules(); ++i) {
       const learn::Module& old_m = agent_.module(i);
       learn::Module& new_m = out->agent_.module(i);
@@ -224,12 +259,17 @@ class ModularAdapter final : public Agent {
                                        new_m.quantiser.num_cells());
     }
     out->coordinated_ = coordinated_;
+    if (!agent_.options().module_margins.empty()) {
+      out->agent_.set_margins(agent_.options().module_margins);  // relative margins, as fixed
+    }
     return out;
   }
 
   nlohmann::json to_json() const override {
     nlohmann::json j = agent_.to_json();
     j["coordinated"] = coordinated_;
+    if (traces_[0].lambda() > 0) j["lambda"] = traces_[0].lambda();
+    if (margin_relative_) j["margin_relative"] = true;
     return j;
   }
 
@@ -243,6 +283,9 @@ class ModularAdapter final : public Agent {
   learn::ModularAgent agent_;
   world::Role role_ = world::Role::Shooter;
   bool coordinated_ = false;
+  bool margin_relative_ = false;
+  double gamma_ = 0.99;
+  std::vector<learn::EligibilityTraces> traces_ = std::vector<learn::EligibilityTraces>(2);
 };
 
 class TabularAdapter final : public Agent {
@@ -257,6 +300,7 @@ class TabularAdapter final : public Agent {
       }
     }
     agent_ = learn::TabularAgent(fit_quantiser(samples, axes, cfg), learner_options(cfg));
+    set_traces(cfg);
   }
   explicit TabularAdapter(learn::TabularAgent agent) : agent_(std::move(agent)) {}
   int act(const Eigen::VectorXd& s, std::mt19937_64& rng, double explore) override {
@@ -265,31 +309,49 @@ class TabularAdapter final : public Agent {
   }
   void learn(const Eigen::VectorXd& s, int a, const StepReward& r, const Eigen::VectorXd& s2,
              bool terminal, int steps) override {
-    agent_.update(s.data(), a, r.total(), s2.data(),
-                  terminal ? learn::StepEnd::kTerminated : learn::StepEnd::kContinue, steps);
+    const double delta =
+        agent_.update(s.data(), a, r.total(), s2.data(),
+                      terminal ? learn::StepEnd::kTerminated : learn::StepEnd::kContinue, steps);
+    traces_.propagate(agent_.q(), agent_.learner(), agent_.state(s.data()), a, delta,
+                      std::pow(gamma_ * traces_.lambda(), steps));
+  }
+  void end_trial() override { traces_.clear(); }
+  double gamma() const { return agent_.learner().options().gamma; }
+  void set_traces(const LearnConfig& cfg) { set_traces(cfg.gamma, cfg.lambda); }
+  void set_traces(double gamma, double lambda) {
+    gamma_ = gamma;
+    traces_ = learn::EligibilityTraces(lambda);
   }
   std::uint64_t key(const Eigen::VectorXd& s) const override {
     return static_cast<std::uint64_t>(agent_.state(s.data()));
   }
-  nlohmann::json to_json() const override { return agent_.to_json(); }
+  nlohmann::json to_json() const override {
+    nlohmann::json j = agent_.to_json();
+    if (traces_.lambda() > 0) j["lambda"] = traces_.lambda();
+    return j;
+  }
   std::string describe() const override {
     return fmt::format("tabular: {} cells", agent_.quantiser().num_cells());
   }
-  std::unique_ptr<Agent> transfer(const std::vector<Segment>& segs, const Eigen::MatrixXd& old_states,
+  std::unique_ptr<Agent> transfer(const std::vector<Segment>& segs,
+                                  const Eigen::MatrixXd& old_states,
                                   const Eigen::MatrixXd& new_states,
                                   const LearnConfig& cfg) const override {
     auto out = std::make_unique<TabularAdapter>(segs, new_states, cfg);
     std::vector<int> old_dims, new_dims;
     for (int k = 0; k < agent_.quantiser().input_dim(); ++k) old_dims.push_back(k);
     for (int k = 0; k < out->agent_.quantiser().input_dim(); ++k) new_dims.push_back(k);
-    out->agent_.q() = learn::transfer_values(
-        agent_.q(), cells_of(agent_.quantiser(), old_dims, old_states),
-        cells_of(out->agent_.quantiser(), new_dims, new_states), out->agent_.quantiser().num_cells());
+    out->agent_.q() =
+        learn::transfer_values(agent_.q(), cells_of(agent_.quantiser(), old_dims, old_states),
+                               cells_of(out->agent_.quantiser(), new_dims, new_states),
+                               out->agent_.quantiser().num_cells());
     return out;
   }
 
  private:
   learn::TabularAgent agent_;
+  double gamma_ = 0.99;
+  learn::EligibilityTraces traces_;
 };
 
 }  // namespace
@@ -303,14 +365,37 @@ std::unique_ptr<Agent> load_agent(const nlohmann::json& j, world::Role role) {
   if (!j.is_object() || !j.contains("format") || !j["format"].is_string()) {
     throw InputError("agent: expected an object with a string key 'format'");
   }
-  if (j["format"] == "cvarl.modular_agent") {
-    if (!j.contains("coordinated") || !j["coordinated"].is_boolean()) {
+  double lambda = 0.0;
+  nlohmann::json doc = j;
+  if (doc.contains("lambda")) {
+    if (!doc["lambda"].is_number() || !(doc["lambda"].get<double>() >= 0.0) ||
+        !(doc["lambda"].get<double>() <= 1.0)) {
+      throw InputError("agent: key 'lambda': expected a number in [0, 1]");
+    }
+    lambda = doc["lambda"].get<double>();
+    doc.erase("lambda");
+  }
+  if (doc["format"] == "cvarl.modular_agent") {
+    if (!doc.contains("coordinated") || !doc["coordinated"].is_boolean()) {
       throw InputError("agent: key 'coordinated': expected true or false");
     }
-    return std::make_unique<ModularAdapter>(learn::ModularAgent::from_json(j), role,
-                                            j["coordinated"].get<bool>());
+    bool relative = false;
+    if (doc.contains("margin_relative")) {
+      if (!doc["margin_relative"].is_boolean()) {
+        throw InputError("agent: key 'margin_relative': expected true or false");
+      }
+      relative = doc["margin_relative"].get<bool>();
+      doc.erase("margin_relative");
+    }
+    auto a = std::make_unique<ModularAdapter>(learn::ModularAgent::from_json(doc), role,
+                                              doc["coordinated"].get<bool>());
+    a->set_margin_relative(relative);
+    a->set_traces(a->gamma(), lambda);
+    return a;
   }
-  return std::make_unique<TabularAdapter>(learn::TabularAgent::from_json(j));
+  auto a = std::make_unique<TabularAdapter>(learn::TabularAgent::from_json(doc));
+  a->set_traces(a->gamma(), lambda);
+  return a;
 }
 
 std::unique_ptr<Agent> make_tabular_agent(const std::vector<Segment>& segments,

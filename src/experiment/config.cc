@@ -15,7 +15,8 @@ const toml::table* section(const toml::table& root, const char* name, const std:
   const toml::node* n = root.get(name);
   if (n == nullptr) return nullptr;
   if (!n->is_table()) {
-    throw InputError(fmt::format("{}:{}: {}: expected a table", source, n->source().begin.line, name));
+    throw InputError(
+        fmt::format("{}:{}: {}: expected a table", source, n->source().begin.line, name));
   }
   return n->as_table();
 }
@@ -47,6 +48,9 @@ LearnConfig read_learn(const toml::table* t, const std::string& src) {
   c.min_autocorrelation = r.number("min_autocorrelation", c.min_autocorrelation, -1.0, 1.0);
   c.goal_axes = r.integer("goal_axes", c.goal_axes, -1, 60);
   c.max_hold = r.integer("max_hold", c.max_hold, 1, 10000);
+  c.margin = r.number("margin", c.margin, 0.0, 1e6);
+  c.margin_relative = r.boolean("margin_relative", c.margin_relative);
+  c.lambda = r.number("lambda", c.lambda, 0.0, 1.0);
   r.finish();
   return c;
 }
@@ -84,13 +88,14 @@ BaselinesConfig read_baselines(const toml::table* t, const std::string& src) {
 }  // namespace
 
 ExperimentConfig experiment_config_from_toml(const toml::table& root, const std::string& source) {
-  static const char* kTables[] = {"world", "real", "sysid", "learn", "schedule", "evaluation",
-                                  "baselines"};
+  static const char* kTables[] = {"world",    "real",       "sysid",    "learn",
+                                  "schedule", "evaluation", "baselines"};
   for (const auto& [k, v] : root) {
     bool known = false;
     for (const char* t : kTables) known = known || k.str() == t;
     if (!known) {
-      throw InputError(fmt::format("{}:{}: unknown key {}", source, k.source().begin.line, k.str()));
+      throw InputError(
+          fmt::format("{}:{}: unknown key {}", source, k.source().begin.line, k.str()));
     }
   }
   ExperimentConfig c;
@@ -113,7 +118,8 @@ ExperimentConfig load_experiment_config(const std::filesystem::path& path) {
   try {
     root = toml::parse(text, path.string());
   } catch (const toml::parse_error& e) {
-    throw InputError(fmt::format("{}:{}: {}", path.string(), e.source().begin.line, e.description()));
+    throw InputError(
+        fmt::format("{}:{}: {}", path.string(), e.source().begin.line, e.description()));
   }
   return experiment_config_from_toml(root, path.string());
 }

@@ -66,7 +66,8 @@ Identification identify_all(const world::WorldSpec& spec, const std::vector<Tria
   return id;
 }
 
-Eigen::MatrixXd replay_states(StateSource& source, int robot, const std::vector<TrialRecord>& data) {
+Eigen::MatrixXd replay_states(StateSource& source, int robot,
+                              const std::vector<TrialRecord>& data) {
   size_t rows = 0;
   for (const auto& t : data) rows += t.size();
   Eigen::MatrixXd out(static_cast<Eigen::Index>(rows), source.state().size());
@@ -148,7 +149,8 @@ std::vector<TrialOutcome> run_trials(env::Env& env, Team& team,
           Agent& agent = *team.agents[i];
           std::uint64_t key = agent.key(src.state());
           if (!h.active || key != h.key || h.steps >= opt.max_hold) {
-            if (h.active && learns(i)) agent.learn(h.state, h.action, h.reward, src.state(), false, h.steps);
+            if (h.active && learns(i))
+              agent.learn(h.state, h.action, h.reward, src.state(), false, h.steps);
             double e = behaviour[i] == Behaviour::Learn
                            ? eps
                            : (behaviour[i] == Behaviour::Explore ? opt.explore_rate : 0.0);
@@ -186,6 +188,7 @@ std::vector<TrialOutcome> run_trials(env::Env& env, Team& team,
           src.observe(r->obs[i], env.state());  // s' to bootstrap a truncated trial
           Held& h = held[i];
           team.agents[i]->learn(h.state, h.action, h.reward, src.state(), terminal, h.steps);
+          team.agents[i]->end_trial();
         }
         break;
       }

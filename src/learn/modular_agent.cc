@@ -92,6 +92,34 @@ ModularAgent::ModularAgent(std::vector<Module> modules, CoordinationOptions opti
   num_combined_ = stride;
 }
 
+void ModularAgent::set_margins(const std::vector<double>& margins) {
+  if (margins.size() != modules_.size()) {
+    throw InputError("modular agent: key 'module_margins': expected one margin per module");
+  }
+  for (double m : margins) {
+    if (!(m >= 0.0) || !std::isfinite(m)) {
+      throw InputError("modular agent: key 'margin': margins must be finite and >= 0");
+    }
+  }
+  options_.module_margins = margins;
+  margins_ = margins;
+}
+
+double ModularAgent::median_spread(int i) const {
+  const Module& m = module(i);
+  std::vector<double> spreads;
+  for (int s = 0; s < m.q.num_states(); ++s) {
+    if (m.learner.state_visits(s) == 0) continue;
+    RowStats st = stats_of(m.q.row(s), num_actions_);
+    spreads.push_back(st.max - st.min);
+  }
+  if (spreads.empty()) return 0.0;
+  const size_t mid = spreads.size() / 2;
+  std::nth_element(spreads.begin(), spreads.begin() + static_cast<std::ptrdiff_t>(mid),
+                   spreads.end());
+  return spreads[mid];
+}
+
 int ModularAgent::find_module(const std::string& name) const {
   for (int i = 0; i < num_modules(); ++i) {
     if (modules_[static_cast<size_t>(i)].name == name) return i;
@@ -255,15 +283,16 @@ double ModularAgent::update_relearn(const double* x, int a, double r, const doub
   return update_relearn_cells(c, a, r, c2, end, steps);
 }
 
-double ModularAgent::update_relearn_cells(const int* c, int a, double r, const int* c2,
-                                          StepEnd end, int steps) {
+double ModularAgent::update_relearn_cells(const int* c, int a, double r, const int* c2, StepEnd end,
+                                          int steps) {
   if (area_of_cells(c) != kRelearnArea) return 0.0;
   const double boot = end == StepEnd::kTerminated ? 0.0 : bootstrap_value(c2);
   const std::uint64_t idx = combined_index(c);
   double* row = relearn_row_or_init(idx, c);
   std::uint32_t& n = visits_[static_cast<size_t>(row - values_.data()) + static_cast<size_t>(a)];
   const double alpha = options_.relearn.alpha.alpha(n, relearn_updates_);
-  const double gamma = steps == 1 ? options_.relearn.gamma : std::pow(options_.relearn.gamma, steps);
+  const double gamma =
+      steps == 1 ? options_.relearn.gamma : std::pow(options_.relearn.gamma, steps);
   const double target = end == StepEnd::kTerminated ? r : r + gamma * boot;
   const double before = row[a];
   row[a] = (1.0 - alpha) * row[a] + alpha * target;  // equation (3)

@@ -105,6 +105,8 @@ TEST(ExperimentConfig, WrongTypeNamesDottedKey) {
   expect_key_error("schedule", "passer_trials", 2.5, "integer");
   expect_key_error("sysid", "max_lag", true, "integer");
   expect_key_error("baselines", "methods", "raw", "array");
+  expect_key_error("learn", "margin_relative", "yes");
+  expect_key_error("learn", "lambda", "high", "number");
 }
 
 TEST(ExperimentConfig, OutOfRangeValueNamesDottedKey) {
@@ -113,6 +115,8 @@ TEST(ExperimentConfig, OutOfRangeValueNamesDottedKey) {
   expect_key_error("evaluation", "sim_trials", 0);
   expect_key_error("sysid", "max_order", 1000);
   expect_key_error("baselines", "methods", toml::array{"raw", "q_magic"}, "q_magic");
+  expect_key_error("learn", "lambda", 1.5);
+  expect_key_error("learn", "margin", -0.1);
 }
 
 TEST(ExperimentConfig, HoldMaxBelowHoldMinIsAnError) {

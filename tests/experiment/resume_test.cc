@@ -422,3 +422,67 @@ TEST_F(Resume, AFinishedRunIsLeftAlone) {
 
 }  // namespace
 }  // namespace cvarl::experiment
+
+namespace cvarl::experiment {
+namespace {
+
+// Q(lambda) and relative margins keep their state in the agent files: a run
+// with both, stopped in the shooter's module pass and again in its
+// coordination and resumed, ends with the uninterrupted run's bytes; and
+// they change what is learned (not the lambda = 0, absolute-margin result).
+TEST_F(Resume, TracesAndRelativeMarginsResumeToTheSameBytes) {
+  const fs::path plain = tmp_.path() / "plain";
+  ASSERT_EQ(run_experiment(options(plain)), 0);
+  toml::table root = resume_table();
+  toml::table learn = *root["learn"].as_table();
+  learn.insert_or_assign("lambda", 0.7);
+  learn.insert_or_assign("margin", 0.5);
+  learn.insert_or_assign("margin_relative", true);
+  testing::set_table(root, "learn", learn);
+  config_ = tmp_.write("traces.toml", root);
+
+  const fs::path ref = tmp_.path() / "ref";
+  ASSERT_EQ(run_experiment(options(ref)), 0);
+  const auto expected = outputs(ref);
+  EXPECT_NE(expected.at("results.json"), outputs(plain).at("results.json"));
+  const json shooter = json::parse(expected.at("agents/cva_shooter.json"));
+  EXPECT_EQ(shooter.at("lambda").get<double>(), 0.7);
+  EXPECT_TRUE(shooter.at("margin_relative").get<bool>());
+  EXPECT_TRUE(shooter.at("coordinated").get<bool>());
+  // Coordination fixed one margin per module: 0.5 x its median spread.
+  const json margins = shooter.at("options").at("module_margins");
+  ASSERT_EQ(margins.size(), 2u);
+  EXPECT_GE(margins[0].get<double>(), 0.0);
+
+  std::map<std::string, int> partial_at;
+  for (int k = 1;; ++k) {  // find the checkpoints inside the shooter's two stages
+    const fs::path probe = tmp_.path() / ("probe" + std::to_string(k));
+    RunOptions o = options(probe);
+    o.checkpoint.stop_after = k;
+    try {
+      run_experiment(o);
+      break;
+    } catch (const CheckpointStop&) {
+    }
+    const json m = manifest(probe);
+    if (!m.at("partial").is_null()) partial_at.emplace(m["partial"]["step"].get<std::string>(), k);
+    fs::remove_all(probe);
+    if (partial_at.count("cva.shooter.coordination")) break;
+  }
+  ASSERT_TRUE(partial_at.count("cva.shooter.modules"));
+  ASSERT_TRUE(partial_at.count("cva.shooter.coordination"));
+  const fs::path dir = tmp_.path() / "resumed";
+  RunOptions first = options(dir);
+  first.checkpoint.stop_after = partial_at["cva.shooter.modules"];
+  EXPECT_THROW(run_experiment(first), CheckpointStop);
+  RunOptions second = resume_options(dir);
+  second.checkpoint.stop_after =
+      partial_at["cva.shooter.coordination"] - partial_at["cva.shooter.modules"];
+  EXPECT_THROW(run_experiment(second), CheckpointStop);
+  EXPECT_EQ(manifest(dir).at("partial").at("step"), "cva.shooter.coordination");
+  ASSERT_EQ(run_experiment(resume_options(dir)), 0);
+  EXPECT_TRUE(outputs(dir) == expected);
+}
+
+}  // namespace
+}  // namespace cvarl::experiment

@@ -4,13 +4,12 @@
 // TabularAgent (the baselines) adapt learn/'s pieces to this interface.
 #pragma once
 
+#include <Eigen/Core>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <random>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
-#include <nlohmann/json.hpp>
 
 #include "cvarl/experiment/config.h"
 #include "cvarl/experiment/state_source.h"
@@ -36,6 +35,8 @@ class Agent {
   // The discrete state the agent sees in s (its table row or combined cell);
   // the protocol holds an action until it changes.
   virtual std::uint64_t key(const Eigen::VectorXd& s) const = 0;
+  // Called after the last learn() of a trial (eligibility traces end there).
+  virtual void end_trial() {}
   // Called between the module-learning and the coordination stages.
   virtual void coordinate() {}
   virtual nlohmann::json to_json() const = 0;
@@ -52,9 +53,8 @@ class Agent {
 
 // The paper's agent: a task module over the task's targets and a collision
 // module over the other robot(s); quantisers fitted on `samples`.
-std::unique_ptr<Agent> make_modular_agent(const std::vector<Segment>& segments,
-                                          world::Role role, const Eigen::MatrixXd& samples,
-                                          const LearnConfig& cfg);
+std::unique_ptr<Agent> make_modular_agent(const std::vector<Segment>& segments, world::Role role,
+                                          const Eigen::MatrixXd& samples, const LearnConfig& cfg);
 
 // One Q table over the whole quantised state, learning the summed reward.
 std::unique_ptr<Agent> make_tabular_agent(const std::vector<Segment>& segments,

@@ -4,11 +4,11 @@
 // key is checked: unknown keys and bad values are InputError naming the key.
 #pragma once
 
+#include <toml++/toml.h>
+
 #include <filesystem>
 #include <string>
 #include <vector>
-
-#include <toml++/toml.h>
 
 #include "cvarl/world/real_spec.h"
 #include "cvarl/world/spec.h"
@@ -20,16 +20,16 @@ struct SysidConfig {
   int estimate_trials = 40;  // random-action trials in the estimating phase
   int hold_min = 1;          // a random action is held for hold_min..hold_max steps
   int hold_max = 8;
-  int max_lag = 6;           // history length l is searched in 1..max_lag
-  int max_order = 8;         // state order n is searched in 1..max_order
+  int max_lag = 6;    // history length l is searched in 1..max_lag
+  int max_order = 8;  // state order n is searched in 1..max_order
 };
 
 // [learn]: Q-learning and modular RL (learn/ documents each).
 struct LearnConfig {
-  double gamma = 0.95;        // discount
-  double alpha_min = 0.02;    // learning-rate floor of the visit-count schedule
-  double alpha_power = 0.6;   // alpha = max(alpha_min, visits^-power)
-  double epsilon_start = 0.3; // epsilon-greedy exploration while learning
+  double gamma = 0.95;         // discount
+  double alpha_min = 0.02;     // learning-rate floor of the visit-count schedule
+  double alpha_power = 0.6;    // alpha = max(alpha_min, visits^-power)
+  double epsilon_start = 0.3;  // epsilon-greedy exploration while learning
   double epsilon_end = 0.05;
   double explore_real = 0.2;  // semi-uniform exploration in the real environment
   int bins = 3;               // equal-frequency bins per state axis
@@ -45,6 +45,16 @@ struct LearnConfig {
   // deviation problem): a robot holds its action until its discrete state
   // changes or max_hold steps pass; one Q update per decision with gamma^k.
   int max_hold = 10;
+  // Modular coordination (learn/modular_agent.h): a module accepts an action
+  // that costs it at most its margin. margin_relative = false: the margin is
+  // `margin` in units of a goal for every module; true: each module's margin
+  // is `margin` times the median spread (max - min) of its learned rows, so
+  // a module whose values differ little still objects to a bad action.
+  double margin = 0.05;
+  bool margin_relative = false;
+  // Q(lambda) for the module and table updates (learn/eligibility_traces.h);
+  // 0 is equation (3) alone. The re-learning table always uses equation (3).
+  double lambda = 0.0;
 };
 
 // [schedule]: learning in turn (paper Fig. 2).

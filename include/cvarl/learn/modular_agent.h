@@ -118,6 +118,14 @@ class ModularAgent {
   // The index of the module named `name`, or -1.
   int find_module(const std::string& name) const;
   const CoordinationOptions& options() const { return options_; }
+  // Replaces the per-module margins (one finite value >= 0 per module; kept
+  // in options().module_margins, so they are saved with the agent). Throws
+  // InputError otherwise.
+  void set_margins(const std::vector<double>& margins);
+  // The median of max_u Q_i - min_u Q_i over module i's cells that were
+  // learned (state_visits > 0); 0 when none was.
+  double median_spread(int i) const;
+
   // One past the largest full-state index any module reads.
   int min_state_dim() const { return min_state_dim_; }
 
@@ -157,8 +165,8 @@ class ModularAgent {
                         int steps = 1);
   // The same on cells already computed (cells() of x and of x_next), so a
   // loop that keeps the next state's cells quantises each state once.
-  double update_relearn_cells(const int* cells, int a, double r, const int* next_cells,
-                              StepEnd end, int steps = 1);
+  double update_relearn_cells(const int* cells, int a, double r, const int* next_cells, StepEnd end,
+                              int steps = 1);
   // The re-learned values of a combined state, or nullptr when it has not
   // been updated yet.
   const double* relearn_row(std::uint64_t combined) const;
