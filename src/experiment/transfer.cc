@@ -4,6 +4,7 @@
 
 #include "cvarl/core/error.h"
 #include "cvarl/experiment/checkpoint.h"
+#include "cvarl/sysid/error_ratio.h"
 #include "cvarl/vision/rendered_camera.h"
 #include "cvarl/world/mujoco_physics.h"
 #include "cvarl/world/real_spec.h"
@@ -42,19 +43,26 @@ nlohmann::json swap_check(const world::WorldSpec& spec, const Identification& id
       if (own_slot < 0 || other_slot < 0) continue;
       sysid::Dataset d = pair_dataset(data, user, target);
       const sysid::Model& own = id.models[static_cast<size_t>(user)][static_cast<size_t>(own_slot)];
-      const sysid::Model& other = id.models[static_cast<size_t>(owner)][static_cast<size_t>(other_slot)];
-      double e_own = sysid::evaluate(own, d).one_step_total;
-      double e_swap = sysid::evaluate(other, d).one_step_total;
+      const sysid::Model& other =
+          id.models[static_cast<size_t>(owner)][static_cast<size_t>(other_slot)];
+      const sysid::PredictionErrors pe_own = sysid::evaluate(own, d);
+      const sysid::PredictionErrors pe_swap = sysid::evaluate(other, d);
+      const sysid::ErrorRatios ratios = sysid::error_ratios(pe_own, pe_swap);
+      double e_own = pe_own.one_step_total;
+      double e_swap = pe_swap.one_step_total;
       const std::string& user_name = spec.robots[static_cast<size_t>(user)].name;
       const std::string& owner_name = spec.robots[static_cast<size_t>(owner)].name;
       std::string key = fmt::format("{}_with_{}_{}_model", user_name, owner_name,
                                     target == kBall ? "ball" : "other_robot");
       out[key] = {{"user", spec.robots[static_cast<size_t>(user)].name},
-                     {"model_of", spec.robots[static_cast<size_t>(owner)].name},
-                     {"target", target == kBall ? "ball" : "other robot"},
-                     {"own_one_step_mse", e_own},
-                     {"swapped_one_step_mse", e_swap},
-                     {"ratio", e_own > 0 ? e_swap / e_own : 0.0}};
+                  {"model_of", spec.robots[static_cast<size_t>(owner)].name},
+                  {"target", target == kBall ? "ball" : "other robot"},
+                  {"own_one_step_mse", e_own},
+                  {"swapped_one_step_mse", e_swap},
+                  {"ratio", e_own > 0 ? e_swap / e_own : 0.0},
+                  {"normalised_ratio", ratios.normalised_ratio},
+                  {"max_output_ratio", ratios.max_ratio},
+                  {"free_run_ratio", ratios.free_run_ratio}};
     }
   }
   return out;
@@ -63,9 +71,9 @@ nlohmann::json swap_check(const world::WorldSpec& spec, const Identification& id
 }  // namespace
 
 std::unique_ptr<env::Env> make_real_env(const ExperimentConfig& cfg, std::uint64_t seed) {
-  return std::make_unique<env::Env>(cfg.world,
-                                    std::make_unique<world::MujocoPhysics>(cfg.world, cfg.real),
-                                    std::make_unique<vision::RenderedCamera>(cfg.world, cfg.real, seed));
+  return std::make_unique<env::Env>(
+      cfg.world, std::make_unique<world::MujocoPhysics>(cfg.world, cfg.real),
+      std::make_unique<vision::RenderedCamera>(cfg.world, cfg.real, seed));
 }
 
 RealResult run_real(const ExperimentConfig& cfg, std::uint64_t seed, SimulationResult& sim,
@@ -130,7 +138,8 @@ RealResult run_real(const ExperimentConfig& cfg, std::uint64_t seed, SimulationR
     }
     restore_agents(p["agents"], spec, team, where);
     for (size_t r = 0; r < nr; ++r) {
-      if (!team.agents[r]) throw InputError(fmt::format("{}: key 'agents': no agent of robot {}", where, r));
+      if (!team.agents[r])
+        throw InputError(fmt::format("{}: key 'agents': no agent of robot {}", where, r));
     }
   } else {
     for (size_t r = 0; r < nr; ++r) {
@@ -159,7 +168,8 @@ RealResult run_real(const ExperimentConfig& cfg, std::uint64_t seed, SimulationR
   opt.pass_ends_trial = true;
   opt.label = "real: passer re-learns";
   auto o = checkpointed_trials(ck, "real.relearn_passer", get_env, spec, team, b, opt, every);
-  auto c = curves_from_outcomes("real:relearn_passer", o, std::max(1, cfg.schedule.curve_window / 5));
+  auto c =
+      curves_from_outcomes("real:relearn_passer", o, std::max(1, cfg.schedule.curve_window / 5));
   res.curves.insert(res.curves.end(), c.begin(), c.end());
   b.assign(nr, Behaviour::Greedy);
   b[shooter] = Behaviour::Learn;

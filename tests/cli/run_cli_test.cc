@@ -213,6 +213,11 @@ TEST_F(RunCli, TransferRunWritesBothTables) {
     const double other = s.at("swapped_one_step_mse").get<double>();
     EXPECT_TRUE(std::isfinite(own) && own >= 0) << s.dump();
     EXPECT_TRUE(std::isfinite(other) && other >= 0) << s.dump();
+    // Per-output ratios: the mean cannot exceed the largest one.
+    const double norm = s.at("normalised_ratio").get<double>();
+    EXPECT_TRUE(std::isfinite(norm) && norm > 0) << s.dump();
+    EXPECT_LE(norm, s.at("max_output_ratio").get<double>()) << s.dump();
+    EXPECT_GE(s.at("free_run_ratio").get<double>(), 0.0) << s.dump();
   }
   for (const char* f : {"models/shooter_goal_real.json", "models/passer_shooter_real.json",
                         "agents/real_passer.json", "agents/real_shooter.json"}) {

@@ -431,10 +431,16 @@ namespace {
 // coordination and resumed, ends with the uninterrupted run's bytes; and
 // they change what is learned (not the lambda = 0, absolute-margin result).
 TEST_F(Resume, TracesAndRelativeMarginsResumeToTheSameBytes) {
-  const fs::path plain = tmp_.path() / "plain";
-  ASSERT_EQ(run_experiment(options(plain)), 0);
   toml::table root = resume_table();
   toml::table learn = *root["learn"].as_table();
+  learn.insert_or_assign("lambda", 0.0);
+  learn.insert_or_assign("margin", 0.05);
+  learn.insert_or_assign("margin_relative", false);
+  testing::set_table(root, "learn", learn);
+  config_ = tmp_.write("plain.toml", root);
+  const fs::path plain = tmp_.path() / "plain";
+  ASSERT_EQ(run_experiment(options(plain)), 0);
+  EXPECT_EQ(json::parse(outputs(plain).at("agents/cva_shooter.json")).count("lambda"), 0u);
   learn.insert_or_assign("lambda", 0.7);
   learn.insert_or_assign("margin", 0.5);
   learn.insert_or_assign("margin_relative", true);
