@@ -2,6 +2,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <map>
 #include <set>
 
 #include "cvarl/core/error.h"
@@ -262,7 +263,61 @@ class ModularAdapter final : public Agent {
     if (!agent_.options().module_margins.empty()) {
       out->agent_.set_margins(agent_.options().module_margins);  // relative margins, as fixed
     }
+    out->margin_relative_ = margin_relative_;
+    transfer_relearn_rows(old_states, new_states, out->agent_);
     return out;
+  }
+
+  // The re-learned rows carried to `to` through paired samples, as the
+  // module tables are: each new combined state that samples map from
+  // re-learned old states gets the sample-weighted mean of those rows (the
+  // row itself when one old state maps to it) and their mean visit counts,
+  // so re-learning continues from the simulation's values at the learning
+  // rate they had reached instead of overwriting them at alpha = 1.
+  void transfer_relearn_rows(const Eigen::MatrixXd& old_states, const Eigen::MatrixXd& new_states,
+                             learn::ModularAgent& to) const {
+    if (agent_.num_relearn_states() == 0) return;
+    const int na = agent_.num_actions();
+    // new combined -> (old combined -> samples)
+    std::map<std::uint64_t, std::map<std::uint64_t, int>> sources;
+    int c[learn::ModularAgent::kMaxModules];
+    Eigen::VectorXd row;
+    for (Eigen::Index t = 0; t < old_states.rows() && t < new_states.rows(); ++t) {
+      row = old_states.row(t).transpose();
+      agent_.cells(row.data(), c);
+      const std::uint64_t old_idx = agent_.combined_index(c);
+      if (agent_.relearn_row(old_idx) == nullptr) continue;
+      row = new_states.row(t).transpose();
+      to.cells(row.data(), c);
+      sources[to.combined_index(c)][old_idx] += 1;
+    }
+    std::vector<double> v(static_cast<size_t>(na));
+    std::vector<std::uint32_t> n(static_cast<size_t>(na));
+    for (const auto& [new_idx, olds] : sources) {
+      if (olds.size() == 1) {
+        const std::uint64_t o = olds.begin()->first;
+        to.set_relearn_row(new_idx, agent_.relearn_row(o), agent_.relearn_visits(o));
+        continue;
+      }
+      double weight = 0;
+      std::vector<double> nsum(static_cast<size_t>(na), 0.0);
+      std::fill(v.begin(), v.end(), 0.0);
+      for (const auto& [o, count] : olds) {
+        const double* q = agent_.relearn_row(o);
+        const std::uint32_t* k = agent_.relearn_visits(o);
+        for (int a = 0; a < na; ++a) {
+          v[static_cast<size_t>(a)] += count * q[a];
+          nsum[static_cast<size_t>(a)] += count * static_cast<double>(k[a]);
+        }
+        weight += count;
+      }
+      for (int a = 0; a < na; ++a) {
+        v[static_cast<size_t>(a)] /= weight;
+        n[static_cast<size_t>(a)] =
+            static_cast<std::uint32_t>(nsum[static_cast<size_t>(a)] / weight);
+      }
+      to.set_relearn_row(new_idx, v.data(), n.data());
+    }
   }
 
   nlohmann::json to_json() const override {

@@ -261,6 +261,40 @@ const double* ModularAgent::relearn_row(std::uint64_t combined) const {
   return values_.data() + it->second * num_actions_;
 }
 
+const std::uint32_t* ModularAgent::relearn_visits(std::uint64_t combined) const {
+  auto it = row_of_.find(combined);
+  if (it == row_of_.end()) return nullptr;
+  return visits_.data() + it->second * num_actions_;
+}
+
+void ModularAgent::set_relearn_row(std::uint64_t combined, const double* values,
+                                   const std::uint32_t* visits) {
+  if (combined >= num_combined_) {
+    throw InputError("modular agent: re-learning row outside the combined state space");
+  }
+  for (int a = 0; a < num_actions_; ++a) {
+    if (!std::isfinite(values[a])) {
+      throw InputError("modular agent: re-learning row with a non-finite value");
+    }
+  }
+  auto [it, inserted] = row_of_.try_emplace(combined, static_cast<std::int64_t>(row_of_.size()));
+  if (inserted) {
+    values_.resize(values_.size() + static_cast<size_t>(num_actions_));
+    visits_.resize(visits_.size() + static_cast<size_t>(num_actions_), 0);
+  }
+  const size_t base = static_cast<size_t>(it->second * num_actions_);
+  std::copy(values, values + num_actions_, values_.begin() + static_cast<std::ptrdiff_t>(base));
+  std::copy(visits, visits + num_actions_, visits_.begin() + static_cast<std::ptrdiff_t>(base));
+}
+
+std::vector<std::uint64_t> ModularAgent::relearn_states() const {
+  std::vector<std::uint64_t> keys;
+  keys.reserve(row_of_.size());
+  for (const auto& kv : row_of_) keys.push_back(kv.first);
+  std::sort(keys.begin(), keys.end());
+  return keys;
+}
+
 double* ModularAgent::relearn_row_or_init(std::uint64_t combined, const int* c) {
   auto [it, inserted] = row_of_.try_emplace(combined, static_cast<std::int64_t>(row_of_.size()));
   if (inserted) {

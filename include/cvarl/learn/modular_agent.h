@@ -171,6 +171,15 @@ class ModularAgent {
   // been updated yet.
   const double* relearn_row(std::uint64_t combined) const;
   std::int64_t num_relearn_states() const { return static_cast<std::int64_t>(row_of_.size()); }
+  // The visit counts of a re-learned state's row, or nullptr.
+  const std::uint32_t* relearn_visits(std::uint64_t combined) const;
+  // Creates or overwrites the re-learning row of a combined state
+  // (num_actions() finite values and counts), e.g. carried over from
+  // another agent. Throws InputError on an index outside the combined space
+  // or a non-finite value.
+  void set_relearn_row(std::uint64_t combined, const double* values, const std::uint32_t* visits);
+  // The combined indices of the re-learned states, in increasing order.
+  std::vector<std::uint64_t> relearn_states() const;
   std::int64_t num_relearn_updates() const { return relearn_updates_; }
 
   // ---- (4) acting --------------------------------------------------------
