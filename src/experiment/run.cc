@@ -1,17 +1,16 @@
 #include "cvarl/experiment/run.h"
 
-#include <sys/utsname.h>
-
-#include <chrono>
-#include <cstdio>
-#include <sstream>
-
-#include <Eigen/Core>
 #include <fmt/format.h>
 #include <mujoco/mujoco.h>
-#include <opencv2/core/version.hpp>
+#include <sys/utsname.h>
 #include <toml++/toml.h>
+
+#include <Eigen/Core>
+#include <chrono>
+#include <cstdio>
 #include <nlohmann/json.hpp>
+#include <opencv2/core/version.hpp>
+#include <sstream>
 
 #include "cvarl/core/atomic_file.h"
 #include "cvarl/core/error.h"
@@ -32,7 +31,8 @@ void make_dir(const fs::path& p) {
   std::error_code ec;
   fs::create_directories(p, ec);
   if (ec || !fs::is_directory(p)) {
-    throw InputError(fmt::format("{}: cannot create the run directory: {}", p.string(), ec.message()));
+    throw InputError(
+        fmt::format("{}: cannot create the run directory: {}", p.string(), ec.message()));
   }
 }
 
@@ -50,12 +50,13 @@ std::string git_commit() {
 nlohmann::json method_json(const MethodResult& m) { return to_json(m.evaluation); }
 
 nlohmann::json library_versions() {
-  return {{"eigen", fmt::format("{}.{}.{}", EIGEN_WORLD_VERSION, EIGEN_MAJOR_VERSION, EIGEN_MINOR_VERSION)},
+  return {{"eigen",
+           fmt::format("{}.{}.{}", EIGEN_WORLD_VERSION, EIGEN_MAJOR_VERSION, EIGEN_MINOR_VERSION)},
           {"mujoco", mj_version()},
           {"opencv", CV_VERSION},
           {"tomlplusplus", fmt::format("{}.{}.{}", TOML_LIB_MAJOR, TOML_LIB_MINOR, TOML_LIB_PATCH)},
-          {"nlohmann_json", fmt::format("{}.{}.{}", NLOHMANN_JSON_VERSION_MAJOR, NLOHMANN_JSON_VERSION_MINOR,
-                                        NLOHMANN_JSON_VERSION_PATCH)},
+          {"nlohmann_json", fmt::format("{}.{}.{}", NLOHMANN_JSON_VERSION_MAJOR,
+                                        NLOHMANN_JSON_VERSION_MINOR, NLOHMANN_JSON_VERSION_PATCH)},
           {"fmt", FMT_VERSION}};
 }
 
@@ -127,7 +128,8 @@ RunPlan resume_plan(const RunOptions& opt, const Checkpoint& ck) {
   plan.world = world.get<std::string>();
   plan.baselines = baselines.get<bool>();
   plan.config_path = path.get<std::string>();
-  if (opt.config_given && config_text(load_experiment_config(opt.config)) != text.get<std::string>()) {
+  if (opt.config_given &&
+      config_text(load_experiment_config(opt.config)) != text.get<std::string>()) {
     throw InputError(opt.config.string() + ": cannot resume " + opt.out.string() +
                      ": differs from the run's config.toml");
   }
@@ -135,7 +137,8 @@ RunPlan resume_plan(const RunOptions& opt, const Checkpoint& ck) {
     refuse(opt.out, fmt::format("--seed {} differs from the run's seed {}", opt.seed, plan.seed));
   }
   if (opt.world_given && opt.world != plan.world) {
-    refuse(opt.out, fmt::format("--world {} differs from the run's --world {}", opt.world, plan.world));
+    refuse(opt.out,
+           fmt::format("--world {} differs from the run's --world {}", opt.world, plan.world));
   }
   if (opt.baselines_given && opt.baselines != plan.baselines) {
     refuse(opt.out, plan.baselines ? "--no-baselines differs from the run (with baselines)"
@@ -169,7 +172,8 @@ int run_experiment(const RunOptions& opt) {
   if (opt.resume) {
     if (!opt.checkpoints) throw InputError("--resume: cannot resume with --no-checkpoint");
     if (!Checkpoint::exists(ckdir)) {
-      refuse(opt.out, fmt::format("no checkpoint ({} is missing)", (ckdir / "state.json").string()));
+      refuse(opt.out,
+             fmt::format("no checkpoint ({} is missing)", (ckdir / "state.json").string()));
     }
     ck = Checkpoint::open(ckdir, opt.checkpoint);
     if (ck->is_complete()) {
@@ -241,6 +245,7 @@ int run_experiment(const RunOptions& opt) {
     results["evaluation"]["real"] = to_json(real->after);
     results["table2"] = {{"before", to_json(real->before)}, {"after", to_json(real->after)}};
     results["swap"] = real->swap;
+    results["transfer"] = real->transfer_check;
   }
   nlohmann::json comparison;
   comparison["cva"] = method_json(sim.cva);
@@ -283,8 +288,9 @@ int run_experiment(const RunOptions& opt) {
   for (const MethodResult* m : methods) {
     for (size_t r = 0; r < m->agents.size(); ++r) {
       if (m->agents[r].is_null()) continue;
-      write_file_atomic(opt.out / "agents" / fmt::format("{}_{}.json", m->method, spec.robots[r].name),
-                        m->agents[r].dump() + "\n");
+      write_file_atomic(
+          opt.out / "agents" / fmt::format("{}_{}.json", m->method, spec.robots[r].name),
+          m->agents[r].dump() + "\n");
     }
   }
   std::vector<Curve> curves = sim.cva.curves;
@@ -300,11 +306,19 @@ int run_experiment(const RunOptions& opt) {
   if (real) curves.insert(curves.end(), real->curves.begin(), real->curves.end());
   write_file_atomic(opt.out / "curves.csv", curves_csv(curves));
 
-  results["paper"] = {
-      {"table2", {{"before", {{"trials", 100}, {"shoot_success", 57}, {"pass_success", 30},
-                              {"collisions", 25}, {"avg_steps", 563}}},
-                  {"after", {{"trials", 50}, {"shoot_success", 32}, {"pass_success", 22},
-                             {"collisions", 6}, {"avg_steps", 483}}}}}};
+  results["paper"] = {{"table2",
+                       {{"before",
+                         {{"trials", 100},
+                          {"shoot_success", 57},
+                          {"pass_success", 30},
+                          {"collisions", 25},
+                          {"avg_steps", 563}}},
+                        {"after",
+                         {{"trials", 50},
+                          {"shoot_success", 32},
+                          {"pass_success", 22},
+                          {"collisions", 6},
+                          {"avg_steps", 483}}}}}};
   write_file_atomic(opt.out / "results.json", results.dump(2) + "\n");
 
   // The log of the run's phases, and their wall times (a resumed run's
@@ -313,7 +327,8 @@ int run_experiment(const RunOptions& opt) {
   nlohmann::json phases = nlohmann::json::array();
   auto add = [&](const Progress::Record& rec) {
     log += fmt::format("{}: {} {} in {:.2f} s\n", rec.label, rec.done, rec.unit, rec.seconds);
-    phases.push_back({{"phase", rec.label}, {"count", rec.done}, {"unit", rec.unit}, {"seconds", rec.seconds}});
+    phases.push_back(
+        {{"phase", rec.label}, {"count", rec.done}, {"unit", rec.unit}, {"seconds", rec.seconds}});
   };
   if (opt.resume) {
     for (const auto& rec : ck->earlier_history()) add(rec);
@@ -326,7 +341,7 @@ int run_experiment(const RunOptions& opt) {
   if (opt.resume) times["resumed"] = true;
   write_file_atomic(opt.out / "run.log", log);
 
-  struct utsname u{};
+  struct utsname u {};
   ::uname(&u);
   nlohmann::json prov = {{"git_commit", git_commit()},
                          {"cvarl_version", CVARL_VERSION_STRING},

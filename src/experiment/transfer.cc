@@ -137,6 +137,7 @@ RealResult run_real(const ExperimentConfig& cfg, std::uint64_t seed, SimulationR
       throw InputError(where + ": key 'agents': missing");
     }
     restore_agents(p["agents"], spec, team, where);
+    if (p.contains("check")) res.transfer_check = p["check"];
     for (size_t r = 0; r < nr; ++r) {
       if (!team.agents[r])
         throw InputError(fmt::format("{}: key 'agents': no agent of robot {}", where, r));
@@ -148,11 +149,24 @@ RealResult run_real(const ExperimentConfig& cfg, std::uint64_t seed, SimulationR
       Eigen::MatrixXd new_states = replay_states(*team.sources[r], static_cast<int>(r), data);
       team.agents.push_back(sim.team.agents[r]->transfer(team.sources[r]->segments(), old_states,
                                                          new_states, cfg.learn));
+      std::mt19937_64 rng_old(1), rng_new(1);  // unused by greedy choices
+      long same = 0;
+      for (Eigen::Index t = 0; t < old_states.rows(); ++t) {
+        const Eigen::VectorXd so = old_states.row(t).transpose();
+        const Eigen::VectorXd sn = new_states.row(t).transpose();
+        same += sim.team.agents[r]->act(so, rng_old, 0.0) == team.agents[r]->act(sn, rng_new, 0.0);
+      }
+      res.transfer_check[spec.robots[r].name] = {
+          {"samples", old_states.rows()},
+          {"greedy_agreement", old_states.rows() > 0 ? static_cast<double>(same) /
+                                                           static_cast<double>(old_states.rows())
+                                                     : 0.0}};
     }
     if (ck != nullptr) {
       std::vector<size_t> all(nr);
       for (size_t r = 0; r < nr; ++r) all[r] = r;
-      ck->finish("real.transfer", {{"agents", agents_to_json(team, all)}});
+      ck->finish("real.transfer",
+                 {{"agents", agents_to_json(team, all)}, {"check", res.transfer_check}});
     }
   }
   data.clear();

@@ -219,6 +219,14 @@ TEST_F(RunCli, TransferRunWritesBothTables) {
     EXPECT_LE(norm, s.at("max_output_ratio").get<double>()) << s.dump();
     EXPECT_GE(s.at("free_run_ratio").get<double>(), 0.0) << s.dump();
   }
+  // How faithfully the transferred agents act like the simulation's.
+  const json& tc = res.at("transfer");
+  for (const char* robot : {"passer", "shooter"}) {
+    ASSERT_TRUE(tc.contains(robot)) << tc.dump();
+    EXPECT_GT(tc[robot].at("samples").get<long>(), 0) << tc.dump();
+    const double g = tc[robot].at("greedy_agreement").get<double>();
+    EXPECT_TRUE(g >= 0.0 && g <= 1.0) << tc.dump();
+  }
   for (const char* f : {"models/shooter_goal_real.json", "models/passer_shooter_real.json",
                         "agents/real_passer.json", "agents/real_shooter.json"}) {
     EXPECT_TRUE(fs::exists(out / f)) << f;

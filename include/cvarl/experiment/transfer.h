@@ -8,7 +8,6 @@
 #pragma once
 
 #include <memory>
-
 #include <nlohmann/json.hpp>
 
 #include "cvarl/experiment/protocol.h"
@@ -20,6 +19,10 @@ struct RealResult {
   Evaluation before, after;
   std::vector<Curve> curves;
   nlohmann::json swap;  // one-step errors of own vs swapped models
+  // Per robot name: {"samples", "greedy_agreement"}: the share of the real
+  // "before" steps where the transferred agent (new models, new quantisers,
+  // carried values) takes the simulation agent's greedy action.
+  nlohmann::json transfer_check = nlohmann::json::object();
   std::vector<nlohmann::json> agents;
   std::vector<TrialRecord> samples;  // a few "after" trials, for replays
 };
