@@ -144,6 +144,10 @@ learn::Quantiser fit_quantiser(const Eigen::MatrixXd& samples, const std::vector
   return learn::Quantiser::from_edges(static_cast<int>(axes.size()), edges);
 }
 
+learn::TransferRule transfer_rule(const LearnConfig& cfg) {
+  return cfg.transfer == "mode" ? learn::TransferRule::kMode : learn::TransferRule::kMean;
+}
+
 learn::ExplorerOptions explorer_options(double explore) {
   return explore > 0 ? learn::ExplorerOptions::semi_uniform(explore)
                      : learn::ExplorerOptions::greedy();
@@ -257,14 +261,14 @@ class ModularAdapter final : public Agent {
       learn::Module& new_m = out->agent_.module(i);
       new_m.q = learn::transfer_values(old_m.q, cells_of(old_m.quantiser, old_m.dims, old_states),
                                        cells_of(new_m.quantiser, new_m.dims, new_states),
-                                       new_m.quantiser.num_cells());
+                                       new_m.quantiser.num_cells(), transfer_rule(cfg));
     }
     out->coordinated_ = coordinated_;
     if (!agent_.options().module_margins.empty()) {
       out->agent_.set_margins(agent_.options().module_margins);  // relative margins, as fixed
     }
     out->margin_relative_ = margin_relative_;
-    transfer_relearn_rows(old_states, new_states, out->agent_);
+    transfer_relearn_rows(old_states, new_states, out->agent_, transfer_rule(cfg));
     return out;
   }
 
@@ -275,7 +279,7 @@ class ModularAdapter final : public Agent {
   // so re-learning continues from the simulation's values at the learning
   // rate they had reached instead of overwriting them at alpha = 1.
   void transfer_relearn_rows(const Eigen::MatrixXd& old_states, const Eigen::MatrixXd& new_states,
-                             learn::ModularAgent& to) const {
+                             learn::ModularAgent& to, learn::TransferRule rule) const {
     if (agent_.num_relearn_states() == 0) return;
     const int na = agent_.num_actions();
     // new combined -> (old combined -> samples)
@@ -294,8 +298,15 @@ class ModularAdapter final : public Agent {
     std::vector<double> v(static_cast<size_t>(na));
     std::vector<std::uint32_t> n(static_cast<size_t>(na));
     for (const auto& [new_idx, olds] : sources) {
-      if (olds.size() == 1) {
-        const std::uint64_t o = olds.begin()->first;
+      if (olds.size() == 1 || rule == learn::TransferRule::kMode) {
+        std::uint64_t o = olds.begin()->first;  // the most samples; the lowest index on a tie
+        int most = 0;
+        for (const auto& [idx, count] : olds) {
+          if (count > most) {
+            most = count;
+            o = idx;
+          }
+        }
         to.set_relearn_row(new_idx, agent_.relearn_row(o), agent_.relearn_visits(o));
         continue;
       }
@@ -399,7 +410,7 @@ class TabularAdapter final : public Agent {
     out->agent_.q() =
         learn::transfer_values(agent_.q(), cells_of(agent_.quantiser(), old_dims, old_states),
                                cells_of(out->agent_.quantiser(), new_dims, new_states),
-                               out->agent_.quantiser().num_cells());
+                               out->agent_.quantiser().num_cells(), transfer_rule(cfg));
     return out;
   }
 

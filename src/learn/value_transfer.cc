@@ -1,11 +1,13 @@
 #include "cvarl/learn/value_transfer.h"
 
+#include <map>
+
 #include "cvarl/core/error.h"
 
 namespace cvarl::learn {
 
 QTable transfer_values(const QTable& old_q, const std::vector<int>& old_cells,
-                       const std::vector<int>& new_cells, int new_num_states) {
+                       const std::vector<int>& new_cells, int new_num_states, TransferRule rule) {
   if (old_cells.empty() || old_cells.size() != new_cells.size()) {
     throw InputError("transfer_values: need the same non-zero number of old and new cells (got " +
                      std::to_string(old_cells.size()) + " and " + std::to_string(new_cells.size()) +
@@ -29,6 +31,28 @@ QTable transfer_values(const QTable& old_q, const std::vector<int>& old_cells,
     ++count[static_cast<size_t>(c)];
   }
   const double n = static_cast<double>(old_cells.size());
+  if (rule == TransferRule::kMode) {
+    std::vector<std::map<int, long long>> from(static_cast<size_t>(new_num_states));
+    for (size_t t = 0; t < old_cells.size(); ++t)
+      ++from[static_cast<size_t>(new_cells[t])][old_cells[t]];
+    for (int c = 0; c < new_num_states; ++c) {
+      const auto& m = from[static_cast<size_t>(c)];
+      if (m.empty()) {
+        for (int a = 0; a < na; ++a) sum.value(c, a) = overall[static_cast<size_t>(a)] / n;
+        continue;
+      }
+      int best = m.begin()->first;
+      long long most = 0;
+      for (const auto& [o, k] : m) {  // increasing o: the lowest index wins a tie
+        if (k > most) {
+          most = k;
+          best = o;
+        }
+      }
+      for (int a = 0; a < na; ++a) sum.value(c, a) = old_q.value(best, a);
+    }
+    return sum;
+  }
   for (int c = 0; c < new_num_states; ++c) {
     const long long k = count[static_cast<size_t>(c)];
     for (int a = 0; a < na; ++a) {

@@ -27,5 +27,27 @@ TEST(ValueTransfer, NewCellsTakeTheMeanOfTheOldValuesTheyCover) {
   EXPECT_THROW(transfer_values(old_q, {3}, {0}, 3), InputError);
 }
 
+// The mean of two rows can prefer an action neither row prefers; the mode
+// keeps the majority's row, greedy action included.
+TEST(ValueTransfer, ModeCopiesTheRowOfTheMostFrequentOldCell) {
+  QTable old_q(3, 3);
+  const double rows[3][3] = {{1.0, 0.0, 0.9}, {0.0, 1.0, 0.9}, {0.2, 0.1, 0.0}};
+  for (int s = 0; s < 3; ++s) {
+    for (int a = 0; a < 3; ++a) old_q.set(s, a, rows[s][a]);
+  }
+  // New cell 0: old 0 three times, old 1 twice. New cell 1: old 1 and old 2
+  // once each (a tie: the lower index, 1). New cell 2: no sample.
+  const std::vector<int> old_cells = {0, 1, 0, 1, 0, 1, 2}, new_cells = {0, 0, 0, 0, 0, 1, 1};
+  QTable mean = transfer_values(old_q, old_cells, new_cells, 3, TransferRule::kMean);
+  EXPECT_EQ(mean.best_action(0), 2);  // 0.6, 0.4, 0.9: neither old cell's choice
+  QTable mode = transfer_values(old_q, old_cells, new_cells, 3, TransferRule::kMode);
+  for (int a = 0; a < 3; ++a) {
+    EXPECT_EQ(mode.value(0, a), rows[0][a]);
+    EXPECT_EQ(mode.value(1, a), rows[1][a]);
+    EXPECT_DOUBLE_EQ(mode.value(2, a), mean.value(2, a));  // the overall mean, as kMean
+  }
+  EXPECT_EQ(mode.best_action(0), 0);
+}
+
 }  // namespace
 }  // namespace cvarl::learn
