@@ -73,6 +73,7 @@ EvaluationConfig read_evaluation(const toml::table* t, const std::string& src) {
   c.sim_trials = r.integer("sim_trials", c.sim_trials, 1, 1000000);
   c.real_before_trials = r.integer("real_before_trials", c.real_before_trials, 1, 1000000);
   c.real_after_trials = r.integer("real_after_trials", c.real_after_trials, 1, 1000000);
+  c.real_after_explore = r.number("real_after_explore", c.real_after_explore, 0.0, 1.0);
   r.finish();
   return c;
 }

@@ -199,9 +199,12 @@ RealResult run_real(const ExperimentConfig& cfg, std::uint64_t seed, SimulationR
   opt.phase = kPhaseRealAfter;
   opt.label = "real: after learning";
   std::vector<TrialRecord> after;
-  res.after = summarise(checkpointed_trials(ck, "real.after", get_env, spec, team,
-                                            std::vector<Behaviour>(nr, Behaviour::Greedy), opt,
-                                            every, &after, 2));
+  const bool explore_after = cfg.evaluation.real_after_explore > 0;
+  opt.explore_rate = cfg.evaluation.real_after_explore;
+  res.after = summarise(checkpointed_trials(
+      ck, "real.after", get_env, spec, team,
+      std::vector<Behaviour>(nr, explore_after ? Behaviour::Explore : Behaviour::Greedy), opt,
+      every, &after, 2));
   for (size_t k = 0; k < after.size() && k < 2; ++k) res.samples.push_back(std::move(after[k]));
   for (const auto& a : team.agents) res.agents.push_back(a->to_json());
   return res;

@@ -74,6 +74,9 @@ struct EvaluationConfig {
   int sim_trials = 100;
   int real_before_trials = 100;
   int real_after_trials = 50;
+  // Semi-uniform exploration during the "after learning" trials (0: greedy;
+  // the "before" trials always explore with [learn] explore_real).
+  double real_after_explore = 0.0;
 };
 
 // [baselines]: the comparison methods run on the same harness and budget.
