@@ -47,6 +47,11 @@ cvarl::app::Command kRun(
                                    "world (default)")
                         ->check(CLI::IsMember({"sim", "both"}));
       auto* baselines = sub.add_flag("!--no-baselines", opt->baselines, "Skip the baseline comparison");
+      sub.add_option("--threads", opt->threads,
+                     "Threads for the simulation: the CVA robots and each baseline learn in "
+                     "parallel; results.json is the same for every count")
+          ->check(CLI::Range(1, 64))
+          ->capture_default_str();
       sub.add_flag("!--no-checkpoint", opt->checkpoints,
                    "Write no checkpoint (the run cannot be resumed)");
       sub.add_option("--checkpoint-every", opt->checkpoint.every_sim,

@@ -1,23 +1,30 @@
 #include "cvarl/core/progress.h"
 
+#include <fmt/format.h>
 #include <unistd.h>
 
 #include <cstdio>
-
-#include <fmt/format.h>
+#include <mutex>
 
 namespace cvarl {
 
 namespace {
 bool g_quiet = false;
+std::mutex g_records_mutex;  // guards records()
 std::vector<Progress::Record>& records() {
   static std::vector<Progress::Record> r;
   return r;
 }
 }  // namespace
 
-const std::vector<Progress::Record>& Progress::history() { return records(); }
-void Progress::clear_history() { records().clear(); }
+std::vector<Progress::Record> Progress::history() {
+  std::lock_guard<std::mutex> lock(g_records_mutex);
+  return records();
+}
+void Progress::clear_history() {
+  std::lock_guard<std::mutex> lock(g_records_mutex);
+  records().clear();
+}
 
 void Progress::set_quiet(bool quiet) { g_quiet = quiet; }
 bool Progress::quiet() { return g_quiet; }
@@ -48,8 +55,12 @@ void Progress::update(std::int64_t done) {
 void Progress::finish() {
   if (finished_) return;
   finished_ = true;
-  records().push_back({label_, unit_, done_,
-                       std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count()});
+  {
+    std::lock_guard<std::mutex> lock(g_records_mutex);
+    records().push_back(
+        {label_, unit_, done_,
+         std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count()});
+  }
   if (g_quiet) return;
   draw(true);
 }
@@ -70,9 +81,9 @@ void Progress::draw(bool final) {
                        frac * 100, done_, total_, unit_, rate, final ? 0.0 : eta);
     if (final) line += fmt::format("done in {:.1f}s\n", secs);
   } else {
-    line = fmt::format("{}: {}/{} {} ({:.0f}%), {:.1f}/s, {}\n", label_, done_, total_, unit_,
-                       frac * 100, rate,
-                       final ? fmt::format("done in {:.1f}s", secs) : fmt::format("ETA {:.0f}s", eta));
+    line = fmt::format(
+        "{}: {}/{} {} ({:.0f}%), {:.1f}/s, {}\n", label_, done_, total_, unit_, frac * 100, rate,
+        final ? fmt::format("done in {:.1f}s", secs) : fmt::format("ETA {:.0f}s", eta));
   }
   std::fputs(line.c_str(), stderr);
   std::fflush(stderr);

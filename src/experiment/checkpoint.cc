@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <bit>
 #include <cmath>
 #include <csignal>
@@ -478,6 +479,7 @@ std::unique_ptr<Checkpoint> Checkpoint::open(const fs::path& dir, CheckpointOpti
 }
 
 bool Checkpoint::finished(const std::string& step) const {
+  std::lock_guard<std::mutex> lock(mutex_);
   for (const auto& s : finished_) {
     if (s == step) return true;
   }
@@ -499,17 +501,23 @@ void Checkpoint::finish(const std::string& step, const json& payload) {
   const json j = {
       {"format", kStepFormat}, {"version", kVersion}, {"step", step}, {"payload", payload}};
   write_file_atomic(dir_ / "steps" / step_file_name(step), j.dump() + "\n");
-  if (!finished(step)) finished_.push_back(step);
-  partial_ = nullptr;
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (std::find(finished_.begin(), finished_.end(), step) == finished_.end()) {
+    finished_.push_back(step);
+  }
+  // (another thread's step in progress stays in the manifest)
+  if (!partial_.is_null() && partial_["step"] == step) partial_ = nullptr;
   commit();
 }
 
-const json* Checkpoint::partial(const std::string& step) const {
+json Checkpoint::partial(const std::string& step) const {
+  std::lock_guard<std::mutex> lock(mutex_);
   if (partial_.is_null() || partial_["step"] != step) return nullptr;
-  return &partial_["payload"];
+  return partial_["payload"];
 }
 
 void Checkpoint::save_partial(const std::string& step, json payload) {
+  std::lock_guard<std::mutex> lock(mutex_);
   partial_ = {{"step", step}, {"payload", std::move(payload)}};
   commit();
 }
@@ -555,6 +563,7 @@ void Checkpoint::commit() {
 }
 
 void Checkpoint::complete() {
+  std::lock_guard<std::mutex> lock(mutex_);
   if (complete_) return;
   complete_ = true;
   partial_ = nullptr;
@@ -636,8 +645,8 @@ std::vector<TrialOutcome> checkpointed_trials(Checkpoint* ck, const std::string&
                 {"saved_records", saved}};
   };
   std::vector<TrialOutcome> prior;
-  if (const json* p = ck->partial(step)) {
-    prior = restore(*p);
+  if (const json p = ck->partial(step); !p.is_null()) {
+    prior = restore(p);
     opt.resume = &prior;
   }
   const int total = opt.trials;

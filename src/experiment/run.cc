@@ -220,7 +220,7 @@ int run_experiment(const RunOptions& opt) {
 
   nlohmann::json times;
   auto t0 = clock::now();
-  SimulationResult sim = run_simulation(cfg, plan.seed, ck.get());
+  SimulationResult sim = run_simulation(cfg, plan.seed, ck.get(), opt.threads);
   times["simulation_s"] = std::chrono::duration<double>(clock::now() - t0).count();
 
   std::unique_ptr<RealResult> real;

@@ -2,6 +2,11 @@
 // baselines on the same harness and budget.
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <atomic>
+#include <exception>
+#include <thread>
+
 #include "cvarl/core/error.h"
 #include "cvarl/experiment/checkpoint.h"
 #include "cvarl/experiment/protocol.h"
@@ -145,7 +150,8 @@ Team make_team(const std::string& method, const world::WorldSpec& spec, const Mo
 
 }  // namespace
 
-SimulationResult run_simulation(const ExperimentConfig& cfg, std::uint64_t seed, Checkpoint* ck) {
+SimulationResult run_simulation(const ExperimentConfig& cfg, std::uint64_t seed, Checkpoint* ck,
+                                int threads) {
   const world::WorldSpec& spec = cfg.world;
   auto env = make_sim_env(spec);
   SimulationResult res;
@@ -158,12 +164,50 @@ SimulationResult run_simulation(const ExperimentConfig& cfg, std::uint64_t seed,
     res.identification = identify_all(spec, res.estimate_data, cfg.sysid, "simulation");
     if (ck != nullptr) ck->finish(id_step, identification_to_json(res.identification));
   }
-  res.team = make_team("cva", spec, &res.identification.models, res.estimate_data, cfg);
-  res.cva = learn_and_evaluate(*env, res.team, cfg, seed, "cva", ck);
-  for (const auto& m : cfg.baselines.methods) {
-    Team t = make_team(m, spec, nullptr, res.estimate_data, cfg);
-    res.comparison.push_back(learn_and_evaluate(*env, t, cfg, seed, m, ck));
+  // The CVA robots and every baseline learn and are evaluated independently:
+  // each method's trials are seeded by trial_seed() alone and reset its
+  // environment, so each method may run on its own thread and environment
+  // with the same results in any schedule (docs/protocol.md, "Threads").
+  std::vector<std::string> methods = {"cva"};
+  methods.insert(methods.end(), cfg.baselines.methods.begin(), cfg.baselines.methods.end());
+  std::vector<Team> teams(methods.size());
+  std::vector<MethodResult> results(methods.size());
+  auto run_method = [&](size_t k, env::Env& e) {
+    teams[k] = make_team(methods[k], spec, k == 0 ? &res.identification.models : nullptr,
+                         res.estimate_data, cfg);
+    results[k] = learn_and_evaluate(e, teams[k], cfg, seed, methods[k], ck);
+  };
+  const size_t lanes = std::min(methods.size(), static_cast<size_t>(std::max(1, threads)));
+  if (lanes <= 1) {
+    for (size_t k = 0; k < methods.size(); ++k) run_method(k, *env);
+  } else {
+    // Lanes take the methods in order; an error stops new methods from
+    // starting and the first method's error (in method order) is rethrown.
+    std::atomic<size_t> next{0};
+    std::atomic<bool> failed{false};
+    std::vector<std::exception_ptr> errors(methods.size());
+    auto lane = [&] {
+      auto lane_env = make_sim_env(spec);
+      for (size_t k = next++; k < methods.size() && !failed; k = next++) {
+        try {
+          run_method(k, *lane_env);
+        } catch (...) {
+          errors[k] = std::current_exception();
+          failed = true;
+        }
+      }
+    };
+    std::vector<std::thread> pool;
+    for (size_t i = 1; i < lanes; ++i) pool.emplace_back(lane);
+    lane();
+    for (auto& t : pool) t.join();
+    for (const auto& e : errors) {
+      if (e) std::rethrow_exception(e);
+    }
   }
+  res.team = std::move(teams[0]);
+  res.cva = std::move(results[0]);
+  for (size_t k = 1; k < methods.size(); ++k) res.comparison.push_back(std::move(results[k]));
   return res;
 }
 

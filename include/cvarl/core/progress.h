@@ -23,14 +23,16 @@ class Progress {
   // Finishes the bar with a final line.
   void finish();
 
-  // Every finished bar of the process, in order: what `cvarl run` writes to
-  // its run.log and to the per-phase wall times of provenance.json.
+  // Every finished bar of the process, in the order they finished: what
+  // `cvarl run` writes to its run.log and to the per-phase wall times of
+  // provenance.json. Bars may run and finish on several threads at once
+  // (`cvarl run --threads`); the history is a copy taken under a lock.
   struct Record {
     std::string label, unit;
     std::int64_t done = 0;
     double seconds = 0;
   };
-  static const std::vector<Record>& history();
+  static std::vector<Record> history();
   static void clear_history();
 
   // Global switch set by --quiet.

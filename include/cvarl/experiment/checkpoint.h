@@ -26,6 +26,7 @@
 #include <filesystem>
 #include <functional>
 #include <memory>
+#include <mutex>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <string_view>
@@ -73,13 +74,19 @@ class Checkpoint {
   bool is_complete() const { return complete_; }
 
   // ---- steps ----------------------------------------------------------
+  // Steps may be finished and saved from several threads at once (`cvarl run
+  // --threads`: the methods of the simulation in parallel); every member
+  // below is safe to call concurrently for different steps. The manifest
+  // holds one step in progress, the last one saved: a kill then loses the
+  // unsaved progress of the other steps running at that moment, never a
+  // finished step.
   bool finished(const std::string& step) const;
   // The payload of a finished step (read from steps/<step>.json).
   nlohmann::json load(const std::string& step) const;
   // Marks `step` finished with `payload`; writes the manifest (a checkpoint).
   void finish(const std::string& step, const nlohmann::json& payload);
-  // The saved state of `step` when it is the step in progress, else null.
-  const nlohmann::json* partial(const std::string& step) const;
+  // A copy of the saved state of `step` when it is the step in progress, else null.
+  nlohmann::json partial(const std::string& step) const;
   // Saves the state of the step in progress; writes the manifest (a checkpoint).
   void save_partial(const std::string& step, nlohmann::json payload);
 
@@ -98,15 +105,23 @@ class Checkpoint {
   std::string resumed_partial() const { return resumed_partial_; }
 
   // Checkpoints written by this process / by every process of the run.
-  int written() const { return written_; }
-  int total_written() const { return total_written_; }
+  int written() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return written_;
+  }
+  int total_written() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return total_written_;
+  }
 
   // The run is finished: the manifest says so and every other file goes.
   void complete();
 
  private:
   Checkpoint() = default;
-  void commit();
+  void commit();  // with mutex_ held (or before the checkpoint is shared)
+
+  mutable std::mutex mutex_;  // guards the members below and the manifest file
 
   std::filesystem::path dir_;
   nlohmann::json identity_;

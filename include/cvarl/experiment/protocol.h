@@ -102,8 +102,11 @@ struct SimulationResult {
 class Checkpoint;
 
 // The whole simulation protocol for one seed; with a checkpoint, its steps
-// are saved and a resumed run continues from them (checkpoint.h).
+// are saved and a resumed run continues from them (checkpoint.h). After the
+// identification, the CVA robots and the baselines learn and are evaluated
+// on up to `threads` threads, one method per thread at a time; the result
+// is the same for every thread count.
 SimulationResult run_simulation(const ExperimentConfig& cfg, std::uint64_t seed,
-                                Checkpoint* checkpoint = nullptr);
+                                Checkpoint* checkpoint = nullptr, int threads = 1);
 
 }  // namespace cvarl::experiment

@@ -23,6 +23,9 @@ struct RunOptions {
   std::uint64_t seed = 1;
   std::string world = "both";  // "sim", "real" or "both"
   bool baselines = true;
+  // Threads for the simulation's methods (protocol.h run_simulation); not
+  // part of the run's identity: results.json is the same for every count.
+  int threads = 1;
 
   // Resume the run in `out` from its checkpoint: config, seed, world and
   // baselines come from it. An option marked given below must then agree
