@@ -15,6 +15,7 @@ option(CVARL_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitize
 option(CVARL_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(CVARL_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(CVARL_WERROR "Treat warnings as errors" ON)
+option(CVARL_FUZZ "Build the libFuzzer targets in fuzz/ (clang only; implies ASan and UBSan)" OFF)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 if(CVARL_WERROR)
@@ -25,9 +26,26 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   # (GCC bug 105329); nothing in cvarl calls memcpy on overlapping buffers.
   add_compile_options(-Wno-restrict)
 endif()
-if(CVARL_SANITIZE)
+if(CVARL_SANITIZE OR CVARL_FUZZ)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    # A NaN or huge double cast to an integer: not in GCC's "undefined"
+    # group (clang's has it).
+    add_compile_options(-fsanitize=float-cast-overflow -fno-sanitize-recover=float-cast-overflow)
+    add_link_options(-fsanitize=float-cast-overflow)
+  else()
+    # Known bugs of dependencies left out of the checks (the file says which).
+    add_compile_options(-fsanitize-ignorelist=${PROJECT_SOURCE_DIR}/cmake/sanitizer-ignorelist.txt)
+  endif()
+endif()
+if(CVARL_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "CVARL_FUZZ needs clang (libFuzzer): CC=clang CXX=clang++ cmake ... (scripts/fuzz.sh)")
+  endif()
+  # Coverage feedback for libFuzzer in every library; only the fuzz targets
+  # link the fuzzer's main (fuzz/CMakeLists.txt).
+  add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 
 include(cmake/Dependencies.cmake)
@@ -57,4 +75,7 @@ if(CVARL_BUILD_TESTS)
 endif()
 if(CVARL_BUILD_BENCH)
   cvarl_benches()
+endif()
+if(CVARL_FUZZ)
+  add_subdirectory(fuzz)
 endif()

@@ -8,7 +8,6 @@
 #include "cvarl/core/error.h"
 #include "cvarl/experiment/run.h"
 #include "cvarl/report/report.h"
-#include "cvarl/world/spec_toml.h"
 
 namespace {
 
@@ -72,10 +71,6 @@ cvarl::app::Command kRun(
         if (!opt->resume && out->count() == 0) {
           throw cvarl::InputError("run: --out DIR (a new run) or --resume DIR is required");
         }
-        // An empty (or comment-only) config is refused rather than taken for
-        // the defaults (world/spec_toml.h); load_experiment_config reads it
-        // again. TODO(experiment): parse with world::parse_config_file there.
-        if (!opt->resume) cvarl::world::parse_config_file(opt->config);
         opt->config_given = config->count() > 0;
         opt->seed_given = seed->count() > 0;
         opt->world_given = world->count() > 0;

@@ -2,7 +2,6 @@
 
 #include <fmt/format.h>
 
-#include "cvarl/core/atomic_file.h"
 #include "cvarl/core/error.h"
 #include "cvarl/experiment/toml_reader.h"
 #include "cvarl/world/spec_toml.h"
@@ -115,15 +114,10 @@ ExperimentConfig experiment_config_from_toml(const toml::table& root, const std:
 }
 
 ExperimentConfig load_experiment_config(const std::filesystem::path& path) {
-  std::string text = read_text_file(path);
-  toml::table root;
-  try {
-    root = toml::parse(text, path.string());
-  } catch (const toml::parse_error& e) {
-    throw InputError(
-        fmt::format("{}:{}: {}", path.string(), e.source().begin.line, e.description()));
-  }
-  return experiment_config_from_toml(root, path.string());
+  // The world's reader: a parse error is file:line and toml++'s description
+  // made printable (it may quote a newline or other bytes of the file; found
+  // by fuzz_config), and an empty file is refused, not taken for the defaults.
+  return experiment_config_from_toml(world::parse_config_file(path), path.string());
 }
 
 }  // namespace cvarl::experiment

@@ -6,6 +6,7 @@
 #include <fmt/ranges.h>
 
 #include "cvarl/core/error.h"
+#include "cvarl/core/printable.h"
 
 namespace cvarl::experiment {
 
@@ -71,7 +72,10 @@ std::string TomlReader::string(const std::string& key, const std::string& def,
   if (!allowed.empty()) {
     bool ok = false;
     for (const auto& a : allowed) ok = ok || a == *s;
-    if (!ok) fail(key, fmt::format("must be one of {}, got \"{}\"", fmt::join(allowed, ", "), *s));
+    if (!ok) {
+      fail(key,
+           fmt::format("must be one of {}, got \"{}\"", fmt::join(allowed, ", "), printable(*s)));
+    }
   }
   return *s;
 }
@@ -105,7 +109,10 @@ std::vector<std::string> TomlReader::strings(const std::string& key,
     if (!s) fail(key, "expected an array of strings");
     bool ok = allowed.empty();
     for (const auto& a : allowed) ok = ok || a == *s;
-    if (!ok) fail(key, fmt::format("entries must be one of {}, got \"{}\"", fmt::join(allowed, ", "), *s));
+    if (!ok) {
+      fail(key, fmt::format("entries must be one of {}, got \"{}\"", fmt::join(allowed, ", "),
+                            printable(*s)));
+    }
     out.push_back(*s);
   }
   return out;

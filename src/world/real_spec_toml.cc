@@ -108,7 +108,8 @@ GlBackend parse_gl_backend(const std::string& name, const std::string& what) {
   if (name == "auto") return GlBackend::Auto;
   if (name == "egl") return GlBackend::Egl;
   if (name == "osmesa") return GlBackend::OsMesa;
-  throw InputError(what + ": expected \"auto\", \"egl\" or \"osmesa\", got \"" + name + "\"");
+  throw InputError(what + ": expected \"auto\", \"egl\" or \"osmesa\", got \"" + printable(name) +
+                   "\"");
 }
 
 const char* gl_backend_name(GlBackend backend) {

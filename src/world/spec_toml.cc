@@ -39,7 +39,7 @@ void read_robot(const toml::table& t, const std::string& path, const std::string
   } else if (role == "shooter") {
     r.role = Role::Shooter;
   } else {
-    rd.fail("role", "must be \"passer\" or \"shooter\", not \"" + role + "\"");
+    rd.fail("role", "must be \"passer\" or \"shooter\", not \"" + printable(role) + "\"");
   }
   rd.number("length", r.length);
   rd.number("width", r.width);
