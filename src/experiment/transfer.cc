@@ -124,10 +124,16 @@ RealResult run_real(const ExperimentConfig& cfg, std::uint64_t seed, SimulationR
   }
 
   // New state layout; action values carried over through paired samples.
+  // [learn] transfer = "keep": the simulation's models keep making the state
+  // and its agents re-learn as they are (the new models serve Table 1 and
+  // the swap check).
+  const bool keep = cfg.learn.transfer == "keep";
   Team team;
   for (size_t r = 0; r < nr; ++r) {
-    team.sources.push_back(make_cva_source(spec, static_cast<int>(r), res.identification.models[r],
-                                           cfg.learn.axes_per_target));
+    team.sources.push_back(keep ? sim.team.sources[r]->clone()
+                                : make_cva_source(spec, static_cast<int>(r),
+                                                  res.identification.models[r],
+                                                  cfg.learn.axes_per_target));
   }
   if (!need_data) {
     team.agents.resize(nr);
@@ -147,8 +153,9 @@ RealResult run_real(const ExperimentConfig& cfg, std::uint64_t seed, SimulationR
       auto old_src = sim.team.sources[r]->clone();
       Eigen::MatrixXd old_states = replay_states(*old_src, static_cast<int>(r), data);
       Eigen::MatrixXd new_states = replay_states(*team.sources[r], static_cast<int>(r), data);
-      team.agents.push_back(sim.team.agents[r]->transfer(team.sources[r]->segments(), old_states,
-                                                         new_states, cfg.learn));
+      team.agents.push_back(keep ? load_agent(sim.team.agents[r]->to_json(), spec.robots[r].role)
+                                 : sim.team.agents[r]->transfer(team.sources[r]->segments(),
+                                                                old_states, new_states, cfg.learn));
       std::mt19937_64 rng_old(1), rng_new(1);  // unused by greedy choices
       long same = 0;
       for (Eigen::Index t = 0; t < old_states.rows(); ++t) {

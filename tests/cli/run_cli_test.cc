@@ -180,6 +180,33 @@ TEST_F(RunCli, SimRunIsByteIdenticalForASeedAndWritesTable1) {
   EXPECT_TRUE(fs::exists(dir_ / "a" / "provenance.json"));
 }
 
+// [learn] transfer = "keep": the simulation's models keep making the state,
+// so the real agents start as exact copies of the simulation's (agreement 1)
+// with the simulation's quantisers; Table 1 still has the re-identified rows.
+TEST_F(RunCli, KeepTransferReLearnsTheSimulationsOwnAgents) {
+  toml::table root = tiny_config();
+  root["learn"].as_table()->insert_or_assign("transfer", "keep");
+  const fs::path cfg = write("keep.toml", root);
+  const fs::path out = dir_ / "run";
+  const Outcome r = run("-q run --world both --seed 3 --no-report --config " + cfg.string() +
+                        " --out " + out.string());
+  ASSERT_EQ(r.rc, 0) << r.err;
+  const json res = json::parse(slurp(out / "results.json"));
+  for (const char* robot : {"passer", "shooter"}) {
+    EXPECT_EQ(res.at("transfer").at(robot).at("greedy_agreement").get<double>(), 1.0)
+        << res.at("transfer").dump();
+  }
+  EXPECT_EQ(res.at("table1").size(), 10u);
+  for (const char* robot : {"passer", "shooter"}) {
+    const json sim = json::parse(slurp(out / "agents" / (std::string("cva_") + robot + ".json")));
+    const json real = json::parse(slurp(out / "agents" / (std::string("real_") + robot + ".json")));
+    for (size_t m = 0; m < sim.at("modules").size(); ++m) {
+      EXPECT_EQ(real["modules"][m].at("quantiser"), sim["modules"][m].at("quantiser")) << robot;
+      EXPECT_EQ(real["modules"][m].at("dims"), sim["modules"][m].at("dims")) << robot;
+    }
+  }
+}
+
 // Issue 5: "a transfer run with a few trials completes and writes both
 // tables". Renders the cameras headless (EGL or OSMesa on Mesa).
 TEST_F(RunCli, TransferRunWritesBothTables) {

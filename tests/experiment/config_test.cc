@@ -116,7 +116,7 @@ TEST(ExperimentConfig, OutOfRangeValueNamesDottedKey) {
   expect_key_error("sysid", "max_order", 1000);
   expect_key_error("baselines", "methods", toml::array{"raw", "q_magic"}, "q_magic");
   expect_key_error("learn", "lambda", 1.5);
-  expect_key_error("learn", "transfer", "median");
+  expect_key_error("learn", "transfer", "median");  // mean, mode or keep
   expect_key_error("evaluation", "real_after_explore", 1.5);
   expect_key_error("learn", "margin", -0.1);
 }

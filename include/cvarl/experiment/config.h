@@ -57,7 +57,9 @@ struct LearnConfig {
   double lambda = 0.0;
   // How the real environment's agents take the simulation's values over
   // (learn/value_transfer.h): "mean" of the old rows a new cell covers, or
-  // "mode", the row of the old cell most of its samples come from.
+  // "mode", the row of the old cell most of its samples come from; "keep":
+  // no new state at all, the simulation's models and agents go on
+  // (experiment/transfer.cc).
   std::string transfer = "mean";
 };
 
