@@ -43,6 +43,7 @@ bool is_binary(const Eigen::MatrixXd& samples, int col) {
 struct Axis {
   int dim = 0;
   int vis = -1;
+  int bins = 0;  // 0: cfg.bins (2 for 0/1 entries)
 };
 
 bool in_view(const Eigen::MatrixXd& samples, Eigen::Index r, int vis) {
@@ -73,11 +74,12 @@ double lag1_autocorrelation(const Eigen::MatrixXd& samples, int col, int vis) {
 // The entries a module over `targets` reads: per target its leading
 // continuous entries while their lag-1 autocorrelation is at least
 // cfg.min_autocorrelation (at least one; for the goal at most
-// cfg.goal_axes, none and no visibility when that is -1), then its
-// visibility entry.
+// cfg.goal_axes, none and no visibility when that is -1), then (the task
+// module, `motion`) the ball's predicted-motion entry, then its visibility
+// entry.
 std::vector<Axis> module_axes(const std::vector<Segment>& segs,
                               const std::set<std::string>& targets, const Eigen::MatrixXd& samples,
-                              const LearnConfig& cfg) {
+                              const LearnConfig& cfg, bool motion) {
   std::vector<Axis> out;
   for (const auto& s : segs) {
     if (!targets.count(s.target)) continue;
@@ -86,11 +88,14 @@ std::vector<Axis> module_axes(const std::vector<Segment>& segs,
     int kept = 0;
     for (int k = 0; k < s.size && kept < cap; ++k) {
       const int d = s.offset + k;
-      if (d == s.visibility) continue;
+      if (d == s.visibility || d == s.motion) continue;
       if (kept > 0 && lag1_autocorrelation(samples, d, s.visibility) < cfg.min_autocorrelation)
         break;
       out.push_back({d, s.visibility});
       ++kept;
+    }
+    if (motion && s.motion >= 0 && s.target == "ball") {
+      out.push_back({s.motion, s.visibility, cfg.motion_bins});
     }
     if (s.visibility >= 0) out.push_back({s.visibility, -1});
   }
@@ -111,7 +116,9 @@ std::vector<int> dims_of(const std::vector<Axis>& axes) {
 learn::Quantiser fit_quantiser(const Eigen::MatrixXd& samples, const std::vector<Axis>& axes,
                                const LearnConfig& cfg) {
   std::vector<int> bins;
-  for (const auto& a : axes) bins.push_back(is_binary(samples, a.dim) ? 2 : cfg.bins);
+  for (const auto& a : axes) {
+    bins.push_back(is_binary(samples, a.dim) ? 2 : a.bins > 0 ? a.bins : cfg.bins);
+  }
   auto cells = [&] {
     double c = 1;
     for (int b : bins) c *= b;
@@ -177,8 +184,9 @@ class ModularAdapter final : public Agent {
     } else {
       task_targets.insert(others.begin(), others.end());
     }
-    std::vector<Axis> task = module_axes(segs, task_targets, samples, cfg);
-    std::vector<Axis> coll = module_axes(segs, others, samples, cfg);
+    std::vector<Axis> task =
+        module_axes(segs, task_targets, samples, cfg, role == world::Role::Shooter);
+    std::vector<Axis> coll = module_axes(segs, others, samples, cfg, false);
     if (coll.empty()) coll = task;
     std::vector<learn::Module> modules;
     auto lo = learner_options(cfg);

@@ -46,6 +46,8 @@ LearnConfig read_learn(const toml::table* t, const std::string& src) {
   c.axes_per_target = r.integer("axes_per_target", c.axes_per_target, 1, 60);
   c.min_autocorrelation = r.number("min_autocorrelation", c.min_autocorrelation, -1.0, 1.0);
   c.goal_axes = r.integer("goal_axes", c.goal_axes, -1, 60);
+  c.motion_horizon = r.integer("motion_horizon", c.motion_horizon, 0, 1000);
+  c.motion_bins = r.integer("motion_bins", c.motion_bins, 2, 64);
   c.max_hold = r.integer("max_hold", c.max_hold, 1, 10000);
   c.margin = r.number("margin", c.margin, 0.0, 1e6);
   c.margin_relative = r.boolean("margin_relative", c.margin_relative);
@@ -62,6 +64,8 @@ ScheduleConfig read_schedule(const toml::table* t, const std::string& src) {
   c.shooter_trials = r.integer("shooter_trials", c.shooter_trials, 1, 10000000);
   c.curve_window = r.integer("curve_window", c.curve_window, 1, 100000);
   c.relearn_trials = r.integer("relearn_trials", c.relearn_trials, 0, 10000000);
+  c.restarts = r.integer("restarts", c.restarts, 1, 100);
+  c.restart_trials = r.integer("restart_trials", c.restart_trials, 1, 1000000);
   r.finish();
   return c;
 }

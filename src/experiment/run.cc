@@ -251,6 +251,20 @@ int run_experiment(const RunOptions& opt) {
   comparison["cva"] = method_json(sim.cva);
   for (const auto& m : sim.comparison) comparison[m.method] = method_json(m);
   results["comparison"] = comparison;
+  // [schedule] restarts > 1: every learner's validation, per method.
+  nlohmann::json restarts;
+  auto add_restarts = [&](const MethodResult& m) {
+    for (const auto& r : m.restarts) {
+      nlohmann::json e = to_json(r.validation);
+      e["robot"] = r.robot;
+      e["learner"] = r.learner;
+      e["score"] = r.score;
+      restarts[m.method].push_back(e);
+    }
+  };
+  add_restarts(sim.cva);
+  for (const auto& m : sim.comparison) add_restarts(m);
+  if (!restarts.is_null()) results["restarts"] = restarts;
 
   // Models and agents, each in a file that loads back.
   const auto& spec = cfg.world;

@@ -67,32 +67,78 @@ MethodResult learn_and_evaluate(env::Env& env, Team& team, const ExperimentConfi
   bool learning = team.agents[passer] != nullptr;
   if (learning) {
     // One robot's turn: its modules learn for two thirds of its trials, then
-    // it coordinates them and re-learns for the rest; the others behave as `b`.
+    // it coordinates them and re-learns for the rest; the others behave as
+    // `b`. With [schedule] restarts K > 1 the turn is run K times from the
+    // same untrained agent on independent trial seeds, each learner plays
+    // restart_trials greedy validation trials, and the one with the highest
+    // validation return (its task successes - 0.3 per trial with a
+    // collision) goes on; candidate 0 is the K = 1 run (docs/learning.md,
+    // "Restarts").
     auto turn = [&](size_t robot, std::vector<Behaviour> b, int n, int phase,
                     bool pass_ends_trial, const char* name) {
-      b[robot] = Behaviour::Learn;
-      TrialOptions opt;
-      opt.run_seed = seed;
-      opt.pass_ends_trial = pass_ends_trial;
-      opt.eps_start = cfg.learn.epsilon_start;
-      opt.eps_end = cfg.learn.epsilon_end;
-      opt.gamma = cfg.learn.gamma;
-      opt.max_hold = cfg.learn.max_hold;
-      const int modules = n * 2 / 3;
-      std::string l1 = phase_label(fmt::format("{} modules", name).c_str());
-      std::string l2 = phase_label(fmt::format("{} coordination", name).c_str());
-      opt.trials = modules;
-      opt.phase = phase;
-      opt.label = l1.c_str();
-      auto o = trials(fmt::format("{}.modules", name), b, opt, nullptr, 0);
-      team.agents[robot]->coordinate();
-      opt.trials = n - modules;
-      opt.phase = phase + 10;
-      opt.label = l2.c_str();
-      auto o2 = trials(fmt::format("{}.coordination", name), b, opt, nullptr, 0);
-      o.insert(o.end(), o2.begin(), o2.end());
-      auto c = curves_from_outcomes(name, o, cfg.schedule.curve_window);
-      out.curves.insert(out.curves.end(), c.begin(), c.end());
+      const int restarts = cfg.schedule.restarts;
+      const nlohmann::json untrained =
+          restarts > 1 ? team.agents[robot]->to_json() : nlohmann::json();
+      const world::Role role = spec.robots[robot].role;
+      std::unique_ptr<Agent> best;
+      std::vector<Curve> best_curves;
+      double best_score = 0;
+      for (int k = 0; k < restarts; ++k) {
+        if (k > 0) team.agents[robot] = load_agent(untrained, role);
+        const std::string tag = k == 0 ? name : fmt::format("{}.restart{}", name, k);
+        const int ph = phase + 1000 * k;
+        std::vector<Behaviour> bl = b;
+        bl[robot] = Behaviour::Learn;
+        TrialOptions opt;
+        opt.run_seed = seed;
+        opt.pass_ends_trial = pass_ends_trial;
+        opt.eps_start = cfg.learn.epsilon_start;
+        opt.eps_end = cfg.learn.epsilon_end;
+        opt.gamma = cfg.learn.gamma;
+        opt.max_hold = cfg.learn.max_hold;
+        const int modules = n * 2 / 3;
+        const std::string who = restarts > 1 ? fmt::format("{} (learner {}/{})", name, k + 1,
+                                                           restarts)
+                                             : std::string(name);
+        std::string l1 = phase_label(fmt::format("{} modules", who).c_str());
+        std::string l2 = phase_label(fmt::format("{} coordination", who).c_str());
+        opt.trials = modules;
+        opt.phase = ph;
+        opt.label = l1.c_str();
+        auto o = trials(fmt::format("{}.modules", tag), bl, opt, nullptr, 0);
+        team.agents[robot]->coordinate();
+        opt.trials = n - modules;
+        opt.phase = ph + 10;
+        opt.label = l2.c_str();
+        auto o2 = trials(fmt::format("{}.coordination", tag), bl, opt, nullptr, 0);
+        o.insert(o.end(), o2.begin(), o2.end());
+        auto c = curves_from_outcomes(name, o, cfg.schedule.curve_window);
+        if (restarts <= 1) {
+          out.curves.insert(out.curves.end(), c.begin(), c.end());
+          return;
+        }
+        std::vector<Behaviour> bv = b;
+        bv[robot] = Behaviour::Greedy;
+        TrialOptions vopt;
+        vopt.run_seed = seed;
+        vopt.pass_ends_trial = pass_ends_trial;
+        vopt.max_hold = cfg.learn.max_hold;
+        vopt.trials = cfg.schedule.restart_trials;
+        vopt.phase = phase + 500;  // the same validation trials for every learner
+        std::string l3 = phase_label(fmt::format("{} validation", who).c_str());
+        vopt.label = l3.c_str();
+        const Evaluation v = summarise(trials(fmt::format("{}.validation", tag), bv, vopt, nullptr, 0));
+        const int task = role == world::Role::Shooter ? v.shoot_success : v.pass_success;
+        const double score = task - 0.3 * v.collisions;
+        out.restarts.push_back({name, k, v, score});
+        if (k == 0 || score > best_score) {
+          best_score = score;
+          best = std::move(team.agents[robot]);
+          best_curves = std::move(c);
+        }
+      }
+      team.agents[robot] = std::move(best);
+      out.curves.insert(out.curves.end(), best_curves.begin(), best_curves.end());
     };
     // The passer learns with the shooter standing still; then the passer is
     // frozen and the shooter learns.
@@ -126,7 +172,8 @@ Team make_team(const std::string& method, const world::WorldSpec& spec, const Mo
   for (int r = 0; r < static_cast<int>(spec.robots.size()); ++r) {
     std::unique_ptr<StateSource> src;
     if (method == "cva") {
-      src = make_cva_source(spec, r, (*models)[static_cast<size_t>(r)], cfg.learn.axes_per_target);
+      src = make_cva_source(spec, r, (*models)[static_cast<size_t>(r)], cfg.learn.axes_per_target,
+                            cfg.learn.motion_horizon);
     } else if (method == "raw" || method == "random") {
       src = make_raw_source(spec, r);
     } else if (method == "window") {

@@ -1,5 +1,6 @@
 #include "cvarl/experiment/state_source.h"
 
+#include <Eigen/SVD>
 #include <cmath>
 
 #include "cvarl/core/error.h"
@@ -35,7 +36,7 @@ int total_size(const std::vector<Segment>& segs) {
 class CvaSource final : public StateSource {
  public:
   CvaSource(const world::WorldSpec& spec, int robot, const std::vector<sysid::Model>& models,
-            int axes)
+            int axes, int motion_horizon)
       : targets_(modelled_targets(spec, robot)), models_(models) {
     if (models_.size() != targets_.size()) {
       throw InputError("cva state: expected one model per modelled target");
@@ -44,10 +45,14 @@ class CvaSource final : public StateSource {
     for (const auto& m : models_) {
       estimators_.emplace_back(m);
       axes_.push_back(std::min(axes, m.n));
-      sizes.push_back(axes_.back() + 1);
+      if (motion_horizon > 0) motion_.push_back(motion_direction(m, motion_horizon));
+      sizes.push_back(axes_.back() + 1 + (motion_horizon > 0 ? 1 : 0));
     }
     segments_ = layout(spec, robot, targets_, sizes);
-    for (auto& seg : segments_) seg.visibility = seg.offset + seg.size - 1;
+    for (auto& seg : segments_) {
+      seg.visibility = seg.offset + seg.size - 1;
+      if (motion_horizon > 0) seg.motion = seg.visibility - 1;
+    }
     state_ = Eigen::VectorXd::Zero(total_size(segments_));
     u_ = Eigen::VectorXd::Zero(2);
   }
@@ -70,7 +75,8 @@ class CvaSource final : public StateSource {
       }
       const Segment& seg = segments_[i];
       state_.segment(seg.offset, axes_[i]) = s->head(axes_[i]);
-      state_[seg.offset + axes_[i]] = f.visible ? 1.0 : 0.0;
+      if (seg.motion >= 0) state_[seg.motion] = motion_[i].dot(*s);
+      state_[seg.visibility] = f.visible ? 1.0 : 0.0;
     }
   }
   void commit(const world::Action& a) override {
@@ -88,11 +94,30 @@ class CvaSource final : public StateSource {
   std::vector<sysid::Model> models_;
   std::vector<sysid::OnlineEstimator> estimators_;
   std::vector<int> axes_;
+  std::vector<Eigen::RowVectorXd> motion_;  // per target, when a horizon is set
   std::vector<Segment> segments_;
   Eigen::VectorXd state_;
   Eigen::VectorXd u_;
   Eigen::VectorXd y_fill_;
 };
+
+}  // namespace
+
+Eigen::RowVectorXd motion_direction(const sysid::Model& model, int horizon) {
+  const int n = model.n;
+  if (n == 0 || horizon <= 0 || model.C.rows() == 0) return Eigen::RowVectorXd::Zero(n);
+  Eigen::MatrixXd Ah = Eigen::MatrixXd::Identity(n, n);
+  for (int k = 0; k < horizon; ++k) Ah = model.A * Ah;
+  const Eigen::MatrixXd P = model.C * (Ah - Eigen::MatrixXd::Identity(n, n));  // q x n
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd(P, Eigen::ComputeThinU);
+  Eigen::VectorXd u1 = svd.matrixU().col(0);
+  Eigen::Index big = 0;
+  u1.cwiseAbs().maxCoeff(&big);
+  if (u1[big] < 0) u1 = -u1;
+  return u1.transpose() * P;
+}
+
+namespace {
 
 // The few raw features per target that carry most of the task information.
 std::vector<int> raw_picks(world::TargetKind k) {
@@ -261,8 +286,9 @@ std::string target_name(const world::WorldSpec& spec, int robot, int target_inde
 }
 
 std::unique_ptr<StateSource> make_cva_source(const world::WorldSpec& spec, int robot,
-                                             const std::vector<sysid::Model>& models, int axes) {
-  return std::make_unique<CvaSource>(spec, robot, models, axes);
+                                             const std::vector<sysid::Model>& models, int axes,
+                                             int motion_horizon) {
+  return std::make_unique<CvaSource>(spec, robot, models, axes, motion_horizon);
 }
 std::unique_ptr<StateSource> make_raw_source(const world::WorldSpec& spec, int robot) {
   return std::make_unique<RawSource>(spec, robot);

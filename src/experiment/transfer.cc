@@ -133,7 +133,8 @@ RealResult run_real(const ExperimentConfig& cfg, std::uint64_t seed, SimulationR
     team.sources.push_back(keep ? sim.team.sources[r]->clone()
                                 : make_cva_source(spec, static_cast<int>(r),
                                                   res.identification.models[r],
-                                                  cfg.learn.axes_per_target));
+                                                  cfg.learn.axes_per_target,
+                                                  cfg.learn.motion_horizon));
   }
   if (!need_data) {
     team.agents.resize(nr);

@@ -490,5 +490,48 @@ TEST_F(Resume, TracesAndRelativeMarginsResumeToTheSameBytes) {
   EXPECT_TRUE(outputs(dir) == expected);
 }
 
+
+// [schedule] restarts = 2: stopped inside the second learner's module pass
+// and in its validation, resumed, the run ends with the uninterrupted bytes.
+TEST_F(Resume, RestartsResumeToTheSameBytes) {
+  toml::table root = resume_table();
+  root["schedule"].as_table()->insert_or_assign("restarts", 2);
+  root["schedule"].as_table()->insert_or_assign("restart_trials", 4);
+  config_ = tmp_.write("restarts.toml", root);
+  const fs::path ref = tmp_.path() / "ref";
+  ASSERT_EQ(run_experiment(options(ref)), 0);
+  const auto expected = outputs(ref);
+  const json results = json::parse(expected.at("results.json"));
+  ASSERT_EQ(results.at("restarts").at("cva").size(), 4u);
+  ASSERT_EQ(results.at("restarts").at("raw").size(), 4u);
+  std::map<std::string, int> partial_at;
+  for (int k = 1;; ++k) {
+    const fs::path probe = tmp_.path() / ("probe" + std::to_string(k));
+    RunOptions o = options(probe);
+    o.checkpoint.stop_after = k;
+    try {
+      run_experiment(o);
+      break;
+    } catch (const CheckpointStop&) {
+    }
+    const json m = manifest(probe);
+    if (!m.at("partial").is_null()) partial_at.emplace(m["partial"]["step"].get<std::string>(), k);
+    fs::remove_all(probe);
+    if (partial_at.count("cva.shooter.restart1.modules")) break;
+  }
+  ASSERT_TRUE(partial_at.count("cva.passer.restart1.modules"));
+  ASSERT_TRUE(partial_at.count("cva.passer.restart1.validation"));
+  ASSERT_TRUE(partial_at.count("cva.shooter.restart1.modules"));
+  for (const char* step : {"cva.passer.restart1.modules", "cva.passer.restart1.validation",
+                           "cva.shooter.restart1.modules"}) {
+    const fs::path dir = tmp_.path() / step;
+    RunOptions o = options(dir);
+    o.checkpoint.stop_after = partial_at[step];
+    EXPECT_THROW(run_experiment(o), CheckpointStop) << step;
+    ASSERT_EQ(run_experiment(resume_options(dir)), 0) << step;
+    EXPECT_TRUE(outputs(dir) == expected) << "resumed mid-way through " << step;
+  }
+}
+
 }  // namespace
 }  // namespace cvarl::experiment

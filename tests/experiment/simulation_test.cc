@@ -96,5 +96,53 @@ TEST(Simulation, SameSeedSameAgentsOtherSeedOtherAgents) {
   EXPECT_NE(agents_text(a), agents_text(c));
 }
 
+
+// [schedule] restarts: each robot's turn is learned three times from the
+// same untrained agent; the learner with the best validation score goes on
+// (the first on a tie), and learner 0 is exactly the single-learner run.
+TEST(Simulation, RestartsKeepTheLearnerWithTheBestValidation) {
+  testing::QuietProgress quiet;
+  const ExperimentConfig one = tiny_config();
+  toml::table root = testing::tiny_table();
+  root["world"].as_table()->insert_or_assign("step_limit", 300);
+  root["schedule"].as_table()->insert_or_assign("restarts", 3);
+  root["schedule"].as_table()->insert_or_assign("restart_trials", 5);
+  const ExperimentConfig three = experiment_config_from_toml(root, "tiny.toml");
+  const SimulationResult a = run_simulation(one, 4);
+  const SimulationResult b = run_simulation(three, 4);
+  EXPECT_TRUE(a.cva.restarts.empty());
+  ASSERT_EQ(b.cva.restarts.size(), 6u);
+  ASSERT_EQ(b.comparison.size(), 1u);  // random: nothing learns
+  EXPECT_TRUE(b.comparison[0].restarts.empty());
+  const int passer = one.world.robot_index(world::Role::Passer);
+  for (int robot = 0; robot < 2; ++robot) {
+    const std::string name = robot == passer ? "passer" : "shooter";
+    int best = -1;
+    double best_score = 0;
+    for (size_t k = 0; k < 3; ++k) {
+      const RestartResult& r = b.cva.restarts[(robot == passer ? 0 : 3) + k];
+      EXPECT_EQ(r.robot, name);
+      EXPECT_EQ(r.learner, static_cast<int>(k));
+      EXPECT_EQ(r.validation.trials, 5);
+      const int task = name == "shooter" ? r.validation.shoot_success : r.validation.pass_success;
+      EXPECT_DOUBLE_EQ(r.score, task - 0.3 * r.validation.collisions);
+      if (best < 0 || r.score > best_score) {
+        best = static_cast<int>(k);
+        best_score = r.score;
+      }
+    }
+    // The passer's turn comes first: learner 0 of it is the single
+    // learner's passer, byte for byte, and any other learner is not.
+    if (name == "passer") {
+      const bool same = a.cva.agents[static_cast<size_t>(robot)] ==
+                        b.cva.agents[static_cast<size_t>(robot)];
+      EXPECT_EQ(same, best == 0) << "best passer learner " << best;
+    }
+  }
+  // The same seed gives the same choice and agents.
+  const SimulationResult c = run_simulation(three, 4);
+  EXPECT_EQ(agents_text(b), agents_text(c));
+}
+
 }  // namespace
 }  // namespace cvarl::experiment

@@ -41,6 +41,12 @@ struct LearnConfig {
   // The shoot module reads at most this many of the goal's axes besides its
   // visibility entry; -1: it does not read the goal at all.
   int goal_axes = 60;
+  // The ball's predicted motion (experiment/state_source.h): > 0 adds to the
+  // CVA state, per target, the model's predicted feature change over this
+  // many steps, and the task module reads the ball's in motion_bins
+  // equal-frequency bins. 0: no motion entry (the paper's state).
+  int motion_horizon = 0;
+  int motion_bins = 3;
   // Semi-Markov decisions (Asada et al.'s answer to the state-action
   // deviation problem): a robot holds its action until its discrete state
   // changes or max_hold steps pass; one Q update per decision with gamma^k.
@@ -69,6 +75,12 @@ struct ScheduleConfig {
   int shooter_trials = 1500;  // shooter learns, passer plays its frozen policy
   int curve_window = 50;      // trials per point of the learning curves
   int relearn_trials = 300;   // re-learning trials in the real environment
+  // Independent learners per robot's turn in the simulation (the same
+  // untrained agent, other trial seeds); the one with the best return over
+  // restart_trials greedy validation trials goes on. 1: the paper's single
+  // learner. Every method of the comparison gets the same.
+  int restarts = 1;
+  int restart_trials = 50;
 };
 
 // [evaluation]

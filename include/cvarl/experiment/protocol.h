@@ -82,8 +82,18 @@ std::vector<TrialOutcome> run_trials(env::Env& env, Team& team,
                                      const TrialOptions& opt,
                                      std::vector<TrialRecord>* record = nullptr);
 
+// One learner of a robot's turn under [schedule] restarts > 1: its greedy
+// validation trials and their score (task successes - 0.3 x collisions).
+struct RestartResult {
+  std::string robot;  // "passer" or "shooter"
+  int learner = 0;
+  Evaluation validation;
+  double score = 0;
+};
+
 struct MethodResult {
   std::string method;
+  std::vector<RestartResult> restarts;  // empty when restarts = 1
   Evaluation evaluation;
   std::vector<Curve> curves;
   std::vector<nlohmann::json> agents;  // per robot (null when it had none)
