@@ -48,44 +48,22 @@ void quantiser(const json& j, const std::string& source) {
   check(c >= 0 && c < qz.num_cells(), "the cell is in range");
 }
 
-// OPEN FINDING (docs/reliability.md, "What these checks found"): a module
-// whose "dims" disagree with its quantiser's input_dim is refused by
-// learn::Module::make, whose message does not name the file ("module 'avoid':
-// key 'dims': 7 indices but the quantiser reads 3 dimensions"). The fix
-// belongs in src/learn/module.cc (prefix Module::from_json's `where`);
-// until then this one message is accepted without the file name (it must
-// still be one line), so that the target keeps fuzzing past it.
-// tests/learn/agent_fuzz_regression_test.cc holds the input, disabled.
-bool known_unnamed_dims_error(const cvarl::InputError& e) {
-  const std::string msg = e.what();
-  return msg.rfind("module '", 0) == 0 && msg.find("': key 'dims': ") != std::string::npos &&
-         msg.find(" indices but the quantiser reads ") != std::string::npos &&
-         msg.find('\n') == std::string::npos;
-}
-
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string source = "fuzz_agent.json";
-  json j;
-  // (an open finding of learn/: fuzz_support.h, without_strings_of)
-  auto waive = [&](std::string msg) { return cvarl::fuzz::without_strings_of(j, std::move(msg)); };
   auto parse = [&] {
-    try {
-      j = cvarl::learn::parse_json(cvarl::fuzz::text(data, size), source);
-      const std::string format = j.is_object() && j.contains("format") && j["format"].is_string()
-                                     ? j["format"].get<std::string>()
-                                     : "";
-      if (format == "cvarl.modular_agent") {
-        modular(j, source);
-      } else if (format == "cvarl.quantiser") {
-        quantiser(j, source);
-      } else {
-        tabular(j, source);  // and every other format: its error path
-      }
-    } catch (const cvarl::InputError& e) {
-      if (!known_unnamed_dims_error(e)) throw;
+    const json j = cvarl::learn::parse_json(cvarl::fuzz::text(data, size), source);
+    const std::string format = j.is_object() && j.contains("format") && j["format"].is_string()
+                                   ? j["format"].get<std::string>()
+                                   : "";
+    if (format == "cvarl.modular_agent") {
+      modular(j, source);
+    } else if (format == "cvarl.quantiser") {
+      quantiser(j, source);
+    } else {
+      tabular(j, source);  // and every other format: its error path
     }
   };
-  return cvarl::fuzz::run(source, parse, waive);
+  return cvarl::fuzz::run(source, parse);
 }

@@ -7,12 +7,9 @@
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using cvarl::fuzz::check;
   const std::string source = "fuzz.qtable.json";
-  nlohmann::json j;
-  // (an open finding of learn/: fuzz_support.h, without_strings_of)
-  auto waive = [&](std::string msg) { return cvarl::fuzz::without_strings_of(j, std::move(msg)); };
   auto parse = [&] {
     // QTable::load is exactly this on the file's text.
-    j = cvarl::learn::parse_json(cvarl::fuzz::text(data, size), source);
+    const nlohmann::json j = cvarl::learn::parse_json(cvarl::fuzz::text(data, size), source);
     const cvarl::learn::QTable q = cvarl::learn::QTable::from_json(j, source);
     check(q.num_states() > 0 && q.num_actions() > 0, "sizes are positive");
     check(q.all_finite(), "values are finite");
@@ -21,5 +18,5 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
           "values fill the table");
     check(cvarl::learn::QTable::from_json(q.to_json(source), source) == q, "round trip");
   };
-  return cvarl::fuzz::run(source, parse, waive);
+  return cvarl::fuzz::run(source, parse);
 }

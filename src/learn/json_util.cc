@@ -4,6 +4,7 @@
 #include <limits>
 
 #include "cvarl/core/error.h"
+#include "cvarl/core/printable.h"
 
 namespace cvarl::learn {
 
@@ -22,7 +23,7 @@ nlohmann::json parse_json(const std::string& text, const std::string& where) {
     throw InputError(where + ": not valid JSON (byte " + std::to_string(e.byte) + ")");
   } catch (const nlohmann::json::exception& e) {
     // e.g. a number too large for a double ("1e999"): not a finite value.
-    throw InputError(where + ": not a valid cvarl file: " + e.what());
+    throw InputError(where + ": not a valid cvarl file: " + printable(e.what(), 200));
   }
 }
 
@@ -90,7 +91,8 @@ std::string string_in(const nlohmann::json& j, const std::string& where, const s
 void expect_format(const nlohmann::json& j, const std::string& where, const std::string& format,
                    int version) {
   std::string f = string_in(member(j, where, "format"), where, "format");
-  if (f != format) fail(where, "format", "expected \"" + format + "\", got \"" + f + "\"");
+  if (f != format)
+    fail(where, "format", "expected \"" + format + "\", got \"" + printable(f) + "\"");
   long long v = integer_in(member(j, where, "version"), where, "version", 1, 1000000);
   if (v != version) {
     fail(

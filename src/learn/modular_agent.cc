@@ -6,6 +6,7 @@
 
 #include "cvarl/core/atomic_file.h"
 #include "cvarl/core/error.h"
+#include "cvarl/core/printable.h"
 #include "cvarl/learn/json_util.h"
 
 namespace cvarl::learn {
@@ -60,12 +61,13 @@ ModularAgent::ModularAgent(std::vector<Module> modules, CoordinationOptions opti
   if (num_actions_ > kMaxActions) throw InputError(where + ": too many actions");
   for (const Module& m : modules_) {
     if (m.q.num_actions() != num_actions_) {
-      throw InputError(where + ": module '" + m.name + "' has " +
+      throw InputError(where + ": module '" + printable(m.name) + "' has " +
                        std::to_string(m.q.num_actions()) + " actions, expected " +
                        std::to_string(num_actions_));
     }
     if (m.q.num_states() != m.quantiser.num_cells()) {
-      throw InputError(where + ": module '" + m.name + "': Q table and quantiser sizes differ");
+      throw InputError(where + ": module '" + printable(m.name) +
+                       "': Q table and quantiser sizes differ");
     }
     min_state_dim_ = std::max(min_state_dim_, m.max_dim() + 1);
   }
@@ -423,7 +425,15 @@ ModularAgent ModularAgent::from_json(const nlohmann::json& j, const std::string&
   for (size_t i = 0; i < mods.size(); ++i) {
     modules.push_back(Module::from_json(mods[i], where + ": modules[" + std::to_string(i) + "]"));
   }
-  ModularAgent agent(std::move(modules), o);
+  // The constructor's checks (modules that disagree on actions, margins that
+  // do not fit the modules) name no file; the file's name goes first.
+  ModularAgent agent = [&] {
+    try {
+      return ModularAgent(std::move(modules), o);
+    } catch (const InputError& e) {
+      throw InputError(where + ": " + e.what());
+    }
+  }();
   const std::string w = where + ": relearn";
   const nlohmann::json& rl = member(j, where, "relearn");
   agent.relearn_updates_ = integer_in(member(rl, w, "num_updates"), w, "num_updates", 0,

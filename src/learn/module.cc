@@ -4,20 +4,32 @@
 #include <limits>
 
 #include "cvarl/core/error.h"
+#include "cvarl/core/printable.h"
 #include "cvarl/learn/json_util.h"
 
 namespace cvarl::learn {
 
-Module Module::make(std::string name, std::vector<int> dims, Quantiser quantiser,
-                    QLearnerOptions options, int num_actions) {
+namespace {
+
+// `where` names the module ("<file>: modules[0]: module 'avoid'" when read
+// from a file).
+void check_dims(const std::vector<int>& dims, const Quantiser& quantiser,
+                const std::string& where) {
   if (static_cast<int>(dims.size()) != quantiser.input_dim()) {
-    throw InputError("module '" + name + "': key 'dims': " + std::to_string(dims.size()) +
+    throw InputError(where + ": key 'dims': " + std::to_string(dims.size()) +
                      " indices but the quantiser reads " + std::to_string(quantiser.input_dim()) +
                      " dimensions");
   }
   for (int d : dims) {
-    if (d < 0) throw InputError("module '" + name + "': key 'dims': negative index");
+    if (d < 0) throw InputError(where + ": key 'dims': negative index");
   }
+}
+
+}  // namespace
+
+Module Module::make(std::string name, std::vector<int> dims, Quantiser quantiser,
+                    QLearnerOptions options, int num_actions) {
+  check_dims(dims, quantiser, "module '" + printable(name) + "'");
   Module m;
   m.name = std::move(name);
   m.dims = std::move(dims);
@@ -32,7 +44,7 @@ int Module::max_dim() const {
 }
 
 nlohmann::json Module::to_json(const std::string& where) const {
-  const std::string w = where + ": module '" + name + "'";
+  const std::string w = where + ": module '" + printable(name) + "'";
   return {{"name", name},
           {"dims", dims},
           {"quantiser", quantiser.to_json(w + ": quantiser")},
@@ -42,12 +54,13 @@ nlohmann::json Module::to_json(const std::string& where) const {
 
 Module Module::from_json(const nlohmann::json& j, const std::string& where) {
   std::string name = string_in(member(j, where, "name"), where, "name");
-  const std::string w = where + ": module '" + name + "'";
+  const std::string w = where + ": module '" + printable(name) + "'";
   std::vector<int> dims =
       int_vector(member(j, w, "dims"), w, "dims", 0, std::numeric_limits<int>::max());
   Quantiser qz = Quantiser::from_json(member(j, w, "quantiser"), w + ": quantiser");
   QTable q = QTable::from_json(member(j, w, "q_table"), w + ": q_table");
   QLearner l = QLearner::from_json(member(j, w, "learner"), w + ": learner");
+  check_dims(dims, qz, w);  // before make, whose message cannot name the file
   Module m = make(name, dims, std::move(qz), l.options(), q.num_actions());
   if (q.num_states() != m.q.num_states() || l.num_states() != q.num_states() ||
       l.num_actions() != q.num_actions()) {

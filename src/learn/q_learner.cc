@@ -90,21 +90,31 @@ QLearner QLearner::from_json(const nlohmann::json& j, const std::string& where) 
                                        std::numeric_limits<int>::max()));
   int na = static_cast<int>(
       integer_in(member(j, where, "num_actions"), where, "num_actions", 1, 1 << 16));
-  QLearner l(ns, na, o);
-  l.num_updates_ = integer_in(member(j, where, "num_updates"), where, "num_updates", 0,
-                              std::numeric_limits<long long>::max());
+  long long updates = integer_in(member(j, where, "num_updates"), where, "num_updates", 0,
+                                 std::numeric_limits<long long>::max());
+  // The rows are read before the counts are allocated, so that the sizes
+  // cannot claim more memory than the file holds (num_states 2^31 - 1 with
+  // no rows was a std::bad_alloc).
   const nlohmann::json& rows = member(j, where, "visits");
   if (!rows.is_array() || rows.size() != static_cast<size_t>(ns)) {
     throw InputError(where + ": key 'visits': expected " + std::to_string(ns) + " rows");
   }
+  std::vector<std::vector<int>> counts;
+  counts.reserve(static_cast<size_t>(ns));
   for (int s = 0; s < ns; ++s) {
     std::string key = "visits[" + std::to_string(s) + "]";
-    std::vector<int> r =
-        int_vector(rows[static_cast<size_t>(s)], where, key, 0, std::numeric_limits<int>::max());
-    if (r.size() != static_cast<size_t>(na)) {
+    counts.push_back(
+        int_vector(rows[static_cast<size_t>(s)], where, key, 0, std::numeric_limits<int>::max()));
+    if (counts.back().size() != static_cast<size_t>(na)) {
       throw InputError(where + ": key '" + key + "': expected " + std::to_string(na) + " counts");
     }
-    for (int a = 0; a < na; ++a) l.visits_[l.index(s, a)] = static_cast<std::uint32_t>(r[a]);
+  }
+  QLearner l(ns, na, o);
+  l.num_updates_ = updates;
+  for (int s = 0; s < ns; ++s) {
+    for (int a = 0; a < na; ++a) {
+      l.visits_[l.index(s, a)] = static_cast<std::uint32_t>(counts[static_cast<size_t>(s)][a]);
+    }
   }
   return l;
 }

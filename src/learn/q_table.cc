@@ -84,14 +84,19 @@ QTable QTable::from_json(const nlohmann::json& j, const std::string& where) {
   if (!rows.is_array() || rows.size() != static_cast<size_t>(ns)) {
     throw InputError(where + ": key 'values': expected " + std::to_string(ns) + " rows");
   }
+  // Every row's length before the table is allocated: a short file must not
+  // claim gigabytes (5000 empty rows of 65536 actions).
+  for (int s = 0; s < ns; ++s) {
+    const nlohmann::json& r = rows[static_cast<size_t>(s)];
+    if (!r.is_array() || r.size() != static_cast<size_t>(na)) {
+      throw InputError(where + ": key 'values[" + std::to_string(s) + "]': expected " +
+                       std::to_string(na) + " action values");
+    }
+  }
   QTable q(ns, na);
   for (int s = 0; s < ns; ++s) {
     const std::string key = "values[" + std::to_string(s) + "]";
     const nlohmann::json& r = rows[static_cast<size_t>(s)];
-    if (!r.is_array() || r.size() != static_cast<size_t>(na)) {
-      throw InputError(where + ": key '" + key + "': expected " + std::to_string(na) +
-                       " action values");
-    }
     for (int a = 0; a < na; ++a) {
       q.set(s, a,
             finite_number(r[static_cast<size_t>(a)], where, key + "[" + std::to_string(a) + "]"));

@@ -6,6 +6,7 @@
 
 #include "cvarl/core/atomic_file.h"
 #include "cvarl/core/error.h"
+#include "cvarl/core/printable.h"
 #include "cvarl/learn/json_util.h"
 #include "cvarl/learn/random.h"
 
@@ -31,7 +32,7 @@ Method method_from(const std::string& s, const std::string& where) {
   if (s == "equal_frequency") return Method::kEqualFrequency;
   if (s == "equal_width") return Method::kEqualWidth;
   if (s == "kmeans") return Method::kKMeans;
-  throw InputError(where + ": key 'method': unknown quantiser method \"" + s +
+  throw InputError(where + ": key 'method': unknown quantiser method \"" + printable(s) +
                    "\" (equal_frequency, equal_width, kmeans)");
 }
 

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "cvarl/core/error.h"
+#include "cvarl/core/printable.h"
 #include "cvarl/learn/json_util.h"
 
 namespace cvarl::learn {
@@ -67,7 +68,7 @@ LearningRateSchedule LearningRateSchedule::from_json(const nlohmann::json& j,
   } else if (k == "global_decay") {
     s.kind = Kind::kGlobalDecay;
   } else {
-    throw InputError(where + ": key 'kind': unknown learning-rate schedule \"" + k +
+    throw InputError(where + ": key 'kind': unknown learning-rate schedule \"" + printable(k) +
                      "\" (constant, visit_count, global_decay)");
   }
   s.alpha0 = finite_number(member(j, where, "alpha0"), where, "alpha0");

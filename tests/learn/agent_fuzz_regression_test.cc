@@ -1,11 +1,12 @@
 // Inputs found by fuzz_agent and fuzz_qtable (fuzz/, docs/reliability.md)
-// in the file readers of learn/: two open findings, so both tests are
-// DISABLED until src/learn is fixed (it was under another engineer's work
-// when they were found). Enable each with its fix and drop its waiver in
-// fuzz/ (named in the test).
+// in the file readers of learn/, and the neighbouring defects the fixes
+// turned up: every error names the file first and is one line, whatever
+// strings the file holds, and no size in a file allocates more than the
+// file holds.
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
@@ -26,11 +27,11 @@ nlohmann::json corpus_agent() {
   return nlohmann::json::parse(ss.str());
 }
 
-// Module::from_json passes its `where` (the file and the module's key) to
-// none of Module::make's errors, so a module whose "dims" disagree with its
-// quantiser is refused with a message that does not name the file.
-// Waiver: fuzz/agent_fuzz.cc, known_unnamed_dims_error.
-TEST(AgentFuzzRegression, DISABLED_ModuleDimsThatDisagreeWithItsQuantiserNameTheFile) {
+// Found by fuzz_agent: Module::from_json passed its `where` (the file and the
+// module's key) to none of Module::make's errors, so a module whose "dims"
+// disagree with its quantiser was refused with a message that did not name
+// the file.
+TEST(AgentFuzzRegression, ModuleDimsThatDisagreeWithItsQuantiserNameTheFile) {
   nlohmann::json j = corpus_agent();
   // The valid agent loads; one index too many in a module's dims must not.
   ASSERT_NO_THROW(ModularAgent::from_json(j, "agent.json"));
@@ -45,30 +46,71 @@ TEST(AgentFuzzRegression, DISABLED_ModuleDimsThatDisagreeWithItsQuantiserNameThe
   }
 }
 
-// The readers quote strings of the file without core/printable.h: a
-// "format" or a quantiser "method" holding a newline (the JSON escape) made
-// a message of two lines (fuzz_qtable: "... got \"cvarl.qta\\...\nble\"").
-// Waiver: fuzz/fuzz_support.h, without_strings_of.
-TEST(AgentFuzzRegression, DISABLED_StringsOfTheFileAreQuotedOnOneLine) {
-  const auto one_line_error = [](auto&& load) {
-    try {
-      load();
-    } catch (const InputError& e) {
-      return std::string(e.what());
-    }
-    return std::string("(no error)");
-  };
+std::string error_of(const std::function<void()>& load) {
+  try {
+    load();
+  } catch (const InputError& e) {
+    return std::string(e.what());
+  }
+  return std::string("(no error)");
+}
+
+// Found by fuzz_qtable and fuzz_agent: the readers quoted strings of the
+// file without core/printable.h, so a "format" or a quantiser "method"
+// holding a newline (the JSON escape) made a message of two lines
+// (fuzz_qtable: "... got \"cvarl.qta\\...\nble\"").
+TEST(AgentFuzzRegression, StringsOfTheFileAreQuotedOnOneLine) {
   nlohmann::json q = parse_json(R"({"format": "cvarl.qta\nble", "version": 1})", "q.json");
-  std::string err = one_line_error([&] { QTable::from_json(q, "q.json"); });
+  std::string err = error_of([&] { QTable::from_json(q, "q.json"); });
   EXPECT_EQ(err.rfind("q.json: key 'format'", 0), 0u) << err;
   EXPECT_EQ(err.find('\n'), std::string::npos) << err;
 
   nlohmann::json agent = corpus_agent();
   agent["modules"][0]["quantiser"]["method"] = "equal\nwidth";
-  err = one_line_error([&] { ModularAgent::from_json(agent, "agent.json"); });
+  err = error_of([&] { ModularAgent::from_json(agent, "agent.json"); });
   EXPECT_EQ(err.rfind("agent.json", 0), 0u) << err;
   EXPECT_NE(err.find("method"), std::string::npos) << err;
   EXPECT_EQ(err.find('\n'), std::string::npos) << err;
+
+  // A schedule's "kind".
+  agent = corpus_agent();
+  agent["modules"][0]["learner"]["options"]["alpha"]["kind"] = "visit\ncount";
+  err = error_of([&] { ModularAgent::from_json(agent, "agent.json"); });
+  EXPECT_EQ(err.rfind("agent.json: modules[0]", 0), 0u) << err;
+  EXPECT_NE(err.find("'kind'"), std::string::npos) << err;
+  EXPECT_EQ(err.find('\n'), std::string::npos) << err;
+
+  // A module's "name" is part of every later message about the module.
+  agent = corpus_agent();
+  agent["modules"][1]["name"] = "av\noid";
+  agent["modules"][1]["dims"].push_back(0);
+  err = error_of([&] { ModularAgent::from_json(agent, "agent.json"); });
+  EXPECT_EQ(err.rfind("agent.json: modules[1]: module 'av\\x0aoid': key 'dims'", 0), 0u) << err;
+}
+
+// Found with the fix above: the checks of the ModularAgent constructor
+// (margins that do not fit the modules) named "modular agent", not the file.
+TEST(AgentFuzzRegression, CoordinationChecksNameTheFile) {
+  nlohmann::json agent = corpus_agent();
+  agent["options"]["module_margins"] = {0.1};  // two modules
+  const std::string err = error_of([&] { ModularAgent::from_json(agent, "agent.json"); });
+  EXPECT_EQ(err.rfind("agent.json: ", 0), 0u) << err;
+  EXPECT_NE(err.find("'module_margins'"), std::string::npos) << err;
+}
+
+// Found in the audit of issue 7 (huge sizes): a learner's sizes were
+// allocated before its rows were read, so "num_states": 2^31 - 1 with no
+// rows asked for 2^49 bytes of visit counts (std::bad_alloc, not an
+// InputError; through `cvarl run --resume` an internal error, exit 1).
+TEST(AgentFuzzRegression, HugeLearnerSizesWithoutRowsAreAnInputError) {
+  nlohmann::json agent = corpus_agent();
+  nlohmann::json& learner = agent["modules"][0]["learner"];
+  learner["num_states"] = 2147483647;
+  learner["num_actions"] = 65536;
+  learner["visits"] = nlohmann::json::array();
+  const std::string err = error_of([&] { ModularAgent::from_json(agent, "agent.json"); });
+  EXPECT_EQ(err.rfind("agent.json: modules[0]: module 'pass': learner: key 'visits'", 0), 0u)
+      << err;
 }
 
 }  // namespace
