@@ -9,6 +9,7 @@
 
 #include "command.h"
 #include "cvarl/core/error.h"
+#include "cvarl/core/printable.h"
 #include "cvarl/env/random_policy.h"
 #include "cvarl/env/simulation_env.h"
 #include "cvarl/world/spec_toml.h"
@@ -68,7 +69,8 @@ cvarl::app::Command kBench("bench", "Measure the speed of a part of the system",
   sub.footer("Example: cvarl bench world --steps 1000000");
   return [o] {
     if (o->what == "world") return bench_world(*o);
-    throw cvarl::InputError("bench: unknown target \"" + o->what + "\" (known: world)");
+    throw cvarl::InputError("bench: unknown target \"" + cvarl::printable(o->what) +
+                            "\" (known: world)");
   };
 });
 

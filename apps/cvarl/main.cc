@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <exception>
 #include <map>
+#include <string>
 
 #include "command.h"
 #include "cvarl/core/error.h"
@@ -16,6 +17,29 @@ std::vector<CommandInfo>& command_registry() {
   return registry;
 }
 }  // namespace cvarl::app
+
+namespace {
+
+// The message on one line whatever it quotes: the modules quote the file's
+// text through core/printable.h, but a flag's value (quoted by CLI11) or a
+// path may hold a newline too. Control bytes become \xNN; other bytes (a
+// UTF-8 path) are kept as they are.
+std::string one_line(const char* msg) {
+  std::string out;
+  for (const char* p = msg; *p != '\0'; ++p) {
+    const auto c = static_cast<unsigned char>(*p);
+    if (c < 0x20 || c == 0x7f) {
+      char buf[5];
+      std::snprintf(buf, sizeof buf, "\\x%02x", c);
+      out += buf;
+    } else {
+      out += *p;
+    }
+  }
+  return out;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   using namespace cvarl::app;
@@ -46,7 +70,7 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    std::fprintf(stderr, "cvarl: error: %s (see cvarl --help)\n", e.what());
+    std::fprintf(stderr, "cvarl: error: %s (see cvarl --help)\n", one_line(e.what()).c_str());
     return 2;
   }
   cvarl::Progress::set_quiet(quiet);
@@ -57,16 +81,16 @@ int main(int argc, char** argv) {
     }
     return 2;
   } catch (const cvarl::InputError& e) {
-    std::fprintf(stderr, "cvarl: error: %s\n", e.what());
+    std::fprintf(stderr, "cvarl: error: %s\n", one_line(e.what()).c_str());
     return 2;
   } catch (const CLI::ParseError& e) {
-    std::fprintf(stderr, "cvarl: error: %s\n", e.what());
+    std::fprintf(stderr, "cvarl: error: %s\n", one_line(e.what()).c_str());
     return 2;
   } catch (const cvarl::RunError& e) {
-    std::fprintf(stderr, "cvarl: run failed: %s\n", e.what());
+    std::fprintf(stderr, "cvarl: run failed: %s\n", one_line(e.what()).c_str());
     return 1;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "cvarl: internal error: %s\n", e.what());
+    std::fprintf(stderr, "cvarl: internal error: %s\n", one_line(e.what()).c_str());
     return 1;
   }
 }

@@ -6,6 +6,7 @@
 
 #include "command.h"
 #include "cvarl/core/error.h"
+#include "cvarl/core/printable.h"
 #include "cvarl/experiment/run.h"
 #include "cvarl/report/report.h"
 
@@ -20,7 +21,7 @@ int kill_at_from_env() {
   long k = std::strtol(v, &end, 10);
   if (*end != '\0' || k < 0 || k > 1000000000) {
     throw cvarl::InputError(std::string("CVARL_TEST_KILL_AT: expected a checkpoint count, got '") +
-                            v + "'");
+                            cvarl::printable(v) + "'");
   }
   return static_cast<int>(k);
 }

@@ -46,7 +46,7 @@ std::string where(const std::string& source, std::size_t line) {
 double parse_number(std::string_view field, const std::string& source, std::size_t line,
                     const std::string& column) {
   if (field.empty()) {
-    throw InputError(where(source, line) + "empty value in column '" + column + "'");
+    throw InputError(where(source, line) + "empty value in column '" + printable(column) + "'");
   }
   std::string_view digits = field;
   if (digits.front() == '+') digits.remove_prefix(1);  // from_chars rejects a leading '+'
@@ -54,15 +54,15 @@ double parse_number(std::string_view field, const std::string& source, std::size
   auto [end, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), value);
   if (ec != std::errc() || end != digits.data() + digits.size()) {
     if (ec == std::errc::result_out_of_range && end == digits.data() + digits.size()) {
-      throw InputError(where(source, line) + "column '" + column + "': value '" + printable(field) +
-                       "' is out of the range of a double");
+      throw InputError(where(source, line) + "column '" + printable(column) + "': value '" +
+                       printable(field) + "' is out of the range of a double");
     }
-    throw InputError(where(source, line) + "column '" + column + "': '" + printable(field) +
-                     "' is not a number");
+    throw InputError(where(source, line) + "column '" + printable(column) + "': '" +
+                     printable(field) + "' is not a number");
   }
   if (!std::isfinite(value)) {
-    throw InputError(where(source, line) + "column '" + column + "': non-finite value '" +
-                     printable(field) + "'");
+    throw InputError(where(source, line) + "column '" + printable(column) +
+                     "': non-finite value '" + printable(field) + "'");
   }
   return value;
 }
@@ -129,7 +129,8 @@ int CsvTable::column(const std::string& name) const {
   }
   std::string have;
   for (const auto& c : columns) have += (have.empty() ? "" : ",") + c;
-  throw InputError(source + ": no column named '" + name + "' (columns: " + have + ")");
+  throw InputError(source + ": no column named '" + printable(name) +
+                   "' (columns: " + printable(have, 200) + ")");
 }
 
 CsvTable read_csv(const std::filesystem::path& path) {

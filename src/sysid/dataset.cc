@@ -5,6 +5,7 @@
 #include <unordered_set>
 
 #include "cvarl/core/error.h"
+#include "cvarl/core/printable.h"
 
 namespace cvarl::sysid {
 
@@ -40,7 +41,7 @@ Dataset dataset_from_csv(const CsvTable& table, const std::vector<std::string>& 
     std::vector<int> cols;
     for (const auto& name : names) {
       if (!used.insert(name).second) {
-        throw InputError(table.source + ": column '" + name + "' is named twice");
+        throw InputError(table.source + ": column '" + printable(name) + "' is named twice");
       }
       cols.push_back(table.column(name));
     }
@@ -49,7 +50,7 @@ Dataset dataset_from_csv(const CsvTable& table, const std::vector<std::string>& 
   std::vector<int> in_cols = lookup(inputs);
   std::vector<int> out_cols = lookup(outputs);
   if (!episode_column.empty() && used.count(episode_column) != 0) {
-    throw InputError(table.source + ": column '" + episode_column +
+    throw InputError(table.source + ": column '" + printable(episode_column) +
                      "' cannot be both the episode column and a data channel");
   }
 

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "cvarl/core/error.h"
+#include "cvarl/core/printable.h"
 
 namespace cvarl::sysid::internal {
 
@@ -94,15 +95,16 @@ Scaling channel_scaling(const Dataset& data) {
     if (!(s.scale(c) > 1e-12 * std::abs(s.mean(c))) || s.scale(c) == 0.0) {
       std::ostringstream value;
       value << s.mean(c);
-      throw InputError("channel '" + channel_name(data, c) + "' is constant (value " + value.str() +
-                       "): it carries no information");
+      throw InputError("channel '" + printable(channel_name(data, c)) + "' is constant (value " +
+                       value.str() + "): it carries no information");
     }
     // The model holds R = S_y R~ S_y in data units (R~ <= 1 after scaling):
     // an output spread beyond 1e153 would overflow it.
     if (c >= m && s.scale(c) > kMaxOutputSpread) {
       std::ostringstream spread;
       spread << s.scale(c);
-      throw InputError("channel '" + channel_name(data, c) + "' has a spread of " + spread.str() +
+      throw InputError("channel '" + printable(channel_name(data, c)) + "' has a spread of " +
+                       spread.str() +
                        ", too large for the model's covariances in data units (at most 1e153); "
                        "rescale the data");
     }

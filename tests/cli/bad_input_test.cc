@@ -517,4 +517,34 @@ TEST_F(BadInput, SimulateAndBench) {
   }
 }
 
+// ---- a newline in a flag's value or a path ----------------------------------
+
+// Found in the audit of issue 7: CLI11 quotes a flag's value as given and
+// the readers quote a path as given, so a value holding a newline made the
+// error two lines (`--world 'mo<newline>on'`, a --data path with one).
+TEST_F(BadInput, NewlinesInFlagsAndPathsStayOnOneLine) {
+  const fs::path cfg = write("tiny.toml", text_of(tiny_config()));
+  const fs::path data = write("ok.csv", "u,y\n" + good_rows(100));
+  const fs::path out = path("out");
+  // Single-quoted for the shell, which keeps the newline inside the argument.
+  for (const Case& c : std::vector<Case>{
+           {"a choice", "run --world 'mo\non' --config " + cfg.string() + " --out " + out.string(),
+            "mo\\x0aon"},
+           {"a positional argument", "bench 'mo\non'", "mo\\x0aon"},
+           {"a path",
+            "identify --data '" + path("no\nfile.csv").string() +
+                "' --inputs u --outputs y --save " + out.string(),
+            "no\\x0afile.csv"},
+           {"a column name",
+            "identify --data " + data.string() + " --inputs 'u\nx' --outputs y --save " +
+                out.string(),
+            "'u\\x0ax'"},
+           {"a config path",
+            "simulate --config '" + path("a\nb.toml").string() + "' --out " + out.string(),
+            "a\\x0ab.toml"},
+       }) {
+    expect_rejected(c, out);
+  }
+}
+
 }  // namespace

@@ -53,6 +53,21 @@ TEST(CsvText, ABadFieldIsQuotedPrintably) {
             "d.csv:2: column 'b': '2\\x01' is not a number");
 }
 
+// Found in the audit of issue 7: a column name (valid UTF-8 may still hold
+// a carriage return or another control byte) and a name asked for (a flag,
+// a model's channel) were quoted raw.
+TEST(CsvText, ColumnNamesAreQuotedPrintably) {
+  EXPECT_EQ(csv_error("a,b\rc\n1,x\n"), "d.csv:2: column 'b\\x0dc': 'x' is not a number");
+  EXPECT_EQ(csv_error("a,b\x01\n1,inf\n"), "d.csv:2: column 'b\\x01': non-finite value 'inf'");
+  const CsvTable t = parse_csv("a,b\x7f\n1,2\n", "d.csv");
+  try {
+    t.column("u\nv");
+    FAIL() << "found a column that is not there";
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "d.csv: no column named 'u\\x0av' (columns: a,b\\x7f)");
+  }
+}
+
 TEST(CsvText, AColumnNameMustBeUtf8) {
   EXPECT_EQ(csv_error("a,b\xff\n1,2\n"), "d.csv:1: column name 'b\\xff' is not valid UTF-8");
   EXPECT_EQ(csv_error("a,caf\xc3\xa9\n1,2\n"), "");
