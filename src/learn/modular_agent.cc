@@ -330,6 +330,10 @@ double ModularAgent::update_relearn_cells(const int* c, int a, double r, const i
   const double gamma =
       steps == 1 ? options_.relearn.gamma : std::pow(options_.relearn.gamma, steps);
   const double target = end == StepEnd::kTerminated ? r : r + gamma * boot;
+  if (!std::isfinite(target)) {
+    throw RunError("modular agent: re-learning area: " +
+                   non_finite_target(static_cast<long long>(idx), a, r, boot));
+  }
   const double before = row[a];
   row[a] = (1.0 - alpha) * row[a] + alpha * target;  // equation (3)
   if (n < std::numeric_limits<std::uint32_t>::max()) ++n;

@@ -2,11 +2,20 @@
 
 #include <cmath>
 #include <limits>
+#include <sstream>
 
 #include "cvarl/core/error.h"
 #include "cvarl/learn/json_util.h"
 
 namespace cvarl::learn {
+
+std::string non_finite_target(long long s, int a, double r, double bootstrap_value) {
+  std::ostringstream m;
+  m << "Q-learning update of Q(" << s << ", " << a << "): reward " << r << " and bootstrap value "
+    << bootstrap_value
+    << " give a target that is not finite; refusing to write it into the Q table";
+  return m.str();
+}
 
 void QLearnerOptions::validate(const std::string& where) const {
   if (!(gamma >= 0.0 && gamma <= 1.0)) {
@@ -51,6 +60,8 @@ double QLearner::update_with_bootstrap(QTable& q, int s, int a, double r, double
   double before = q.value(s, a);
   const double discount = steps == 1 ? options_.gamma : std::pow(options_.gamma, steps);
   double target = terminal ? r : r + discount * bootstrap_value;
+  // No NaN or infinity ever reaches a Q table: checked here, at save and at load.
+  if (!std::isfinite(target)) throw RunError(non_finite_target(s, a, r, bootstrap_value));
   q_update(q, s, a, r, bootstrap_value, terminal, next_alpha(s, a), discount);
   std::uint32_t& n = visits_[index(s, a)];
   if (n < std::numeric_limits<std::uint32_t>::max()) ++n;

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <limits>
 #include <random>
@@ -161,6 +162,27 @@ TEST(ModularAgent, RelearningStartsFromTheSumAndBootstrapsFromNoMoreLearningValu
   EXPECT_EQ(agent.update_relearn(y.data(), 3, 1.0, y.data(), StepEnd::kTerminated), 0.0);
   EXPECT_EQ(agent.num_relearn_states(), 1);
   EXPECT_EQ(agent.num_relearn_updates(), 2);
+}
+
+// Issue 7, part 4: the re-learning rows are a Q table too; a target that
+// is not finite is refused before a value changes.
+TEST(ModularAgent, ANonFiniteRelearningTargetNeverReachesTheRows) {
+  ModularAgent agent = make_agent();
+  int c[2] = {0, 1}, next[2] = {1, 1};
+  agent.update_relearn_cells(c, 2, -0.3, next, StepEnd::kContinue);
+  const Row before = [&] {
+    Row r;
+    std::copy(agent.relearn_row(agent.combined_index(c)),
+              agent.relearn_row(agent.combined_index(c)) + kNumActions, r.begin());
+    return r;
+  }();
+  for (double r :
+       {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity()}) {
+    EXPECT_THROW(agent.update_relearn_cells(c, 2, r, next, StepEnd::kContinue), RunError) << r;
+  }
+  const double* row = agent.relearn_row(agent.combined_index(c));
+  for (int a = 0; a < kNumActions; ++a) EXPECT_EQ(row[a], before[static_cast<size_t>(a)]) << a;
+  EXPECT_EQ(agent.num_relearn_updates(), 1);
 }
 
 TEST(ModularAgent, ModulesLearnSeparately) {

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <random>
 
 #include "cvarl/core/error.h"
@@ -44,6 +45,37 @@ TEST(QLearning, SingleUpdateIsEquationThreeExactly) {
   EXPECT_EQ(q, ref);
   EXPECT_EQ(learner.visits(0, 2), 1u);
   EXPECT_EQ(learner.num_updates(), 1);
+}
+
+// Issue 7, part 4: no NaN or infinity ever reaches a Q table. An update
+// whose target is not finite (a NaN reward, an infinite bootstrap, a sum
+// that overflows) is refused before anything changes.
+TEST(QLearning, ANonFiniteTargetNeverReachesTheTable) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  const struct {
+    double r, boot;
+    StepEnd end;
+  } cases[] = {{nan, 0.0, StepEnd::kContinue},   {inf, 0.0, StepEnd::kTerminated},
+               {-inf, 0.0, StepEnd::kTruncated}, {0.0, nan, StepEnd::kContinue},
+               {0.0, inf, StepEnd::kTruncated},  {1.7e308, 1.7e308, StepEnd::kContinue}};
+  for (const auto& c : cases) {
+    QTable q = two_state_table();
+    QLearner learner(2, kNumActions, constant_alpha(0.25, 1.0));
+    EXPECT_THROW(learner.update_with_bootstrap(q, 0, 2, c.r, c.boot, c.end), RunError)
+        << c.r << " " << c.boot;
+    EXPECT_EQ(q, two_state_table());
+    EXPECT_EQ(learner.visits(0, 2), 0u);
+    EXPECT_EQ(learner.num_updates(), 0);
+  }
+  // The same through update(): the bootstrap is the table's own maximum.
+  QTable q = two_state_table();
+  QLearner learner(2, kNumActions, constant_alpha(0.25, 0.9));
+  EXPECT_THROW(learner.update(q, 0, 2, nan, 1, StepEnd::kContinue), RunError);
+  EXPECT_TRUE(q.all_finite());
+  // A terminal update ignores the bootstrap, so an infinite one is no error.
+  EXPECT_NO_THROW(learner.update_with_bootstrap(q, 0, 2, 1.0, inf, StepEnd::kTerminated));
+  EXPECT_TRUE(q.all_finite());
 }
 
 TEST(QLearning, TerminationDoesNotBootstrapButTruncationDoes) {

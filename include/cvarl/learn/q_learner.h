@@ -60,6 +60,11 @@ inline double q_update(QTable& q, int s, int a, double r, double bootstrap_value
   return v;
 }
 
+// The message of the RunError that QLearner::update and
+// ModularAgent::update_relearn throw instead of writing a target that is
+// not finite (NaN or infinity) into a table.
+std::string non_finite_target(long long s, int a, double r, double bootstrap_value);
+
 struct QLearnerOptions {
   double gamma = 0.9;  // fixed discount, in [0, 1]
   LearningRateSchedule alpha;
