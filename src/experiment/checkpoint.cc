@@ -516,6 +516,11 @@ json Checkpoint::partial(const std::string& step) const {
   return partial_["payload"];
 }
 
+std::string Checkpoint::source_of(const std::string& step) const {
+  if (finished(step)) return (dir_ / "steps" / step_file_name(step)).string();
+  return (dir_ / "state.json").string() + ": partial step " + step;
+}
+
 void Checkpoint::save_partial(const std::string& step, json payload) {
   std::lock_guard<std::mutex> lock(mutex_);
   partial_ = {{"step", step}, {"payload", std::move(payload)}};
@@ -597,7 +602,7 @@ std::vector<TrialOutcome> checkpointed_trials(Checkpoint* ck, const std::string&
   }
   const size_t keep =
       keep_records < 0 ? std::numeric_limits<size_t>::max() : static_cast<size_t>(keep_records);
-  const std::string where = "checkpoint step " + step;
+  const std::string where = ck->source_of(step);
   std::vector<std::string> chunks;
   size_t saved = 0;  // recorded trials [0, saved) are in `chunks`
 

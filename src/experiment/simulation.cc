@@ -206,7 +206,7 @@ SimulationResult run_simulation(const ExperimentConfig& cfg, std::uint64_t seed,
   const std::string id_step = "sim.identify";
   if (ck != nullptr && ck->finished(id_step)) {
     res.identification =
-        identification_from_json(ck->load(id_step), "checkpoint step " + id_step);
+        identification_from_json(ck->load(id_step), ck->source_of(id_step));
   } else {
     res.identification = identify_all(spec, res.estimate_data, cfg.sysid, "simulation");
     if (ck != nullptr) ck->finish(id_step, identification_to_json(res.identification));

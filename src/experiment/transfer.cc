@@ -110,8 +110,9 @@ RealResult run_real(const ExperimentConfig& cfg, std::uint64_t seed, SimulationR
   // Re-identify every model on the real data, and the swap check.
   if (ck != nullptr && ck->finished("real.identify")) {
     nlohmann::json p = ck->load("real.identify");
-    res.identification = identification_from_json(p, "checkpoint step real.identify");
-    if (!p.contains("swap")) throw InputError("checkpoint step real.identify: key 'swap': missing");
+    const std::string where = ck->source_of("real.identify");
+    res.identification = identification_from_json(p, where);
+    if (!p.contains("swap")) throw InputError(where + ": key 'swap': missing");
     res.swap = p["swap"];
   } else {
     res.identification = identify_all(spec, data, cfg.sysid, "real");
@@ -138,7 +139,7 @@ RealResult run_real(const ExperimentConfig& cfg, std::uint64_t seed, SimulationR
   }
   if (!need_data) {
     team.agents.resize(nr);
-    const std::string where = "checkpoint step real.transfer";
+    const std::string where = ck->source_of("real.transfer");
     const nlohmann::json p = ck->load("real.transfer");
     if (!p.is_object() || !p.contains("agents")) {
       throw InputError(where + ": key 'agents': missing");

@@ -184,10 +184,20 @@ TEST_F(ResumeCli, KilledAfterCheckpointsResumesToTheSameBytes) {
     EXPECT_EQ(killed.signal, SIGKILL) << "k = " << k << ": " << killed.err;
     EXPECT_FALSE(fs::exists(out / "results.json"));
     EXPECT_EQ(checkpoints(out), k);
+    if (k == total / 3) {
+      // What a kill in the middle of a write leaves (core/atomic_file.h): a
+      // partial temporary beside the file, never a partial file. --resume
+      // removes them (outputs() would list the first; the second is checked below).
+      std::ofstream(out / "results.json.tmp.4242") << "{\"table1\": [";
+      std::ofstream(out / "checkpoint" / "state.json.tmp.4242") << "{\"checkpoints\": ";
+    }
     const Outcome resumed = run(resume(out));
     ASSERT_EQ(resumed.rc, 0) << resumed.err;
     EXPECT_TRUE(outputs(out) == expected) << "resumed after checkpoint " << k << " of " << total;
     EXPECT_TRUE(complete(out));
+    for (const auto& e : fs::recursive_directory_iterator(out)) {
+      EXPECT_EQ(e.path().filename().string().find(".tmp."), std::string::npos) << e.path();
+    }
   }
 }
 
@@ -288,6 +298,26 @@ TEST_F(ResumeCli, RefusalsExitTwoWithOneLine) {
   expect_refused({"run", "--config", config_.string()}, "--resume");
   const fs::path out = dir_ / "edited";
   ASSERT_EQ(run(fresh(out), 6).signal, SIGKILL);
+  {
+    // A damaged agent inside the checkpoint (a Q table's "format" holding a
+    // newline, as fuzz_qtable found): refused on one line naming the
+    // checkpoint's file, and nothing written.
+    const fs::path copy = dir_ / "damaged_agent";
+    fs::copy(out, copy, fs::copy_options::recursive);
+    std::vector<fs::path> steps;
+    for (const auto& e : fs::recursive_directory_iterator(copy / "checkpoint")) {
+      if (e.is_regular_file() && slurp(e.path()).find("\"cvarl.qtable\"") != std::string::npos) {
+        steps.push_back(e.path());
+      }
+    }
+    ASSERT_FALSE(steps.empty()) << "no checkpoint file holds a Q table after checkpoint 6";
+    const fs::path step = *std::min_element(steps.begin(), steps.end());
+    std::string text = slurp(step);
+    text.replace(text.find("\"cvarl.qtable\""), 14, "\"cvarl.qta\\nble\"");
+    std::ofstream(step, std::ios::trunc) << text;
+    expect_refused(resume(copy), step.filename().string());
+    EXPECT_FALSE(fs::exists(copy / "results.json"));
+  }
   expect_refused({"run", "--resume", out.string(), "--seed", "6"}, "--seed");
   expect_refused({"run", "--resume", out.string(), "--world", "both"}, "--world");
   expect_refused({"run", "--resume", out.string(), "--out", out.string()}, "--out");

@@ -89,6 +89,10 @@ class Checkpoint {
   nlohmann::json partial(const std::string& step) const;
   // Saves the state of the step in progress; writes the manifest (a checkpoint).
   void save_partial(const std::string& step, nlohmann::json payload);
+  // Where the payload of `step` is read from, to begin an error message
+  // about it: "<dir>/steps/<step>.json" for a finished step, else
+  // "<dir>/state.json: partial step <step>".
+  std::string source_of(const std::string& step) const;
 
   // ---- recorded trials (binary side files) ----------------------------
   // Writes trials [from, to) of `trials` to records/<name>.bin; returns the name.
