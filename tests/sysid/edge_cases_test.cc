@@ -220,6 +220,34 @@ TEST(EdgeCases, ValuesBeyondTheModelsRangeAreAClearError) {
   EXPECT_NE(err.find("rescale"), std::string::npos) << err;
 }
 
+TEST(EdgeCases, HugeInputsGiveTheSameOrderAndAScaledModel) {
+  // Only the inputs at 1e300 (near the top of a double): B and D shrink by
+  // 1e-300, the outputs and their covariance stay where they were.
+  const Dataset d = sample();
+  Dataset big = d;
+  for (auto& e : big.episodes) e.u *= 1e300;
+  const IdentifyResult a = identify(d, {});
+  const IdentifyResult b = identify(big, {});
+  ASSERT_TRUE(finite(b.model));
+  EXPECT_EQ(b.model.n, a.model.n);
+  EXPECT_NEAR(b.model.log_det_R, a.model.log_det_R, 1e-6 * std::abs(a.model.log_det_R));
+  const PredictionErrors ea = evaluate(a.model, d), eb = evaluate(b.model, big);
+  EXPECT_NEAR(eb.one_step_mse[0] / ea.one_step_mse[0], 1.0, 1e-6);
+}
+
+TEST(EdgeCases, AnOutputThatCopiesAnInputIsAFeedthroughWithAFiniteModel) {
+  // y2 = u1 exactly: no dynamics and no noise in that output, so its
+  // innovation is zero and R is singular but for the ridge (as for
+  // collinear outputs). The model predicts it through D and stays finite.
+  Dataset d = sample();
+  for (auto& e : d.episodes) e.y.col(1) = e.u.col(0);
+  const IdentifyResult r = identify(d, {});
+  ASSERT_TRUE(finite(r.model));
+  const PredictionErrors e = evaluate(r.model, d);
+  EXPECT_LT(e.one_step_mse[1], 1e-6 * e.one_step_mse[0]);
+  EXPECT_NEAR(r.model.D(1, 0), 1.0, 1e-6);
+}
+
 TEST(EdgeCases, ChannelsOnWildlyDifferentScalesAreHandledByTheScaling) {
   Dataset d = sample();
   Dataset mixed = d;
