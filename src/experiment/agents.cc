@@ -217,11 +217,14 @@ class ModularAdapter final : public Agent {
     if (!coordinated_) {
       const double rewards[2] = {r.task, r.collision};
       for (int i = 0; i < 2; ++i) {
+        learn::Module& m = agent_.module(i);
+        const int cell = m.cell(s.data());
+        const bool greedy = m.q.best_action(cell) == a;  // before the update
         const double delta =
             agent_.update_module(i, s.data(), a, rewards[i], s2.data(), end, steps);
-        learn::Module& m = agent_.module(i);
-        traces_[static_cast<size_t>(i)].propagate(m.q, m.learner, m.cell(s.data()), a, delta,
-                                                  std::pow(gamma_ * traces_[0].lambda(), steps));
+        traces_[static_cast<size_t>(i)].propagate(m.q, m.learner, cell, a, delta,
+                                                  std::pow(gamma_ * traces_[0].lambda(), steps),
+                                                  greedy);
       }
     } else {
       agent_.update_relearn(s.data(), a, r.total(), s2.data(), end, steps);
@@ -240,12 +243,14 @@ class ModularAdapter final : public Agent {
   double gamma() const { return agent_.module(0).learner.options().gamma; }
   void set_margin_relative(bool on) { margin_relative_ = on; }
 
-  // Q(lambda) for the module passes. Only lambda is saved (traces live
-  // within one trial, and checkpoints fall between trials).
-  void set_traces(const LearnConfig& cfg) { set_traces(cfg.gamma, cfg.lambda); }
-  void set_traces(double gamma, double lambda) {
+  // Q(lambda) for the module passes. Only lambda and the kind are saved
+  // (traces live within one trial, and checkpoints fall between trials).
+  void set_traces(const LearnConfig& cfg) {
+    set_traces(cfg.gamma, cfg.lambda, learn::trace_kind(cfg.traces, "config"));
+  }
+  void set_traces(double gamma, double lambda, learn::EligibilityTraces::Kind kind) {
     gamma_ = gamma;
-    traces_.assign(2, learn::EligibilityTraces(lambda));
+    traces_.assign(2, learn::EligibilityTraces(lambda, kind));
   }
 
   void coordinate() override {
@@ -343,6 +348,9 @@ class ModularAdapter final : public Agent {
     nlohmann::json j = agent_.to_json();
     j["coordinated"] = coordinated_;
     if (traces_[0].lambda() > 0) j["lambda"] = traces_[0].lambda();
+    if (traces_[0].kind() != learn::EligibilityTraces::Kind::kNaive) {
+      j["traces"] = learn::trace_kind_name(traces_[0].kind());
+    }
     if (margin_relative_) j["margin_relative"] = true;
     return j;
   }
@@ -383,18 +391,22 @@ class TabularAdapter final : public Agent {
   }
   void learn(const Eigen::VectorXd& s, int a, const StepReward& r, const Eigen::VectorXd& s2,
              bool terminal, int steps) override {
+    const int cell = agent_.state(s.data());
+    const bool greedy = agent_.q().best_action(cell) == a;  // before the update
     const double delta =
         agent_.update(s.data(), a, r.total(), s2.data(),
                       terminal ? learn::StepEnd::kTerminated : learn::StepEnd::kContinue, steps);
-    traces_.propagate(agent_.q(), agent_.learner(), agent_.state(s.data()), a, delta,
-                      std::pow(gamma_ * traces_.lambda(), steps));
+    traces_.propagate(agent_.q(), agent_.learner(), cell, a, delta,
+                      std::pow(gamma_ * traces_.lambda(), steps), greedy);
   }
   void end_trial() override { traces_.clear(); }
   double gamma() const { return agent_.learner().options().gamma; }
-  void set_traces(const LearnConfig& cfg) { set_traces(cfg.gamma, cfg.lambda); }
-  void set_traces(double gamma, double lambda) {
+  void set_traces(const LearnConfig& cfg) {
+    set_traces(cfg.gamma, cfg.lambda, learn::trace_kind(cfg.traces, "config"));
+  }
+  void set_traces(double gamma, double lambda, learn::EligibilityTraces::Kind kind) {
     gamma_ = gamma;
-    traces_ = learn::EligibilityTraces(lambda);
+    traces_ = learn::EligibilityTraces(lambda, kind);
   }
   std::uint64_t key(const Eigen::VectorXd& s) const override {
     return static_cast<std::uint64_t>(agent_.state(s.data()));
@@ -402,6 +414,9 @@ class TabularAdapter final : public Agent {
   nlohmann::json to_json() const override {
     nlohmann::json j = agent_.to_json();
     if (traces_.lambda() > 0) j["lambda"] = traces_.lambda();
+    if (traces_.kind() != learn::EligibilityTraces::Kind::kNaive) {
+      j["traces"] = learn::trace_kind_name(traces_.kind());
+    }
     return j;
   }
   std::string describe() const override {
@@ -449,6 +464,14 @@ std::unique_ptr<Agent> load_agent(const nlohmann::json& j, world::Role role) {
     lambda = doc["lambda"].get<double>();
     doc.erase("lambda");
   }
+  auto kind = learn::EligibilityTraces::Kind::kNaive;
+  if (doc.contains("traces")) {
+    if (!doc["traces"].is_string()) {
+      throw InputError("agent: key 'traces': expected \"naive\" or \"watkins\"");
+    }
+    kind = learn::trace_kind(doc["traces"].get<std::string>(), "agent");
+    doc.erase("traces");
+  }
   if (doc["format"] == "cvarl.modular_agent") {
     if (!doc.contains("coordinated") || !doc["coordinated"].is_boolean()) {
       throw InputError("agent: key 'coordinated': expected true or false");
@@ -464,11 +487,11 @@ std::unique_ptr<Agent> load_agent(const nlohmann::json& j, world::Role role) {
     auto a = std::make_unique<ModularAdapter>(learn::ModularAgent::from_json(doc), role,
                                               doc["coordinated"].get<bool>());
     a->set_margin_relative(relative);
-    a->set_traces(a->gamma(), lambda);
+    a->set_traces(a->gamma(), lambda, kind);
     return a;
   }
   auto a = std::make_unique<TabularAdapter>(learn::TabularAgent::from_json(doc));
-  a->set_traces(a->gamma(), lambda);
+  a->set_traces(a->gamma(), lambda, kind);
   return a;
 }
 

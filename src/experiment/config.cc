@@ -52,6 +52,7 @@ LearnConfig read_learn(const toml::table* t, const std::string& src) {
   c.margin = r.number("margin", c.margin, 0.0, 1e6);
   c.margin_relative = r.boolean("margin_relative", c.margin_relative);
   c.lambda = r.number("lambda", c.lambda, 0.0, 1.0);
+  c.traces = r.string("traces", c.traces, {"naive", "watkins"});
   c.transfer = r.string("transfer", c.transfer, {"mean", "mode", "keep"});
   r.finish();
   return c;

@@ -7,15 +7,16 @@
 
 namespace cvarl::learn {
 
-EligibilityTraces::EligibilityTraces(double lambda) : lambda_(lambda) {
+EligibilityTraces::EligibilityTraces(double lambda, Kind kind) : lambda_(lambda), kind_(kind) {
   if (!(lambda >= 0.0 && lambda <= 1.0)) {
     throw InputError("eligibility traces: key 'lambda': must be in [0, 1]");
   }
 }
 
 void EligibilityTraces::propagate(QTable& q, const QLearner& learner, int s, int a, double delta,
-                                  double decay) {
+                                  double decay, bool greedy) {
   if (lambda_ == 0.0) return;
+  if (kind_ == Kind::kWatkins && !greedy) traces_.clear();
   bool found = false;
   for (Trace& t : traces_) {
     if (t.s == s && t.a == a) {
@@ -30,6 +31,16 @@ void EligibilityTraces::propagate(QTable& q, const QLearner& learner, int s, int
   traces_.erase(
       std::remove_if(traces_.begin(), traces_.end(), [](const Trace& t) { return t.w < kCutoff; }),
       traces_.end());
+}
+
+EligibilityTraces::Kind trace_kind(const std::string& name, const std::string& where) {
+  if (name == "naive") return EligibilityTraces::Kind::kNaive;
+  if (name == "watkins") return EligibilityTraces::Kind::kWatkins;
+  throw InputError(where + ": key 'traces': expected \"naive\" or \"watkins\"");
+}
+
+const char* trace_kind_name(EligibilityTraces::Kind kind) {
+  return kind == EligibilityTraces::Kind::kWatkins ? "watkins" : "naive";
 }
 
 }  // namespace cvarl::learn

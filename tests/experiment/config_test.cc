@@ -119,6 +119,11 @@ TEST(ExperimentConfig, OutOfRangeValueNamesDottedKey) {
   expect_key_error("learn", "transfer", "median");  // mean, mode or keep
   expect_key_error("evaluation", "real_after_explore", 1.5);
   expect_key_error("learn", "margin", -0.1);
+  expect_key_error("learn", "traces", "peng");  // naive or watkins
+  expect_key_error("learn", "motion_horizon", -1);
+  expect_key_error("learn", "motion_bins", 1);
+  expect_key_error("schedule", "restarts", 0);
+  expect_key_error("schedule", "restart_trials", 0);
 }
 
 TEST(ExperimentConfig, HoldMaxBelowHoldMinIsAnError) {

@@ -426,7 +426,7 @@ TEST_F(Resume, AFinishedRunIsLeftAlone) {
 namespace cvarl::experiment {
 namespace {
 
-// Q(lambda) and relative margins keep their state in the agent files: a run
+// Q(lambda) (Watkins' form) and relative margins keep their state in the agent files: a run
 // with both, stopped in the shooter's module pass and again in its
 // coordination and resumed, ends with the uninterrupted run's bytes; and
 // they change what is learned (not the lambda = 0, absolute-margin result).
@@ -434,6 +434,7 @@ TEST_F(Resume, TracesAndRelativeMarginsResumeToTheSameBytes) {
   toml::table root = resume_table();
   toml::table learn = *root["learn"].as_table();
   learn.insert_or_assign("lambda", 0.0);
+  learn.insert_or_assign("traces", "naive");
   learn.insert_or_assign("margin", 0.05);
   learn.insert_or_assign("margin_relative", false);
   testing::set_table(root, "learn", learn);
@@ -441,7 +442,9 @@ TEST_F(Resume, TracesAndRelativeMarginsResumeToTheSameBytes) {
   const fs::path plain = tmp_.path() / "plain";
   ASSERT_EQ(run_experiment(options(plain)), 0);
   EXPECT_EQ(json::parse(outputs(plain).at("agents/cva_shooter.json")).count("lambda"), 0u);
+  EXPECT_EQ(json::parse(outputs(plain).at("agents/cva_shooter.json")).count("traces"), 0u);
   learn.insert_or_assign("lambda", 0.7);
+  learn.insert_or_assign("traces", "watkins");
   learn.insert_or_assign("margin", 0.5);
   learn.insert_or_assign("margin_relative", true);
   testing::set_table(root, "learn", learn);
@@ -453,6 +456,8 @@ TEST_F(Resume, TracesAndRelativeMarginsResumeToTheSameBytes) {
   EXPECT_NE(expected.at("results.json"), outputs(plain).at("results.json"));
   const json shooter = json::parse(expected.at("agents/cva_shooter.json"));
   EXPECT_EQ(shooter.at("lambda").get<double>(), 0.7);
+  EXPECT_EQ(shooter.at("traces").get<std::string>(), "watkins");
+  EXPECT_EQ(json::parse(expected.at("agents/raw_shooter.json")).at("traces"), "watkins");
   EXPECT_TRUE(shooter.at("margin_relative").get<bool>());
   EXPECT_TRUE(shooter.at("coordinated").get<bool>());
   // Coordination fixed one margin per module: 0.5 x its median spread.

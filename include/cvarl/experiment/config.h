@@ -61,6 +61,9 @@ struct LearnConfig {
   // Q(lambda) for the module and table updates (learn/eligibility_traces.h);
   // 0 is equation (3) alone. The re-learning table always uses equation (3).
   double lambda = 0.0;
+  // "naive" traces are never cut; "watkins" cuts them after an action that
+  // is not the table's own greedy choice (learn/eligibility_traces.h).
+  std::string traces = "naive";
   // How the real environment's agents take the simulation's values over
   // (learn/value_transfer.h): "mean" of the old rows a new cell covers, or
   // "mode", the row of the old cell most of its samples come from; "keep":
