@@ -13,6 +13,7 @@
 
 #include "cvarl/core/atomic_file.h"
 #include "cvarl/core/error.h"
+#include "cvarl/core/printable.h"
 #include "cvarl/experiment/agent.h"
 #include "cvarl/learn/json_util.h"
 #include "cvarl/sysid/model.h"
@@ -385,14 +386,14 @@ void restore_agents(const json& j, const world::WorldSpec& spec, Team& team,
     } catch (const std::exception&) {
     }
     if (r >= spec.robots.size() || r >= team.agents.size()) {
-      damaged(where, "key 'agents." + key + "': not a robot index");
+      damaged(where, "key 'agents." + printable(key) + "': not a robot index");
     }
     try {
       team.agents[r] = load_agent(agent, spec.robots[r].role);
     } catch (const InputError& e) {
-      damaged(where, fmt::format("key 'agents.{}': {}", key, e.what()));
+      damaged(where, fmt::format("key 'agents.{}': {}", printable(key), e.what()));
     } catch (const json::exception& e) {
-      damaged(where, fmt::format("key 'agents.{}': {}", key, e.what()));
+      damaged(where, fmt::format("key 'agents.{}': {}", printable(key), printable(e.what(), 200)));
     }
   }
 }

@@ -237,6 +237,25 @@ TEST(CheckpointFormat, LearnedAgentsRoundTripAndActTheSame) {
                InputError);
 }
 
+// Found in the audit of issue 7: the robot keys of a checkpoint's agents
+// were quoted raw ("\n0" is robot 0 to std::stoul), so a damaged agent
+// under such a key made a two-line message.
+TEST(CheckpointFormat, AgentKeysAreQuotedOnOneLine) {
+  const ExperimentConfig cfg = experiment_config_from_toml(resume_table(), "tiny.toml");
+  Team team;
+  team.agents.resize(cfg.world.robots.size());
+  for (const char* key : {"pas\nser", "\n0"}) {
+    try {
+      restore_agents(json{{key, json::object()}}, cfg.world, team, "state.json");
+      ADD_FAILURE() << "restored an agent from an empty object";
+    } catch (const InputError& e) {
+      const std::string msg = e.what();
+      EXPECT_EQ(msg.rfind("state.json: key 'agents.", 0), 0u) << msg;
+      EXPECT_EQ(msg.find('\n'), std::string::npos) << msg;
+    }
+  }
+}
+
 // ---- resuming a run ------------------------------------------------------------
 
 TEST_F(Resume, CheckpointingLeavesResultsUnchangedAndCompletes) {
