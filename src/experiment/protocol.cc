@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <cstdio>
+
 #include "cvarl/core/error.h"
 #include "cvarl/core/progress.h"
 
@@ -46,7 +48,29 @@ Identification identify_all(const world::WorldSpec& spec, const std::vector<Tria
   int done = 0;
   for (int r = 0; r < robots; ++r) {
     for (int t : modelled_targets(spec, r)) {
-      sysid::Dataset d = pair_dataset(data, r, t, 2 * cfg.max_lag + 2);
+      // The history length is searched up to max_lag, or up to the longest
+      // one the pair's in-view data supports when that is shorter (a short
+      // real-world run, a target rarely seen); none at all is an error.
+      int lag = cfg.max_lag;
+      sysid::Dataset d = pair_dataset(data, r, t, 2 * lag + 2);
+      while (lag > 1 && !sysid::enough_data_for_lag(d, lag)) {
+        --lag;
+        d = pair_dataset(data, r, t, 2 * lag + 2);
+      }
+      const std::string pair = spec.robots[static_cast<size_t>(r)].name + "-" +
+                               target_name(spec, r, t);
+      if (!sysid::enough_data_for_lag(d, lag)) {
+        throw InputError(fmt::format(
+            "{}: identify {}: too few in-view samples ({} rows) for even a history length of 1; "
+            "run more trials",
+            phase, pair, d.rows()));
+      }
+      if (lag < cfg.max_lag) {
+        std::fprintf(stderr, "%s: identify %s: %ld in-view rows, history length searched up to %d "
+                     "(max_lag %d)\n", phase.c_str(), pair.c_str(), static_cast<long>(d.rows()),
+                     lag, cfg.max_lag);
+      }
+      opt.max_lag = lag;
       sysid::IdentifyResult res = sysid::identify(d, opt);
       Table1Row row;
       row.phase = phase;

@@ -227,6 +227,12 @@ double aic_value(double log_det_R, int n, int m, int q, long samples) {
   return N * log_det_R + 2.0 * f * params;
 }
 
+bool enough_data_for_lag(const Dataset& data, int max_lag) {
+  if (max_lag < 1) return false;
+  const long needed = 2L * 2 * max_lag * (data.inputs() + data.outputs()) + 1;
+  return internal::count_windows(data, max_lag) >= needed;
+}
+
 IdentifyResult identify(const Dataset& data, const IdentifyOptions& options) {
   check_options(options);
   const int m = data.inputs(), q = data.outputs();

@@ -4,11 +4,15 @@
 // the same learned agents.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <set>
 #include <string>
 
+#include "cvarl/core/error.h"
 #include "cvarl/experiment/protocol.h"
+#include "cvarl/experiment/rollout.h"
+#include "cvarl/experiment/sim_env.h"
 #include "experiment_fixture.h"
 
 namespace cvarl::experiment {
@@ -142,6 +146,37 @@ TEST(Simulation, RestartsKeepTheLearnerWithTheBestValidation) {
   // The same seed gives the same choice and agents.
   const SimulationResult c = run_simulation(three, 4);
   EXPECT_EQ(agents_text(b), agents_text(c));
+}
+
+
+// Data too short for max_lag (a short real-world run, a target rarely in
+// view): the history length is searched only as far as the pair's data
+// supports, and still every pair gets a model; with no data at all the
+// error names the phase and the pair.
+TEST(Simulation, ShortDataLowersTheSearchedHistoryLengthPerPair) {
+  testing::QuietProgress quiet;
+  const ExperimentConfig cfg = tiny_config();
+  auto env = make_sim_env(cfg.world);
+  const std::vector<TrialRecord> data = record_random_trials(*env, 2, 9, 1, 8, "random");
+  SysidConfig sc = cfg.sysid;
+  sc.max_lag = 30;  // far beyond two trials
+  sc.max_order = 3;
+  const Identification id = identify_all(cfg.world, data, sc, "real");
+  ASSERT_EQ(id.rows.size(), 5u);
+  for (const auto& row : id.rows) {
+    int searched = 0;
+    for (const auto& c : row.candidates) searched = std::max(searched, c.l);
+    EXPECT_GE(searched, 1) << row.observer << "-" << row.target;
+    EXPECT_LT(searched, 30) << row.observer << "-" << row.target;
+    EXPECT_LE(row.l, searched);
+  }
+  try {
+    identify_all(cfg.world, std::vector<TrialRecord>(1), sc, "real");
+    FAIL() << "identified from no data";
+  } catch (const InputError& e) {
+    const std::string msg = e.what();
+    EXPECT_EQ(msg.rfind("real: identify passer-", 0), 0u) << msg;
+  }
 }
 
 }  // namespace

@@ -61,6 +61,11 @@ struct IdentifyResult {
 // finite.
 IdentifyResult identify(const Dataset& data, const IdentifyOptions& options);
 
+// Whether `data` has enough windows to search history lengths up to
+// max_lag (identify() refuses it otherwise): at least twice the window
+// dimension, 4 max_lag (m + q) + 1 windows of 2 max_lag rows.
+bool enough_data_for_lag(const Dataset& data, int max_lag);
+
 // AIC of order n with q outputs, m inputs, N samples and log|R| (exact
 // formula in docs/sysid.md); +infinity when N is too small for the count of
 // parameters.
