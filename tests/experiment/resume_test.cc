@@ -82,6 +82,27 @@ class Resume : public ::testing::Test {
     return o;
   }
 
+  // Step in progress -> the first checkpoint showing it mid-phase, from runs
+  // stopped after checkpoint 1, 2, ... until `last` shows up (or the run ends).
+  std::map<std::string, int> partial_checkpoints_until(const std::string& last) const {
+    std::map<std::string, int> partial_at;
+    for (int k = 1;; ++k) {
+      const fs::path probe = tmp_.path() / ("probe" + std::to_string(k));
+      RunOptions o = options(probe);
+      o.checkpoint.stop_after = k;
+      try {
+        run_experiment(o);
+        break;
+      } catch (const CheckpointStop&) {
+      }
+      const json m = manifest(probe);
+      if (!m.at("partial").is_null()) partial_at.emplace(m["partial"]["step"].get<std::string>(), k);
+      fs::remove_all(probe);
+      if (partial_at.count(last)) break;
+    }
+    return partial_at;
+  }
+
   testing::QuietProgress quiet_;
   testing::TempDir tmp_;
   fs::path config_;
@@ -484,21 +505,8 @@ TEST_F(Resume, TracesAndRelativeMarginsResumeToTheSameBytes) {
   ASSERT_EQ(margins.size(), 2u);
   EXPECT_GE(margins[0].get<double>(), 0.0);
 
-  std::map<std::string, int> partial_at;
-  for (int k = 1;; ++k) {  // find the checkpoints inside the shooter's two stages
-    const fs::path probe = tmp_.path() / ("probe" + std::to_string(k));
-    RunOptions o = options(probe);
-    o.checkpoint.stop_after = k;
-    try {
-      run_experiment(o);
-      break;
-    } catch (const CheckpointStop&) {
-    }
-    const json m = manifest(probe);
-    if (!m.at("partial").is_null()) partial_at.emplace(m["partial"]["step"].get<std::string>(), k);
-    fs::remove_all(probe);
-    if (partial_at.count("cva.shooter.coordination")) break;
-  }
+  // find the checkpoints inside the shooter's two stages
+  std::map<std::string, int> partial_at = partial_checkpoints_until("cva.shooter.coordination");
   ASSERT_TRUE(partial_at.count("cva.shooter.modules"));
   ASSERT_TRUE(partial_at.count("cva.shooter.coordination"));
   const fs::path dir = tmp_.path() / "resumed";
@@ -528,21 +536,7 @@ TEST_F(Resume, RestartsResumeToTheSameBytes) {
   const json results = json::parse(expected.at("results.json"));
   ASSERT_EQ(results.at("restarts").at("cva").size(), 4u);
   ASSERT_EQ(results.at("restarts").at("raw").size(), 4u);
-  std::map<std::string, int> partial_at;
-  for (int k = 1;; ++k) {
-    const fs::path probe = tmp_.path() / ("probe" + std::to_string(k));
-    RunOptions o = options(probe);
-    o.checkpoint.stop_after = k;
-    try {
-      run_experiment(o);
-      break;
-    } catch (const CheckpointStop&) {
-    }
-    const json m = manifest(probe);
-    if (!m.at("partial").is_null()) partial_at.emplace(m["partial"]["step"].get<std::string>(), k);
-    fs::remove_all(probe);
-    if (partial_at.count("cva.shooter.restart1.modules")) break;
-  }
+  std::map<std::string, int> partial_at = partial_checkpoints_until("cva.shooter.restart1.modules");
   ASSERT_TRUE(partial_at.count("cva.passer.restart1.modules"));
   ASSERT_TRUE(partial_at.count("cva.passer.restart1.validation"));
   ASSERT_TRUE(partial_at.count("cva.shooter.restart1.modules"));
