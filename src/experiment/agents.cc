@@ -200,6 +200,7 @@ class ModularAdapter final : public Agent {
     agent_ = learn::ModularAgent(std::move(modules), co);
     role_ = role;
     margin_relative_ = cfg.margin_relative;
+    spread_mean_ = cfg.margin_spread == "mean";
     set_traces(cfg);
   }
   ModularAdapter(learn::ModularAgent agent, world::Role role, bool coordinated)
@@ -227,7 +228,27 @@ class ModularAdapter final : public Agent {
                                                   greedy);
       }
     } else {
-      agent_.update_relearn(s.data(), a, r.total(), s2.data(), end, steps);
+      int c[learn::ModularAgent::kMaxModules], c2[learn::ModularAgent::kMaxModules];
+      agent_.cells(s.data(), c);
+      if (agent_.area_of_cells(c) != learn::kRelearnArea) {
+        // A no-more-learning area: nothing learns here, and the re-learned
+        // decisions before it bootstrapped from its fixed values.
+        relearn_traces_.clear();
+        return;
+      }
+      const bool greedy = agent_.relearn_greedy(c) == a;  // before the update
+      if (terminal) {
+        std::copy(c, c + agent_.num_modules(), c2);
+      } else {
+        agent_.cells(s2.data(), c2);
+      }
+      const double delta = agent_.update_relearn_cells(c, a, r.total(), c2, end, steps);
+      relearn_traces_.propagate_with(
+          static_cast<std::int64_t>(agent_.combined_index(c)), a,
+          std::pow(gamma_ * relearn_traces_.lambda(), steps), greedy,
+          [&](std::int64_t idx, int ta, double w) {
+            agent_.nudge_relearn(static_cast<std::uint64_t>(idx), ta, delta * w);
+          });
     }
   }
 
@@ -239,25 +260,33 @@ class ModularAdapter final : public Agent {
 
   void end_trial() override {
     for (auto& t : traces_) t.clear();
+    relearn_traces_.clear();
   }
   double gamma() const { return agent_.module(0).learner.options().gamma; }
-  void set_margin_relative(bool on) { margin_relative_ = on; }
-
-  // Q(lambda) for the module passes. Only lambda and the kind are saved
-  // (traces live within one trial, and checkpoints fall between trials).
-  void set_traces(const LearnConfig& cfg) {
-    set_traces(cfg.gamma, cfg.lambda, learn::trace_kind(cfg.traces, "config"));
+  void set_margin_relative(bool on, bool spread_mean) {
+    margin_relative_ = on;
+    spread_mean_ = spread_mean;
   }
-  void set_traces(double gamma, double lambda, learn::EligibilityTraces::Kind kind) {
+
+  // Q(lambda) for the module passes and for the re-learning area (the same
+  // kind of traces). Only the lambdas and the kind are saved (traces live
+  // within one trial, and checkpoints fall between trials).
+  void set_traces(const LearnConfig& cfg) {
+    set_traces(cfg.gamma, cfg.lambda, learn::trace_kind(cfg.traces, "config"), cfg.relearn_lambda);
+  }
+  void set_traces(double gamma, double lambda, learn::EligibilityTraces::Kind kind,
+                  double relearn_lambda) {
     gamma_ = gamma;
     traces_.assign(2, learn::EligibilityTraces(lambda, kind));
+    relearn_traces_ = learn::EligibilityTraces(relearn_lambda, kind);
   }
 
   void coordinate() override {
     if (margin_relative_) {
       std::vector<double> m;
       for (int i = 0; i < agent_.num_modules(); ++i) {
-        m.push_back(agent_.options().margin * agent_.median_spread(i));
+        m.push_back(agent_.options().margin *
+                    (spread_mean_ ? agent_.mean_spread(i) : agent_.median_spread(i)));
       }
       agent_.set_margins(m);
     }
@@ -281,6 +310,7 @@ class ModularAdapter final : public Agent {
       out->agent_.set_margins(agent_.options().module_margins);  // relative margins, as fixed
     }
     out->margin_relative_ = margin_relative_;
+    out->spread_mean_ = spread_mean_;
     transfer_relearn_rows(old_states, new_states, out->agent_, transfer_rule(cfg));
     return out;
   }
@@ -352,6 +382,8 @@ class ModularAdapter final : public Agent {
       j["traces"] = learn::trace_kind_name(traces_[0].kind());
     }
     if (margin_relative_) j["margin_relative"] = true;
+    if (spread_mean_) j["margin_spread"] = "mean";
+    if (relearn_traces_.lambda() > 0) j["relearn_lambda"] = relearn_traces_.lambda();
     return j;
   }
 
@@ -366,8 +398,10 @@ class ModularAdapter final : public Agent {
   world::Role role_ = world::Role::Shooter;
   bool coordinated_ = false;
   bool margin_relative_ = false;
+  bool spread_mean_ = false;  // relative margins over the mean spread, not the median
   double gamma_ = 0.99;
   std::vector<learn::EligibilityTraces> traces_ = std::vector<learn::EligibilityTraces>(2);
+  learn::EligibilityTraces relearn_traces_;
 };
 
 class TabularAdapter final : public Agent {
@@ -454,16 +488,19 @@ std::unique_ptr<Agent> load_agent(const nlohmann::json& j, world::Role role) {
   if (!j.is_object() || !j.contains("format") || !j["format"].is_string()) {
     throw InputError("agent: expected an object with a string key 'format'");
   }
-  double lambda = 0.0;
   nlohmann::json doc = j;
-  if (doc.contains("lambda")) {
-    if (!doc["lambda"].is_number() || !(doc["lambda"].get<double>() >= 0.0) ||
-        !(doc["lambda"].get<double>() <= 1.0)) {
-      throw InputError("agent: key 'lambda': expected a number in [0, 1]");
+  // An optional number in [0, 1] (0 when absent), taken out of `doc`.
+  auto take_lambda = [&doc](const char* key) {
+    if (!doc.contains(key)) return 0.0;
+    const nlohmann::json& v = doc[key];
+    if (!v.is_number() || !(v.get<double>() >= 0.0) || !(v.get<double>() <= 1.0)) {
+      throw InputError(std::string("agent: key '") + key + "': expected a number in [0, 1]");
     }
-    lambda = doc["lambda"].get<double>();
-    doc.erase("lambda");
-  }
+    const double out = v.get<double>();
+    doc.erase(key);
+    return out;
+  };
+  const double lambda = take_lambda("lambda");
   auto kind = learn::EligibilityTraces::Kind::kNaive;
   if (doc.contains("traces")) {
     if (!doc["traces"].is_string()) {
@@ -484,10 +521,20 @@ std::unique_ptr<Agent> load_agent(const nlohmann::json& j, world::Role role) {
       relative = doc["margin_relative"].get<bool>();
       doc.erase("margin_relative");
     }
+    bool spread_mean = false;
+    if (doc.contains("margin_spread")) {
+      if (!doc["margin_spread"].is_string() ||
+          (doc["margin_spread"] != "mean" && doc["margin_spread"] != "median")) {
+        throw InputError("agent: key 'margin_spread': expected \"median\" or \"mean\"");
+      }
+      spread_mean = doc["margin_spread"] == "mean";
+      doc.erase("margin_spread");
+    }
+    const double relearn_lambda = take_lambda("relearn_lambda");
     auto a = std::make_unique<ModularAdapter>(learn::ModularAgent::from_json(doc), role,
                                               doc["coordinated"].get<bool>());
-    a->set_margin_relative(relative);
-    a->set_traces(a->gamma(), lambda, kind);
+    a->set_margin_relative(relative, spread_mean);
+    a->set_traces(a->gamma(), lambda, kind, relearn_lambda);
     return a;
   }
   auto a = std::make_unique<TabularAdapter>(learn::TabularAgent::from_json(doc));

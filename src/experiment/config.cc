@@ -51,7 +51,9 @@ LearnConfig read_learn(const toml::table* t, const std::string& src) {
   c.max_hold = r.integer("max_hold", c.max_hold, 1, 10000);
   c.margin = r.number("margin", c.margin, 0.0, 1e6);
   c.margin_relative = r.boolean("margin_relative", c.margin_relative);
+  c.margin_spread = r.string("margin_spread", c.margin_spread, {"median", "mean"});
   c.lambda = r.number("lambda", c.lambda, 0.0, 1.0);
+  c.relearn_lambda = r.number("relearn_lambda", c.relearn_lambda, 0.0, 1.0);
   c.traces = r.string("traces", c.traces, {"naive", "watkins"});
   c.transfer = r.string("transfer", c.transfer, {"mean", "mode", "keep"});
   r.finish();

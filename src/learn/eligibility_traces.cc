@@ -15,18 +15,13 @@ EligibilityTraces::EligibilityTraces(double lambda, Kind kind) : lambda_(lambda)
 
 void EligibilityTraces::propagate(QTable& q, const QLearner& learner, int s, int a, double delta,
                                   double decay, bool greedy) {
-  if (lambda_ == 0.0) return;
-  if (kind_ == Kind::kWatkins && !greedy) traces_.clear();
-  bool found = false;
-  for (Trace& t : traces_) {
-    if (t.s == s && t.a == a) {
-      t.w = 1.0;  // replacing trace; (s, a) itself was updated by the learner
-      found = true;
-      continue;
-    }
-    q.value(t.s, t.a) += learner.next_alpha(t.s, t.a) * delta * t.w;
-  }
-  if (!found) traces_.push_back({s, a, 1.0});
+  propagate_with(s, a, decay, greedy, [&](std::int64_t ts, int ta, double w) {
+    const int si = static_cast<int>(ts);
+    q.value(si, ta) += learner.next_alpha(si, ta) * delta * w;
+  });
+}
+
+void EligibilityTraces::decay_and_drop(double decay) {
   for (Trace& t : traces_) t.w *= decay;
   traces_.erase(
       std::remove_if(traces_.begin(), traces_.end(), [](const Trace& t) { return t.w < kCutoff; }),

@@ -122,6 +122,19 @@ double ModularAgent::median_spread(int i) const {
   return spreads[mid];
 }
 
+double ModularAgent::mean_spread(int i) const {
+  const Module& m = module(i);
+  double sum = 0;
+  int n = 0;
+  for (int s = 0; s < m.q.num_states(); ++s) {
+    if (m.learner.state_visits(s) == 0) continue;
+    RowStats st = stats_of(m.q.row(s), num_actions_);
+    sum += st.max - st.min;
+    ++n;
+  }
+  return n > 0 ? sum / n : 0.0;
+}
+
 int ModularAgent::find_module(const std::string& name) const {
   for (int i = 0; i < num_modules(); ++i) {
     if (modules_[static_cast<size_t>(i)].name == name) return i;
@@ -341,6 +354,27 @@ double ModularAgent::update_relearn_cells(const int* c, int a, double r, const i
   return target - before;
 }
 
+void ModularAgent::nudge_relearn(std::uint64_t combined, int a, double amount) {
+  auto it = row_of_.find(combined);
+  if (it == row_of_.end()) return;
+  const size_t i = static_cast<size_t>(it->second * num_actions_ + a);
+  values_[i] += options_.relearn.alpha.alpha(visits_[i], relearn_updates_) * amount;
+}
+
+int ModularAgent::relearn_greedy(const int* c) const {
+  double init[kMaxActions];
+  const double* row = relearn_row(combined_index(c));
+  if (row == nullptr) {
+    initial_values(c, init);
+    row = init;
+  }
+  int best = 0;
+  for (int a = 1; a < num_actions_; ++a) {
+    if (row[a] > row[best]) best = a;
+  }
+  return best;
+}
+
 Decision ModularAgent::decide(const double* x, const Explorer& explorer,
                               std::mt19937_64& rng) const {
   int c[kMaxModules];
@@ -371,17 +405,7 @@ int ModularAgent::act_greedy(const double* x) const {
   cells(x, c);
   const int ar = area_of_cells(c);
   if (ar != kRelearnArea) return module(ar).q.best_action(c[ar]);
-  double init[kMaxActions];
-  const double* row = relearn_row(combined_index(c));
-  if (row == nullptr) {
-    initial_values(c, init);
-    row = init;
-  }
-  int best = 0;
-  for (int a = 1; a < num_actions_; ++a) {
-    if (row[a] > row[best]) best = a;
-  }
-  return best;
+  return relearn_greedy(c);
 }
 
 nlohmann::json ModularAgent::to_json(const std::string& where) const {

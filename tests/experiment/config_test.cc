@@ -121,6 +121,8 @@ TEST(ExperimentConfig, OutOfRangeValueNamesDottedKey) {
   expect_key_error("learn", "margin", -0.1);
   expect_key_error("learn", "traces", "peng");  // naive or watkins
   expect_key_error("learn", "motion_horizon", -1);
+  expect_key_error("learn", "relearn_lambda", 1.5);
+  expect_key_error("learn", "margin_spread", "mode");  // median or mean
   expect_key_error("learn", "motion_bins", 1);
   expect_key_error("schedule", "restarts", 0);
   expect_key_error("schedule", "restart_trials", 0);

@@ -487,6 +487,8 @@ TEST_F(Resume, TracesAndRelativeMarginsResumeToTheSameBytes) {
   learn.insert_or_assign("traces", "watkins");
   learn.insert_or_assign("margin", 0.5);
   learn.insert_or_assign("margin_relative", true);
+  learn.insert_or_assign("margin_spread", "mean");
+  learn.insert_or_assign("relearn_lambda", 0.8);
   testing::set_table(root, "learn", learn);
   config_ = tmp_.write("traces.toml", root);
 
@@ -499,8 +501,10 @@ TEST_F(Resume, TracesAndRelativeMarginsResumeToTheSameBytes) {
   EXPECT_EQ(shooter.at("traces").get<std::string>(), "watkins");
   EXPECT_EQ(json::parse(expected.at("agents/raw_shooter.json")).at("traces"), "watkins");
   EXPECT_TRUE(shooter.at("margin_relative").get<bool>());
+  EXPECT_EQ(shooter.at("margin_spread"), "mean");
+  EXPECT_EQ(shooter.at("relearn_lambda").get<double>(), 0.8);
   EXPECT_TRUE(shooter.at("coordinated").get<bool>());
-  // Coordination fixed one margin per module: 0.5 x its median spread.
+  // Coordination fixed one margin per module: 0.5 x its mean spread.
   const json margins = shooter.at("options").at("module_margins");
   ASSERT_EQ(margins.size(), 2u);
   EXPECT_GE(margins[0].get<double>(), 0.0);

@@ -58,9 +58,17 @@ struct LearnConfig {
   // a module whose values differ little still objects to a bad action.
   double margin = 0.05;
   bool margin_relative = false;
+  // The spread statistic of relative margins: "median" or "mean" over the
+  // learned rows. A module whose values are flat in most cells (collision
+  // avoidance: stopping is safe almost everywhere) has a median spread near
+  // 0, so a median margin makes it object to value noise (docs/learning.md).
+  std::string margin_spread = "median";
   // Q(lambda) for the module and table updates (learn/eligibility_traces.h);
-  // 0 is equation (3) alone. The re-learning table always uses equation (3).
+  // 0 is equation (3) alone.
   double lambda = 0.0;
+  // Q(lambda) in the re-learning area (the same kind of traces); 0: the
+  // re-learning table learns by equation (3) alone.
+  double relearn_lambda = 0.0;
   // "naive" traces are never cut; "watkins" cuts them after an action that
   // is not the table's own greedy choice (learn/eligibility_traces.h).
   std::string traces = "naive";

@@ -27,6 +27,7 @@
 // lambda = 0 leaves equation (3) exactly as it is (propagate() only records).
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -54,13 +55,34 @@ class EligibilityTraces {
   // is false every earlier trace is dropped first, so only (s, a) remains.
   void propagate(QTable& q, const QLearner& learner, int s, int a, double delta, double decay,
                  bool greedy = true);
+  // The same over any table: `nudge(s, a, w)` moves the value of the traced
+  // pair (s, a) by its learning rate x delta x w (ModularAgent's sparse
+  // re-learning rows use it with combined-state indices).
+  template <class Nudge>
+  void propagate_with(std::int64_t s, int a, double decay, bool greedy, Nudge&& nudge) {
+    if (lambda_ == 0.0) return;
+    if (kind_ == Kind::kWatkins && !greedy) traces_.clear();
+    bool found = false;
+    for (Trace& t : traces_) {
+      if (t.s == s && t.a == a) {
+        t.w = 1.0;  // replacing trace; (s, a) itself was updated by the learner
+        found = true;
+        continue;
+      }
+      nudge(t.s, t.a, t.w);
+    }
+    if (!found) traces_.push_back({s, a, 1.0});
+    decay_and_drop(decay);
+  }
   // Forgets every trace (the end of a trial).
   void clear() { traces_.clear(); }
   int size() const { return static_cast<int>(traces_.size()); }
 
  private:
+  void decay_and_drop(double decay);
+
   struct Trace {
-    int s = 0;
+    std::int64_t s = 0;
     int a = 0;
     double w = 0;
   };

@@ -125,6 +125,8 @@ class ModularAgent {
   // The median of max_u Q_i - min_u Q_i over module i's cells that were
   // learned (state_visits > 0); 0 when none was.
   double median_spread(int i) const;
+  // The mean of the same spreads; 0 when no cell was learned.
+  double mean_spread(int i) const;
 
   // One past the largest full-state index any module reads.
   int min_state_dim() const { return min_state_dim_; }
@@ -167,6 +169,14 @@ class ModularAgent {
   // loop that keeps the next state's cells quantises each state once.
   double update_relearn_cells(const int* cells, int a, double r, const int* next_cells, StepEnd end,
                               int steps = 1);
+  // Q(lambda) traces over the re-learning area: moves the re-learned value
+  // of (combined, a) by the learning rate its next update would use x
+  // `amount` (alpha x delta x trace weight). A state without a row yet is
+  // left alone (its first update creates it from the initial values).
+  void nudge_relearn(std::uint64_t combined, int a, double amount);
+  // The action the re-learning area executes greedily in these cells (its
+  // row, or the initial values when unlearned; lowest index on ties).
+  int relearn_greedy(const int* cells) const;
   // The re-learned values of a combined state, or nullptr when it has not
   // been updated yet.
   const double* relearn_row(std::uint64_t combined) const;

@@ -1,0 +1,174 @@
+// Q(lambda) in the re-learning area ([learn] relearn_lambda) and the mean
+// spread of relative margins ([learn] margin_spread), through the modular
+// agent the protocol builds (experiment/agents.cc).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+#include <vector>
+
+#include "cvarl/core/error.h"
+#include "cvarl/experiment/agent.h"
+
+namespace cvarl::experiment {
+namespace {
+
+std::vector<Segment> segments() {
+  return {{"ball", 0, 2, 1}, {"goal", 2, 2, 3}, {"passer", 4, 2, 5}};
+}
+
+// One continuous axis per target, uniform in [-1, 1], always in view.
+Eigen::MatrixXd samples() {
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  Eigen::MatrixXd s(2000, 6);
+  for (Eigen::Index r = 0; r < s.rows(); ++r) {
+    for (int t = 0; t < 3; ++t) {
+      s(r, 2 * t) = u(rng);
+      s(r, 2 * t + 1) = 1.0;
+    }
+  }
+  return s;
+}
+
+LearnConfig config(double relearn_lambda) {
+  LearnConfig c;
+  c.bins = 2;  // cells: below / above 0 on each axis
+  c.goal_axes = -1;
+  c.margin = 0.05;  // absolute
+  c.lambda = 0.0;
+  c.traces = "watkins";
+  c.relearn_lambda = relearn_lambda;
+  c.alpha_min = 0.5;
+  c.alpha_power = 1.0;
+  return c;
+}
+
+Eigen::VectorXd state(double ball, double passer) {
+  Eigen::VectorXd x(6);
+  x << ball, 1.0, 0.0, 1.0, passer, 1.0;
+  return x;
+}
+
+// States x1 = (ball < 0, passer < 0) and x2 = (ball > 0, passer < 0): in
+// both, the task module wants action 1 (+1) and the avoid module refuses it
+// (-0.3), and each refuses the other's choice, so both lie in the
+// re-learning area after coordinate(). x3 (passer > 0) is untrained: every
+// module is indifferent there, a no-more-learning area.
+std::unique_ptr<Agent> conflicted(double relearn_lambda) {
+  auto agent = make_modular_agent(segments(), world::Role::Shooter, samples(),
+                                  config(relearn_lambda));
+  for (int rep = 0; rep < 20; ++rep) {
+    for (double ball : {-0.5, 0.5}) {
+      const Eigen::VectorXd x = state(ball, -0.5);
+      agent->learn(x, 1, {1.0, -0.3}, x, true, 1);
+      agent->learn(x, 2, {0.0, 0.0}, x, true, 1);
+      for (int a : {0, 3, 4, 5, 6}) agent->learn(x, a, {0.0, -0.3}, x, true, 1);
+    }
+  }
+  agent->coordinate();
+  return agent;
+}
+
+// The re-learned value of action a in the combined state of x (NaN if none).
+double relearned(const Agent& agent, const Eigen::VectorXd& x, int a) {
+  const nlohmann::json rl = agent.to_json()["relearn"];
+  const std::uint64_t key = agent.key(x);
+  for (size_t k = 0; k < rl["states"].size(); ++k) {
+    if (rl["states"][k].get<std::uint64_t>() == key) return rl["values"][k][a].get<double>();
+  }
+  return std::nan("");
+}
+
+TEST(RelearnTraces, AFinalRewardReachesTheEarlierReLearnedDecision) {
+  const Eigen::VectorXd x1 = state(-0.5, -0.5), x2 = state(0.5, -0.5);
+  double value[2];
+  for (int k = 0; k < 2; ++k) {
+    auto agent = conflicted(k == 0 ? 0.0 : 0.9);
+    ASSERT_NE(agent->key(x1), agent->key(x2));
+    // Initial values: the sum of the modules' values, 1 - 0.3 for action 1
+    // (the greedy one) and 0 for action 2.
+    agent->learn(x1, 1, {0.0, 0.0}, x2, false, 1);
+    const double after_first = relearned(*agent, x1, 1);
+    agent->learn(x2, 1, {5.0, 0.0}, x2, true, 1);
+    value[k] = relearned(*agent, x1, 1) - after_first;
+    EXPECT_TRUE(std::isfinite(relearned(*agent, x2, 1)));
+  }
+  EXPECT_DOUBLE_EQ(value[0], 0.0);  // equation (3): x1 is not touched by x2's update
+  // lambda 0.9: x1's pair moves by alpha x delta x gamma lambda, with x2's
+  // TD error delta = 5 - 0.7 (its initial value) and x1's learning rate
+  // after one visit, max(0.5, 2^-1).
+  const LearnConfig c = config(0.9);
+  const double delta = 5.0 - 0.7;
+  const double alpha_x1 = 0.5;
+  EXPECT_NEAR(value[1], alpha_x1 * delta * c.gamma * 0.9, 1e-9);
+}
+
+TEST(RelearnTraces, ANoMoreLearningAreaCutsThem) {
+  const Eigen::VectorXd x1 = state(-0.5, -0.5), x2 = state(0.5, -0.5), x3 = state(0.5, 0.5);
+  auto agent = conflicted(0.9);
+  agent->learn(x1, 1, {0.0, 0.0}, x3, false, 1);
+  const double after_first = relearned(*agent, x1, 1);
+  agent->learn(x3, 0, {0.0, 0.0}, x2, false, 1);  // x3: nothing learns, traces end
+  EXPECT_TRUE(std::isnan(relearned(*agent, x3, 0)));
+  agent->learn(x2, 1, {5.0, 0.0}, x2, true, 1);
+  EXPECT_DOUBLE_EQ(relearned(*agent, x1, 1), after_first);
+}
+
+TEST(RelearnTraces, AnExploratoryActionCutsWatkinsTraces) {
+  const Eigen::VectorXd x1 = state(-0.5, -0.5), x2 = state(0.5, -0.5);
+  auto agent = conflicted(0.9);
+  agent->learn(x1, 1, {0.0, 0.0}, x2, false, 1);
+  const double after_first = relearned(*agent, x1, 1);
+  agent->learn(x2, 2, {5.0, 0.0}, x2, true, 1);  // action 2 is not x2's greedy one
+  EXPECT_DOUBLE_EQ(relearned(*agent, x1, 1), after_first);
+}
+
+TEST(RelearnTraces, LambdaAndMarginSpreadSurviveTheAgentFile) {
+  LearnConfig c = config(0.7);
+  c.margin_relative = true;
+  c.margin_spread = "mean";
+  auto agent = make_modular_agent(segments(), world::Role::Shooter, samples(), c);
+  const nlohmann::json j = agent->to_json();
+  EXPECT_DOUBLE_EQ(j["relearn_lambda"].get<double>(), 0.7);
+  EXPECT_EQ(j["margin_spread"], "mean");
+  EXPECT_EQ(load_agent(j, world::Role::Shooter)->to_json(), j);
+  nlohmann::json bad = j;
+  bad["relearn_lambda"] = 1.5;
+  EXPECT_THROW(load_agent(bad, world::Role::Shooter), InputError);
+  bad = j;
+  bad["margin_spread"] = "mode";
+  EXPECT_THROW(load_agent(bad, world::Role::Shooter), InputError);
+}
+
+// The avoid module's values: 0 in two of its three cells, a spread of 0.3
+// in the third. A median margin is then 0 (the module objects to any value
+// noise), a mean margin 0.5 x 0.3 / 3.
+TEST(MarginSpread, MeanSeesTheRareCellsWhereAModuleCares) {
+  for (const char* spread : {"median", "mean"}) {
+    LearnConfig c = config(0.0);
+    c.bins = 3;  // terciles, near -1/3 and 1/3
+    c.margin_relative = true;
+    c.margin = 0.5;
+    c.margin_spread = spread;
+    auto agent = make_modular_agent(segments(), world::Role::Shooter, samples(), c);
+    for (double ball : {-0.7, 0.7}) {
+      for (double passer : {-0.7, 0.0, 0.7}) {
+        const Eigen::VectorXd x = state(ball, passer);
+        for (int a = 0; a < 7; ++a) {
+          const bool bad = passer < -0.5 && a == 1;
+          agent->learn(x, a, {0.0, bad ? -0.3 : 0.0}, x, true, 1);
+        }
+      }
+    }
+    agent->coordinate();
+    const std::vector<double> m =
+        agent->to_json()["options"]["module_margins"].get<std::vector<double>>();
+    ASSERT_EQ(m.size(), 2u);
+    const double expected = std::string(spread) == "mean" ? 0.5 * 0.3 / 3 : 0.0;
+    EXPECT_NEAR(m[1], expected, 1e-9) << spread;
+  }
+}
+
+}  // namespace
+}  // namespace cvarl::experiment
