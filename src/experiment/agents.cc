@@ -216,40 +216,71 @@ class ModularAdapter final : public Agent {
              bool terminal, int steps) override {
     auto end = terminal ? learn::StepEnd::kTerminated : learn::StepEnd::kContinue;
     if (!coordinated_) {
-      const double rewards[2] = {r.task, r.collision};
-      for (int i = 0; i < 2; ++i) {
-        learn::Module& m = agent_.module(i);
-        const int cell = m.cell(s.data());
-        const bool greedy = m.q.best_action(cell) == a;  // before the update
-        const double delta =
-            agent_.update_module(i, s.data(), a, rewards[i], s2.data(), end, steps);
-        traces_[static_cast<size_t>(i)].propagate(m.q, m.learner, cell, a, delta,
-                                                  std::pow(gamma_ * traces_[0].lambda(), steps),
-                                                  greedy);
-      }
-    } else {
-      int c[learn::ModularAgent::kMaxModules], c2[learn::ModularAgent::kMaxModules];
-      agent_.cells(s.data(), c);
-      if (agent_.area_of_cells(c) != learn::kRelearnArea) {
-        // A no-more-learning area: nothing learns here, and the re-learned
-        // decisions before it bootstrapped from its fixed values.
-        relearn_traces_.clear();
-        return;
-      }
-      const bool greedy = agent_.relearn_greedy(c) == a;  // before the update
-      if (terminal) {
-        std::copy(c, c + agent_.num_modules(), c2);
-      } else {
-        agent_.cells(s2.data(), c2);
-      }
-      const double delta = agent_.update_relearn_cells(c, a, r.total(), c2, end, steps);
-      relearn_traces_.propagate_with(
-          static_cast<std::int64_t>(agent_.combined_index(c)), a,
-          std::pow(gamma_ * relearn_traces_.lambda(), steps), greedy,
-          [&](std::int64_t idx, int ta, double w) {
-            agent_.nudge_relearn(static_cast<std::uint64_t>(idx), ta, delta * w);
-          });
+      learn_modules(s, a, r, s2, end, steps);
+      return;
     }
+    relearn(s, a, r, s2, terminal, end, steps);
+    // After the re-learning update, whose areas are those the action was
+    // chosen in.
+    if (modules_learn_) learn_modules(s, a, r, s2, end, steps);
+  }
+
+  // Each module by equation (3) with its own reward, and its traces.
+  void learn_modules(const Eigen::VectorXd& s, int a, const StepReward& r,
+                     const Eigen::VectorXd& s2, learn::StepEnd end, int steps) {
+    const double rewards[2] = {r.task, r.collision};
+    for (int i = 0; i < 2; ++i) {
+      learn::Module& m = agent_.module(i);
+      const int cell = m.cell(s.data());
+      const bool greedy = m.q.best_action(cell) == a;  // before the update
+      const double delta = agent_.update_module(i, s.data(), a, rewards[i], s2.data(), end, steps);
+      traces_[static_cast<size_t>(i)].propagate(m.q, m.learner, cell, a, delta,
+                                                std::pow(gamma_ * traces_[0].lambda(), steps),
+                                                greedy);
+    }
+  }
+
+  // The re-learning area's update, and its traces.
+  void relearn(const Eigen::VectorXd& s, int a, const StepReward& r, const Eigen::VectorXd& s2,
+               bool terminal, learn::StepEnd end, int steps) {
+    int c[learn::ModularAgent::kMaxModules], c2[learn::ModularAgent::kMaxModules];
+    agent_.cells(s.data(), c);
+    if (agent_.area_of_cells(c) != learn::kRelearnArea) {
+      // A no-more-learning area: nothing learns here, and the re-learned
+      // decisions before it bootstrapped from its fixed values.
+      relearn_traces_.clear();
+      return;
+    }
+    const bool greedy = agent_.relearn_greedy(c) == a;  // before the update
+    if (terminal) {
+      std::copy(c, c + agent_.num_modules(), c2);
+    } else {
+      agent_.cells(s2.data(), c2);
+    }
+    const double delta = agent_.update_relearn_cells(c, a, r.total(), c2, end, steps);
+    relearn_traces_.propagate_with(static_cast<std::int64_t>(agent_.combined_index(c)), a,
+                                   std::pow(gamma_ * relearn_traces_.lambda(), steps), greedy,
+                                   [&](std::int64_t idx, int ta, double w) {
+                                     agent_.nudge_relearn(static_cast<std::uint64_t>(idx), ta,
+                                                          delta * w);
+                                   });
+  }
+
+  // [learn] relearn_modules: the modules go on learning, their visit counts
+  // raised to where the schedule reaches its floor (a transferred table's
+  // counts start at 0, and alpha = 1 would overwrite the carried values).
+  void keep_modules_learning() override {
+    modules_learn_ = true;
+    for (int i = 0; i < agent_.num_modules(); ++i) {
+      learn::QLearner& l = agent_.module(i).learner;
+      l.raise_visits(floor_visits(l.options().alpha));
+    }
+  }
+
+  static std::uint32_t floor_visits(const learn::LearningRateSchedule& alpha) {
+    std::uint32_t n = 1;
+    while (n < (1u << 30) && alpha.alpha(n, 0) > alpha.alpha_min) n *= 2;
+    return n;
   }
 
   std::uint64_t key(const Eigen::VectorXd& s) const override {
@@ -263,6 +294,7 @@ class ModularAdapter final : public Agent {
     relearn_traces_.clear();
   }
   double gamma() const { return agent_.module(0).learner.options().gamma; }
+  void set_modules_learn(bool on) { modules_learn_ = on; }
   void set_margin_relative(bool on, bool spread_mean) {
     margin_relative_ = on;
     spread_mean_ = spread_mean;
@@ -384,6 +416,7 @@ class ModularAdapter final : public Agent {
     if (margin_relative_) j["margin_relative"] = true;
     if (spread_mean_) j["margin_spread"] = "mean";
     if (relearn_traces_.lambda() > 0) j["relearn_lambda"] = relearn_traces_.lambda();
+    if (modules_learn_) j["relearn_modules"] = true;
     return j;
   }
 
@@ -399,6 +432,7 @@ class ModularAdapter final : public Agent {
   bool coordinated_ = false;
   bool margin_relative_ = false;
   bool spread_mean_ = false;  // relative margins over the mean spread, not the median
+  bool modules_learn_ = false;  // keep_modules_learning() was called
   double gamma_ = 0.99;
   std::vector<learn::EligibilityTraces> traces_ = std::vector<learn::EligibilityTraces>(2);
   learn::EligibilityTraces relearn_traces_;
@@ -531,10 +565,19 @@ std::unique_ptr<Agent> load_agent(const nlohmann::json& j, world::Role role) {
       doc.erase("margin_spread");
     }
     const double relearn_lambda = take_lambda("relearn_lambda");
+    bool modules_learn = false;
+    if (doc.contains("relearn_modules")) {
+      if (!doc["relearn_modules"].is_boolean()) {
+        throw InputError("agent: key 'relearn_modules': expected true or false");
+      }
+      modules_learn = doc["relearn_modules"].get<bool>();
+      doc.erase("relearn_modules");
+    }
     auto a = std::make_unique<ModularAdapter>(learn::ModularAgent::from_json(doc), role,
                                               doc["coordinated"].get<bool>());
     a->set_margin_relative(relative, spread_mean);
     a->set_traces(a->gamma(), lambda, kind, relearn_lambda);
+    a->set_modules_learn(modules_learn);
     return a;
   }
   auto a = std::make_unique<TabularAdapter>(learn::TabularAgent::from_json(doc));

@@ -54,6 +54,7 @@ LearnConfig read_learn(const toml::table* t, const std::string& src) {
   c.margin_spread = r.string("margin_spread", c.margin_spread, {"median", "mean"});
   c.lambda = r.number("lambda", c.lambda, 0.0, 1.0);
   c.relearn_lambda = r.number("relearn_lambda", c.relearn_lambda, 0.0, 1.0);
+  c.relearn_modules = r.boolean("relearn_modules", c.relearn_modules);
   c.traces = r.string("traces", c.traces, {"naive", "watkins"});
   c.transfer = r.string("transfer", c.transfer, {"mean", "mode", "keep"});
   r.finish();

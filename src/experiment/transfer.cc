@@ -158,6 +158,7 @@ RealResult run_real(const ExperimentConfig& cfg, std::uint64_t seed, SimulationR
       team.agents.push_back(keep ? load_agent(sim.team.agents[r]->to_json(), spec.robots[r].role)
                                  : sim.team.agents[r]->transfer(team.sources[r]->segments(),
                                                                 old_states, new_states, cfg.learn));
+      if (cfg.learn.relearn_modules) team.agents.back()->keep_modules_learning();
       std::mt19937_64 rng_old(1), rng_new(1);  // unused by greedy choices
       long same = 0;
       for (Eigen::Index t = 0; t < old_states.rows(); ++t) {

@@ -1,5 +1,6 @@
 #include "cvarl/learn/q_learner.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -74,6 +75,10 @@ std::uint32_t QLearner::state_visits(int s) const {
   for (int a = 0; a < num_actions_; ++a) sum += visits_[index(s, a)];
   return sum > std::numeric_limits<std::uint32_t>::max() ? std::numeric_limits<std::uint32_t>::max()
                                                          : static_cast<std::uint32_t>(sum);
+}
+
+void QLearner::raise_visits(std::uint32_t n) {
+  for (auto& v : visits_) v = std::max(v, n);
 }
 
 void QLearner::reset_visits() {

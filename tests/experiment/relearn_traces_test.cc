@@ -1,6 +1,7 @@
-// Q(lambda) in the re-learning area ([learn] relearn_lambda) and the mean
-// spread of relative margins ([learn] margin_spread), through the modular
-// agent the protocol builds (experiment/agents.cc).
+// Q(lambda) in the re-learning area ([learn] relearn_lambda), the mean
+// spread of relative margins ([learn] margin_spread) and modules that keep
+// learning after coordination ([learn] relearn_modules), through the
+// modular agent the protocol builds (experiment/agents.cc).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -168,6 +169,47 @@ TEST(MarginSpread, MeanSeesTheRareCellsWhereAModuleCares) {
     const double expected = std::string(spread) == "mean" ? 0.5 * 0.3 / 3 : 0.0;
     EXPECT_NEAR(m[1], expected, 1e-9) << spread;
   }
+}
+
+// The value of action a in the task module's (i = 0) cell of x.
+double module_value(const Agent& agent, int i, const Eigen::VectorXd& x, int a) {
+  const nlohmann::json m = agent.to_json()["modules"][static_cast<size_t>(i)];
+  // The task module reads the ball axis and its visibility: cell = ball bin
+  // (2 bins) + 2 x visibility bin, visibility always 1.
+  const int cell = (x[0] > 0 ? 1 : 0) + 2;
+  return m["q_table"]["values"][static_cast<size_t>(cell)][static_cast<size_t>(a)].get<double>();
+}
+
+TEST(RelearnModules, CoordinatedModulesStayFrozenUnlessTheyKeepLearning) {
+  const Eigen::VectorXd x1 = state(-0.5, -0.5);
+  for (bool keep : {false, true}) {
+    auto agent = conflicted(0.0);
+    if (keep) agent->keep_modules_learning();
+    const double before = module_value(*agent, 0, x1, 2);
+    agent->learn(x1, 2, {1.0, 0.0}, x1, true, 1);  // the task module had 0 for action 2
+    const double after = module_value(*agent, 0, x1, 2);
+    if (!keep) {
+      EXPECT_DOUBLE_EQ(after, before);
+      continue;
+    }
+    // At the schedule's floor (alpha_min 0.5 here), not at alpha = 1, even
+    // though a transferred table starts with no visits.
+    EXPECT_NEAR(after, before + 0.5 * (1.0 - before), 1e-12);
+    EXPECT_TRUE(agent->to_json()["relearn_modules"].get<bool>());
+    EXPECT_EQ(load_agent(agent->to_json(), world::Role::Shooter)->to_json(), agent->to_json());
+  }
+}
+
+TEST(RelearnModules, AFreshTransferStartsAtTheFloorLearningRate) {
+  LearnConfig c = config(0.0);
+  c.alpha_min = 0.05;
+  c.alpha_power = 0.6;
+  auto agent = make_modular_agent(segments(), world::Role::Shooter, samples(), c);
+  agent->coordinate();
+  agent->keep_modules_learning();
+  const Eigen::VectorXd x = state(0.5, 0.5);
+  agent->learn(x, 3, {1.0, 0.0}, x, true, 1);
+  EXPECT_NEAR(module_value(*agent, 0, x, 3), 0.05, 1e-12);  // 0 + 0.05 x (1 - 0)
 }
 
 }  // namespace

@@ -39,6 +39,11 @@ class Agent {
   virtual void end_trial() {}
   // Called between the module-learning and the coordination stages.
   virtual void coordinate() {}
+  // A coordinated modular agent's modules go on learning from their own
+  // rewards besides the re-learning area ([learn] relearn_modules, the real
+  // environment's re-learning), at no more than the schedule's floor
+  // learning rate. Other agents ignore it.
+  virtual void keep_modules_learning() {}
   virtual nlohmann::json to_json() const = 0;
   virtual std::string describe() const = 0;
   // The same kind of agent over a new state layout (the real environment's

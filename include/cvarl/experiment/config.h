@@ -69,6 +69,11 @@ struct LearnConfig {
   // Q(lambda) in the re-learning area (the same kind of traces); 0: the
   // re-learning table learns by equation (3) alone.
   double relearn_lambda = 0.0;
+  // The real environment's re-learning: false (the paper's reading) learns
+  // the re-learning area only, the module tables stay as transferred; true:
+  // the modules keep learning too, each from its own reward, so the shoot
+  // module can adapt to the real camera (experiment/transfer.cc).
+  bool relearn_modules = false;
   // "naive" traces are never cut; "watkins" cuts them after an action that
   // is not the table's own greedy choice (learn/eligibility_traces.h).
   std::string traces = "naive";

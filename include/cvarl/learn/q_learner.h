@@ -108,6 +108,9 @@ class QLearner {
   // Forgets the visit counts (e.g. before re-learning in a new environment,
   // so alpha starts high again), keeping the table's values.
   void reset_visits();
+  // Raises every visit count below n to n (the learning rate continues
+  // from where a schedule reaches after n updates).
+  void raise_visits(std::uint32_t n);
 
   // {"options": {...}, "num_states": N, "num_actions": A,
   //  "num_updates": t, "visits": [[n(0,0), ...], ...]}
