@@ -234,9 +234,8 @@ class ModularAdapter final : public Agent {
       const int cell = m.cell(s.data());
       const bool greedy = m.q.best_action(cell) == a;  // before the update
       const double delta = agent_.update_module(i, s.data(), a, rewards[i], s2.data(), end, steps);
-      traces_[static_cast<size_t>(i)].propagate(m.q, m.learner, cell, a, delta,
-                                                std::pow(gamma_ * traces_[0].lambda(), steps),
-                                                greedy);
+      traces_[static_cast<size_t>(i)].propagate(
+          m.q, m.learner, cell, a, delta, std::pow(gamma_ * traces_[0].lambda(), steps), greedy);
     }
   }
 
@@ -431,7 +430,7 @@ class ModularAdapter final : public Agent {
   world::Role role_ = world::Role::Shooter;
   bool coordinated_ = false;
   bool margin_relative_ = false;
-  bool spread_mean_ = false;  // relative margins over the mean spread, not the median
+  bool spread_mean_ = false;    // relative margins over the mean spread, not the median
   bool modules_learn_ = false;  // keep_modules_learning() was called
   double gamma_ = 0.99;
   std::vector<learn::EligibilityTraces> traces_ = std::vector<learn::EligibilityTraces>(2);

@@ -57,8 +57,8 @@ Eigen::VectorXd state(double ball, double passer) {
 // re-learning area after coordinate(). x3 (passer > 0) is untrained: every
 // module is indifferent there, a no-more-learning area.
 std::unique_ptr<Agent> conflicted(double relearn_lambda) {
-  auto agent = make_modular_agent(segments(), world::Role::Shooter, samples(),
-                                  config(relearn_lambda));
+  auto agent =
+      make_modular_agent(segments(), world::Role::Shooter, samples(), config(relearn_lambda));
   for (int rep = 0; rep < 20; ++rep) {
     for (double ball : {-0.5, 0.5}) {
       const Eigen::VectorXd x = state(ball, -0.5);
