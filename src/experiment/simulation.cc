@@ -64,6 +64,12 @@ MethodResult learn_and_evaluate(env::Env& env, Team& team, const ExperimentConfi
                                sim_interval(ck), record, keep);
   };
 
+  // What every trial of this method shares: the run's seed and the action
+  // hold of the semi-Markov decisions.
+  TrialOptions base;
+  base.run_seed = seed;
+  base.max_hold = cfg.learn.max_hold;
+
   bool learning = team.agents[passer] != nullptr;
   if (learning) {
     // One robot's turn: its modules learn for two thirds of its trials, then
@@ -74,8 +80,8 @@ MethodResult learn_and_evaluate(env::Env& env, Team& team, const ExperimentConfi
     // validation return (its task successes - 0.3 per trial with a
     // collision) goes on; candidate 0 is the K = 1 run (docs/learning.md,
     // "Restarts").
-    auto turn = [&](size_t robot, std::vector<Behaviour> b, int n, int phase,
-                    bool pass_ends_trial, const char* name) {
+    auto turn = [&](size_t robot, std::vector<Behaviour> b, int n, int phase, bool pass_ends_trial,
+                    const char* name) {
       const int restarts = cfg.schedule.restarts;
       const nlohmann::json untrained =
           restarts > 1 ? team.agents[robot]->to_json() : nlohmann::json();
@@ -89,17 +95,15 @@ MethodResult learn_and_evaluate(env::Env& env, Team& team, const ExperimentConfi
         const int ph = phase + 1000 * k;
         std::vector<Behaviour> bl = b;
         bl[robot] = Behaviour::Learn;
-        TrialOptions opt;
-        opt.run_seed = seed;
+        TrialOptions opt = base;
         opt.pass_ends_trial = pass_ends_trial;
         opt.eps_start = cfg.learn.epsilon_start;
         opt.eps_end = cfg.learn.epsilon_end;
         opt.gamma = cfg.learn.gamma;
-        opt.max_hold = cfg.learn.max_hold;
         const int modules = n * 2 / 3;
-        const std::string who = restarts > 1 ? fmt::format("{} (learner {}/{})", name, k + 1,
-                                                           restarts)
-                                             : std::string(name);
+        const std::string who = restarts > 1
+                                    ? fmt::format("{} (learner {}/{})", name, k + 1, restarts)
+                                    : std::string(name);
         std::string l1 = phase_label(fmt::format("{} modules", who).c_str());
         std::string l2 = phase_label(fmt::format("{} coordination", who).c_str());
         opt.trials = modules;
@@ -119,15 +123,14 @@ MethodResult learn_and_evaluate(env::Env& env, Team& team, const ExperimentConfi
         }
         std::vector<Behaviour> bv = b;
         bv[robot] = Behaviour::Greedy;
-        TrialOptions vopt;
-        vopt.run_seed = seed;
+        TrialOptions vopt = base;
         vopt.pass_ends_trial = pass_ends_trial;
-        vopt.max_hold = cfg.learn.max_hold;
         vopt.trials = cfg.schedule.restart_trials;
         vopt.phase = phase + 500;  // the same validation trials for every learner
         std::string l3 = phase_label(fmt::format("{} validation", who).c_str());
         vopt.label = l3.c_str();
-        const Evaluation v = summarise(trials(fmt::format("{}.validation", tag), bv, vopt, nullptr, 0));
+        const Evaluation v =
+            summarise(trials(fmt::format("{}.validation", tag), bv, vopt, nullptr, 0));
         const int task = role == world::Role::Shooter ? v.shoot_success : v.pass_success;
         const double score = task - 0.3 * v.collisions;
         out.restarts.push_back({name, k, v, score});
@@ -149,16 +152,15 @@ MethodResult learn_and_evaluate(env::Env& env, Team& team, const ExperimentConfi
   }
 
   std::vector<Behaviour> eval(nr, learning ? Behaviour::Greedy : Behaviour::Random);
-  TrialOptions opt;
+  TrialOptions opt = base;
   opt.trials = cfg.evaluation.sim_trials;
-  opt.max_hold = cfg.learn.max_hold;
-  opt.run_seed = seed;
   opt.phase = kPhaseEvaluate;
   std::string l = phase_label("evaluation");
   opt.label = l.c_str();
   std::vector<TrialRecord> recorded;
   out.evaluation = summarise(trials("evaluation", eval, opt, &recorded, 2));
-  for (size_t k = 0; k < recorded.size() && k < 2; ++k) out.samples.push_back(std::move(recorded[k]));
+  for (size_t k = 0; k < recorded.size() && k < 2; ++k)
+    out.samples.push_back(std::move(recorded[k]));
   for (const auto& a : team.agents) {
     out.agents.push_back(a ? a->to_json() : nlohmann::json());
     out.agent_notes.push_back(a ? a->describe() : "random");
@@ -205,8 +207,7 @@ SimulationResult run_simulation(const ExperimentConfig& cfg, std::uint64_t seed,
   res.estimate_data = estimate(*env, cfg, seed, ck);
   const std::string id_step = "sim.identify";
   if (ck != nullptr && ck->finished(id_step)) {
-    res.identification =
-        identification_from_json(ck->load(id_step), ck->source_of(id_step));
+    res.identification = identification_from_json(ck->load(id_step), ck->source_of(id_step));
   } else {
     res.identification = identify_all(spec, res.estimate_data, cfg.sysid, "simulation");
     if (ck != nullptr) ck->finish(id_step, identification_to_json(res.identification));
