@@ -219,7 +219,7 @@ class ModularAdapter final : public Agent {
       learn_modules(s, a, r, s2, end, steps);
       return;
     }
-    relearn(s, a, r, s2, terminal, end, steps);
+    relearn(s, a, r, s2, end, steps);
     // After the re-learning update, whose areas are those the action was
     // chosen in.
     if (modules_learn_) learn_modules(s, a, r, s2, end, steps);
@@ -241,7 +241,7 @@ class ModularAdapter final : public Agent {
 
   // The re-learning area's update, and its traces.
   void relearn(const Eigen::VectorXd& s, int a, const StepReward& r, const Eigen::VectorXd& s2,
-               bool terminal, learn::StepEnd end, int steps) {
+               learn::StepEnd end, int steps) {
     int c[learn::ModularAgent::kMaxModules], c2[learn::ModularAgent::kMaxModules];
     agent_.cells(s.data(), c);
     if (agent_.area_of_cells(c) != learn::kRelearnArea) {
@@ -251,7 +251,7 @@ class ModularAdapter final : public Agent {
       return;
     }
     const bool greedy = agent_.relearn_greedy(c) == a;  // before the update
-    if (terminal) {
+    if (end == learn::StepEnd::kTerminated) {
       std::copy(c, c + agent_.num_modules(), c2);
     } else {
       agent_.cells(s2.data(), c2);
@@ -533,6 +533,16 @@ std::unique_ptr<Agent> load_agent(const nlohmann::json& j, world::Role role) {
     doc.erase(key);
     return out;
   };
+  // An optional true / false (false when absent), taken out of `doc`.
+  auto take_bool = [&doc](const char* key) {
+    if (!doc.contains(key)) return false;
+    if (!doc[key].is_boolean()) {
+      throw InputError(std::string("agent: key '") + key + "': expected true or false");
+    }
+    const bool out = doc[key].get<bool>();
+    doc.erase(key);
+    return out;
+  };
   const double lambda = take_lambda("lambda");
   auto kind = learn::EligibilityTraces::Kind::kNaive;
   if (doc.contains("traces")) {
@@ -546,14 +556,7 @@ std::unique_ptr<Agent> load_agent(const nlohmann::json& j, world::Role role) {
     if (!doc.contains("coordinated") || !doc["coordinated"].is_boolean()) {
       throw InputError("agent: key 'coordinated': expected true or false");
     }
-    bool relative = false;
-    if (doc.contains("margin_relative")) {
-      if (!doc["margin_relative"].is_boolean()) {
-        throw InputError("agent: key 'margin_relative': expected true or false");
-      }
-      relative = doc["margin_relative"].get<bool>();
-      doc.erase("margin_relative");
-    }
+    const bool relative = take_bool("margin_relative");
     bool spread_mean = false;
     if (doc.contains("margin_spread")) {
       if (!doc["margin_spread"].is_string() ||
@@ -564,14 +567,7 @@ std::unique_ptr<Agent> load_agent(const nlohmann::json& j, world::Role role) {
       doc.erase("margin_spread");
     }
     const double relearn_lambda = take_lambda("relearn_lambda");
-    bool modules_learn = false;
-    if (doc.contains("relearn_modules")) {
-      if (!doc["relearn_modules"].is_boolean()) {
-        throw InputError("agent: key 'relearn_modules': expected true or false");
-      }
-      modules_learn = doc["relearn_modules"].get<bool>();
-      doc.erase("relearn_modules");
-    }
+    const bool modules_learn = take_bool("relearn_modules");
     auto a = std::make_unique<ModularAdapter>(learn::ModularAgent::from_json(doc), role,
                                               doc["coordinated"].get<bool>());
     a->set_margin_relative(relative, spread_mean);

@@ -107,7 +107,7 @@ void ModularAgent::set_margins(const std::vector<double>& margins) {
   margins_ = margins;
 }
 
-double ModularAgent::median_spread(int i) const {
+std::vector<double> ModularAgent::learned_spreads(int i) const {
   const Module& m = module(i);
   std::vector<double> spreads;
   for (int s = 0; s < m.q.num_states(); ++s) {
@@ -115,6 +115,11 @@ double ModularAgent::median_spread(int i) const {
     RowStats st = stats_of(m.q.row(s), num_actions_);
     spreads.push_back(st.max - st.min);
   }
+  return spreads;
+}
+
+double ModularAgent::median_spread(int i) const {
+  std::vector<double> spreads = learned_spreads(i);
   if (spreads.empty()) return 0.0;
   const size_t mid = spreads.size() / 2;
   std::nth_element(spreads.begin(), spreads.begin() + static_cast<std::ptrdiff_t>(mid),
@@ -123,16 +128,10 @@ double ModularAgent::median_spread(int i) const {
 }
 
 double ModularAgent::mean_spread(int i) const {
-  const Module& m = module(i);
+  const std::vector<double> spreads = learned_spreads(i);
   double sum = 0;
-  int n = 0;
-  for (int s = 0; s < m.q.num_states(); ++s) {
-    if (m.learner.state_visits(s) == 0) continue;
-    RowStats st = stats_of(m.q.row(s), num_actions_);
-    sum += st.max - st.min;
-    ++n;
-  }
-  return n > 0 ? sum / n : 0.0;
+  for (double v : spreads) sum += v;
+  return spreads.empty() ? 0.0 : sum / static_cast<double>(spreads.size());
 }
 
 int ModularAgent::find_module(const std::string& name) const {
@@ -260,11 +259,7 @@ double ModularAgent::bootstrap_value(const int* c) const {
     initial_values(c, init);
     return init[module(ar).q.best_action(c[ar])];
   }
-  const double* row = relearn_row(combined_index(c));
-  if (row == nullptr) {
-    initial_values(c, init);
-    row = init;
-  }
+  const double* row = relearn_row_or_initial(c, init);
   double m = row[0];
   for (int a = 1; a < num_actions_; ++a) m = std::max(m, row[a]);
   return m;
@@ -308,6 +303,13 @@ std::vector<std::uint64_t> ModularAgent::relearn_states() const {
   for (const auto& kv : row_of_) keys.push_back(kv.first);
   std::sort(keys.begin(), keys.end());
   return keys;
+}
+
+const double* ModularAgent::relearn_row_or_initial(const int* c, double* init) const {
+  const double* row = relearn_row(combined_index(c));
+  if (row != nullptr) return row;
+  initial_values(c, init);
+  return init;
 }
 
 double* ModularAgent::relearn_row_or_init(std::uint64_t combined, const int* c) {
@@ -363,11 +365,7 @@ void ModularAgent::nudge_relearn(std::uint64_t combined, int a, double amount) {
 
 int ModularAgent::relearn_greedy(const int* c) const {
   double init[kMaxActions];
-  const double* row = relearn_row(combined_index(c));
-  if (row == nullptr) {
-    initial_values(c, init);
-    row = init;
-  }
+  const double* row = relearn_row_or_initial(c, init);
   int best = 0;
   for (int a = 1; a < num_actions_; ++a) {
     if (row[a] > row[best]) best = a;
@@ -391,11 +389,7 @@ Decision ModularAgent::decide_cells(const int* c, const Explorer& explorer,
     return d;
   }
   double init[kMaxActions];
-  const double* row = relearn_row(combined_index(c));
-  if (row == nullptr) {
-    initial_values(c, init);
-    row = init;
-  }
+  const double* row = relearn_row_or_initial(c, init);
   d.action = explorer.choose(row, num_actions_, rng, &d.explored);
   return d;
 }

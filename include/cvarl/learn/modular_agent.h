@@ -217,6 +217,11 @@ class ModularAgent {
 
  private:
   double margin(int i) const { return margins_[static_cast<size_t>(i)]; }
+  // max - min of module i's rows over the cells that were learned.
+  std::vector<double> learned_spreads(int i) const;
+  // The re-learned row of these cells, or their initial values written to
+  // `init` (num_actions() values) when the state has no row yet.
+  const double* relearn_row_or_initial(const int* cells, double* init) const;
   // The row of a combined state, created with the initial values if absent.
   double* relearn_row_or_init(std::uint64_t combined, const int* cells);
 
