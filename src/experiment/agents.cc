@@ -171,6 +171,23 @@ std::vector<int> cells_of(const learn::Quantiser& qz, const std::vector<int>& di
   return out;
 }
 
+// [learn] goal_share: the task module's steps also move the cells that
+// differ from the updated one only in the goal's entries (learn/module.h).
+void share_goal(const std::vector<Segment>& segs, const std::vector<Axis>& axes, double share,
+                learn::Module& m) {
+  m.share = share;
+  m.shared_axes.clear();
+  for (const auto& s : segs) {
+    if (s.target != "goal") continue;
+    for (int j = 0; j < m.quantiser.input_dim(); ++j) {
+      const int d = axes[static_cast<size_t>(j)].dim;
+      if (d >= s.offset && d < s.offset + s.size) m.shared_axes.push_back(j);
+    }
+  }
+  if (m.shared_axes.empty()) m.share = 0.0;  // goal_axes -1: the module does not read the goal
+  m.check_sharing("config: [learn] goal_share");
+}
+
 class ModularAdapter final : public Agent {
  public:
   ModularAdapter(const std::vector<Segment>& segs, world::Role role, const Eigen::MatrixXd& samples,
@@ -192,6 +209,7 @@ class ModularAdapter final : public Agent {
     auto lo = learner_options(cfg);
     modules.push_back(learn::Module::make(role == world::Role::Shooter ? "shoot" : "pass",
                                           dims_of(task), fit_quantiser(samples, task, cfg), lo));
+    if (cfg.goal_share > 0) share_goal(segs, task, cfg.goal_share, modules.back());
     modules.push_back(
         learn::Module::make("avoid", dims_of(coll), fit_quantiser(samples, coll, cfg), lo));
     learn::CoordinationOptions co;
@@ -234,8 +252,12 @@ class ModularAdapter final : public Agent {
       const int cell = m.cell(s.data());
       const bool greedy = m.q.best_action(cell) == a;  // before the update
       const double delta = agent_.update_module(i, s.data(), a, rewards[i], s2.data(), end, steps);
-      traces_[static_cast<size_t>(i)].propagate(
-          m.q, m.learner, cell, a, delta, std::pow(gamma_ * traces_[0].lambda(), steps), greedy);
+      traces_[static_cast<size_t>(i)].propagate_with(
+          cell, a, std::pow(gamma_ * traces_[0].lambda(), steps), greedy,
+          [&](std::int64_t tc, int ta, double w) {
+            const int c = static_cast<int>(tc);
+            m.nudge(c, ta, m.learner.next_alpha(c, ta) * delta * w);
+          });
     }
   }
 

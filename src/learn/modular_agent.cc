@@ -69,6 +69,7 @@ ModularAgent::ModularAgent(std::vector<Module> modules, CoordinationOptions opti
       throw InputError(where + ": module '" + printable(m.name) +
                        "': Q table and quantiser sizes differ");
     }
+    m.check_sharing(where + ": module '" + printable(m.name) + "'");
     min_state_dim_ = std::max(min_state_dim_, m.max_dim() + 1);
   }
   if (!options_.module_margins.empty() && options_.module_margins.size() != modules_.size()) {
@@ -146,7 +147,14 @@ double ModularAgent::update_module(int i, const double* x, int a, double r, cons
   Module& m = module(i);
   int s = m.cell(x);
   int s2 = end == StepEnd::kTerminated ? s : m.cell(x_next);
-  return m.learner.update(m.q, s, a, r, s2, end, steps);
+  const double alpha = m.learner.next_alpha(s, a);
+  const double delta = m.learner.update(m.q, s, a, r, s2, end, steps);
+  if (m.share > 0.0) {  // the learner moved (s, a) by alpha x delta; its siblings follow
+    m.for_each_sibling(s, [&](int c) {
+      if (c != s) m.q.value(c, a) += m.share * alpha * delta;
+    });
+  }
+  return delta;
 }
 
 int ModularAgent::act_module(int i, const double* x, const Explorer& explorer,

@@ -125,6 +125,7 @@ TEST(ExperimentConfig, OutOfRangeValueNamesDottedKey) {
   expect_key_error("learn", "margin_spread", "mode");  // median or mean
   expect_key_error("learn", "relearn_modules", 3);
   expect_key_error("learn", "motion_bins", 1);
+  expect_key_error("learn", "goal_share", 1.5);
   expect_key_error("schedule", "restarts", 0);
   expect_key_error("schedule", "restart_trials", 0);
 }

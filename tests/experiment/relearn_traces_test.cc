@@ -1,7 +1,8 @@
 // Q(lambda) in the re-learning area ([learn] relearn_lambda), the mean
-// spread of relative margins ([learn] margin_spread) and modules that keep
-// learning after coordination ([learn] relearn_modules), through the
-// modular agent the protocol builds (experiment/agents.cc).
+// spread of relative margins ([learn] margin_spread), modules that keep
+// learning after coordination ([learn] relearn_modules) and the shoot
+// module's sharing across the goal's entries ([learn] goal_share), through
+// the modular agent the protocol builds (experiment/agents.cc).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -210,6 +211,29 @@ TEST(RelearnModules, AFreshTransferStartsAtTheFloorLearningRate) {
   const Eigen::VectorXd x = state(0.5, 0.5);
   agent->learn(x, 3, {1.0, 0.0}, x, true, 1);
   EXPECT_NEAR(module_value(*agent, 0, x, 3), 0.05, 1e-12);  // 0 + 0.05 x (1 - 0)
+}
+
+TEST(GoalShare, TheShootModuleSharesItsStepsAcrossTheGoalsEntries) {
+  LearnConfig c = config(0.0);
+  c.goal_axes = 1;
+  c.goal_share = 0.5;
+  auto agent = make_modular_agent(segments(), world::Role::Shooter, samples(), c);
+  // The shoot module reads ball, ball visibility, goal, goal visibility (2
+  // bins each): cell = ball bin + 2 + 4 goal bin + 8.
+  const nlohmann::json before = agent->to_json()["modules"][0];
+  EXPECT_EQ(before["shared_axes"], nlohmann::json({2, 3}));
+  EXPECT_EQ(before["share"].get<double>(), 0.5);
+  Eigen::VectorXd x(6);
+  x << -0.5, 1.0, -0.5, 1.0, -0.5, 1.0;
+  agent->learn(x, 1, {1.0, 0.0}, x, true, 1);  // first visit: alpha 1
+  const nlohmann::json v = agent->to_json()["modules"][0]["q_table"]["values"];
+  EXPECT_DOUBLE_EQ(v[10][1].get<double>(), 1.0);  // the cell itself
+  EXPECT_DOUBLE_EQ(v[14][1].get<double>(), 0.5);  // the goal on the other side
+  EXPECT_DOUBLE_EQ(v[11][1].get<double>(), 0.0);  // the ball on the other side
+  // The passer's task module does not read the goal: nothing to share.
+  auto passer = make_modular_agent({{"ball", 0, 2, 1}, {"shooter", 2, 2, 3}}, world::Role::Passer,
+                                   samples().leftCols(4), c);
+  EXPECT_FALSE(passer->to_json()["modules"][0].contains("share"));
 }
 
 }  // namespace

@@ -41,6 +41,11 @@ struct LearnConfig {
   // The shoot module reads at most this many of the goal's axes besides its
   // visibility entry; -1: it does not read the goal at all.
   int goal_axes = 60;
+  // Beyond the paper: a step of the shoot module also moves the cells that
+  // differ only in the goal's entries by this share of it (learn/module.h;
+  // 0.5 is linear Q on the cell and on the cell without the goal), so the
+  // goal splits the experience only where it changes the values.
+  double goal_share = 0.0;
   // The ball's predicted motion (experiment/state_source.h): > 0 adds to the
   // CVA state, per target, the model's predicted feature change over this
   // many steps, and the task module reads the ball's in motion_bins

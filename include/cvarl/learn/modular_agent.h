@@ -133,7 +133,8 @@ class ModularAgent {
 
   // ---- (1) separate learning passes -------------------------------------
   // Equation (3) on module i's own table from full states x -> x_next with
-  // that module's reward. Returns the TD error.
+  // that module's reward. Returns the TD error. A module with share > 0
+  // (module.h) moves the siblings of the updated cell by share x the step.
   double update_module(int i, const double* x, int a, double r, const double* x_next, StepEnd end,
                        int steps = 1);
   // An action from module i alone (for its learning pass).
