@@ -151,6 +151,39 @@ learn::Quantiser fit_quantiser(const Eigen::MatrixXd& samples, const std::vector
   return learn::Quantiser::from_edges(static_cast<int>(axes.size()), edges);
 }
 
+// The quantiser `old` over `dims` with each equal-frequency axis refitted on
+// `samples` at its old bin count (in-view rows as fit_quantiser). 0/1 axes,
+// axes seen fewer than 4 x bins times and axes whose new edges would merge
+// keep their old edges.
+learn::Quantiser refit_quantiser(const learn::Quantiser& old, const std::vector<int>& dims,
+                                 const std::vector<Segment>& segs, const Eigen::MatrixXd& samples) {
+  if (old.method() == learn::QuantiserOptions::Method::kKMeans) return old;
+  std::vector<std::vector<double>> edges;
+  for (int j = 0; j < old.num_axes(); ++j) {
+    const int d = dims[static_cast<size_t>(j)];
+    std::vector<double> e = old.edges(j);
+    int vis = -1;
+    for (const auto& s : segs) {
+      if (d >= s.offset && d < s.offset + s.size && d != s.visibility) vis = s.visibility;
+    }
+    std::vector<double> col;
+    for (Eigen::Index r = 0; r < samples.rows(); ++r) {
+      if (in_view(samples, r, vis)) col.push_back(samples(r, d));
+    }
+    const int b = old.bins(j);
+    if (!is_binary(samples, d) && col.size() >= static_cast<size_t>(4 * b)) {
+      learn::QuantiserOptions o;
+      o.method = learn::QuantiserOptions::Method::kEqualFrequency;
+      o.bins_per_axis = {b};
+      Eigen::Map<const Eigen::MatrixXd> m(col.data(), static_cast<Eigen::Index>(col.size()), 1);
+      std::vector<double> fresh = learn::Quantiser::fit(m, o).edges(0);
+      if (fresh.size() == e.size()) e = std::move(fresh);
+    }
+    edges.push_back(std::move(e));
+  }
+  return learn::Quantiser::from_edges(old.input_dim(), edges);
+}
+
 learn::TransferRule transfer_rule(const LearnConfig& cfg) {
   return cfg.transfer == "mode" ? learn::TransferRule::kMode : learn::TransferRule::kMean;
 }
@@ -346,6 +379,16 @@ class ModularAdapter final : public Agent {
     coordinated_ = true;
   }
 
+  std::unique_ptr<Agent> requantise(const std::vector<Segment>& segs,
+                                    const Eigen::MatrixXd& states) const override {
+    auto out = std::make_unique<ModularAdapter>(*this);
+    for (int i = 0; i < agent_.num_modules(); ++i) {
+      learn::Module& m = out->agent_.module(i);
+      m.quantiser = refit_quantiser(m.quantiser, m.dims, segs, states);
+    }
+    return out;
+  }
+
   std::unique_ptr<Agent> transfer(const std::vector<Segment>& segs,
                                   const Eigen::MatrixXd& old_states,
                                   const Eigen::MatrixXd& new_states,
@@ -533,6 +576,11 @@ class TabularAdapter final : public Agent {
 };
 
 }  // namespace
+
+std::unique_ptr<Agent> Agent::requantise(const std::vector<Segment>&,
+                                         const Eigen::MatrixXd&) const {
+  throw InputError("[learn] transfer = \"requantise\": only modular agents can be requantised");
+}
 
 std::unique_ptr<Agent> make_modular_agent(const std::vector<Segment>& segments, world::Role role,
                                           const Eigen::MatrixXd& samples, const LearnConfig& cfg) {

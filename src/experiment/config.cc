@@ -57,7 +57,7 @@ LearnConfig read_learn(const toml::table* t, const std::string& src) {
   c.relearn_lambda = r.number("relearn_lambda", c.relearn_lambda, 0.0, 1.0);
   c.relearn_modules = r.boolean("relearn_modules", c.relearn_modules);
   c.traces = r.string("traces", c.traces, {"naive", "watkins"});
-  c.transfer = r.string("transfer", c.transfer, {"mean", "mode", "keep"});
+  c.transfer = r.string("transfer", c.transfer, {"mean", "mode", "keep", "requantise"});
   r.finish();
   return c;
 }
@@ -69,6 +69,8 @@ ScheduleConfig read_schedule(const toml::table* t, const std::string& src) {
   c.shooter_trials = r.integer("shooter_trials", c.shooter_trials, 1, 10000000);
   c.curve_window = r.integer("curve_window", c.curve_window, 1, 100000);
   c.relearn_trials = r.integer("relearn_trials", c.relearn_trials, 0, 10000000);
+  c.passer_after_pass = r.string("passer_after_pass", c.passer_after_pass, {"stop", "play"});
+  c.passer_again_trials = r.integer("passer_again_trials", c.passer_again_trials, 0, 10000000);
   c.restarts = r.integer("restarts", c.restarts, 1, 100);
   c.restart_trials = r.integer("restart_trials", c.restart_trials, 1, 1000000);
   r.finish();

@@ -57,8 +57,8 @@ Identification identify_all(const world::WorldSpec& spec, const std::vector<Tria
         --lag;
         d = pair_dataset(data, r, t, 2 * lag + 2);
       }
-      const std::string pair = spec.robots[static_cast<size_t>(r)].name + "-" +
-                               target_name(spec, r, t);
+      const std::string pair =
+          spec.robots[static_cast<size_t>(r)].name + "-" + target_name(spec, r, t);
       if (!sysid::enough_data_for_lag(d, lag)) {
         throw InputError(fmt::format(
             "{}: identify {}: too few in-view samples ({} rows) for even a history length of 1; "
@@ -66,9 +66,10 @@ Identification identify_all(const world::WorldSpec& spec, const std::vector<Tria
             phase, pair, d.rows()));
       }
       if (lag < cfg.max_lag) {
-        std::fprintf(stderr, "%s: identify %s: %ld in-view rows, history length searched up to %d "
-                     "(max_lag %d)\n", phase.c_str(), pair.c_str(), static_cast<long>(d.rows()),
-                     lag, cfg.max_lag);
+        std::fprintf(stderr,
+                     "%s: identify %s: %ld in-view rows, history length searched up to %d "
+                     "(max_lag %d)\n",
+                     phase.c_str(), pair.c_str(), static_cast<long>(d.rows()), lag, cfg.max_lag);
       }
       opt.max_lag = lag;
       sysid::IdentifyResult res = sysid::identify(d, opt);
@@ -105,6 +106,15 @@ Eigen::MatrixXd replay_states(StateSource& source, int robot,
     }
   }
   return out;
+}
+
+TrialOptions base_trial_options(const ExperimentConfig& cfg, std::uint64_t seed) {
+  TrialOptions o;
+  o.run_seed = seed;
+  o.max_hold = cfg.learn.max_hold;
+  o.gamma = cfg.learn.gamma;
+  o.passer_stops_after_pass = cfg.schedule.passer_after_pass == "stop";
+  return o;
 }
 
 std::vector<TrialOutcome> run_trials(env::Env& env, Team& team,

@@ -20,6 +20,7 @@ constexpr int kPhaseEstimate = 1;
 constexpr int kPhasePasser = 2;
 constexpr int kPhaseShooter = 3;
 constexpr int kPhaseEvaluate = 4;
+constexpr int kPhasePasserAgain = 5;
 
 int sim_interval(const Checkpoint* ck) { return ck != nullptr ? ck->options().every_sim : 0; }
 
@@ -66,9 +67,7 @@ MethodResult learn_and_evaluate(env::Env& env, Team& team, const ExperimentConfi
 
   // What every trial of this method shares: the run's seed and the action
   // hold of the semi-Markov decisions.
-  TrialOptions base;
-  base.run_seed = seed;
-  base.max_hold = cfg.learn.max_hold;
+  TrialOptions base = base_trial_options(cfg, seed);
 
   bool learning = team.agents[passer] != nullptr;
   if (learning) {
@@ -149,6 +148,13 @@ MethodResult learn_and_evaluate(env::Env& env, Team& team, const ExperimentConfi
          kPhasePasser, true, "passer");
     turn(shooter, std::vector<Behaviour>(nr, Behaviour::Greedy), cfg.schedule.shooter_trials,
          kPhaseShooter, false, "shooter");
+    // [schedule] passer_again_trials: the passer's second turn, the shooter
+    // playing, trials running on after a pass; the modules learn too.
+    if (cfg.schedule.passer_again_trials > 0) {
+      team.agents[passer]->keep_modules_learning();
+      turn(passer, std::vector<Behaviour>(nr, Behaviour::Greedy), cfg.schedule.passer_again_trials,
+           kPhasePasserAgain, false, "passer_again");
+    }
   }
 
   std::vector<Behaviour> eval(nr, learning ? Behaviour::Greedy : Behaviour::Random);

@@ -93,10 +93,7 @@ RealResult run_real(const ExperimentConfig& cfg, std::uint64_t seed, SimulationR
   RealResult res;
 
   // The simulation's robots as they are, exploring 20 % of the time.
-  TrialOptions opt;
-  opt.run_seed = seed;
-  opt.max_hold = cfg.learn.max_hold;
-  opt.gamma = cfg.learn.gamma;
+  TrialOptions opt = base_trial_options(cfg, seed);
   opt.explore_rate = cfg.learn.explore_real;
   opt.trials = cfg.evaluation.real_before_trials;
   opt.phase = kPhaseRealBefore;
@@ -128,14 +125,16 @@ RealResult run_real(const ExperimentConfig& cfg, std::uint64_t seed, SimulationR
   // [learn] transfer = "keep": the simulation's models keep making the state
   // and its agents re-learn as they are (the new models serve Table 1 and
   // the swap check).
-  const bool keep = cfg.learn.transfer == "keep";
+  // "requantise": the same, with the agents' quantiser edges fitted again on
+  // the real data's states (Agent::requantise).
+  const bool requantise = cfg.learn.transfer == "requantise";
+  const bool keep = cfg.learn.transfer == "keep" || requantise;
   Team team;
   for (size_t r = 0; r < nr; ++r) {
-    team.sources.push_back(keep ? sim.team.sources[r]->clone()
-                                : make_cva_source(spec, static_cast<int>(r),
-                                                  res.identification.models[r],
-                                                  cfg.learn.axes_per_target,
-                                                  cfg.learn.motion_horizon));
+    team.sources.push_back(
+        keep ? sim.team.sources[r]->clone()
+             : make_cva_source(spec, static_cast<int>(r), res.identification.models[r],
+                               cfg.learn.axes_per_target, cfg.learn.motion_horizon));
   }
   if (!need_data) {
     team.agents.resize(nr);
@@ -155,9 +154,15 @@ RealResult run_real(const ExperimentConfig& cfg, std::uint64_t seed, SimulationR
       auto old_src = sim.team.sources[r]->clone();
       Eigen::MatrixXd old_states = replay_states(*old_src, static_cast<int>(r), data);
       Eigen::MatrixXd new_states = replay_states(*team.sources[r], static_cast<int>(r), data);
-      team.agents.push_back(keep ? load_agent(sim.team.agents[r]->to_json(), spec.robots[r].role)
-                                 : sim.team.agents[r]->transfer(team.sources[r]->segments(),
-                                                                old_states, new_states, cfg.learn));
+      if (requantise) {
+        team.agents.push_back(
+            sim.team.agents[r]->requantise(team.sources[r]->segments(), new_states));
+      } else if (keep) {
+        team.agents.push_back(load_agent(sim.team.agents[r]->to_json(), spec.robots[r].role));
+      } else {
+        team.agents.push_back(sim.team.agents[r]->transfer(team.sources[r]->segments(), old_states,
+                                                           new_states, cfg.learn));
+      }
       if (cfg.learn.relearn_modules) team.agents.back()->keep_modules_learning();
       std::mt19937_64 rng_old(1), rng_new(1);  // unused by greedy choices
       long same = 0;

@@ -100,7 +100,6 @@ TEST(Simulation, SameSeedSameAgentsOtherSeedOtherAgents) {
   EXPECT_NE(agents_text(a), agents_text(c));
 }
 
-
 // [schedule] restarts: each robot's turn is learned three times from the
 // same untrained agent; the learner with the best validation score goes on
 // (the first on a tie), and learner 0 is exactly the single-learner run.
@@ -138,8 +137,8 @@ TEST(Simulation, RestartsKeepTheLearnerWithTheBestValidation) {
     // The passer's turn comes first: learner 0 of it is the single
     // learner's passer, byte for byte, and any other learner is not.
     if (name == "passer") {
-      const bool same = a.cva.agents[static_cast<size_t>(robot)] ==
-                        b.cva.agents[static_cast<size_t>(robot)];
+      const bool same =
+          a.cva.agents[static_cast<size_t>(robot)] == b.cva.agents[static_cast<size_t>(robot)];
       EXPECT_EQ(same, best == 0) << "best passer learner " << best;
     }
   }
@@ -148,6 +147,40 @@ TEST(Simulation, RestartsKeepTheLearnerWithTheBestValidation) {
   EXPECT_EQ(agents_text(b), agents_text(c));
 }
 
+// [schedule] passer_again_trials: after the shooter's turn the passer
+// learns again (its modules too), the shooter as it was; passer_after_pass
+// reaches every trial through base_trial_options.
+TEST(Simulation, ThePassersSecondTurnComesAfterTheShootersAndLeavesTheShooterAlone) {
+  testing::QuietProgress quiet;
+  const ExperimentConfig one = tiny_config();
+  toml::table root = testing::tiny_table();
+  root["world"].as_table()->insert_or_assign("step_limit", 300);
+  root["schedule"].as_table()->insert_or_assign("passer_again_trials", 8);
+  const ExperimentConfig again = experiment_config_from_toml(root, "tiny.toml");
+  const SimulationResult a = run_simulation(one, 4), b = run_simulation(again, 4);
+  const size_t passer = static_cast<size_t>(one.world.robot_index(world::Role::Passer));
+  const size_t shooter = static_cast<size_t>(one.world.robot_index(world::Role::Shooter));
+  EXPECT_EQ(a.cva.agents[shooter], b.cva.agents[shooter]);
+  EXPECT_NE(a.cva.agents[passer], b.cva.agents[passer]);
+  EXPECT_FALSE(a.cva.agents[passer].contains("relearn_modules"));
+  EXPECT_EQ(b.cva.agents[passer].value("relearn_modules", false), true);
+  int points = 0;
+  for (const auto& c : b.cva.curves) {
+    if (c.phase == "passer_again" && c.metric == "pass_success") {
+      points = static_cast<int>(c.values.size());
+    }
+  }
+  EXPECT_EQ(points, 8 / one.schedule.curve_window);
+
+  EXPECT_TRUE(base_trial_options(one, 7).passer_stops_after_pass);
+  root["schedule"].as_table()->insert_or_assign("passer_after_pass", "play");
+  const ExperimentConfig play = experiment_config_from_toml(root, "tiny.toml");
+  const TrialOptions o = base_trial_options(play, 7);
+  EXPECT_FALSE(o.passer_stops_after_pass);
+  EXPECT_EQ(o.run_seed, 7u);
+  EXPECT_EQ(o.max_hold, play.learn.max_hold);
+  EXPECT_EQ(o.gamma, play.learn.gamma);
+}
 
 // Data too short for max_lag (a short real-world run, a target rarely in
 // view): the history length is searched only as far as the pair's data

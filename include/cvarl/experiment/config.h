@@ -86,7 +86,8 @@ struct LearnConfig {
   // (learn/value_transfer.h): "mean" of the old rows a new cell covers, or
   // "mode", the row of the old cell most of its samples come from; "keep":
   // no new state at all, the simulation's models and agents go on
-  // (experiment/transfer.cc).
+  // (experiment/transfer.cc); "requantise": as keep, with the agents'
+  // quantiser edges refitted on the real data (Agent::requantise).
   std::string transfer = "mean";
 };
 
@@ -102,6 +103,17 @@ struct ScheduleConfig {
   // learner. Every method of the comparison gets the same.
   int restarts = 1;
   int restart_trials = 50;
+  // What a passer that does not learn does once it has passed: "stop" (its
+  // learned task is over: it stands still) or "play" (it goes on with its
+  // learned policy, the paper's "other robots execute actions based on the
+  // strategies which are acquired previously"), in every phase and world.
+  std::string passer_after_pass = "stop";
+  // "We repeat this": > 0 gives the passer a second turn of this many
+  // trials after the shooter's, with the shooter playing greedily and the
+  // trials running on after a pass (to a goal or the step limit), so it
+  // learns what to do once it has passed; its modules keep learning too
+  // (Agent::keep_modules_learning). 0: one turn each.
+  int passer_again_trials = 0;
 };
 
 // [evaluation]

@@ -54,7 +54,7 @@ struct TrialOptions {
   bool pass_ends_trial = false;  // the passer's phase stops a trial at a pass
   double eps_start = 0.0;        // epsilon of Learn robots, linear over the trials
   double eps_end = 0.0;
-  double explore_rate = 0.0;     // semi-uniform random rate of Explore robots
+  double explore_rate = 0.0;       // semi-uniform random rate of Explore robots
   int hold_min = 1, hold_max = 8;  // Random robots' action holds
   double gamma = 0.95;             // discount of the rewards collected while an action is held
   int max_hold = 10;               // a decision is re-taken at least this often
@@ -82,6 +82,12 @@ std::vector<TrialOutcome> run_trials(env::Env& env, Team& team,
                                      const TrialOptions& opt,
                                      std::vector<TrialRecord>* record = nullptr);
 
+// What every trial of a run shares, from the config: the run's seed, the
+// action hold of the semi-Markov decisions, the discount of held rewards and
+// ([schedule] passer_after_pass) whether a passer that does not learn stops
+// once it has passed.
+TrialOptions base_trial_options(const ExperimentConfig& cfg, std::uint64_t seed);
+
 // One learner of a robot's turn under [schedule] restarts > 1: its greedy
 // validation trials and their score (task successes - 0.3 x collisions).
 struct RestartResult {
@@ -105,7 +111,7 @@ struct SimulationResult {
   Identification identification;
   MethodResult cva;
   std::vector<MethodResult> comparison;  // baselines
-  Team team;                              // the paper's learned robots
+  Team team;                             // the paper's learned robots
   std::vector<TrialRecord> estimate_data;
 };
 
