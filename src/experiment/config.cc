@@ -70,6 +70,8 @@ ScheduleConfig read_schedule(const toml::table* t, const std::string& src) {
   c.curve_window = r.integer("curve_window", c.curve_window, 1, 100000);
   c.relearn_trials = r.integer("relearn_trials", c.relearn_trials, 0, 10000000);
   c.passer_after_pass = r.string("passer_after_pass", c.passer_after_pass, {"stop", "play"});
+  c.real_passer_after_pass =
+      r.string("real_passer_after_pass", c.passer_after_pass, {"stop", "play"});
   c.passer_again_trials = r.integer("passer_again_trials", c.passer_again_trials, 0, 10000000);
   c.restarts = r.integer("restarts", c.restarts, 1, 100);
   c.restart_trials = r.integer("restart_trials", c.restart_trials, 1, 1000000);

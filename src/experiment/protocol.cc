@@ -108,12 +108,13 @@ Eigen::MatrixXd replay_states(StateSource& source, int robot,
   return out;
 }
 
-TrialOptions base_trial_options(const ExperimentConfig& cfg, std::uint64_t seed) {
+TrialOptions base_trial_options(const ExperimentConfig& cfg, std::uint64_t seed, bool real) {
   TrialOptions o;
   o.run_seed = seed;
   o.max_hold = cfg.learn.max_hold;
   o.gamma = cfg.learn.gamma;
-  o.passer_stops_after_pass = cfg.schedule.passer_after_pass == "stop";
+  o.passer_stops_after_pass =
+      (real ? cfg.schedule.real_passer_after_pass : cfg.schedule.passer_after_pass) == "stop";
   return o;
 }
 

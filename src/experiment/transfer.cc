@@ -93,7 +93,7 @@ RealResult run_real(const ExperimentConfig& cfg, std::uint64_t seed, SimulationR
   RealResult res;
 
   // The simulation's robots as they are, exploring 20 % of the time.
-  TrialOptions opt = base_trial_options(cfg, seed);
+  TrialOptions opt = base_trial_options(cfg, seed, /*real=*/true);
   opt.explore_rate = cfg.learn.explore_real;
   opt.trials = cfg.evaluation.real_before_trials;
   opt.phase = kPhaseRealBefore;

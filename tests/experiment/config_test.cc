@@ -130,6 +130,7 @@ TEST(ExperimentConfig, OutOfRangeValueNamesDottedKey) {
   expect_key_error("schedule", "restart_trials", 0);
   expect_key_error("schedule", "passer_after_pass", "walk");  // stop or play
   expect_key_error("schedule", "passer_again_trials", -1);
+  expect_key_error("schedule", "real_passer_after_pass", "run");
 }
 
 TEST(ExperimentConfig, HoldMaxBelowHoldMinIsAnError) {

@@ -180,6 +180,12 @@ TEST(Simulation, ThePassersSecondTurnComesAfterTheShootersAndLeavesTheShooterAlo
   EXPECT_EQ(o.run_seed, 7u);
   EXPECT_EQ(o.max_hold, play.learn.max_hold);
   EXPECT_EQ(o.gamma, play.learn.gamma);
+  // The real environment follows the simulation unless told otherwise.
+  EXPECT_FALSE(base_trial_options(play, 7, true).passer_stops_after_pass);
+  root["schedule"].as_table()->insert_or_assign("real_passer_after_pass", "stop");
+  const ExperimentConfig play_sim = experiment_config_from_toml(root, "tiny.toml");
+  EXPECT_FALSE(base_trial_options(play_sim, 7).passer_stops_after_pass);
+  EXPECT_TRUE(base_trial_options(play_sim, 7, true).passer_stops_after_pass);
 }
 
 // Data too short for max_lag (a short real-world run, a target rarely in

@@ -108,6 +108,9 @@ struct ScheduleConfig {
   // learned policy, the paper's "other robots execute actions based on the
   // strategies which are acquired previously"), in every phase and world.
   std::string passer_after_pass = "stop";
+  // The same in the real environment's trials (read after
+  // passer_after_pass, which is its default).
+  std::string real_passer_after_pass = "stop";
   // "We repeat this": > 0 gives the passer a second turn of this many
   // trials after the shooter's, with the shooter playing greedily and the
   // trials running on after a pass (to a goal or the step limit), so it
