@@ -555,5 +555,30 @@ TEST_F(Resume, RestartsResumeToTheSameBytes) {
   }
 }
 
+// [schedule] passer_after_pass = "play" and passer_again_trials: stopped
+// inside the passer's second turn (both stages), resumed, the run ends with
+// the uninterrupted bytes.
+TEST_F(Resume, ThePassersSecondTurnResumesToTheSameBytes) {
+  toml::table root = resume_table();
+  root["schedule"].as_table()->insert_or_assign("passer_after_pass", "play");
+  root["schedule"].as_table()->insert_or_assign("passer_again_trials", 15);
+  config_ = tmp_.write("again.toml", root);
+  const fs::path ref = tmp_.path() / "ref";
+  ASSERT_EQ(run_experiment(options(ref)), 0);
+  const auto expected = outputs(ref);
+  EXPECT_TRUE(json::parse(expected.at("agents/cva_passer.json")).at("relearn_modules"));
+  std::map<std::string, int> partial_at =
+      partial_checkpoints_until("cva.passer_again.coordination");
+  for (const char* step : {"cva.passer_again.modules", "cva.passer_again.coordination"}) {
+    ASSERT_TRUE(partial_at.count(step)) << step;
+    const fs::path dir = tmp_.path() / step;
+    RunOptions o = options(dir);
+    o.checkpoint.stop_after = partial_at[step];
+    EXPECT_THROW(run_experiment(o), CheckpointStop) << step;
+    ASSERT_EQ(run_experiment(resume_options(dir)), 0) << step;
+    EXPECT_TRUE(outputs(dir) == expected) << "resumed mid-way through " << step;
+  }
+}
+
 }  // namespace
 }  // namespace cvarl::experiment

@@ -106,7 +106,9 @@ struct ScheduleConfig {
   // What a passer that does not learn does once it has passed: "stop" (its
   // learned task is over: it stands still) or "play" (it goes on with its
   // learned policy, the paper's "other robots execute actions based on the
-  // strategies which are acquired previously"), in every phase and world.
+  // strategies which are acquired previously"), in every phase of the
+  // simulation (and of the real environment unless real_passer_after_pass
+  // says otherwise).
   std::string passer_after_pass = "stop";
   // The same in the real environment's trials (read after
   // passer_after_pass, which is its default).
