@@ -108,6 +108,25 @@ std::vector<int> dims_of(const std::vector<Axis>& axes) {
   return d;
 }
 
+// Column `dim` of `samples` over the rows where its target (visibility
+// entry `vis`, -1: none) is in view.
+std::vector<double> in_view_column(const Eigen::MatrixXd& samples, int dim, int vis) {
+  std::vector<double> col;
+  for (Eigen::Index r = 0; r < samples.rows(); ++r) {
+    if (in_view(samples, r, vis)) col.push_back(samples(r, dim));
+  }
+  return col;
+}
+
+// The edges of `bins` equal-frequency bins over `col`.
+std::vector<double> equal_frequency_edges(const std::vector<double>& col, int bins) {
+  learn::QuantiserOptions o;
+  o.method = learn::QuantiserOptions::Method::kEqualFrequency;
+  o.bins_per_axis = {bins};
+  Eigen::Map<const Eigen::MatrixXd> m(col.data(), static_cast<Eigen::Index>(col.size()), 1);
+  return learn::Quantiser::fit(m, o).edges(0);
+}
+
 // Equal-frequency bins per entry: two for 0/1 entries (visibility),
 // cfg.bins for the others, with the quantiles taken over the rows where the
 // entry's target is in view (out of view, an estimator runs on its own
@@ -135,18 +154,11 @@ learn::Quantiser fit_quantiser(const Eigen::MatrixXd& samples, const std::vector
       edges.push_back({0.5});
       continue;
     }
-    std::vector<double> col;
-    for (Eigen::Index r = 0; r < samples.rows(); ++r) {
-      if (in_view(samples, r, a.vis)) col.push_back(samples(r, a.dim));
-    }
+    std::vector<double> col = in_view_column(samples, a.dim, a.vis);
     if (col.size() < static_cast<size_t>(4 * bins[j])) {  // hardly ever seen: all rows
       col.assign(samples.col(a.dim).data(), samples.col(a.dim).data() + samples.rows());
     }
-    learn::QuantiserOptions o;
-    o.method = learn::QuantiserOptions::Method::kEqualFrequency;
-    o.bins_per_axis = {bins[j]};
-    Eigen::Map<const Eigen::MatrixXd> m(col.data(), static_cast<Eigen::Index>(col.size()), 1);
-    edges.push_back(learn::Quantiser::fit(m, o).edges(0));
+    edges.push_back(equal_frequency_edges(col, bins[j]));
   }
   return learn::Quantiser::from_edges(static_cast<int>(axes.size()), edges);
 }
@@ -166,17 +178,10 @@ learn::Quantiser refit_quantiser(const learn::Quantiser& old, const std::vector<
     for (const auto& s : segs) {
       if (d >= s.offset && d < s.offset + s.size && d != s.visibility) vis = s.visibility;
     }
-    std::vector<double> col;
-    for (Eigen::Index r = 0; r < samples.rows(); ++r) {
-      if (in_view(samples, r, vis)) col.push_back(samples(r, d));
-    }
+    const std::vector<double> col = in_view_column(samples, d, vis);
     const int b = old.bins(j);
     if (!is_binary(samples, d) && col.size() >= static_cast<size_t>(4 * b)) {
-      learn::QuantiserOptions o;
-      o.method = learn::QuantiserOptions::Method::kEqualFrequency;
-      o.bins_per_axis = {b};
-      Eigen::Map<const Eigen::MatrixXd> m(col.data(), static_cast<Eigen::Index>(col.size()), 1);
-      std::vector<double> fresh = learn::Quantiser::fit(m, o).edges(0);
+      std::vector<double> fresh = equal_frequency_edges(col, b);
       if (fresh.size() == e.size()) e = std::move(fresh);
     }
     edges.push_back(std::move(e));

@@ -82,6 +82,19 @@ class Resume : public ::testing::Test {
     return o;
   }
 
+  // A run stopped after checkpoint `stop_after` (inside `step`) and resumed
+  // ends with the bytes `expected`.
+  template <class Outputs>
+  void expect_stop_and_resume_to(const std::string& step, int stop_after,
+                                 const Outputs& expected) const {
+    const fs::path dir = tmp_.path() / step;
+    RunOptions o = options(dir);
+    o.checkpoint.stop_after = stop_after;
+    EXPECT_THROW(run_experiment(o), CheckpointStop) << step;
+    ASSERT_EQ(run_experiment(resume_options(dir)), 0) << step;
+    EXPECT_TRUE(outputs(dir) == expected) << "resumed mid-way through " << step;
+  }
+
   // Step in progress -> the first checkpoint showing it mid-phase, from runs
   // stopped after checkpoint 1, 2, ... until `last` shows up (or the run ends).
   std::map<std::string, int> partial_checkpoints_until(const std::string& last) const {
@@ -546,12 +559,7 @@ TEST_F(Resume, RestartsResumeToTheSameBytes) {
   ASSERT_TRUE(partial_at.count("cva.shooter.restart1.modules"));
   for (const char* step : {"cva.passer.restart1.modules", "cva.passer.restart1.validation",
                            "cva.shooter.restart1.modules"}) {
-    const fs::path dir = tmp_.path() / step;
-    RunOptions o = options(dir);
-    o.checkpoint.stop_after = partial_at[step];
-    EXPECT_THROW(run_experiment(o), CheckpointStop) << step;
-    ASSERT_EQ(run_experiment(resume_options(dir)), 0) << step;
-    EXPECT_TRUE(outputs(dir) == expected) << "resumed mid-way through " << step;
+    expect_stop_and_resume_to(step, partial_at[step], expected);
   }
 }
 
@@ -571,12 +579,7 @@ TEST_F(Resume, ThePassersSecondTurnResumesToTheSameBytes) {
       partial_checkpoints_until("cva.passer_again.coordination");
   for (const char* step : {"cva.passer_again.modules", "cva.passer_again.coordination"}) {
     ASSERT_TRUE(partial_at.count(step)) << step;
-    const fs::path dir = tmp_.path() / step;
-    RunOptions o = options(dir);
-    o.checkpoint.stop_after = partial_at[step];
-    EXPECT_THROW(run_experiment(o), CheckpointStop) << step;
-    ASSERT_EQ(run_experiment(resume_options(dir)), 0) << step;
-    EXPECT_TRUE(outputs(dir) == expected) << "resumed mid-way through " << step;
+    expect_stop_and_resume_to(step, partial_at[step], expected);
   }
 }
 

@@ -18,11 +18,14 @@
 namespace cvarl::experiment {
 namespace {
 
-ExperimentConfig tiny_config() {
+// The tiny config's table with trials cut at 300 steps.
+toml::table tiny_root() {
   toml::table root = testing::tiny_table();
   root["world"].as_table()->insert_or_assign("step_limit", 300);
-  return experiment_config_from_toml(root, "tiny.toml");
+  return root;
 }
+
+ExperimentConfig tiny_config() { return experiment_config_from_toml(tiny_root(), "tiny.toml"); }
 
 std::string agents_text(const SimulationResult& r) {
   std::string s;
@@ -106,8 +109,7 @@ TEST(Simulation, SameSeedSameAgentsOtherSeedOtherAgents) {
 TEST(Simulation, RestartsKeepTheLearnerWithTheBestValidation) {
   testing::QuietProgress quiet;
   const ExperimentConfig one = tiny_config();
-  toml::table root = testing::tiny_table();
-  root["world"].as_table()->insert_or_assign("step_limit", 300);
+  toml::table root = tiny_root();
   root["schedule"].as_table()->insert_or_assign("restarts", 3);
   root["schedule"].as_table()->insert_or_assign("restart_trials", 5);
   const ExperimentConfig three = experiment_config_from_toml(root, "tiny.toml");
@@ -153,8 +155,7 @@ TEST(Simulation, RestartsKeepTheLearnerWithTheBestValidation) {
 TEST(Simulation, ThePassersSecondTurnComesAfterTheShootersAndLeavesTheShooterAlone) {
   testing::QuietProgress quiet;
   const ExperimentConfig one = tiny_config();
-  toml::table root = testing::tiny_table();
-  root["world"].as_table()->insert_or_assign("step_limit", 300);
+  toml::table root = tiny_root();
   root["schedule"].as_table()->insert_or_assign("passer_again_trials", 8);
   const ExperimentConfig again = experiment_config_from_toml(root, "tiny.toml");
   const SimulationResult a = run_simulation(one, 4), b = run_simulation(again, 4);
