@@ -30,18 +30,18 @@
     <!-- the carpet: one large plane; the field is the walled part -->
     <geom name="floor" type="plane" size="8 7.5 5" material="floor" contype="1" conaffinity="1"/>
     <!-- walls outside the field rectangle; the goal wall has the mouth -->
-    <geom name="wall_back" type="box" pos="-2.025 0 0.075" size="0.025 1.55 0.075" material="wall" contype="2" conaffinity="2"/>
-    <geom name="wall_left" type="box" pos="0 1.525 0.075" size="2 0.025 0.075" material="wall" contype="2" conaffinity="2"/>
-    <geom name="wall_right" type="box" pos="0 -1.525 0.075" size="2 0.025 0.075" material="wall" contype="2" conaffinity="2"/>
-    <geom name="wall_goal_left" type="box" pos="2.025 1.075 0.075" size="0.025 0.475 0.075" material="wall" contype="2" conaffinity="2"/>
-    <geom name="wall_goal_right" type="box" pos="2.025 -1.075 0.075" size="0.025 0.475 0.075" material="wall" contype="2" conaffinity="2"/>
+    <geom name="wall_back" type="box" pos="-2.025 0 0.075" size="0.025 1.55 0.075" material="wall" contype="2" conaffinity="2" priority="1" friction="0.1 0.005 0.0001"/>
+    <geom name="wall_left" type="box" pos="0 1.525 0.075" size="2 0.025 0.075" material="wall" contype="2" conaffinity="2" priority="1" friction="0.1 0.005 0.0001"/>
+    <geom name="wall_right" type="box" pos="0 -1.525 0.075" size="2 0.025 0.075" material="wall" contype="2" conaffinity="2" priority="1" friction="0.1 0.005 0.0001"/>
+    <geom name="wall_goal_left" type="box" pos="2.025 1.075 0.075" size="0.025 0.475 0.075" material="wall" contype="2" conaffinity="2" priority="1" friction="0.1 0.005 0.0001"/>
+    <geom name="wall_goal_right" type="box" pos="2.025 -1.075 0.075" size="0.025 0.475 0.075" material="wall" contype="2" conaffinity="2" priority="1" friction="0.1 0.005 0.0001"/>
     <!-- the goal: a flat yellow rectangle whose front face lies in the wall
          plane x = +length/2 (what the cameras see; visual only, so the ball
          passes it) and a grey net box of depth goal.depth behind it -->
     <geom name="goal_panel" type="box" pos="2.002 0 0.25" size="0.002 0.6 0.25" material="goal" contype="0" conaffinity="0"/>
-    <geom name="goal_side_left" type="box" pos="2.15 0.625 0.25" size="0.15 0.025 0.25" material="net" contype="2" conaffinity="2"/>
-    <geom name="goal_side_right" type="box" pos="2.15 -0.625 0.25" size="0.15 0.025 0.25" material="net" contype="2" conaffinity="2"/>
-    <geom name="goal_back" type="box" pos="2.325 0 0.25" size="0.025 0.65 0.25" material="net" contype="2" conaffinity="2"/>
+    <geom name="goal_side_left" type="box" pos="2.15 0.625 0.25" size="0.15 0.025 0.25" material="net" contype="2" conaffinity="2" priority="1" friction="0.1 0.005 0.0001"/>
+    <geom name="goal_side_right" type="box" pos="2.15 -0.625 0.25" size="0.15 0.025 0.25" material="net" contype="2" conaffinity="2" priority="1" friction="0.1 0.005 0.0001"/>
+    <geom name="goal_back" type="box" pos="2.325 0 0.25" size="0.025 0.65 0.25" material="net" contype="2" conaffinity="2" priority="1" friction="0.1 0.005 0.0001"/>
     <!-- the ball: free joint; condim 6 gives rolling friction, set so that a
          rolling ball decelerates at real.ball_deceleration -->
     <body name="ball" pos="0 0 0.11">
@@ -56,10 +56,10 @@
       <joint name="r0_y" type="slide" axis="0 1 0"/>
       <joint name="r0_z" type="slide" axis="0 0 1"/>
       <joint name="r0_yaw" type="hinge" axis="0 0 1"/>
-    <geom name="r0_body" type="box" pos="0 0 0.125" size="0.225 0.175 0.115" material="r0_body" contype="2" conaffinity="2" mass="3" solref="0.01 0.3"/>
+    <geom name="r0_body" type="box" pos="0 0 0.125" size="0.225 0.175 0.115" material="r0_body" contype="2" conaffinity="2" priority="1" friction="0.1 0.005 0.0001" mass="3" solref="0.01 0.3"/>
       <!-- two-colour marker: raised blocks on the front and back halves -->
-    <geom name="r0_marker_front" type="box" pos="0.1125 0 0.27" size="0.1125 0.175 0.03" material="r0_front" contype="2" conaffinity="2" mass="0.05"/>
-    <geom name="r0_marker_back" type="box" pos="-0.1125 0 0.27" size="0.1125 0.175 0.03" material="r0_back" contype="2" conaffinity="2" mass="0.05"/>
+    <geom name="r0_marker_front" type="box" pos="0.1125 0 0.27" size="0.1125 0.175 0.03" material="r0_front" contype="2" conaffinity="2" priority="1" friction="0.1 0.005 0.0001" mass="0.05"/>
+    <geom name="r0_marker_back" type="box" pos="-0.1125 0 0.27" size="0.1125 0.175 0.03" material="r0_back" contype="2" conaffinity="2" priority="1" friction="0.1 0.005 0.0001" mass="0.05"/>
       <!-- camera as mounted on this robot (real.camera_*): tilt 0.35, roll 0,
            hfov 1.2 (fovy from it and the render aspect); user = lens offset
            (principal point right of centre, fraction of the width) -->
@@ -105,10 +105,10 @@
       <joint name="r1_y" type="slide" axis="0 1 0"/>
       <joint name="r1_z" type="slide" axis="0 0 1"/>
       <joint name="r1_yaw" type="hinge" axis="0 0 1"/>
-    <geom name="r1_body" type="box" pos="0 0 0.125" size="0.225 0.175 0.115" material="r1_body" contype="2" conaffinity="2" mass="3" solref="0.01 0.3"/>
+    <geom name="r1_body" type="box" pos="0 0 0.125" size="0.225 0.175 0.115" material="r1_body" contype="2" conaffinity="2" priority="1" friction="0.1 0.005 0.0001" mass="3" solref="0.01 0.3"/>
       <!-- two-colour marker: raised blocks on the front and back halves -->
-    <geom name="r1_marker_front" type="box" pos="0.1125 0 0.27" size="0.1125 0.175 0.03" material="r1_front" contype="2" conaffinity="2" mass="0.05"/>
-    <geom name="r1_marker_back" type="box" pos="-0.1125 0 0.27" size="0.1125 0.175 0.03" material="r1_back" contype="2" conaffinity="2" mass="0.05"/>
+    <geom name="r1_marker_front" type="box" pos="0.1125 0 0.27" size="0.1125 0.175 0.03" material="r1_front" contype="2" conaffinity="2" priority="1" friction="0.1 0.005 0.0001" mass="0.05"/>
+    <geom name="r1_marker_back" type="box" pos="-0.1125 0 0.27" size="0.1125 0.175 0.03" material="r1_back" contype="2" conaffinity="2" priority="1" friction="0.1 0.005 0.0001" mass="0.05"/>
       <!-- camera as mounted on this robot (real.camera_*): tilt 0.45, roll 0.04,
            hfov 1.1 (fovy from it and the render aspect); user = lens offset
            (principal point right of centre, fraction of the width) -->

@@ -5,7 +5,9 @@
 #include "cvarl/core/error.h"
 #include "cvarl/experiment/checkpoint.h"
 #include "cvarl/sysid/error_ratio.h"
+#include "cvarl/vision/pinhole_camera.h"
 #include "cvarl/vision/rendered_camera.h"
+#include "cvarl/world/kinematic_physics.h"
 #include "cvarl/world/mujoco_physics.h"
 #include "cvarl/world/real_spec.h"
 
@@ -71,9 +73,27 @@ nlohmann::json swap_check(const world::WorldSpec& spec, const Identification& id
 }  // namespace
 
 std::unique_ptr<env::Env> make_real_env(const ExperimentConfig& cfg, std::uint64_t seed) {
-  return std::make_unique<env::Env>(
-      cfg.world, std::make_unique<world::MujocoPhysics>(cfg.world, cfg.real),
-      std::make_unique<vision::RenderedCamera>(cfg.world, cfg.real, seed));
+  // [real] physics / camera = "kinematic" / "analytic" put the
+  // simulation's part back, to measure what each part of the gap costs.
+  std::unique_ptr<world::Physics> physics;
+  if (cfg.real.physics_kind == "kinematic") {
+    // The simulation's physics with the real ball: its [real] deceleration,
+    // kick and bounce where they are set.
+    world::WorldSpec w = cfg.world;
+    if (cfg.real.ball_deceleration >= 0) w.ball.deceleration = cfg.real.ball_deceleration;
+    if (cfg.real.kick_speed >= 0) w.ball.kick_speed = cfg.real.kick_speed;
+    if (cfg.real.restitution >= 0) w.ball.restitution = cfg.real.restitution;
+    physics = std::make_unique<world::KinematicPhysics>(w);
+  } else {
+    physics = std::make_unique<world::MujocoPhysics>(cfg.world, cfg.real);
+  }
+  std::unique_ptr<vision::Camera> camera;
+  if (cfg.real.camera_kind == "analytic") {
+    camera = std::make_unique<vision::PinholeCamera>(cfg.world, seed);
+  } else {
+    camera = std::make_unique<vision::RenderedCamera>(cfg.world, cfg.real, seed);
+  }
+  return std::make_unique<env::Env>(cfg.world, std::move(physics), std::move(camera));
 }
 
 RealResult run_real(const ExperimentConfig& cfg, std::uint64_t seed, SimulationResult& sim,

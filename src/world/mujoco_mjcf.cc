@@ -21,7 +21,12 @@ constexpr std::array<double, 3> kWheelColour = {0.08, 0.08, 0.08};
 // Collision bits: 1 = floor contact (wheels, ball), 2 = bodies (walls,
 // robots, ball). Wheels touch only the floor and the ball.
 constexpr const char* kFloorBits = "contype=\"1\" conaffinity=\"1\"";
-constexpr const char* kWallBits = "contype=\"2\" conaffinity=\"2\"";
+// Walls, nets and robot bodies take precedence in their contacts (priority)
+// with little friction: the simulation's walls and robots have none, and a
+// ball that grips a wall loses the speed the bounce gives it
+// (MujocoPhysics::bounce).
+constexpr const char* kWallBits =
+    "contype=\"2\" conaffinity=\"2\" priority=\"1\" friction=\"0.1 0.005 0.0001\"";
 constexpr const char* kBallBits = "contype=\"3\" conaffinity=\"3\"";
 constexpr const char* kWheelBits = "contype=\"1\" conaffinity=\"0\"";
 constexpr const char* kVisualOnly = "contype=\"0\" conaffinity=\"0\"";

@@ -49,6 +49,7 @@ FieldIndex index_field_model(const mjModel* m, int num_robots) {
   idx.ball_geom = id_of(m, mjOBJ_GEOM, "ball");
   idx.ball_qpos = joint_qpos(m, "ball");
   idx.ball_dof = joint_dof(m, "ball");
+  idx.floor_geom = id_of(m, mjOBJ_GEOM, "floor");
   idx.goal_line_walls = {mj_name2id(m, mjOBJ_GEOM, "wall_goal_left"),
                          mj_name2id(m, mjOBJ_GEOM, "wall_goal_right")};
   idx.geom_robot.assign(m->ngeom, -1);

@@ -38,6 +38,9 @@ MujocoPhysics::MujocoPhysics(WorldSpec spec, RealSpec real)
   touching_.assign(n, 0);
   touched_this_step_.assign(n, 0);
   kick_speed_ = real_.kick_speed >= 0 ? real_.kick_speed : spec_.ball.kick_speed;
+  restitution_ = real_.restitution >= 0 ? real_.restitution : spec_.ball.restitution;
+  ball_touch_prev_.assign(static_cast<size_t>(model_->ngeom), 0);
+  ball_touch_now_.assign(static_cast<size_t>(model_->ngeom), 0);
 }
 
 void MujocoPhysics::reset(const WorldState& initial, std::uint64_t seed) {
@@ -67,6 +70,7 @@ void MujocoPhysics::reset(const WorldState& initial, std::uint64_t seed) {
   bv[5] = 0;
   pending_.clear();
   std::fill(touching_.begin(), touching_.end(), 0);
+  std::fill(ball_touch_prev_.begin(), ball_touch_prev_.end(), 0);
   for (int k = 0; k < real_.latency_steps; ++k) {
     pending_.emplace_back(spec_.robots.size(), Action{});
   }
@@ -95,6 +99,8 @@ void MujocoPhysics::step(std::span<const Action> actions) {
   const double dt = model_->opt.timestep;
   for (int s = 0; s < substeps_; ++s) {
     apply_commands(dt);
+    ball_v_before_[0] = data_->qvel[index_.ball_dof];
+    ball_v_before_[1] = data_->qvel[index_.ball_dof + 1];
     mj_step(model_.get(), data_.get());
     scan_contacts();
   }
@@ -134,16 +140,23 @@ void MujocoPhysics::scan_contacts() {
     const int r1 = index_.geom_robot[g1], r2 = index_.geom_robot[g2];
     if (r1 >= 0 && r2 >= 0 && r1 != r2) state_.contacts.robot_robot = true;
     const int toucher = g1 == index_.ball_geom ? r2 : (g2 == index_.ball_geom ? r1 : -1);
+    const int other = g1 == index_.ball_geom ? g2 : (g2 == index_.ball_geom ? g1 : -1);
+    bool kicked = false;
     if (toucher >= 0) {
       state_.contacts.ball_touched_by = toucher;
-      if (!touching_[toucher]) kick(toucher, d->contact[c]);
+      if (!touching_[toucher]) kicked = kick(toucher, d->contact[c]);
       touched_this_step_[toucher] = 1;
     }
-    const int other = g1 == index_.ball_geom ? g2 : (g2 == index_.ball_geom ? g1 : -1);
+    if (other >= 0 && other != index_.floor_geom) {
+      if (!kicked && !ball_touch_prev_[static_cast<size_t>(other)]) bounce(other, d->contact[c]);
+      ball_touch_now_[static_cast<size_t>(other)] = 1;
+    }
     if (other >= 0 && (other == index_.goal_line_walls[0] || other == index_.goal_line_walls[1])) {
       state_.contacts.ball_hit_goal_line = true;
     }
   }
+  ball_touch_prev_.swap(ball_touch_now_);
+  std::fill(ball_touch_now_.begin(), ball_touch_now_.end(), 0);
   const double* b = d->qpos + index_.ball_qpos;
   if (b[0] >= spec_.field.length / 2 - spec_.ball.radius && std::abs(b[1]) < spec_.goal.width / 2) {
     state_.contacts.ball_in_goal = true;
@@ -152,8 +165,8 @@ void MujocoPhysics::scan_contacts() {
 
 // A front-face hit while driving forward sets the ball's speed along the
 // heading to at least robot speed + kick speed, rolling without slipping.
-void MujocoPhysics::kick(int robot, const mjContact& contact) {
-  if (kick_speed_ <= 0) return;
+bool MujocoPhysics::kick(int robot, const mjContact& contact) {
+  if (kick_speed_ <= 0) return false;
   mjData* d = data_.get();
   const RobotIndex& r = index_.robots[robot];
   const double yaw = d->qpos[r.qpos_yaw];
@@ -161,17 +174,55 @@ void MujocoPhysics::kick(int robot, const mjContact& contact) {
   const double speed = d->qvel[r.dof_x] * c + d->qvel[r.dof_y] * s;
   const double local_x =
       (contact.pos[0] - d->qpos[r.qpos_x]) * c + (contact.pos[1] - d->qpos[r.qpos_y]) * s;
-  if (speed <= 0.05 || local_x < spec_.robots[robot].length / 2 - 0.03) return;
+  if (speed <= 0.05 || local_x < spec_.robots[robot].length / 2 - 0.03) return false;
   double* v = d->qvel + index_.ball_dof;
   const double along = v[0] * c + v[1] * s;
   const double target = speed + kick_speed_;
-  if (along >= target) return;
+  if (along >= target) return true;
   v[0] += (target - along) * c;
   v[1] += (target - along) * s;
   const double br = spec_.ball.radius;
   v[3] = -v[1] / br;
   v[4] = v[0] / br;
   touching_[robot] = 1;
+  return true;
+}
+
+// MuJoCo's soft contacts return little of a ball's approach speed (about
+// 0.1-0.25 of it, with friction); the field's walls and the robots' bodies
+// bounce it as the simulation's do. On the first step of a contact with a
+// wall, the net or a robot (other than a kick), the ball's velocity normal
+// to the contact, relative to the other body's surface, becomes restitution
+// times its approach speed before the step, its tangential part stays as it
+// was before the step (the simulation's walls have no friction), and the
+// ball rolls without slipping.
+void MujocoPhysics::bounce(int other, const mjContact& contact) {
+  mjData* d = data_.get();
+  // The contact normal points from geom1 to geom2: turn it towards the ball.
+  const double sign = contact.geom2 == index_.ball_geom ? 1.0 : -1.0;
+  double nx = sign * contact.frame[0], ny = sign * contact.frame[1];
+  const double len = std::hypot(nx, ny);
+  if (len < 0.5) return;  // a contact from above or below, not a side
+  nx /= len;
+  ny /= len;
+  // The other body's surface velocity at the contact (walls: 0).
+  double ox = 0, oy = 0;
+  const int robot = index_.geom_robot[static_cast<size_t>(other)];
+  if (robot >= 0) {
+    const RobotIndex& r = index_.robots[static_cast<size_t>(robot)];
+    const double w = d->qvel[r.dof_yaw];
+    ox = d->qvel[r.dof_x] - w * (contact.pos[1] - d->qpos[r.qpos_y]);
+    oy = d->qvel[r.dof_y] + w * (contact.pos[0] - d->qpos[r.qpos_x]);
+  }
+  const double approach = (ball_v_before_[0] - ox) * nx + (ball_v_before_[1] - oy) * ny;
+  if (approach >= 0) return;  // not moving into it
+  double* v = d->qvel + index_.ball_dof;
+  const double change = -(1.0 + restitution_) * approach;
+  v[0] = ball_v_before_[0] + change * nx;
+  v[1] = ball_v_before_[1] + change * ny;
+  const double br = spec_.ball.radius;
+  v[3] = -v[1] / br;
+  v[4] = v[0] / br;
 }
 
 void MujocoPhysics::read_state() {

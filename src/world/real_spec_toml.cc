@@ -181,6 +181,10 @@ RealSpec real_spec_from_toml(const toml::table& root, const std::string& source)
   if (s.kick_speed < 0 && s.kick_speed != -1.0) {
     r.fail("kick_speed", "must be >= 0 (or -1 for the simulation's value)");
   }
+  s.restitution = r.number("restitution", s.restitution, -1.0, 1.0);
+  if (s.restitution < 0 && s.restitution != -1.0) {
+    r.fail("restitution", "must be in [0, 1] (or -1 for the simulation's value)");
+  }
   s.timestep = r.number("timestep", s.timestep, 0.0005, 0.02);
   s.headlight = r.number("headlight", s.headlight, 0.0, 3.0);
   s.ambient = r.number("ambient", s.ambient, 0.0, 3.0);
@@ -189,6 +193,14 @@ RealSpec real_spec_from_toml(const toml::table& root, const std::string& source)
   s.render_width = r.integer("render_width", s.render_width, 16, 4096);
   s.render_height = r.integer("render_height", s.render_height, 16, 4096);
   s.render_threads = r.integer("render_threads", s.render_threads, 1, 16);
+  s.physics_kind = r.string("physics", s.physics_kind);
+  if (s.physics_kind != "mujoco" && s.physics_kind != "kinematic") {
+    r.fail("physics", "expected \"mujoco\" or \"kinematic\", got \"" + printable(s.physics_kind) + "\"");
+  }
+  s.camera_kind = r.string("camera", s.camera_kind);
+  if (s.camera_kind != "rendered" && s.camera_kind != "analytic") {
+    r.fail("camera", "expected \"rendered\" or \"analytic\", got \"" + printable(s.camera_kind) + "\"");
+  }
   const std::string gl = r.string("gl", "auto");
   try {
     s.gl = parse_gl_backend(gl, source + ": real.gl");

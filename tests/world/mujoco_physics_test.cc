@@ -98,6 +98,59 @@ TEST(MujocoPhysics, BallDeceleratesAtTheConfiguredRollingFriction) {
   }
 }
 
+// The ratio of the ball's speed normal to what it hits after and before
+// the bounce, and of its tangential speed: rolling at 1 m/s into the side
+// wall at 45 degrees, or straight into a standing robot's side.
+struct Bounce {
+  double normal = 0, tangential = 0;
+};
+Bounce bounce_off(const RealSpec& real, bool robot) {
+  const WorldSpec spec = two_robot_spec();
+  MujocoPhysics p(spec, real);
+  const double wall = spec.field.width / 2 - spec.ball.radius;
+  WorldState s = robot ? state_with({0.6, 0, M_PI / 2}, {-1.5, -1.2, 0}, -0.2, 0.0)
+                       : state_with({-1.5, -1.2, 0}, {1.5, -1.2, 0}, 0.0, wall - 0.4);
+  s.ball.vx = 1.0;
+  s.ball.vy = robot ? 0.0 : 1.0;
+  p.reset(s, 3);
+  const Action stop[2] = {};
+  // Normal: +y for the wall, +x for the robot.
+  auto normal = [&] { return robot ? p.state().ball.vx : p.state().ball.vy; };
+  auto tangent = [&] { return robot ? p.state().ball.vy : p.state().ball.vx; };
+  double n_in = 0, t_in = 0;
+  for (int t = 0; t < 20 && normal() > 0; ++t) {
+    n_in = normal();
+    t_in = tangent();
+    p.step(stop);
+  }
+  Bounce b;
+  b.normal = -normal() / n_in;
+  b.tangential = robot ? 0.0 : tangent() / t_in;
+  return b;
+}
+
+// MuJoCo's soft contacts alone return 0.1-0.25 of the approach speed; the
+// bounce gives the configured restitution (by default the simulation's),
+// as the simulation's walls and robots do.
+TEST(MujocoPhysics, WallsAndRobotsBounceTheBallWithTheConfiguredRestitution) {
+  for (double e : {0.2, 0.6}) {
+    RealSpec real;
+    real.restitution = e;
+    for (bool robot : {false, true}) {
+      const Bounce b = bounce_off(real, robot);
+      // Measured over one control period, in which rolling friction and the
+      // rest of the contact take 0.05-0.1 of the approach speed (0.6 gives
+      // 0.49-0.50; the simulation's walls 0.56 by the same measure).
+      EXPECT_NEAR(b.normal, e, 0.15) << "restitution " << e << (robot ? ", a robot" : ", a wall");
+      if (!robot) {
+        EXPECT_GT(b.tangential, 0.85);
+      }
+    }
+  }
+  const Bounce nominal = bounce_off(RealSpec{}, false);  // -1: the simulation's 0.6
+  EXPECT_NEAR(nominal.normal, two_robot_spec().ball.restitution, 0.15);
+}
+
 TEST(MujocoPhysics, ReportsRobotAndBallContacts) {
   MujocoPhysics p(two_robot_spec(), RealSpec{});
   p.reset(state_with({-0.6, 0, 0}, {0.6, 0, M_PI}, 0.0, 1.0), 5);

@@ -50,6 +50,8 @@ render_width = 320
 render_height = 240
 gl = "osmesa"
 render_threads = 2
+physics = "kinematic"
+camera = "analytic"
 camera_tilt = [0.35, 0.45]
 camera_height = [0.35, 0.38]
 camera_hfov = [1.2, 1]
@@ -73,6 +75,8 @@ camera_lens_offset = [-0.01, 0.03]
   EXPECT_EQ(s.render_height, 240);
   EXPECT_EQ(s.gl, GlBackend::OsMesa);
   EXPECT_EQ(s.render_threads, 2);
+  EXPECT_EQ(s.physics_kind, "kinematic");
+  EXPECT_EQ(s.camera_kind, "analytic");
   EXPECT_EQ(s.camera_tilt, (std::vector<double>{0.35, 0.45}));
   EXPECT_EQ(s.camera_height, (std::vector<double>{0.35, 0.38}));
   EXPECT_EQ(s.camera_hfov, (std::vector<double>{1.2, 1.0}));  // an integer entry is a number
@@ -142,6 +146,8 @@ TEST(RealSpec, AbsentTableGivesDefaults) {
   EXPECT_EQ(s.render_height, 120);
   EXPECT_EQ(s.latency_steps, 0);
   EXPECT_EQ(s.gl, GlBackend::Auto);
+  EXPECT_EQ(s.physics_kind, "mujoco");
+  EXPECT_EQ(s.camera_kind, "rendered");
   EXPECT_LT(s.ball_deceleration, 0);  // the simulation's
 }
 
@@ -154,6 +160,9 @@ TEST(RealSpec, BadKeysAndValuesNameTheKey) {
   EXPECT_NE(error_of("[real]\nmotor_gain = [1.0, \"x\"]\n").find("real.motor_gain"),
             std::string::npos);
   EXPECT_NE(error_of("[real]\ngl = \"vulkan\"\n").find("real.gl"), std::string::npos);
+  EXPECT_NE(error_of("[real]\nphysics = \"ode\"\n").find("real.physics: expected \"mujoco\" or"),
+            std::string::npos);
+  EXPECT_NE(error_of("[real]\ncamera = 1\n").find("real.camera"), std::string::npos);
   EXPECT_NE(error_of("[real]\nheadlight = -1\n").find("real.headlight"), std::string::npos);
   EXPECT_NE(error_of("real = 3\n").find("real"), std::string::npos);
   EXPECT_NE(error_of("[real]\nbogus = 1\n").find("cfg.toml:2: real.bogus"), std::string::npos);

@@ -45,6 +45,7 @@ struct RobotIndex {
 struct FieldIndex {
   std::vector<RobotIndex> robots;
   int ball_body = -1, ball_geom = -1, ball_qpos = -1, ball_dof = -1;
+  int floor_geom = -1;
   std::array<int, 2> goal_line_walls{};  // the goal wall on either side of the mouth (or -1)
   // For every geom: the robot it belongs to, or -1.
   std::vector<int> geom_robot;

@@ -38,7 +38,8 @@ class MujocoPhysics : public Physics {
   void apply_commands(double dt);
   void scan_contacts();
   void read_state();
-  void kick(int robot, const mjContact& contact);
+  bool kick(int robot, const mjContact& contact);
+  void bounce(int other, const mjContact& contact);
 
   WorldSpec spec_;
   RealSpec real_;
@@ -52,6 +53,11 @@ class MujocoPhysics : public Physics {
   std::vector<double> cmd_speed_, cmd_steer_;        // rate-limited commands
   std::vector<char> touching_, touched_this_step_;   // ball contact, for the kicker
   double kick_speed_ = 0;
+  // The bounce: the ball's velocity before the current MuJoCo step, and the
+  // geoms it touched in the previous / the current step (by geom id).
+  double restitution_ = 0;
+  double ball_v_before_[2] = {0, 0};
+  std::vector<char> ball_touch_prev_, ball_touch_now_;
   WorldState state_;
 };
 

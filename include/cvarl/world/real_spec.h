@@ -63,6 +63,11 @@ struct RealSpec {
   // becomes at least the robot's speed plus this, m/s (0 = pushing only).
   // Negative means "the simulation's ball.kick_speed".
   double kick_speed = -1.0;
+  // The ball's bounce off walls and robots (the normal velocity's
+  // restitution). Negative: the simulation's ball.restitution. Only
+  // physics = "kinematic" applies it exactly; MuJoCo's soft contacts bounce
+  // as their solref makes them (docs/real.md).
+  double restitution = -1.0;
 
   // --- MuJoCo integration ---
   double timestep = 0.005;  // s; the control period is rounded to a whole number of these
@@ -77,6 +82,13 @@ struct RealSpec {
   int render_width = 160;    // px; the camera's hfov is kept, fovy follows the aspect
   int render_height = 120;
   GlBackend gl = GlBackend::Auto;  // the CVARL_GL environment variable overrides it
+  // --- ablating the gap (docs/real.md, "Which part of the gap") ---
+  // "kinematic": the simulation's physics instead of MuJoCo (then the
+  // dynamics keys above have no effect); "analytic": the simulation's pinhole
+  // camera instead of rendering and segmentation (then the camera_* mounts,
+  // lighting and pixel keys have no effect). The defaults are the real world.
+  std::string physics_kind = "mujoco";
+  std::string camera_kind = "rendered";
   // Threads that render the robots' cameras of one step (each with its own GL
   // context; 1 = all on the calling thread). Frames are byte-identical either way.
   int render_threads = 1;
