@@ -164,7 +164,8 @@ void MujocoPhysics::scan_contacts() {
 }
 
 // A front-face hit while driving forward sets the ball's speed along the
-// heading to at least robot speed + kick speed, rolling without slipping.
+// heading to at least robot speed + kick speed + restitution x the approach
+// speed (as the simulation's bumper does), rolling without slipping.
 bool MujocoPhysics::kick(int robot, const mjContact& contact) {
   if (kick_speed_ <= 0) return false;
   mjData* d = data_.get();
@@ -176,8 +177,11 @@ bool MujocoPhysics::kick(int robot, const mjContact& contact) {
       (contact.pos[0] - d->qpos[r.qpos_x]) * c + (contact.pos[1] - d->qpos[r.qpos_y]) * s;
   if (speed <= 0.05 || local_x < spec_.robots[robot].length / 2 - 0.03) return false;
   double* v = d->qvel + index_.ball_dof;
+  // The simulation's kick: the bumper's bounce (restitution times the
+  // approach speed before this step) plus kick_speed.
+  const double approach = speed - (ball_v_before_[0] * c + ball_v_before_[1] * s);
   const double along = v[0] * c + v[1] * s;
-  const double target = speed + kick_speed_;
+  const double target = speed + kick_speed_ + restitution_ * std::max(0.0, approach);
   if (along >= target) return true;
   v[0] += (target - along) * c;
   v[1] += (target - along) * s;

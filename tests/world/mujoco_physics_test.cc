@@ -186,12 +186,12 @@ TEST(MujocoPhysics, FrontBumperKicksTheBall) {
       p.step(push);
       fastest = std::max(fastest, std::hypot(p.state().ball.vx, p.state().ball.vy));
     }
-    if (kick == 0) {
-      EXPECT_LT(fastest, 1.2);  // pushed at 0.5 m/s: bounces off at most ~2x
-    } else {
-      EXPECT_GT(fastest, 0.5 + 0.8 * kick);
-      EXPECT_LT(fastest, 0.5 + kick + 0.3);
-    }
+    // As the simulation's bumper: the robot's speed (0.5 m/s), the bounce
+    // (restitution 0.6 x the approach speed 0.5) and the kick; measured at
+    // the end of a control period, after some rolling friction.
+    const double expected = 0.5 + 0.6 * 0.5 + kick;
+    EXPECT_LT(fastest, expected + 0.02) << "kick " << kick;
+    EXPECT_GT(fastest, expected - 0.15) << "kick " << kick;
   }
 }
 
