@@ -75,6 +75,16 @@ class RealTableReader {
     return *n->value<std::string>();
   }
 
+  // A string that must be `a` or `b`.
+  std::string choice(const std::string& key, const std::string& def, const char* a, const char* b) {
+    const std::string v = string(key, def);
+    if (v != a && v != b) {
+      fail(key,
+           std::string("expected \"") + a + "\" or \"" + b + "\", got \"" + printable(v) + "\"");
+    }
+    return v;
+  }
+
   void finish() const {
     if (!table_) return;
     for (const auto& [k, v] : *table_) {
@@ -193,14 +203,8 @@ RealSpec real_spec_from_toml(const toml::table& root, const std::string& source)
   s.render_width = r.integer("render_width", s.render_width, 16, 4096);
   s.render_height = r.integer("render_height", s.render_height, 16, 4096);
   s.render_threads = r.integer("render_threads", s.render_threads, 1, 16);
-  s.physics_kind = r.string("physics", s.physics_kind);
-  if (s.physics_kind != "mujoco" && s.physics_kind != "kinematic") {
-    r.fail("physics", "expected \"mujoco\" or \"kinematic\", got \"" + printable(s.physics_kind) + "\"");
-  }
-  s.camera_kind = r.string("camera", s.camera_kind);
-  if (s.camera_kind != "rendered" && s.camera_kind != "analytic") {
-    r.fail("camera", "expected \"rendered\" or \"analytic\", got \"" + printable(s.camera_kind) + "\"");
-  }
+  s.physics_kind = r.choice("physics", s.physics_kind, "mujoco", "kinematic");
+  s.camera_kind = r.choice("camera", s.camera_kind, "rendered", "analytic");
   const std::string gl = r.string("gl", "auto");
   try {
     s.gl = parse_gl_backend(gl, source + ": real.gl");
