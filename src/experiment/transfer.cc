@@ -80,9 +80,7 @@ std::unique_ptr<env::Env> make_real_env(const ExperimentConfig& cfg, std::uint64
     // The simulation's physics with the real ball: its [real] deceleration,
     // kick and bounce where they are set.
     world::WorldSpec w = cfg.world;
-    if (cfg.real.ball_deceleration >= 0) w.ball.deceleration = cfg.real.ball_deceleration;
-    if (cfg.real.kick_speed >= 0) w.ball.kick_speed = cfg.real.kick_speed;
-    if (cfg.real.restitution >= 0) w.ball.restitution = cfg.real.restitution;
+    w.ball = cfg.real.ball(cfg.world.ball);
     physics = std::make_unique<world::KinematicPhysics>(w);
   } else {
     physics = std::make_unique<world::MujocoPhysics>(cfg.world, cfg.real);

@@ -110,8 +110,7 @@ void write_field(Writer& w, const WorldSpec& spec) {
 }
 
 void write_ball(Writer& w, const WorldSpec& spec, const RealSpec& real) {
-  const double decel =
-      real.ball_deceleration >= 0 ? real.ball_deceleration : spec.ball.deceleration;
+  const double decel = real.ball(spec.ball).deceleration;
   const double r = spec.ball.radius;
   auto& o = w.out();
   o << "    <!-- the ball: free joint; condim 6 gives rolling friction, set so that a\n"

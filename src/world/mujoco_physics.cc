@@ -37,8 +37,9 @@ MujocoPhysics::MujocoPhysics(WorldSpec spec, RealSpec real)
   state_.robots.resize(n);
   touching_.assign(n, 0);
   touched_this_step_.assign(n, 0);
-  kick_speed_ = real_.kick_speed >= 0 ? real_.kick_speed : spec_.ball.kick_speed;
-  restitution_ = real_.restitution >= 0 ? real_.restitution : spec_.ball.restitution;
+  const BallSpec ball = real_.ball(spec_.ball);
+  kick_speed_ = ball.kick_speed;
+  restitution_ = ball.restitution;
   ball_touch_prev_.assign(static_cast<size_t>(model_->ngeom), 0);
   ball_touch_now_.assign(static_cast<size_t>(model_->ngeom), 0);
 }

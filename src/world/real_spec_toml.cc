@@ -134,6 +134,14 @@ const char* gl_backend_name(GlBackend backend) {
   return "auto";
 }
 
+BallSpec RealSpec::ball(const BallSpec& nominal) const {
+  BallSpec b = nominal;
+  if (ball_deceleration >= 0) b.deceleration = ball_deceleration;
+  if (kick_speed >= 0) b.kick_speed = kick_speed;
+  if (restitution >= 0) b.restitution = restitution;
+  return b;
+}
+
 MountedCamera RealSpec::camera(const CameraSpec& nominal, int robot) const {
   auto pick = [robot](const std::vector<double>& v, double def) {
     return robot >= 0 && robot < static_cast<int>(v.size()) ? v[static_cast<size_t>(robot)] : def;

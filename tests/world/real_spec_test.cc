@@ -84,6 +84,25 @@ camera_lens_offset = [-0.01, 0.03]
   EXPECT_EQ(s.camera_lens_offset, (std::vector<double>{-0.01, 0.03}));
 }
 
+TEST(RealSpec, RealBallTakesItsSetKeysElseTheNominal) {
+  BallSpec nominal;
+  nominal.deceleration = 0.3;
+  nominal.kick_speed = 1.4;
+  nominal.restitution = 0.6;
+  RealSpec s;  // every key -1: the nominal ball
+  EXPECT_DOUBLE_EQ(s.ball(nominal).deceleration, 0.3);
+  EXPECT_DOUBLE_EQ(s.ball(nominal).kick_speed, 1.4);
+  EXPECT_DOUBLE_EQ(s.ball(nominal).restitution, 0.6);
+  s.ball_deceleration = 0.5;
+  s.kick_speed = 0.0;
+  s.restitution = 0.2;
+  const BallSpec b = s.ball(nominal);
+  EXPECT_DOUBLE_EQ(b.deceleration, 0.5);
+  EXPECT_DOUBLE_EQ(b.kick_speed, 0.0);
+  EXPECT_DOUBLE_EQ(b.restitution, 0.2);
+  EXPECT_DOUBLE_EQ(b.radius, nominal.radius);
+}
+
 TEST(RealSpec, MountedCameraTakesEachRobotsEntriesElseTheNominal) {
   CameraSpec nominal;
   nominal.hfov = 1.3;

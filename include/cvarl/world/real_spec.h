@@ -64,9 +64,8 @@ struct RealSpec {
   // Negative means "the simulation's ball.kick_speed".
   double kick_speed = -1.0;
   // The ball's bounce off walls and robots (the normal velocity's
-  // restitution). Negative: the simulation's ball.restitution. Only
-  // physics = "kinematic" applies it exactly; MuJoCo's soft contacts bounce
-  // as their solref makes them (docs/real.md).
+  // restitution; MujocoPhysics::bounce applies it on MuJoCo's soft
+  // contacts). Negative: the simulation's ball.restitution.
   double restitution = -1.0;
 
   // --- MuJoCo integration ---
@@ -101,6 +100,9 @@ struct RealSpec {
   }
   // Robot `robot`'s camera: `nominal` ([world.camera]) with its camera_* entries.
   MountedCamera camera(const CameraSpec& nominal, int robot) const;
+  // The real ball: `nominal` ([world.ball]) with ball_deceleration,
+  // kick_speed and restitution where they are set (not negative).
+  BallSpec ball(const BallSpec& nominal) const;
 };
 
 // Reads the table [real] of a parsed config. Absent table: every default.
