@@ -76,9 +76,9 @@ MethodResult learn_and_evaluate(env::Env& env, Team& team, const ExperimentConfi
     // `b`. With [schedule] restarts K > 1 the turn is run K times from the
     // same untrained agent on independent trial seeds, each learner plays
     // restart_trials greedy validation trials, and the one with the highest
-    // validation return (its task successes - 0.3 per trial with a
-    // collision) goes on; candidate 0 is the K = 1 run (docs/learning.md,
-    // "Restarts").
+    // validation score (its task successes - restart_collision_weight per
+    // trial with a collision) goes on; candidate 0 is the K = 1 run
+    // (docs/learning.md, "Restarts").
     auto turn = [&](size_t robot, std::vector<Behaviour> b, int n, int phase, bool pass_ends_trial,
                     const char* name) {
       const int restarts = cfg.schedule.restarts;
@@ -131,7 +131,7 @@ MethodResult learn_and_evaluate(env::Env& env, Team& team, const ExperimentConfi
         const Evaluation v =
             summarise(trials(fmt::format("{}.validation", tag), bv, vopt, nullptr, 0));
         const int task = role == world::Role::Shooter ? v.shoot_success : v.pass_success;
-        const double score = task - 0.3 * v.collisions;
+        const double score = task - cfg.schedule.restart_collision_weight * v.collisions;
         out.restarts.push_back({name, k, v, score});
         if (k == 0 || score > best_score) {
           best_score = score;

@@ -128,6 +128,7 @@ TEST(ExperimentConfig, OutOfRangeValueNamesDottedKey) {
   expect_key_error("learn", "goal_share", 1.5);
   expect_key_error("schedule", "restarts", 0);
   expect_key_error("schedule", "restart_trials", 0);
+  expect_key_error("schedule", "restart_collision_weight", -0.1);
   expect_key_error("schedule", "passer_after_pass", "walk");  // stop or play
   expect_key_error("schedule", "passer_again_trials", -1);
   expect_key_error("schedule", "real_passer_after_pass", "run");

@@ -105,14 +105,17 @@ TEST(Simulation, SameSeedSameAgentsOtherSeedOtherAgents) {
 
 // [schedule] restarts: each robot's turn is learned three times from the
 // same untrained agent; the learner with the best validation score goes on
-// (the first on a tie), and learner 0 is exactly the single-learner run.
+// (the first on a tie), its score docked restart_collision_weight per trial
+// with a collision; learner 0 is exactly the single-learner run.
 TEST(Simulation, RestartsKeepTheLearnerWithTheBestValidation) {
   testing::QuietProgress quiet;
   const ExperimentConfig one = tiny_config();
   toml::table root = tiny_root();
   root["schedule"].as_table()->insert_or_assign("restarts", 3);
   root["schedule"].as_table()->insert_or_assign("restart_trials", 5);
+  root["schedule"].as_table()->insert_or_assign("restart_collision_weight", 2.5);
   const ExperimentConfig three = experiment_config_from_toml(root, "tiny.toml");
+  EXPECT_EQ(one.schedule.restart_collision_weight, 0.3);  // the learning reward's
   const SimulationResult a = run_simulation(one, 4);
   const SimulationResult b = run_simulation(three, 4);
   EXPECT_TRUE(a.cva.restarts.empty());
@@ -120,6 +123,7 @@ TEST(Simulation, RestartsKeepTheLearnerWithTheBestValidation) {
   ASSERT_EQ(b.comparison.size(), 1u);  // random: nothing learns
   EXPECT_TRUE(b.comparison[0].restarts.empty());
   const int passer = one.world.robot_index(world::Role::Passer);
+  int collided = 0;  // validation trials with a collision: the weight matters
   for (int robot = 0; robot < 2; ++robot) {
     const std::string name = robot == passer ? "passer" : "shooter";
     int best = -1;
@@ -130,7 +134,8 @@ TEST(Simulation, RestartsKeepTheLearnerWithTheBestValidation) {
       EXPECT_EQ(r.learner, static_cast<int>(k));
       EXPECT_EQ(r.validation.trials, 5);
       const int task = name == "shooter" ? r.validation.shoot_success : r.validation.pass_success;
-      EXPECT_DOUBLE_EQ(r.score, task - 0.3 * r.validation.collisions);
+      EXPECT_DOUBLE_EQ(r.score, task - 2.5 * r.validation.collisions);
+      collided += r.validation.collisions;
       if (best < 0 || r.score > best_score) {
         best = static_cast<int>(k);
         best_score = r.score;
@@ -144,6 +149,7 @@ TEST(Simulation, RestartsKeepTheLearnerWithTheBestValidation) {
       EXPECT_EQ(same, best == 0) << "best passer learner " << best;
     }
   }
+  EXPECT_GT(collided, 0) << "no validation collided: the weight is not tested";
   // The same seed gives the same choice and agents.
   const SimulationResult c = run_simulation(three, 4);
   EXPECT_EQ(agents_text(b), agents_text(c));

@@ -98,11 +98,14 @@ struct ScheduleConfig {
   int curve_window = 50;      // trials per point of the learning curves
   int relearn_trials = 300;   // re-learning trials in the real environment
   // Independent learners per robot's turn in the simulation (the same
-  // untrained agent, other trial seeds); the one with the best return over
-  // restart_trials greedy validation trials goes on. 1: the paper's single
-  // learner. Every method of the comparison gets the same.
+  // untrained agent, other trial seeds); the one with the best score over
+  // restart_trials greedy validation trials goes on: its task successes
+  // minus restart_collision_weight per trial with a collision (0.3: the
+  // learning reward's). 1: the paper's single learner. Every method of the
+  // comparison gets the same.
   int restarts = 1;
   int restart_trials = 50;
+  double restart_collision_weight = 0.3;
   // What a passer that does not learn does once it has passed: "stop" (its
   // learned task is over: it stands still) or "play" (it goes on with its
   // learned policy, the paper's "other robots execute actions based on the
