@@ -90,7 +90,8 @@ TrialOptions base_trial_options(const ExperimentConfig& cfg, std::uint64_t seed,
                                 bool real = false);
 
 // One learner of a robot's turn under [schedule] restarts > 1: its greedy
-// validation trials and their score (task successes - 0.3 x collisions).
+// validation trials and their score (task successes -
+// [schedule] restart_collision_weight x trials with a collision).
 struct RestartResult {
   std::string robot;  // "passer" or "shooter"
   int learner = 0;
