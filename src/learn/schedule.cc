@@ -23,8 +23,12 @@ const char* kind_name(LearningRateSchedule::Kind k) {
   return "visit_count";
 }
 
-void check(bool ok, const std::string& where, const std::string& key, const std::string& what) {
-  if (!ok) throw InputError(where + ": key '" + key + "': " + what);
+// Views, not strings: explorers validate on every construction, and the
+// message is built only when it is thrown.
+void check(bool ok, std::string_view where, std::string_view key, std::string_view what) {
+  if (!ok) {
+    throw InputError(std::string(where) + ": key '" + std::string(key) + "': " + std::string(what));
+  }
 }
 
 }  // namespace
@@ -42,7 +46,7 @@ double LearningRateSchedule::alpha(std::uint32_t n, std::int64_t t) const {
   return alpha0;
 }
 
-void LearningRateSchedule::validate(const std::string& where) const {
+void LearningRateSchedule::validate(std::string_view where) const {
   check(alpha0 > 0.0 && alpha0 <= 1.0, where, "alpha0", "must be in (0, 1]");
   check(exponent > 0.0 && std::isfinite(exponent), where, "exponent", "must be > 0");
   check(alpha_min >= 0.0 && alpha_min <= alpha0, where, "alpha_min", "must be in [0, alpha0]");
@@ -84,7 +88,7 @@ double EpsilonSchedule::epsilon(std::int64_t episode) const {
   return std::max(epsilon_min, epsilon0 * std::pow(decay, static_cast<double>(episode)));
 }
 
-void EpsilonSchedule::validate(const std::string& where) const {
+void EpsilonSchedule::validate(std::string_view where) const {
   check(epsilon0 >= 0.0 && epsilon0 <= 1.0, where, "epsilon0", "must be in [0, 1]");
   check(epsilon_min >= 0.0 && epsilon_min <= epsilon0, where, "epsilon_min",
         "must be in [0, epsilon0]");

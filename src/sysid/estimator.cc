@@ -12,40 +12,50 @@ void OnlineEstimator::reset() {
   x_ = Eigen::VectorXd::Zero(model_.n);
   s_ = Eigen::VectorXd::Zero(model_.n);
   y_ = Eigen::VectorXd::Zero(model_.q);
+  du_ = Eigen::VectorXd::Zero(model_.m);
+  e_ = Eigen::VectorXd::Zero(model_.q);
+  next_ = Eigen::VectorXd::Zero(model_.n);
+  ax_ = Eigen::VectorXd::Zero(model_.n);
   have_y_ = false;
   steps_ = 0;
   past_u_.clear();
   past_y_.clear();
 }
 
-const Eigen::VectorXd& OnlineEstimator::observe(const Eigen::VectorXd& y) {
+const Eigen::VectorXd& OnlineEstimator::observe(const Eigen::Ref<const Eigen::VectorXd>& y) {
   if (y.size() != model_.q) {
     throw InputError("OnlineEstimator::observe: expected " + std::to_string(model_.q) +
                      " outputs, got " + std::to_string(y.size()));
   }
   y_ = y;
   have_y_ = true;
-  const Eigen::VectorXd e = y_ - model_.y_mean - model_.C * x_;
-  s_.noalias() = model_.A * x_ + model_.K * e;
+  // The same sums, in the same order, that commit() would form again: Eigen
+  // assigns a - b - P as a - b, then -= P, and P + Q as P, then += Q.
+  e_.noalias() = y_ - model_.y_mean - model_.C * x_;
+  ax_.noalias() = model_.A * x_;
+  s_ = ax_;
+  s_.noalias() += model_.K * e_;
   return s_;
 }
 
-void OnlineEstimator::commit(const Eigen::VectorXd& u) {
+void OnlineEstimator::commit(const Eigen::Ref<const Eigen::VectorXd>& u) {
   if (u.size() != model_.m) {
     throw InputError("OnlineEstimator::commit: expected " + std::to_string(model_.m) +
                      " inputs, got " + std::to_string(u.size()));
   }
   if (!have_y_) throw InputError("OnlineEstimator::commit: called before observe");
   have_y_ = false;
-  const Eigen::VectorXd du = u - model_.u_mean;
-  const Eigen::VectorXd e = y_ - model_.y_mean - model_.C * x_ - model_.D * du;
-  Eigen::VectorXd next = model_.A * x_ + model_.B * du + model_.K * e;
+  // x is unchanged since observe(): its e_ = y - y_mean - C x and ax_ = A x
+  // stand, so the sums go on from them (bit for bit the full expressions).
+  du_ = u - model_.u_mean;
+  e_.noalias() -= model_.D * du_;
+  next_ = ax_;
+  next_.noalias() += model_.B * du_;
+  next_.noalias() += model_.K * e_;
 
-  past_u_.push_front(du);
-  past_y_.push_front(y_ - model_.y_mean);
-  if (static_cast<int>(past_u_.size()) > model_.l) {
-    past_u_.pop_back();
-    past_y_.pop_back();
+  if (steps_ < model_.l) {  // later pairs are never read: the window starts once
+    past_u_.push_front(du_);
+    past_y_.push_front(y_ - model_.y_mean);
   }
   ++steps_;
   if (steps_ < model_.l) {
@@ -59,7 +69,7 @@ void OnlineEstimator::commit(const Eigen::VectorXd& u) {
     }
     x_.noalias() = model_.state_map * p;
   } else {
-    x_ = std::move(next);
+    x_.swap(next_);
   }
 }
 

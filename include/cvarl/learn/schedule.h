@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <string_view>
 
 namespace cvarl::learn {
 
@@ -36,7 +37,7 @@ struct LearningRateSchedule {
   double alpha(std::uint32_t n, std::int64_t t) const;
 
   // Throws InputError naming `where` when a field is out of range.
-  void validate(const std::string& where) const;
+  void validate(std::string_view where) const;
 
   nlohmann::json to_json() const;
   static LearningRateSchedule from_json(const nlohmann::json& j, const std::string& where);
@@ -53,7 +54,7 @@ struct EpsilonSchedule {
   double decay = 1.0;        // per episode, in (0, 1]
 
   double epsilon(std::int64_t episode) const;
-  void validate(const std::string& where) const;
+  void validate(std::string_view where) const;
 
   nlohmann::json to_json() const;
   static EpsilonSchedule from_json(const nlohmann::json& j, const std::string& where);

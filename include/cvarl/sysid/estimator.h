@@ -28,10 +28,10 @@ class OnlineEstimator {
   // y(t) has just been observed and u(t) not chosen yet. Returns the decision
   // state s(t) = E[x(t+1) | data to t, u(t) = u_mean] = A x(t) + K e(t),
   // e(t) = y(t) - y_mean - C x(t).
-  const Eigen::VectorXd& observe(const Eigen::VectorXd& y);
+  const Eigen::VectorXd& observe(const Eigen::Ref<const Eigen::VectorXd>& y);
   // The action u(t) actually taken: x(t+1) = A x + B (u - u_mean) + K e with
   // e = y - y_mean - C x - D (u - u_mean).
-  void commit(const Eigen::VectorXd& u);
+  void commit(const Eigen::Ref<const Eigen::VectorXd>& u);
 
   int dim() const { return model_.n; }
   // x(t): the state before y(t) is used (the prior of the current step).
@@ -42,9 +42,13 @@ class OnlineEstimator {
  private:
   Model model_;
   Eigen::VectorXd x_, s_, y_;
+  // Scratch of the per-step recursion, sized once (no allocation per step):
+  // the centred input, the innovation, A x and the next state.
+  Eigen::VectorXd du_, e_, ax_, next_;
   bool have_y_ = false;
   long steps_ = 0;
-  std::deque<Eigen::VectorXd> past_u_, past_y_;  // newest first, at most l
+  // The first l centred pairs, newest first; only the window start reads them.
+  std::deque<Eigen::VectorXd> past_u_, past_y_;
 };
 
 // Per-output mean squared errors and their mean over outputs.
