@@ -73,10 +73,10 @@ ScheduleConfig read_schedule(const toml::table* t, const std::string& src) {
   c.real_passer_after_pass =
       r.string("real_passer_after_pass", c.passer_after_pass, {"stop", "play"});
   c.passer_again_trials = r.integer("passer_again_trials", c.passer_again_trials, 0, 10000000);
-  c.restart_collision_weight =
-      r.number("restart_collision_weight", c.restart_collision_weight, 0.0, 1000.0);
   c.restarts = r.integer("restarts", c.restarts, 1, 100);
   c.restart_trials = r.integer("restart_trials", c.restart_trials, 1, 1000000);
+  c.restart_collision_weight =
+      r.number("restart_collision_weight", c.restart_collision_weight, 0.0, 1000.0);
   r.finish();
   return c;
 }
