@@ -210,7 +210,12 @@ TEST_F(RunCli, KeepTransferReLearnsTheSimulationsOwnAgents) {
 // Issue 5: "a transfer run with a few trials completes and writes both
 // tables". Renders the cameras headless (EGL or OSMesa on Mesa).
 TEST_F(RunCli, TransferRunWritesBothTables) {
-  const fs::path cfg = write("tiny.toml", tiny_config());
+  // The re-identified models make the real states here, whatever
+  // paper.toml's transfer (KeepTransferReLearnsTheSimulationsOwnAgents
+  // covers "keep").
+  toml::table root = tiny_config();
+  root["learn"].as_table()->insert_or_assign("transfer", "mode");
+  const fs::path cfg = write("tiny.toml", root);
   const fs::path out = dir_ / "run";
   const Outcome r =
       run("-q run --world both --seed 3 --config " + cfg.string() + " --out " + out.string());
