@@ -14,8 +14,11 @@ namespace {
 
 using namespace cvarl;
 
+// Arg: the camera's noise_std in hundredths (paper.toml: 1).
 void BM_SimulationEnvStep(benchmark::State& st) {
-  env::Env e = env::make_simulation_env(world::default_world_spec());
+  world::WorldSpec spec = world::default_world_spec();
+  spec.camera.noise_std = 0.01 * static_cast<double>(st.range(0));
+  env::Env e = env::make_simulation_env(spec);
   env::RandomHoldPolicy policy(e.num_robots(), 1);
   std::vector<world::Action> act(e.num_robots());
   std::uint64_t seed = 1;
@@ -28,10 +31,12 @@ void BM_SimulationEnvStep(benchmark::State& st) {
   }
   st.SetItemsProcessed(st.iterations());
 }
-BENCHMARK(BM_SimulationEnvStep);
+BENCHMARK(BM_SimulationEnvStep)->Arg(0)->Arg(1);
 
+// Arg: the camera's noise_std in hundredths (paper.toml: 1, i.e. 0.01).
 void BM_PinholeObserveOneRobot(benchmark::State& st) {
-  const world::WorldSpec spec = world::default_world_spec();
+  world::WorldSpec spec = world::default_world_spec();
+  spec.camera.noise_std = 0.01 * static_cast<double>(st.range(0));
   vision::PinholeCamera cam(spec);
   world::WorldState s;
   s.robots.resize(2);
@@ -45,6 +50,6 @@ void BM_PinholeObserveOneRobot(benchmark::State& st) {
   }
   st.SetItemsProcessed(st.iterations());
 }
-BENCHMARK(BM_PinholeObserveOneRobot);
+BENCHMARK(BM_PinholeObserveOneRobot)->Arg(0)->Arg(1);
 
 }  // namespace

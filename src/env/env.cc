@@ -21,7 +21,47 @@ Env::Env(world::WorldSpec spec, std::unique_ptr<world::Physics> physics,
   for (auto& o : result_.obs) o.targets.resize(n + 1);
 }
 
-void Env::observe_all() { camera_->observe_all(physics_->state(), result_.obs); }
+void Env::set_blind(std::span<const char> blind) {
+  if (!blind.empty() && blind.size() != spec_.robots.size())
+    throw std::invalid_argument("Env::set_blind: one flag per robot expected");
+  const bool any = std::any_of(blind.begin(), blind.end(), [](char b) { return b != 0; });
+  if (any) blind_.assign(blind.begin(), blind.end());
+  else blind_.clear();
+}
+
+namespace {
+
+// Every target out of view, in world::Observation order: ball, goal, the
+// other robots.
+void blank_observation(int robot, int robots, world::Observation& o) {
+  o.targets.resize(static_cast<size_t>(2 + robots - 1));
+  for (auto& f : o.targets) {
+    f.visible = false;
+    f.v.fill(0.0);
+  }
+  o.targets[0].kind = world::TargetKind::Ball;
+  o.targets[0].robot = -1;
+  o.targets[1].kind = world::TargetKind::Goal;
+  o.targets[1].robot = -1;
+  size_t k = 2;
+  for (int j = 0; j < robots; ++j) {
+    if (j == robot) continue;
+    o.targets[k].kind = world::TargetKind::Robot;
+    o.targets[k].robot = j;
+    ++k;
+  }
+}
+
+}  // namespace
+
+void Env::observe_all() {
+  if (blind_.empty()) return camera_->observe_all(physics_->state(), result_.obs);
+  const int n = num_robots();
+  for (int i = 0; i < n; ++i) {
+    if (blind_[static_cast<size_t>(i)]) blank_observation(i, n, result_.obs[static_cast<size_t>(i)]);
+    else camera_->observe(physics_->state(), i, result_.obs[static_cast<size_t>(i)]);
+  }
+}
 
 const StepResult& Env::reset(std::uint64_t seed) {
   world::Rng rng(seed);

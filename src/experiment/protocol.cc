@@ -153,6 +153,15 @@ std::vector<TrialOutcome> run_trials(env::Env& env, Team& team,
     return behaviour[i] == Behaviour::Learn || behaviour[i] == Behaviour::Explore ||
            behaviour[i] == Behaviour::Greedy;
   };
+  // Robots standing still neither look nor estimate: nobody reads their
+  // observations or states (their action is kActions[0], stop).
+  std::vector<char> still(nr, 0);
+  for (size_t i = 0; i < nr; ++i) still[i] = behaviour[i] == Behaviour::Still ? 1 : 0;
+  struct BlindGuard {
+    env::Env& env;
+    ~BlindGuard() { env.set_blind({}); }
+  } guard{env};
+  env.set_blind(still);
   if (first > 0) progress.update(first);
   for (int k = first; k < opt.trials; ++k) {
     std::uint64_t s = trial_seed(opt.run_seed, opt.phase, k);
@@ -169,6 +178,10 @@ std::vector<TrialOutcome> run_trials(env::Env& env, Team& team,
     while (true) {
       random.act(rng, random_actions);
       for (size_t i = 0; i < nr; ++i) {
+        if (still[i]) {
+          actions[i] = world::kActions[0];
+          continue;
+        }
         StateSource& src = *team.sources[i];
         src.observe(r->obs[i], env.state());
         int chosen = 0;

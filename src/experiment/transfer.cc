@@ -4,6 +4,7 @@
 
 #include "cvarl/core/error.h"
 #include "cvarl/experiment/checkpoint.h"
+#include "cvarl/experiment/sim_env.h"
 #include "cvarl/sysid/error_ratio.h"
 #include "cvarl/vision/pinhole_camera.h"
 #include "cvarl/vision/rendered_camera.h"
@@ -87,7 +88,7 @@ std::unique_ptr<env::Env> make_real_env(const ExperimentConfig& cfg, std::uint64
   }
   std::unique_ptr<vision::Camera> camera;
   if (cfg.real.camera_kind == "analytic") {
-    camera = std::make_unique<vision::PinholeCamera>(cfg.world, seed);
+    camera = make_experiment_camera(cfg.world, seed);
   } else {
     camera = std::make_unique<vision::RenderedCamera>(cfg.world, cfg.real, seed);
   }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include "cvarl/vision/projection_clip.h"
 #include "cvarl/world/goal_geometry.h"
@@ -38,9 +39,19 @@ PinholeCamera::PinholeCamera(world::WorldSpec spec, std::uint64_t seed)
       sin_tilt_(std::sin(spec_.camera.tilt)),
       focal_px_(focal_length_px(spec_.camera)) {
   boxes_.resize(spec_.robots.size());
+  const size_t n = spec_.robots.size();
+  skipped_.assign(n, std::vector<char>(2 + n - 1, 0));
 }
 
 void PinholeCamera::reset(std::uint64_t seed) { rng_.seed(seed); }
+
+void PinholeCamera::skip(int robot, int target_index) {
+  if (robot < 0 || static_cast<size_t>(robot) >= skipped_.size() || target_index < 0 ||
+      static_cast<size_t>(target_index) >= skipped_[static_cast<size_t>(robot)].size()) {
+    throw std::out_of_range("PinholeCamera::skip: no such robot or target");
+  }
+  skipped_[static_cast<size_t>(robot)][static_cast<size_t>(target_index)] = 1;
+}
 
 void PinholeCamera::observe(const world::WorldState& state, int robot, world::Observation& out) {
   const int n = static_cast<int>(spec_.robots.size());
@@ -51,19 +62,24 @@ void PinholeCamera::observe(const world::WorldState& state, int robot, world::Ob
   frame_ = camera_frame(spec_.camera, state.robots[robot].pose, me.c, me.s, cos_tilt_, sin_tilt_,
                         focal_px_);
 
+  const std::vector<char>& skip = skipped_[static_cast<size_t>(robot)];
   out.targets[0].kind = TargetKind::Ball;
   out.targets[0].robot = -1;
-  observe_ball(state, robot, out.targets[0]);
+  if (skip[0]) set_invisible(out.targets[0]);
+  else observe_ball(state, robot, out.targets[0]);
   out.targets[1].kind = TargetKind::Goal;
   out.targets[1].robot = -1;
-  observe_goal(robot, out.targets[1]);
+  if (skip[1]) set_invisible(out.targets[1]);
+  else observe_goal(robot, out.targets[1]);
   size_t k = 2;
   for (int j = 0; j < n; ++j) {
     if (j == robot) continue;
-    Features& f = out.targets[k++];
+    Features& f = out.targets[k];
     f.kind = TargetKind::Robot;
     f.robot = j;
-    observe_robot(robot, j, f);
+    if (skip[k]) set_invisible(f);
+    else observe_robot(robot, j, f);
+    ++k;
   }
   if (spec_.camera.noise_std > 0 || spec_.camera.dropout > 0) {
     for (Features& f : out.targets) add_noise(f);
@@ -197,15 +213,22 @@ void PinholeCamera::observe_robot(int robot, int target, Features& f) const {
   f.v[4] = std::clamp((frame_.u(front) - frame_.u(back)) / box.w(), -1.0, 1.0);
 }
 
-// Dropout first (one uniform draw per visible target), then one Gaussian
-// draw per entry; invisible targets draw nothing.
+// Dropout first (one uniform draw per visible target), then Gaussian
+// draws in pairs, one pair per two entries (an odd count's last entry takes
+// the first of a pair and the second is dropped, so each target's noise is
+// drawn on its own); invisible targets draw nothing.
 void PinholeCamera::add_noise(Features& f) {
   if (!f.visible) return;
   if (spec_.camera.dropout > 0 && world::uniform01(rng_) < spec_.camera.dropout)
     return set_invisible(f);
-  if (spec_.camera.noise_std > 0) {
-    for (int i = 0; i < f.size(); ++i)
-      f.v[i] += spec_.camera.noise_std * world::standard_normal(rng_);
+  const double sd = spec_.camera.noise_std;
+  if (sd > 0) {
+    const int n = f.size();
+    for (int i = 0; i < n; i += 2) {
+      const world::NormalPair z = world::normal_pair(rng_);
+      f.v[i] += sd * z.a;
+      if (i + 1 < n) f.v[i + 1] += sd * z.b;
+    }
   }
 }
 

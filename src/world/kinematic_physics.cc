@@ -121,8 +121,12 @@ void KinematicPhysics::drive_robot(int i, const Action& a, double dt) {
   r.pose.y += chord * sm;
   if (half != 0.0) {
     r.pose.theta = wrap_angle(r.pose.theta + w * dt);
-    cos_[i] = std::cos(r.pose.theta);
-    sin_[i] = std::sin(r.pose.theta);
+    // The new heading is the mid-arc one turned by `half` again; rotating
+    // the cached pair saves a cos and a sin per substep. reset() recomputes
+    // it from theta, and within a trial the pair stays on the unit circle
+    // to ~1e-14 (KinematicPhysics.CachedHeadingStaysOnTheta).
+    cos_[i] = cm * ch - sm * sh;
+    sin_[i] = sm * ch + cm * sh;
   }
 }
 

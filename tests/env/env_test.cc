@@ -106,6 +106,50 @@ TEST(Env, TruncatesAtTheStepLimit) {
   }
 }
 
+TEST(Env, BlindRobotSeesNothingAndTheOtherRobotIsUnchanged) {
+  world::WorldSpec spec = world::default_world_spec();
+  spec.camera.noise_std = 0.0;  // a blind robot draws no noise, which would shift the stream
+  Env blind = make_simulation_env(spec), full = make_simulation_env(spec);
+  const std::vector<char> off = {0, 1};
+  blind.set_blind(off);
+  RandomHoldPolicy policy(2, 5);
+  std::vector<world::Action> act(2);
+  const StepResult* a = &blind.reset(3);
+  const StepResult* b = &full.reset(3);
+  int seen_by_full = 0;
+  for (int k = 0; k < 300; ++k) {
+    ASSERT_EQ(a->obs[1].targets.size(), b->obs[1].targets.size());
+    for (size_t t = 0; t < a->obs[1].targets.size(); ++t) {
+      const world::Features& f = a->obs[1].targets[t];
+      ASSERT_FALSE(f.visible);
+      ASSERT_EQ(f.kind, b->obs[1].targets[t].kind);
+      ASSERT_EQ(f.robot, b->obs[1].targets[t].robot);
+      for (double x : f.v) ASSERT_EQ(x, 0.0);
+      seen_by_full += b->obs[1].targets[t].visible ? 1 : 0;
+      ASSERT_EQ(a->obs[0].targets[t].visible, b->obs[0].targets[t].visible);
+      ASSERT_EQ(a->obs[0].targets[t].v, b->obs[0].targets[t].v);
+    }
+    ASSERT_EQ(a->terminated, b->terminated);
+    if (a->terminated || a->truncated) {
+      a = &blind.reset(4 + k);
+      b = &full.reset(4 + k);
+      continue;
+    }
+    policy.act(act);
+    a = &blind.step(act);
+    b = &full.step(act);
+  }
+  EXPECT_GT(seen_by_full, 0);  // robot 1 would have seen something
+  // Switched back on, robot 1 sees what the full env's robot 1 sees.
+  blind.set_blind({});
+  a = &blind.reset(9);
+  b = &full.reset(9);
+  for (size_t t = 0; t < a->obs[1].targets.size(); ++t)
+    EXPECT_EQ(a->obs[1].targets[t].v, b->obs[1].targets[t].v);
+  const std::vector<char> wrong = {1};
+  EXPECT_THROW(blind.set_blind(wrong), std::invalid_argument);
+}
+
 TEST(FeatureColumns, NamesMatchTheFeatureSizes) {
   const world::WorldSpec spec = world::default_world_spec();
   const auto cols = csv_columns(spec);

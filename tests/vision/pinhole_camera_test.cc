@@ -179,5 +179,30 @@ TEST(PinholeCamera, NoiseAndDropoutAreSeeded) {
   EXPECT_LT(dropped, 260);
 }
 
+TEST(PinholeCamera, SkippedTargetIsOutOfViewAndTheOthersUnchanged) {
+  const world::WorldSpec s = simple_spec();
+  PinholeCamera all(s), some(s);
+  some.skip(0, 1);  // robot 0's goal
+  // Robot 0 at the centre facing the goal, the other robot and the ball ahead.
+  const auto st = state_with(s, {0, 0, 0}, {1.0, -0.6, 0}, 0.8, 0.3);
+  world::Observation oa, os;
+  all.observe(st, 0, oa);
+  some.observe(st, 0, os);
+  ASSERT_TRUE(oa.targets[1].visible);  // the goal is in view without the skip
+  EXPECT_FALSE(os.targets[1].visible);
+  for (int i = 0; i < os.targets[1].size(); ++i) EXPECT_EQ(os.targets[1].v[i], 0.0);
+  for (size_t t : {size_t{0}, size_t{2}}) {
+    EXPECT_EQ(os.targets[t].visible, oa.targets[t].visible);
+    EXPECT_EQ(os.targets[t].v, oa.targets[t].v);
+  }
+  // Robot 1's own view is not affected by robot 0's skip.
+  all.observe(st, 1, oa);
+  some.observe(st, 1, os);
+  EXPECT_EQ(os.targets[1].visible, oa.targets[1].visible);
+  EXPECT_EQ(os.targets[1].v, oa.targets[1].v);
+  EXPECT_THROW(some.skip(2, 0), std::out_of_range);
+  EXPECT_THROW(some.skip(0, 3), std::out_of_range);
+}
+
 }  // namespace
 }  // namespace cvarl::vision

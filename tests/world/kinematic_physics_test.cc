@@ -62,6 +62,35 @@ TEST(KinematicPhysics, TurningRadiusMatchesFourWheelSteering) {
               2 * expected * std::sin(0.5 * overshoot * rs.top_speed / expected), 1e-9);
 }
 
+// The cached heading pair is rotated each substep instead of recomputed
+// from theta: after 20 000 substeps of turning it must still be a unit
+// rotation (the path stays on the circle) and agree with theta (each
+// step's chord points along theta at mid-step).
+TEST(KinematicPhysics, CachedHeadingStaysOnTheta) {
+  const WorldSpec spec = default_world_spec();
+  const RobotSpec& rs = spec.robots[0];
+  const double radius = rs.wheelbase / (2.0 * std::tan(rs.steer_limit));
+  KinematicPhysics physics(spec);
+  WorldState s = parked_state(spec);
+  s.robots[0].pose = {0.0, -0.3, 0.4};
+  s.robots[0].speed = rs.top_speed;
+  s.robots[0].steer = rs.steer_limit;
+  physics.reset(s, 0);
+  const double cx = -radius * std::sin(0.4), cy = -0.3 + radius * std::cos(0.4);
+  const std::vector<Action> act = {{1, 1}, {0, 0}};
+  const int steps = 20000 / spec.substeps;
+  for (int k = 0; k < steps; ++k) {
+    const Pose before = physics.state().robots[0].pose;
+    physics.step(act);
+    const Pose& p = physics.state().robots[0].pose;
+    ASSERT_NEAR(std::hypot(p.x - cx, p.y - cy), radius, 1e-9) << "step " << k;
+    const double mid = before.theta + 0.5 * std::remainder(p.theta - before.theta, 2 * M_PI);
+    ASSERT_NEAR(std::remainder(std::atan2(p.y - before.y, p.x - before.x) - mid, 2 * M_PI), 0.0,
+                1e-9)
+        << "step " << k;
+  }
+}
+
 TEST(KinematicPhysics, SpeedAndSteerFollowCommandsWithRateLimits) {
   const WorldSpec spec = default_world_spec();
   const RobotSpec& rs = spec.robots[0];

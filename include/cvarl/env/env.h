@@ -40,6 +40,12 @@ class Env {
   const world::WorldSpec& spec() const { return spec_; }
   int num_robots() const { return static_cast<int>(spec_.robots.size()); }
   world::Physics& physics() { return *physics_; }
+  // Robots whose camera is off (one flag per robot, nonzero = off; empty =
+  // none): their observations report every target out of view (visible =
+  // false, entries 0) and the camera does no work for them. run_trials
+  // turns it on for robots standing still, whose observations nobody reads.
+  // Takes effect from the next reset or step.
+  void set_blind(std::span<const char> blind);
 
  private:
   void observe_all();
@@ -52,6 +58,7 @@ class Env {
   std::unique_ptr<vision::Camera> camera_;
   StepResult result_;
   Referee referee_;
+  std::vector<char> blind_;  // per robot; empty when every camera is on
 };
 
 }  // namespace cvarl::env

@@ -33,6 +33,12 @@ class PinholeCamera final : public Camera {
   explicit PinholeCamera(world::WorldSpec spec, std::uint64_t seed = 0);
   void observe(const world::WorldState& state, int robot, world::Observation& out) override;
   void reset(std::uint64_t seed) override;
+  // Declares that nobody reads `robot`'s target `target_index` (an index
+  // into world::Observation::targets): from then on it is reported out of
+  // view (visible = false, entries 0) without being computed and draws no
+  // noise. The experiment skips what no state source reads (the passer's
+  // goal), which saves a fifth of the camera's work.
+  void skip(int robot, int target_index);
 
  private:
   void observe_ball(const world::WorldState& state, int robot, world::Features& f) const;
@@ -48,6 +54,7 @@ class PinholeCamera final : public Camera {
   CameraFrame frame_;                  // of the robot being observed from
   std::vector<world::BodyBox> boxes_;  // every robot's body this step
   double cos_tilt_, sin_tilt_, focal_px_;
+  std::vector<std::vector<char>> skipped_;  // [robot][target index]
 };
 
 }  // namespace cvarl::vision

@@ -33,11 +33,23 @@ inline int uniform_int(Rng& rng, int n) {
   return k < n ? k : n - 1;
 }
 
-// Standard normal by the Box-Muller transform (one draw per call).
-inline double standard_normal(Rng& rng) {
-  const double u1 = 1.0 - uniform01(rng);  // in (0, 1]
-  const double u2 = uniform01(rng);
-  return std::sqrt(-2.0 * std::log(u1)) * std::cos(6.283185307179586 * u2);
+// Two independent standard normals by Marsaglia's polar method: a point
+// uniform in the unit disc (rejection from the square, accepted with
+// probability pi/4) scaled by sqrt(-2 ln s / s). One log and one sqrt per
+// pair and no trigonometry, about half the cost per draw of Box-Muller with
+// one output (docs/world.md, "Camera noise").
+struct NormalPair {
+  double a = 0, b = 0;
+};
+inline NormalPair normal_pair(Rng& rng) {
+  for (;;) {
+    const double x = 2.0 * uniform01(rng) - 1.0;
+    const double y = 2.0 * uniform01(rng) - 1.0;
+    const double s = x * x + y * y;
+    if (s >= 1.0 || s == 0.0) continue;
+    const double k = std::sqrt(-2.0 * std::log(s) / s);
+    return {x * k, y * k};
+  }
 }
 
 }  // namespace cvarl::world
