@@ -25,8 +25,10 @@ void Env::set_blind(std::span<const char> blind) {
   if (!blind.empty() && blind.size() != spec_.robots.size())
     throw std::invalid_argument("Env::set_blind: one flag per robot expected");
   const bool any = std::any_of(blind.begin(), blind.end(), [](char b) { return b != 0; });
-  if (any) blind_.assign(blind.begin(), blind.end());
-  else blind_.clear();
+  if (any)
+    blind_.assign(blind.begin(), blind.end());
+  else
+    blind_.clear();
 }
 
 namespace {
@@ -58,8 +60,10 @@ void Env::observe_all() {
   if (blind_.empty()) return camera_->observe_all(physics_->state(), result_.obs);
   const int n = num_robots();
   for (int i = 0; i < n; ++i) {
-    if (blind_[static_cast<size_t>(i)]) blank_observation(i, n, result_.obs[static_cast<size_t>(i)]);
-    else camera_->observe(physics_->state(), i, result_.obs[static_cast<size_t>(i)]);
+    if (blind_[static_cast<size_t>(i)])
+      blank_observation(i, n, result_.obs[static_cast<size_t>(i)]);
+    else
+      camera_->observe(physics_->state(), i, result_.obs[static_cast<size_t>(i)]);
   }
 }
 

@@ -243,7 +243,9 @@ int run_experiment(const RunOptions& opt) {
   results["evaluation"]["sim"] = method_json(sim.cva);
   if (real) {
     results["evaluation"]["real"] = to_json(real->after);
-    results["table2"] = {{"before", to_json(real->before)}, {"after", to_json(real->after)}};
+    results["table2"] = {{"before", to_json(real->before)},
+                         {"after", to_json(real->after)},
+                         {"transfer", cfg.learn.transfer}};
     results["swap"] = real->swap;
     results["transfer"] = real->transfer_check;
   }

@@ -3,7 +3,6 @@
 #include <algorithm>
 
 #include "cvarl/experiment/state_source.h"
-
 #include "cvarl/vision/pinhole_camera.h"
 #include "cvarl/world/kinematic_physics.h"
 

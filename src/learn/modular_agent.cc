@@ -93,6 +93,7 @@ ModularAgent::ModularAgent(std::vector<Module> modules, CoordinationOptions opti
     stride *= n;
   }
   num_combined_ = stride;
+  relearn_alpha_ = AlphaTable(options_.relearn.alpha);
 }
 
 void ModularAgent::set_margins(const std::vector<double>& margins) {
@@ -349,7 +350,7 @@ double ModularAgent::update_relearn_cells(const int* c, int a, double r, const i
   const std::uint64_t idx = combined_index(c);
   double* row = relearn_row_or_init(idx, c);
   std::uint32_t& n = visits_[static_cast<size_t>(row - values_.data()) + static_cast<size_t>(a)];
-  const double alpha = options_.relearn.alpha.alpha(n, relearn_updates_);
+  const double alpha = relearn_alpha_(n, relearn_updates_);
   const double gamma =
       steps == 1 ? options_.relearn.gamma : std::pow(options_.relearn.gamma, steps);
   const double target = end == StepEnd::kTerminated ? r : r + gamma * boot;
@@ -368,7 +369,7 @@ void ModularAgent::nudge_relearn(std::uint64_t combined, int a, double amount) {
   auto it = row_of_.find(combined);
   if (it == row_of_.end()) return;
   const size_t i = static_cast<size_t>(it->second * num_actions_ + a);
-  values_[i] += options_.relearn.alpha.alpha(visits_[i], relearn_updates_) * amount;
+  values_[i] += relearn_alpha_(visits_[i], relearn_updates_) * amount;
 }
 
 int ModularAgent::relearn_greedy(const int* c) const {

@@ -43,11 +43,12 @@ QLearner::QLearner(int num_states, int num_actions, QLearnerOptions options)
     throw InputError("Q learner: num_states and num_actions must be positive");
   }
   options_.validate("Q learner options");
+  alpha_ = AlphaTable(options_.alpha);
   visits_.assign(static_cast<size_t>(num_states) * static_cast<size_t>(num_actions), 0);
 }
 
 double QLearner::next_alpha(int s, int a) const {
-  return options_.alpha.alpha(visits_[index(s, a)], num_updates_);
+  return alpha_(visits_[index(s, a)], num_updates_);
 }
 
 double QLearner::update(QTable& q, int s, int a, double r, int s_next, StepEnd end, int steps) {

@@ -46,6 +46,24 @@ double LearningRateSchedule::alpha(std::uint32_t n, std::int64_t t) const {
   return alpha0;
 }
 
+AlphaTable::AlphaTable(const LearningRateSchedule& schedule) : schedule_(schedule) {
+  using Kind = LearningRateSchedule::Kind;
+  if (schedule.kind != Kind::kVisitCount || schedule.alpha_min <= 0.0) return;
+  constexpr std::uint32_t kMaxEntries = 1u << 16;
+  // A raw value below alpha_min by this relative margin stays below it for
+  // every larger n: pow is monotone up to an ulp or so, far inside 1e-9.
+  const double below = schedule.alpha_min * (1.0 - 1e-9);
+  for (std::uint32_t n = 0; n < kMaxEntries; ++n) {
+    const double raw = schedule.alpha0 / std::pow(1.0 + static_cast<double>(n), schedule.exponent);
+    if (raw < below) {
+      floored_ = true;
+      return;
+    }
+    table_.push_back(schedule.alpha(n, 0));
+  }
+  table_.clear();
+}
+
 void LearningRateSchedule::validate(std::string_view where) const {
   check(alpha0 > 0.0 && alpha0 <= 1.0, where, "alpha0", "must be in (0, 1]");
   check(exponent > 0.0 && std::isfinite(exponent), where, "exponent", "must be > 0");

@@ -146,6 +146,7 @@ Results parse_results(const std::string& text, const std::string& source) {
     const json& t2 = a.object(root, "", "table2");
     r.before = parse_metrics(a, t2, "table2", "before");
     r.after = parse_metrics(a, t2, "table2", "after");
+    if (t2.contains("transfer")) r.transfer = a.string(t2, "table2", "transfer");
   }
   if (root.contains("comparison")) {
     const json& c = a.object(root, "", "comparison");

@@ -172,13 +172,37 @@ TableDoc table1_doc(const Results& r) {
   return d;
 }
 
+namespace {
+
+// What "after learning" means under the run's [learn] transfer rule
+// (docs/real.md, "Transfer").
+std::string after_learning_meaning(const std::string& rule) {
+  if (rule == "keep" || rule == "requantise") {
+    return fmt::format(
+        "after re-learning in the real environment on the state of the simulation's models "
+        "(transfer = \"{}\"{}; the models re-identified on the real data give Table 1's real "
+        "rows and the swap check)",
+        rule, rule == "requantise" ? ", the quantiser refitted on the real data" : "");
+  }
+  if (rule == "mean" || rule == "mode") {
+    return fmt::format(
+        "after re-identification and re-learning in the real environment, on the re-identified "
+        "models' state (transfer = \"{}\": each new cell's values from the simulation's "
+        "cells{})",
+        rule, rule == "mode" ? ", the one most of its samples come from" : ", their mean");
+  }
+  return "after re-identification and re-learning in the real environment";
+}
+
+}  // namespace
+
 TableDoc table2_doc(const Results& r) {
   TableDoc d;
   d.heading = "Table 2: Performance result in real experiments";
   d.intro =
       "Counts over the trials of each batch: before learning = the simulation's policy "
-      "transferred with 20 % random actions; after learning = after re-identification and "
-      "re-learning in the real environment.";
+      "transferred with 20 % random actions; after learning = " +
+      after_learning_meaning(r.transfer) + ".";
   TextTable t;
   t.title = "real experiments";
   t.header = {"", "before learning", "before (paper)", "after learning", "after (paper)"};

@@ -54,10 +54,26 @@ void PinholeCamera::skip(int robot, int target_index) {
 }
 
 void PinholeCamera::observe(const world::WorldState& state, int robot, world::Observation& out) {
+  update_boxes(state);
+  observe_with_boxes(state, robot, out);
+}
+
+// Every robot's body box once per step, not once per observer.
+void PinholeCamera::observe_all(const world::WorldState& state, std::span<world::Observation> out) {
+  update_boxes(state);
+  for (size_t i = 0; i < out.size(); ++i) observe_with_boxes(state, static_cast<int>(i), out[i]);
+}
+
+void PinholeCamera::update_boxes(const world::WorldState& state) {
+  for (size_t i = 0; i < boxes_.size(); ++i)
+    boxes_[i] = world::body_box(spec_.robots[i], state.robots[i].pose);
+}
+
+void PinholeCamera::observe_with_boxes(const world::WorldState& state, int robot,
+                                       world::Observation& out) {
   const int n = static_cast<int>(spec_.robots.size());
   const size_t targets = static_cast<size_t>(2 + n - 1);
   if (out.targets.size() != targets) out.targets.resize(targets);
-  for (int i = 0; i < n; ++i) boxes_[i] = world::body_box(spec_.robots[i], state.robots[i].pose);
   const world::BodyBox& me = boxes_[robot];
   frame_ = camera_frame(spec_.camera, state.robots[robot].pose, me.c, me.s, cos_tilt_, sin_tilt_,
                         focal_px_);
@@ -65,20 +81,26 @@ void PinholeCamera::observe(const world::WorldState& state, int robot, world::Ob
   const std::vector<char>& skip = skipped_[static_cast<size_t>(robot)];
   out.targets[0].kind = TargetKind::Ball;
   out.targets[0].robot = -1;
-  if (skip[0]) set_invisible(out.targets[0]);
-  else observe_ball(state, robot, out.targets[0]);
+  if (skip[0])
+    set_invisible(out.targets[0]);
+  else
+    observe_ball(state, robot, out.targets[0]);
   out.targets[1].kind = TargetKind::Goal;
   out.targets[1].robot = -1;
-  if (skip[1]) set_invisible(out.targets[1]);
-  else observe_goal(robot, out.targets[1]);
+  if (skip[1])
+    set_invisible(out.targets[1]);
+  else
+    observe_goal(robot, out.targets[1]);
   size_t k = 2;
   for (int j = 0; j < n; ++j) {
     if (j == robot) continue;
     Features& f = out.targets[k];
     f.kind = TargetKind::Robot;
     f.robot = j;
-    if (skip[k]) set_invisible(f);
-    else observe_robot(robot, j, f);
+    if (skip[k])
+      set_invisible(f);
+    else
+      observe_robot(robot, j, f);
     ++k;
   }
   if (spec_.camera.noise_std > 0 || spec_.camera.dropout > 0) {

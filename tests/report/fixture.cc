@@ -1,14 +1,13 @@
 #include "report/fixture.h"
 
 #include <cairo.h>
+#include <fmt/format.h>
+#include <gtest/gtest.h>
 #include <unistd.h>
 
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
-
-#include <fmt/format.h>
-#include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
 namespace cvarl::report::testing {
@@ -145,7 +144,8 @@ fs::path make_fixture(const std::string& name, const FixtureOptions& o, const st
   if (o.real) {
     results["evaluation"]["real"] = metrics(50, 30, 21, 7, 470.0);
     results["table2"] = {{"before", metrics(100, 40, 28, 30, 590.25)},
-                         {"after", metrics(50, 30, 21, 7, 470.0)}};
+                         {"after", metrics(50, 30, 21, 7, 470.0)},
+                         {"transfer", "keep"}};
   }
   results["comparison"] = {{"cva", metrics(100, 61, 44, 12, 402.5)},
                            {"raw", metrics(100, 35, 30, 20, 520.0)},

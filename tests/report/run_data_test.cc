@@ -66,6 +66,11 @@ TEST(RunData, MalformedResultsNameTheFileAndKey) {
   EXPECT_EQ(error_of("{\"seed\": 1}"), "run/results.json: key 'table1': missing");
   EXPECT_EQ(error_of("{\"table1\": [], \"table2\": {\"before\": {\"trials\": 1}}}"),
             "run/results.json: key 'table2.before.shoot_success': missing");
+  const std::string m =
+      R"({"trials": 1, "shoot_success": 0, "pass_success": 0, "collisions": 0, "avg_steps": 1})";
+  EXPECT_EQ(error_of("{\"table1\": [], \"table2\": {\"before\": " + m + ", \"after\": " + m +
+                     ", \"transfer\": 3}}"),
+            "run/results.json: key 'table2.transfer': expected a string, got number");
   EXPECT_EQ(error_of("{\"table1\": [], \"evaluation\": {\"sim\": {\"trials\": -3}}}"),
             "run/results.json: key 'evaluation.sim.trials': expected a count >= 0");
   EXPECT_NE(error_of("{\"table1\": [").find("run/results.json: not valid JSON"), std::string::npos);

@@ -58,6 +58,24 @@ TEST(Table2, BeforeAndAfterBesideThePaper) {
   // cva first among the methods, then the others by name.
   EXPECT_LT(md.find("| cva | 100"), md.find("| raw | 100"));
   EXPECT_NE(md.find("| shooter_with_passer_models | 4.500 | 20 |"), std::string::npos) << md;
+  // The fixture's run transferred with "keep": the intro says what that means.
+  EXPECT_NE(md.find("on the state of the simulation's models (transfer = \"keep\";"),
+            std::string::npos)
+      << md;
+}
+
+TEST(Table2, IntroNamesTheTransferRule) {
+  Results r;
+  r.transfer = "mode";
+  std::string md = to_markdown(table2_doc(r));
+  EXPECT_NE(md.find("on the re-identified models' state (transfer = \"mode\""), std::string::npos)
+      << md;
+  r.transfer = "";  // results.json from before session 10 has no table2.transfer
+  md = to_markdown(table2_doc(r));
+  EXPECT_NE(md.find("after learning = after re-identification and re-learning in the real "
+                    "environment."),
+            std::string::npos)
+      << md;
 }
 
 TEST(Table2, WithoutTheRealWorldShowsThePaperAndSaysSo) {

@@ -228,6 +228,7 @@ class ModularAgent {
 
   std::vector<Module> modules_;
   CoordinationOptions options_;
+  AlphaTable relearn_alpha_;  // options_.relearn.alpha, looked up
   std::vector<double> margins_;
   int num_actions_ = 0;
   int min_state_dim_ = 0;

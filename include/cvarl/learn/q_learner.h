@@ -123,6 +123,7 @@ class QLearner {
   }
 
   QLearnerOptions options_;
+  AlphaTable alpha_;  // options_.alpha, looked up
   int num_states_ = 0;
   int num_actions_ = 0;
   std::int64_t num_updates_ = 0;

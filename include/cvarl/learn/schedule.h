@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace cvarl::learn {
 
@@ -41,6 +42,29 @@ struct LearningRateSchedule {
 
   nlohmann::json to_json() const;
   static LearningRateSchedule from_json(const nlohmann::json& j, const std::string& where);
+};
+
+// LearningRateSchedule::alpha with the visit-count schedule's values looked
+// up instead of computed (a std::pow per update and per eligibility trace
+// nudge was a few per cent of a run). The table holds alpha(n) itself for
+// n = 0, 1, ... until alpha0 / (1 + n)^exponent is below alpha_min by far
+// more than pow's rounding; from there alpha is alpha_min. A lookup returns
+// exactly what alpha() returns (LearningRateTable.LookupEqualsTheFormula).
+// Other kinds, and schedules whose floor is not reached within 65 536 visits,
+// fall back to alpha().
+class AlphaTable {
+ public:
+  AlphaTable() = default;
+  explicit AlphaTable(const LearningRateSchedule& schedule);
+  double operator()(std::uint32_t n, std::int64_t t) const {
+    if (!floored_) return schedule_.alpha(n, t);
+    return n < table_.size() ? table_[n] : schedule_.alpha_min;
+  }
+
+ private:
+  LearningRateSchedule schedule_;
+  std::vector<double> table_;
+  bool floored_ = false;  // kVisitCount with its floor reached inside the table
 };
 
 // The exploration probability of an Explorer as a function of the number of

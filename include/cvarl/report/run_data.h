@@ -44,6 +44,7 @@ struct Results {
   std::vector<Table1Entry> table1;
   std::map<std::string, Metrics> evaluation;  // "sim", "real"
   std::optional<Metrics> before, after;       // Table 2, when the real world ran
+  std::string transfer;  // table2.transfer: the run's [learn] transfer rule ("" if absent)
   // Baselines in the simulation, "cva" first then the others by name.
   std::vector<std::pair<std::string, Metrics>> comparison;
   nlohmann::json swap;  // null when absent; rendered generically

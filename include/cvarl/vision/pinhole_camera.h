@@ -32,6 +32,7 @@ class PinholeCamera final : public Camera {
  public:
   explicit PinholeCamera(world::WorldSpec spec, std::uint64_t seed = 0);
   void observe(const world::WorldState& state, int robot, world::Observation& out) override;
+  void observe_all(const world::WorldState& state, std::span<world::Observation> out) override;
   void reset(std::uint64_t seed) override;
   // Declares that nobody reads `robot`'s target `target_index` (an index
   // into world::Observation::targets): from then on it is reported out of
@@ -41,6 +42,8 @@ class PinholeCamera final : public Camera {
   void skip(int robot, int target_index);
 
  private:
+  void update_boxes(const world::WorldState& state);
+  void observe_with_boxes(const world::WorldState& state, int robot, world::Observation& out);
   void observe_ball(const world::WorldState& state, int robot, world::Features& f) const;
   void observe_goal(int robot, world::Features& f) const;
   void observe_robot(int robot, int target, world::Features& f) const;
