@@ -342,6 +342,8 @@ class ModularAdapter final : public Agent {
     return n;
   }
 
+  std::unique_ptr<Agent> clone() const override { return std::make_unique<ModularAdapter>(*this); }
+
   std::uint64_t key(const Eigen::VectorXd& s) const override {
     int c[learn::ModularAgent::kMaxModules];
     agent_.cells(s.data(), c);
@@ -573,6 +575,8 @@ class TabularAdapter final : public Agent {
                                out->agent_.quantiser().num_cells(), transfer_rule(cfg));
     return out;
   }
+
+  std::unique_ptr<Agent> clone() const override { return std::make_unique<TabularAdapter>(*this); }
 
  private:
   learn::TabularAgent agent_;

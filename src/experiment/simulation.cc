@@ -82,14 +82,13 @@ MethodResult learn_and_evaluate(env::Env& env, Team& team, const ExperimentConfi
     auto turn = [&](size_t robot, std::vector<Behaviour> b, int n, int phase, bool pass_ends_trial,
                     const char* name) {
       const int restarts = cfg.schedule.restarts;
-      const nlohmann::json untrained =
-          restarts > 1 ? team.agents[robot]->to_json() : nlohmann::json();
+      const std::unique_ptr<Agent> untrained = restarts > 1 ? team.agents[robot]->clone() : nullptr;
       const world::Role role = spec.robots[robot].role;
       std::unique_ptr<Agent> best;
       std::vector<Curve> best_curves;
       double best_score = 0;
       for (int k = 0; k < restarts; ++k) {
-        if (k > 0) team.agents[robot] = load_agent(untrained, role);
+        if (k > 0) team.agents[robot] = untrained->clone();
         const std::string tag = k == 0 ? name : fmt::format("{}.restart{}", name, k);
         const int ph = phase + 1000 * k;
         std::vector<Behaviour> bl = b;

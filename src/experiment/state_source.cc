@@ -2,6 +2,7 @@
 
 #include <Eigen/SVD>
 #include <cmath>
+#include <span>
 
 #include "cvarl/core/error.h"
 
@@ -119,15 +120,19 @@ Eigen::RowVectorXd motion_direction(const sysid::Model& model, int horizon) {
 
 namespace {
 
-// The few raw features per target that carry most of the task information.
-std::vector<int> raw_picks(world::TargetKind k) {
+// The few raw features per target that carry most of the task information
+// (static arrays: RawSource::observe reads them every step).
+std::span<const int> raw_picks(world::TargetKind k) {
+  static constexpr int kBallPicks[] = {0, 1, 3};  // cx, cy, h
+  static constexpr int kGoalPicks[] = {8, 10};    // centroid x, area
+  static constexpr int kRobotPicks[] = {0, 2};    // cx, w
   switch (k) {
     case world::TargetKind::Ball:
-      return {0, 1, 3};  // cx, cy, h
+      return kBallPicks;
     case world::TargetKind::Goal:
-      return {8, 10};  // centroid x, area
+      return kGoalPicks;
     case world::TargetKind::Robot:
-      return {0, 2};  // cx, w
+      return kRobotPicks;
   }
   return {};
 }
@@ -151,7 +156,7 @@ class RawSource : public StateSource {
   void observe(const world::Observation& obs, const world::WorldState&) override {
     for (size_t i = 0; i < targets_.size(); ++i) {
       const world::Features& f = obs.targets[static_cast<size_t>(targets_[i])];
-      auto picks = raw_picks(f.kind);
+      const std::span<const int> picks = raw_picks(f.kind);
       int off = segments_[i].offset;
       for (size_t j = 0; j < picks.size(); ++j) state_[off + static_cast<int>(j)] = f.v[static_cast<size_t>(picks[j])];
       state_[off + static_cast<int>(picks.size())] = f.visible ? 1.0 : 0.0;

@@ -425,9 +425,10 @@ nlohmann::json ModularAgent::to_json(const std::string& where) const {
     nlohmann::json vrow = nlohmann::json::array(), nrow = nlohmann::json::array();
     for (int a = 0; a < num_actions_; ++a) {
       const size_t i = static_cast<size_t>(r * num_actions_ + a);
-      require_finite_for_write(
-          values_[i], where,
-          "relearn.values[" + std::to_string(k) + "][" + std::to_string(a) + "]");
+      if (!std::isfinite(values_[i]))  // the key is built only for the message
+        require_finite_for_write(
+            values_[i], where,
+            "relearn.values[" + std::to_string(k) + "][" + std::to_string(a) + "]");
       vrow.push_back(values_[i]);
       nrow.push_back(visits_[i]);
     }

@@ -58,8 +58,9 @@ nlohmann::json QTable::to_json(const std::string& where) const {
     nlohmann::json r = nlohmann::json::array();
     for (int a = 0; a < num_actions_; ++a) {
       double v = value(s, a);
-      require_finite_for_write(v, where,
-                               "values[" + std::to_string(s) + "][" + std::to_string(a) + "]");
+      if (!std::isfinite(v))  // the key is built only for the message
+        require_finite_for_write(v, where,
+                                 "values[" + std::to_string(s) + "][" + std::to_string(a) + "]");
       r.push_back(v);
     }
     rows.push_back(std::move(r));

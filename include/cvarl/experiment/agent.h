@@ -45,6 +45,9 @@ class Agent {
   // learning rate. Other agents ignore it.
   virtual void keep_modules_learning() {}
   virtual nlohmann::json to_json() const = 0;
+  // An independent copy in the same state (what load_agent(to_json()) gives,
+  // without the JSON round trip: each of a turn's restarts starts from one).
+  virtual std::unique_ptr<Agent> clone() const = 0;
   virtual std::string describe() const = 0;
   // The same kind of agent over a new state layout (the real environment's
   // re-identified models), quantisers fitted on `new_states`, action values
