@@ -19,8 +19,8 @@ int observed_robot(int robot, int target_index) {
   return k < robot ? k : k + 1;
 }
 
-std::vector<Segment> layout(const world::WorldSpec& spec, int robot, const std::vector<int>& targets,
-                            const std::vector<int>& sizes) {
+std::vector<Segment> layout(const world::WorldSpec& spec, int robot,
+                            const std::vector<int>& targets, const std::vector<int>& sizes) {
   std::vector<Segment> segs;
   int off = 0;
   for (size_t i = 0; i < targets.size(); ++i) {
@@ -86,9 +86,7 @@ class CvaSource final : public StateSource {
   }
   const Eigen::VectorXd& state() const override { return state_; }
   const std::vector<Segment>& segments() const override { return segments_; }
-  std::unique_ptr<StateSource> clone() const override {
-    return std::make_unique<CvaSource>(*this);
-  }
+  std::unique_ptr<StateSource> clone() const override { return std::make_unique<CvaSource>(*this); }
 
  private:
   std::vector<int> targets_;
@@ -158,7 +156,8 @@ class RawSource : public StateSource {
       const world::Features& f = obs.targets[static_cast<size_t>(targets_[i])];
       const std::span<const int> picks = raw_picks(f.kind);
       int off = segments_[i].offset;
-      for (size_t j = 0; j < picks.size(); ++j) state_[off + static_cast<int>(j)] = f.v[static_cast<size_t>(picks[j])];
+      for (size_t j = 0; j < picks.size(); ++j)
+        state_[off + static_cast<int>(j)] = f.v[static_cast<size_t>(picks[j])];
       state_[off + static_cast<int>(picks.size())] = f.visible ? 1.0 : 0.0;
     }
   }
@@ -199,7 +198,8 @@ class WindowSource final : public StateSource {
   }
   void observe(const world::Observation& obs, const world::WorldState& ws) override {
     raw_.observe(obs, ws);
-    for (int k = window_ - 1; k > 0; --k) history_[static_cast<size_t>(k)] = history_[static_cast<size_t>(k - 1)];
+    for (int k = window_ - 1; k > 0; --k)
+      history_[static_cast<size_t>(k)] = history_[static_cast<size_t>(k - 1)];
     history_[0] = raw_.state();
     const auto& rs = raw_.segments();
     for (size_t i = 0; i < rs.size(); ++i) {
@@ -265,7 +265,9 @@ class TrueSource final : public StateSource {
   void commit(const world::Action&) override {}
   const Eigen::VectorXd& state() const override { return state_; }
   const std::vector<Segment>& segments() const override { return segments_; }
-  std::unique_ptr<StateSource> clone() const override { return std::make_unique<TrueSource>(*this); }
+  std::unique_ptr<StateSource> clone() const override {
+    return std::make_unique<TrueSource>(*this);
+  }
 
  private:
   world::WorldSpec spec_;

@@ -1,8 +1,9 @@
 // Q(lambda) in the re-learning area ([learn] relearn_lambda), the mean
 // spread of relative margins ([learn] margin_spread), modules that keep
-// learning after coordination ([learn] relearn_modules) and the shoot
-// module's sharing across the goal's entries ([learn] goal_share), through
-// the modular agent the protocol builds (experiment/agents.cc).
+// learning after coordination ([learn] relearn_modules), the shoot
+// module's sharing across the goal's entries ([learn] goal_share) and
+// Agent::clone, through the modular agent the protocol builds
+// (experiment/agents.cc).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -234,6 +235,26 @@ TEST(GoalShare, TheShootModuleSharesItsStepsAcrossTheGoalsEntries) {
   auto passer = make_modular_agent({{"ball", 0, 2, 1}, {"shooter", 2, 2, 3}}, world::Role::Passer,
                                    samples().leftCols(4), c);
   EXPECT_FALSE(passer->to_json()["modules"][0].contains("share"));
+}
+
+}  // namespace
+}  // namespace cvarl::experiment
+
+namespace cvarl::experiment {
+namespace {
+
+// Agent::clone (each restart of a turn starts from one): the copy is what
+// load_agent(to_json()) gives, and learning on it leaves the original alone.
+TEST(AgentClone, IsTheSavedAgentAndIndependentOfTheOriginal) {
+  const std::unique_ptr<Agent> agent = conflicted(0.9);
+  const nlohmann::json before = agent->to_json();
+  const std::unique_ptr<Agent> copy = agent->clone();
+  EXPECT_EQ(copy->to_json(), before);
+  EXPECT_EQ(copy->to_json(), load_agent(before, world::Role::Shooter)->to_json());
+  const Eigen::VectorXd x = state(-0.5, -0.5);
+  for (int rep = 0; rep < 5; ++rep) copy->learn(x, 1, {1.0, 0.0}, x, true, 1);
+  EXPECT_NE(copy->to_json(), before);   // the copy learned
+  EXPECT_EQ(agent->to_json(), before);  // the original did not
 }
 
 }  // namespace
