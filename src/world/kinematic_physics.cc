@@ -52,6 +52,7 @@ KinematicPhysics::KinematicPhysics(WorldSpec spec) : spec_(std::move(spec)) {
   yaw_rate_.assign(n, 0.0);
   cos_.assign(n, 1.0);
   sin_.assign(n, 0.0);
+  if (spec_.field.wall_stall_angle > 0) stall_cos_ = std::cos(spec_.field.wall_stall_angle);
 }
 
 void KinematicPhysics::reset(const WorldState& initial, std::uint64_t /*seed*/) {
@@ -79,6 +80,7 @@ void KinematicPhysics::substep(std::span<const Action> actions, double dt) {
   const int n = static_cast<int>(state_.robots.size());
   for (int i = 0; i < n; ++i) {
     drive_robot(i, i < static_cast<int>(actions.size()) ? actions[i] : Action{}, dt);
+    if (stall_cos_ <= 1.0) stall_at_walls(i);
   }
   // Walls first (driving or turning may have pushed a body into one), then
   // robot pairs (which respect the walls); repeat while any pair touched,
@@ -179,6 +181,34 @@ void KinematicPhysics::keep_robot_in_field(int i) {
   const double hy = 0.5 * spec_.field.width;
   r.pose.x = std::clamp(r.pose.x, -hx + ex, hx - ex);
   r.pose.y = std::clamp(r.pose.y, -hy + ey, hy - ey);
+}
+
+// [world.field] wall_stall_angle: a robot whose own motion took its body
+// into a wall, within the angle of that wall's normal, goes back along its
+// motion until it touches the wall and stops (speed 0): wheels that do not
+// slip sideways cannot slide the body along the wall. Nearer parallel it
+// is left to keep_robot_in_field, which slides it along.
+void KinematicPhysics::stall_at_walls(int i) {
+  RobotState& r = state_.robots[i];
+  if (r.speed == 0.0) return;
+  const BodyBox b = box(i);
+  const double ex = extent_x(b), ey = extent_y(b);
+  const double hx = 0.5 * spec_.field.length, hy = 0.5 * spec_.field.width;
+  const double sign = r.speed > 0 ? 1.0 : -1.0;
+  const double mx = sign * cos_[i], my = sign * sin_[i];  // direction of motion
+  // Per wall: how deep the box is in it and the motion's component along
+  // its outward normal.
+  const double depth[4] = {r.pose.x + ex - hx, -hx + ex - r.pose.x, r.pose.y + ey - hy,
+                           -hy + ey - r.pose.y};
+  const double into[4] = {mx, -mx, my, -my};
+  double back = 0.0;
+  for (int w = 0; w < 4; ++w) {
+    if (depth[w] > 0 && into[w] >= stall_cos_) back = std::max(back, depth[w] / into[w]);
+  }
+  if (back <= 0.0) return;
+  r.pose.x -= mx * back;
+  r.pose.y -= my * back;
+  r.speed = 0.0;
 }
 
 // Constant rolling deceleration; the last partial substep stops the ball

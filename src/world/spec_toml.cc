@@ -62,6 +62,7 @@ void read_world(TomlReader& w, WorldSpec& s) {
     TomlReader rd(*t, w.key_path("field"), w.source());
     rd.number("length", s.field.length);
     rd.number("width", s.field.width);
+    rd.number("wall_stall_angle", s.field.wall_stall_angle);
     rd.finish();
   }
   if (const toml::table* t = w.table("goal")) {
@@ -174,6 +175,8 @@ WorldSpec default_world_spec() {
 void validate_world_spec(const WorldSpec& s, const std::string& src) {
   positive(src, "field.length", s.field.length);
   positive(src, "field.width", s.field.width);
+  if (!(s.field.wall_stall_angle >= 0 && s.field.wall_stall_angle < 0.5 * std::numbers::pi))
+    bad(src, "field.wall_stall_angle", "must be in [0, pi/2)");
   positive(src, "goal.width", s.goal.width);
   if (s.goal.width >= s.field.width) bad(src, "goal.width", "must be smaller than field.width");
   positive(src, "goal.height", s.goal.height);

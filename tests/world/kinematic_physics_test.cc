@@ -1,5 +1,6 @@
 // Kinematics of the computer-simulation world: 4-wheel-steering turning
-// radius, ball rolling and bouncing, robots kept apart and inside.
+// radius, ball rolling and bouncing, robots kept apart and inside, robots
+// stalling at walls.
 #include "cvarl/world/kinematic_physics.h"
 
 #include <gtest/gtest.h>
@@ -181,6 +182,57 @@ TEST(KinematicPhysics, RobotsNeverOverlapOrLeaveTheField) {
     ASSERT_LE(std::abs(w.ball.y), 0.5 * spec.field.width - spec.ball.radius + 1e-9);
   }
   EXPECT_GT(touching_steps, 0);  // the scenario did make them meet
+}
+
+// Robot 0 drives straight at heading theta from (0, 1.0) for 30 steps
+// (1.4 m at up to 0.5 m/s; the wall y = +1.5 is 0.24-0.5 m ahead of it,
+// the wall x = +2 out of reach).
+RobotState drive_at_wall(double theta, double stall_angle) {
+  WorldSpec spec = default_world_spec();
+  spec.field.wall_stall_angle = stall_angle;
+  KinematicPhysics physics(spec);
+  WorldState s = parked_state(spec);
+  s.robots[0].pose = {0.0, 1.0, theta};
+  physics.reset(s, 0);
+  const std::vector<Action> act = {{1, 0}, {0, 0}};
+  for (int k = 0; k < 30; ++k) physics.step(act);
+  return physics.state().robots[0];
+}
+
+TEST(KinematicPhysics, ARobotDrivingSteeplyIntoAWallStallsThere) {
+  const double stall = M_PI / 4;  // paper.toml's wall_stall_angle
+  // 1.2 rad from the wall (0.37 rad from its normal): stalled against it,
+  // where it met the wall, heading unchanged.
+  const RobotState steep = drive_at_wall(1.2, stall);
+  EXPECT_EQ(steep.speed, 0.0);
+  EXPECT_NEAR(steep.pose.theta, 1.2, 1e-12);
+  const BodyBox b = body_box(default_world_spec().robots[0], steep.pose);
+  EXPECT_NEAR(b.cy + extent_y(b), 1.5, 0.01);  // touching the wall
+  // It went straight from (0, 1.0) along its heading: no sliding.
+  EXPECT_NEAR(steep.pose.x / (steep.pose.y - 1.0), std::cos(1.2) / std::sin(1.2), 1e-6);
+  // 0.5 rad from the wall (1.07 from its normal): it slides along it at
+  // full speed, as every robot did with wall_stall_angle 0.
+  const RobotState shallow = drive_at_wall(0.5, stall);
+  EXPECT_NEAR(shallow.speed, 0.5, 1e-12);
+  EXPECT_GT(shallow.pose.x, 1.1);  // 1.4 m x cos(0.5)
+  // wall_stall_angle 0: the steep robot slides too.
+  const RobotState slides = drive_at_wall(1.2, 0.0);
+  EXPECT_NEAR(slides.speed, 0.5, 1e-12);
+  EXPECT_GT(slides.pose.x, steep.pose.x + 0.3);  // 0.51 against 0.09 m
+}
+
+// Reversing into a wall stalls as driving forward does.
+TEST(KinematicPhysics, ReversingIntoAWallStallsToo) {
+  WorldSpec spec = default_world_spec();
+  spec.field.wall_stall_angle = M_PI / 4;
+  KinematicPhysics physics(spec);
+  WorldState s = parked_state(spec);
+  s.robots[0].pose = {0.0, 1.0, -M_PI / 2};  // its back to the wall y = +1.5
+  physics.reset(s, 0);
+  const std::vector<Action> act = {{-1, 0}, {0, 0}};
+  for (int k = 0; k < 30; ++k) physics.step(act);
+  EXPECT_EQ(physics.state().robots[0].speed, 0.0);
+  EXPECT_NEAR(physics.state().robots[0].pose.x, 0.0, 1e-9);
 }
 
 }  // namespace

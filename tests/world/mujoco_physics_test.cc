@@ -1,5 +1,5 @@
 // The MuJoCo world: reproducibility, 4-wheel steering, the ball's rolling
-// friction, contacts and the actuation gap.
+// friction, contacts, robots at walls and the actuation gap.
 #include "cvarl/world/mujoco_physics.h"
 
 #include <gtest/gtest.h>
@@ -217,6 +217,27 @@ TEST(MujocoPhysics, SteeringOffsetMakesStraightDrivingCurve) {
   RealSpec bent;
   bent.steer_offset = {0.05};
   EXPECT_GT(drive({1, 0}, 20, bent).theta, 0.1);
+}
+
+// What [world.field] wall_stall_angle models in the simulation: a MuJoCo
+// robot driving into a wall steeply stops against it (its wheels do not
+// slip sideways); at a shallow angle it turns along the wall and drives on.
+// Robot 0 from (0, 1.0) at heading theta, 30 control periods at full speed.
+RobotState drive_at_wall(double theta) {
+  MujocoPhysics p(two_robot_spec(), RealSpec{});
+  p.reset(state_with({0, 1.0, theta}, {-1.5, -1.2, 0}, -1.5, 0.0), 1);
+  const Action go[2] = {{1, 0}, {0, 0}};
+  for (int t = 0; t < 30; ++t) p.step(go);
+  return p.state().robots[0];
+}
+
+TEST(MujocoPhysics, ARobotDrivingSteeplyIntoAWallStalls) {
+  const RobotState steep = drive_at_wall(1.2);  // 0.37 rad from the wall's normal
+  EXPECT_LT(std::abs(steep.speed), 0.05);
+  EXPECT_LT(steep.pose.x, 0.3);  // the kinematic stall: 0.09 m; sliding: 0.51 m
+  const RobotState shallow = drive_at_wall(0.5);  // 1.07 rad from it
+  EXPECT_GT(shallow.speed, 0.4);
+  EXPECT_GT(shallow.pose.x, 1.0);  // the kinematic slide: 1.24 m
 }
 
 TEST(MujocoMjcf, FovyFollowsTheAspect) {

@@ -27,6 +27,7 @@ class KinematicPhysics final : public Physics {
   void drive_robot(int i, const Action& a, double dt);
   bool separate_robots();  // true if any two robots overlapped
   void keep_robot_in_field(int i);
+  void stall_at_walls(int i);  // [world.field] wall_stall_angle
   void roll_ball(double dt);
   void ball_robot_contact(int i);
   void ball_walls();
@@ -38,6 +39,7 @@ class KinematicPhysics final : public Physics {
   std::vector<double> cached_steer_;
   std::vector<double> yaw_rate_;   // this substep's yaw rate per robot, rad/s
   std::vector<double> cos_, sin_;  // cos and sin of each robot's heading
+  double stall_cos_ = 2.0;         // cos(wall_stall_angle); > 1: never stalls
 };
 
 }  // namespace cvarl::world

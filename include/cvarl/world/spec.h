@@ -13,6 +13,10 @@ namespace cvarl::world {
 struct FieldSpec {
   double length = 4.0;  // along x, m
   double width = 3.0;   // along y, m
+  // A robot driving into a wall within this angle of the wall's normal
+  // stops there (its wheels do not slip sideways, as MuJoCo's robots show);
+  // at shallower angles, and always with 0, its body slides along the wall.
+  double wall_stall_angle = 0.0;  // rad, in [0, pi/2)
 };
 
 struct GoalSpec {
