@@ -112,6 +112,7 @@ TrialOptions base_trial_options(const ExperimentConfig& cfg, std::uint64_t seed,
   TrialOptions o;
   o.run_seed = seed;
   o.max_hold = cfg.learn.max_hold;
+  o.stuck_random = cfg.learn.stuck_action == "random";
   o.gamma = cfg.learn.gamma;
   o.passer_stops_after_pass =
       (real ? cfg.schedule.real_passer_after_pass : cfg.schedule.passer_after_pass) == "stop";
@@ -199,7 +200,9 @@ std::vector<TrialOutcome> run_trials(env::Env& env, Team& team,
           if (!h.active || key != h.key || h.steps >= opt.max_hold) {
             if (h.active && learns(i))
               agent.learn(h.state, h.action, h.reward, src.state(), false, h.steps);
-            double e = behaviour[i] == Behaviour::Learn
+            const bool stuck = opt.stuck_random && h.active && key == h.key;
+            double e = stuck ? 1.0
+                       : behaviour[i] == Behaviour::Learn
                            ? eps
                            : (behaviour[i] == Behaviour::Explore ? opt.explore_rate : 0.0);
             h.action = agent.act(src.state(), rng, e);

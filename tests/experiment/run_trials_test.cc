@@ -248,6 +248,37 @@ TEST_F(RunTrials, MaxHoldForcesADecisionForEveryDecidingBehaviour) {
   }
 }
 
+// [learn] stuck_action = "random": a decision re-taken in an unchanged
+// discrete state (here every step, max_hold = 1) is a random action, also
+// for a greedy robot; without it the greedy robot keeps its choice.
+TEST_F(RunTrials, StuckRandomReplacesTheGreedyChoiceInAnUnchangedState) {
+  HoldCount counts[2];
+  for (int random : {0, 1}) {
+    Team team = make_team(/*modular=*/true);
+    // Every cell the random trials visit prefers action 3 (the task module
+    // decides alone before coordination): greedy choices there are not ties.
+    for (size_t r : {passer_, shooter_}) {
+      auto src = team.sources[r]->clone();
+      const Eigen::MatrixXd states = replay_states(*src, static_cast<int>(r), data_);
+      for (Eigen::Index k = 0; k < states.rows(); ++k) {
+        const Eigen::VectorXd x = states.row(k).transpose();
+        team.agents[r]->learn(x, 3, {1.0, 0.0}, x, true, 1);
+      }
+    }
+    TrialOptions opt = options(4, 8);
+    opt.max_hold = 1;
+    opt.stuck_random = random == 1;
+    opt.passer_stops_after_pass = false;
+    std::vector<TrialRecord> rec;
+    run_trials(*env_, team, behaviour(Behaviour::Greedy, Behaviour::Greedy), opt, &rec);
+    auto src = team.sources[shooter_]->clone();
+    counts[random] = count_holds(rec, *src, *team.agents[shooter_], static_cast<int>(shooter_));
+    ASSERT_GT(counts[random].same_key, 50) << "too few steps in an unchanged state to check";
+  }
+  EXPECT_LT(counts[0].changed, counts[0].same_key / 10) << "greedy: the choice stays";
+  EXPECT_GT(counts[1].changed, counts[1].same_key / 2) << "random: 6 in 7 differ";
+}
+
 // The step whose transition passed the ball in a recorded trial, found by
 // replaying its actions from the trial's seed (the replay must reproduce the
 // recorded states), or -1.

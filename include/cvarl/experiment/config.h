@@ -56,6 +56,11 @@ struct LearnConfig {
   // deviation problem): a robot holds its action until its discrete state
   // changes or max_hold steps pass; one Q update per decision with gamma^k.
   int max_hold = 10;
+  // A decision that has held max_hold steps with its discrete state
+  // unchanged (a robot stuck against a wall, or turning with nothing in
+  // view) is taken again: "greedy" by the agent as any other decision;
+  // "random": by a uniformly random action (beyond the paper; session 11).
+  std::string stuck_action = "greedy";
   // Modular coordination (learn/modular_agent.h): a module accepts an action
   // that costs it at most its margin. margin_relative = false: the margin is
   // `margin` in units of a goal for every module; true: each module's margin

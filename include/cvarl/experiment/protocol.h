@@ -58,6 +58,9 @@ struct TrialOptions {
   int hold_min = 1, hold_max = 8;  // Random robots' action holds
   double gamma = 0.95;             // discount of the rewards collected while an action is held
   int max_hold = 10;               // a decision is re-taken at least this often
+  // [learn] stuck_action = "random": a decision re-taken after max_hold
+  // steps in the same discrete state is a uniformly random action.
+  bool stuck_random = false;
   // Once the ball has been passed, passers that do not learn stop: their
   // task (and their learned policy, whose trials ended at the pass) is over.
   bool passer_stops_after_pass = true;
