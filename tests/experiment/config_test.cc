@@ -123,6 +123,7 @@ TEST(ExperimentConfig, OutOfRangeValueNamesDottedKey) {
   expect_key_error("learn", "motion_horizon", -1);
   expect_key_error("learn", "relearn_lambda", 1.5);
   expect_key_error("learn", "margin_spread", "mode");  // median or mean
+  expect_key_error("learn", "stuck_action", "stop");  // greedy or random
   expect_key_error("learn", "relearn_modules", 3);
   expect_key_error("learn", "motion_bins", 1);
   expect_key_error("learn", "goal_share", 1.5);
