@@ -18,7 +18,8 @@ Env::Env(world::WorldSpec spec, std::unique_ptr<world::Physics> physics,
   const size_t n = spec_.robots.size();
   result_.obs.resize(n);
   result_.rewards.assign(n, 0.0);
-  for (auto& o : result_.obs) o.targets.resize(n + 1);
+  for (size_t i = 0; i < n; ++i)
+    world::lay_out_observation(static_cast<int>(i), static_cast<int>(n), result_.obs[i]);
 }
 
 void Env::set_blind(std::span<const char> blind) {
@@ -33,24 +34,12 @@ void Env::set_blind(std::span<const char> blind) {
 
 namespace {
 
-// Every target out of view, in world::Observation order: ball, goal, the
-// other robots.
+// Every target out of view, in world::Observation order.
 void blank_observation(int robot, int robots, world::Observation& o) {
-  o.targets.resize(static_cast<size_t>(2 + robots - 1));
+  world::lay_out_observation(robot, robots, o);
   for (auto& f : o.targets) {
     f.visible = false;
     f.v.fill(0.0);
-  }
-  o.targets[0].kind = world::TargetKind::Ball;
-  o.targets[0].robot = -1;
-  o.targets[1].kind = world::TargetKind::Goal;
-  o.targets[1].robot = -1;
-  size_t k = 2;
-  for (int j = 0; j < robots; ++j) {
-    if (j == robot) continue;
-    o.targets[k].kind = world::TargetKind::Robot;
-    o.targets[k].robot = j;
-    ++k;
   }
 }
 

@@ -14,7 +14,7 @@ std::unique_ptr<vision::PinholeCamera> make_experiment_camera(const world::World
   const int robots = static_cast<int>(spec.robots.size());
   for (int r = 0; r < robots; ++r) {
     const std::vector<int> read = modelled_targets(spec, r);
-    for (int t = 0; t < 2 + robots - 1; ++t) {
+    for (int t = 0; t < world::num_targets(robots); ++t) {
       if (std::find(read.begin(), read.end(), t) == read.end()) camera->skip(r, t);
     }
   }

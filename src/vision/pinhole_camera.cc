@@ -40,7 +40,8 @@ PinholeCamera::PinholeCamera(world::WorldSpec spec, std::uint64_t seed)
       focal_px_(focal_length_px(spec_.camera)) {
   boxes_.resize(spec_.robots.size());
   const size_t n = spec_.robots.size();
-  skipped_.assign(n, std::vector<char>(2 + n - 1, 0));
+  skipped_.assign(
+      n, std::vector<char>(static_cast<size_t>(world::num_targets(static_cast<int>(n))), 0));
 }
 
 void PinholeCamera::reset(std::uint64_t seed) { rng_.seed(seed); }
@@ -72,36 +73,26 @@ void PinholeCamera::update_boxes(const world::WorldState& state) {
 void PinholeCamera::observe_with_boxes(const world::WorldState& state, int robot,
                                        world::Observation& out) {
   const int n = static_cast<int>(spec_.robots.size());
-  const size_t targets = static_cast<size_t>(2 + n - 1);
-  if (out.targets.size() != targets) out.targets.resize(targets);
+  world::lay_out_observation(robot, n, out);
   const world::BodyBox& me = boxes_[robot];
   frame_ = camera_frame(spec_.camera, state.robots[robot].pose, me.c, me.s, cos_tilt_, sin_tilt_,
                         focal_px_);
 
   const std::vector<char>& skip = skipped_[static_cast<size_t>(robot)];
-  out.targets[0].kind = TargetKind::Ball;
-  out.targets[0].robot = -1;
   if (skip[0])
     set_invisible(out.targets[0]);
   else
     observe_ball(state, robot, out.targets[0]);
-  out.targets[1].kind = TargetKind::Goal;
-  out.targets[1].robot = -1;
   if (skip[1])
     set_invisible(out.targets[1]);
   else
     observe_goal(robot, out.targets[1]);
-  size_t k = 2;
-  for (int j = 0; j < n; ++j) {
-    if (j == robot) continue;
+  for (size_t k = 2; k < out.targets.size(); ++k) {
     Features& f = out.targets[k];
-    f.kind = TargetKind::Robot;
-    f.robot = j;
     if (skip[k])
       set_invisible(f);
     else
-      observe_robot(robot, j, f);
-    ++k;
+      observe_robot(robot, f.robot, f);
   }
   if (spec_.camera.noise_std > 0 || spec_.camera.dropout > 0) {
     for (Features& f : out.targets) add_noise(f);

@@ -59,20 +59,10 @@ void Segmenter::extract(const cv::Mat& rgb, int robot, world::Observation& out) 
     src = &blurred_;
   }
   cv::cvtColor(*src, hsv_, cv::COLOR_RGB2HSV);
-  const int n = static_cast<int>(palette_.robots.size());
-  out.targets.resize(2 + std::max(0, n - 1));
-  out.targets[0].kind = world::TargetKind::Ball;
+  world::lay_out_observation(robot, static_cast<int>(palette_.robots.size()), out);
   ball(out.targets[0]);
-  out.targets[1].kind = world::TargetKind::Goal;
   goal(out.targets[1]);
-  int k = 2;
-  for (int j = 0; j < n; ++j) {
-    if (j == robot) continue;
-    world::Features& f = out.targets[k++];
-    f.kind = world::TargetKind::Robot;
-    f.robot = j;
-    other_robot(j, f);
-  }
+  for (size_t k = 2; k < out.targets.size(); ++k) other_robot(out.targets[k].robot, out.targets[k]);
 }
 
 // The largest orange component; its bounding box gives centre and size

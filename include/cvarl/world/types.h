@@ -8,6 +8,7 @@
 #pragma once
 
 #include <array>
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
@@ -97,6 +98,28 @@ struct Features {
 struct Observation {
   std::vector<Features> targets;
 };
+
+// How many targets each of `robots` robots sees: the ball, the goal and the
+// other robots.
+constexpr int num_targets(int robots) { return 2 + (robots > 1 ? robots - 1 : 0); }
+
+// Gives `o` the num_targets(robots) targets of robot `robot`'s view in the
+// order above, each with its kind and (robots only) robot index; their
+// features are left as they were. Every camera and Env's blank view use it.
+inline void lay_out_observation(int robot, int robots, Observation& o) {
+  o.targets.resize(static_cast<std::size_t>(num_targets(robots)));
+  o.targets[0].kind = TargetKind::Ball;
+  o.targets[0].robot = -1;
+  o.targets[1].kind = TargetKind::Goal;
+  o.targets[1].robot = -1;
+  std::size_t k = 2;
+  for (int j = 0; j < robots; ++j) {
+    if (j == robot) continue;
+    o.targets[k].kind = TargetKind::Robot;
+    o.targets[k].robot = j;
+    ++k;
+  }
+}
 
 struct Events {
   bool goal = false;       // ball entered the goal mouth
