@@ -237,12 +237,6 @@ TEST(GoalShare, TheShootModuleSharesItsStepsAcrossTheGoalsEntries) {
   EXPECT_FALSE(passer->to_json()["modules"][0].contains("share"));
 }
 
-}  // namespace
-}  // namespace cvarl::experiment
-
-namespace cvarl::experiment {
-namespace {
-
 // Agent::clone (each restart of a turn starts from one): the copy is what
 // load_agent(to_json()) gives, and learning on it leaves the original alone.
 TEST(AgentClone, IsTheSavedAgentAndIndependentOfTheOriginal) {

@@ -200,7 +200,7 @@ RobotState drive_at_wall(double theta, double stall_angle) {
 }
 
 TEST(KinematicPhysics, ARobotDrivingSteeplyIntoAWallStallsThere) {
-  const double stall = M_PI / 4;  // paper.toml's wall_stall_angle
+  const double stall = M_PI / 4;  // the angle measured against MuJoCo (paper.toml: 0, off)
   // 1.2 rad from the wall (0.37 rad from its normal): stalled against it,
   // where it met the wall, heading unchanged.
   const RobotState steep = drive_at_wall(1.2, stall);
