@@ -274,7 +274,8 @@ void decode_trials(std::string_view bytes, const std::string& where,
 json outcomes_to_json(const std::vector<TrialOutcome>& outcomes) {
   json out = json::array();
   for (const auto& o : outcomes) {
-    out.push_back({o.goal ? 1 : 0, o.pass ? 1 : 0, o.collision ? 1 : 0, o.steps});
+    out.push_back({o.goal ? 1 : 0, o.pass ? 1 : 0, o.collision ? 1 : 0, o.steps, o.ball_out ? 1 : 0,
+                   o.ball_escaped ? 1 : 0, o.touched_after_pass ? 1 : 0});
   }
   return out;
 }
@@ -286,10 +287,21 @@ std::vector<TrialOutcome> outcomes_from_json(const json& j, const std::string& w
   for (size_t k = 0; k < j.size(); ++k) {
     const std::string key = fmt::format("outcomes[{}]", k);
     std::vector<int> v = learn::int_vector(j[k], where, key, 0, std::numeric_limits<int>::max());
-    if (v.size() != 4 || v[0] > 1 || v[1] > 1 || v[2] > 1) {
-      damaged(where, "key '" + key + "': expected [goal, pass, collision, steps]");
+    // Checkpoints written before session 12 hold the first four only; their
+    // trials then count as ended without the ball out, escaped or touched.
+    const bool flags_ok = v.size() == 4 || (v.size() == 7 && v[4] <= 1 && v[5] <= 1 && v[6] <= 1);
+    if (!flags_ok || v[0] > 1 || v[1] > 1 || v[2] > 1) {
+      damaged(where, "key '" + key +
+                         "': expected [goal, pass, collision, steps, ball_out, ball_escaped, "
+                         "touched_after_pass]");
     }
-    out.push_back({v[0] == 1, v[1] == 1, v[2] == 1, v[3]});
+    TrialOutcome o{v[0] == 1, v[1] == 1, v[2] == 1, v[3]};
+    if (v.size() == 7) {
+      o.ball_out = v[4] == 1;
+      o.ball_escaped = v[5] == 1;
+      o.touched_after_pass = v[6] == 1;
+    }
+    out.push_back(o);
   }
   return out;
 }

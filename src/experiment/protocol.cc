@@ -220,7 +220,7 @@ std::vector<TrialOutcome> run_trials(env::Env& env, Team& team,
       }
       if (record != nullptr) rec.push_back({r->obs, env.state(), actions});
       r = &env.step(actions);
-      accumulate(outcome, *r);
+      accumulate(outcome, *r, env.spec(), env.state());
       passed = passed || r->events.pass;
       for (size_t i = 0; i < nr; ++i) {
         Held& h = held[i];

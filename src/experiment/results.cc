@@ -5,17 +5,22 @@
 namespace cvarl::experiment {
 
 nlohmann::json to_json(const Evaluation& e) {
+  nlohmann::json endings = nlohmann::json::object();
+  for (int k = 0; k < kNumEndings; ++k) {
+    endings[ending_name(static_cast<Ending>(k))] = e.endings[static_cast<size_t>(k)];
+  }
   return {{"trials", e.trials},
           {"shoot_success", e.shoot_success},
           {"pass_success", e.pass_success},
           {"collisions", e.collisions},
-          {"avg_steps", e.avg_steps}};
+          {"avg_steps", e.avg_steps},
+          {"endings", std::move(endings)}};
 }
 
 nlohmann::json to_json(const Table1Row& r, bool with_candidates) {
-  nlohmann::json j = {{"phase", r.phase}, {"observer", r.observer}, {"target", r.target},
-                      {"l", r.l},         {"n", r.n},               {"log_det_R", r.log_det_R},
-                      {"aic", r.aic}};
+  nlohmann::json j = {
+      {"phase", r.phase}, {"observer", r.observer},   {"target", r.target}, {"l", r.l},
+      {"n", r.n},         {"log_det_R", r.log_det_R}, {"aic", r.aic}};
   if (with_candidates) {
     nlohmann::json c = nlohmann::json::array();
     for (const auto& k : r.candidates) {
@@ -51,7 +56,8 @@ std::string curves_csv(const std::vector<Curve>& curves) {
   std::string out = "phase,metric,window_index,trial_end,value\n";
   for (const auto& c : curves) {
     for (size_t i = 0; i < c.values.size(); ++i) {
-      out += fmt::format("{},{},{},{},{:.6f}\n", c.phase, c.metric, i, (i + 1) * c.window, c.values[i]);
+      out += fmt::format("{},{},{},{},{:.6f}\n", c.phase, c.metric, i, (i + 1) * c.window,
+                         c.values[i]);
     }
   }
   return out;

@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
+
 #include "cvarl/core/progress.h"
 
 namespace cvarl::experiment {
@@ -13,17 +15,50 @@ int action_index(const world::Action& a) {
   return 0;
 }
 
-int uniform_int(std::mt19937_64& rng, int n) {
-  return static_cast<int>(uniform01(rng) * n);
-}
+int uniform_int(std::mt19937_64& rng, int n) { return static_cast<int>(uniform01(rng) * n); }
 
 double uniform01(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
 
-void accumulate(TrialOutcome& o, const env::StepResult& r) {
+void accumulate(TrialOutcome& o, const env::StepResult& r, const world::WorldSpec& spec,
+                const world::WorldState& state) {
+  const int toucher = state.contacts.ball_touched_by;
+  if (o.pass && toucher >= 0 &&
+      spec.robots[static_cast<size_t>(toucher)].role == world::Role::Shooter) {
+    o.touched_after_pass = true;
+  }
   o.goal = o.goal || r.events.goal;
   o.pass = o.pass || r.events.pass;
   o.collision = o.collision || r.events.collision;
+  o.ball_out = o.ball_out || r.events.ball_out;
+  o.ball_escaped = std::abs(state.ball.x) > 0.5 * spec.field.length ||
+                   std::abs(state.ball.y) > 0.5 * spec.field.width;
   o.steps += 1;
+}
+
+Ending ending(const TrialOutcome& o) {
+  if (o.goal) return Ending::Goal;
+  if (o.ball_out) return Ending::BallOut;
+  if (o.ball_escaped) return Ending::BallEscaped;
+  if (!o.pass) return Ending::NoPass;
+  return o.touched_after_pass ? Ending::TouchedNoGoal : Ending::UntouchedAfterPass;
+}
+
+const char* ending_name(Ending e) {
+  switch (e) {
+    case Ending::Goal:
+      return "goal";
+    case Ending::BallOut:
+      return "ball_out";
+    case Ending::BallEscaped:
+      return "ball_escaped";
+    case Ending::NoPass:
+      return "no_pass";
+    case Ending::UntouchedAfterPass:
+      return "untouched_after_pass";
+    case Ending::TouchedNoGoal:
+      return "touched_no_goal";
+  }
+  return "?";
 }
 
 Evaluation summarise(const std::vector<TrialOutcome>& outcomes) {
@@ -34,6 +69,7 @@ Evaluation summarise(const std::vector<TrialOutcome>& outcomes) {
     e.shoot_success += o.goal ? 1 : 0;
     e.pass_success += o.pass ? 1 : 0;
     e.collisions += o.collision ? 1 : 0;
+    e.endings[static_cast<size_t>(ending(o))] += 1;
     steps += o.steps;
   }
   e.avg_steps = e.trials > 0 ? steps / e.trials : 0.0;
@@ -41,7 +77,9 @@ Evaluation summarise(const std::vector<TrialOutcome>& outcomes) {
 }
 
 RandomHoldPolicy::RandomHoldPolicy(int robots, int hold_min, int hold_max)
-    : hold_min_(hold_min), hold_max_(hold_max), current_(static_cast<size_t>(robots)),
+    : hold_min_(hold_min),
+      hold_max_(hold_max),
+      current_(static_cast<size_t>(robots)),
       left_(static_cast<size_t>(robots), 0) {}
 
 void RandomHoldPolicy::reset() {

@@ -18,7 +18,7 @@ const std::vector<PaperTable1Row>& paper_table1() {
   return rows;
 }
 
-Metrics paper_table2_before() { return {100, 57, 30, 25, 563}; }
-Metrics paper_table2_after() { return {50, 32, 22, 6, 483}; }
+Metrics paper_table2_before() { return {100, 57, 30, 25, 563, {}}; }
+Metrics paper_table2_after() { return {50, 32, 22, 6, 483, {}}; }
 
 }  // namespace cvarl::report

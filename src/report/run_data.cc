@@ -17,6 +17,9 @@ namespace fs = std::filesystem;
 using internal::JsonAccess;
 using nlohmann::json;
 
+const std::vector<std::string> kEndingKeys = {
+    "goal", "ball_out", "ball_escaped", "no_pass", "untouched_after_pass", "touched_no_goal"};
+
 namespace {
 
 int count(const JsonAccess& a, const json& j, const std::string& path, const std::string& key) {
@@ -35,6 +38,18 @@ Metrics parse_metrics(const JsonAccess& a, const json& parent, const std::string
   m.pass_success = count(a, j, p, "pass_success");
   m.collisions = count(a, j, p, "collisions");
   m.avg_steps = a.number(j, p, "avg_steps");
+  if (j.contains("endings")) {
+    const json& e = a.object(j, p, "endings");
+    const std::string pe = JsonAccess::join(p, "endings");
+    long long sum = 0;
+    for (const std::string& k : kEndingKeys) {
+      m.endings.push_back(count(a, e, pe, k));
+      sum += m.endings.back();
+    }
+    if (sum != m.trials) {
+      a.fail(pe, fmt::format("the endings sum to {}, not to the {} trials", sum, m.trials));
+    }
+  }
   return m;
 }
 

@@ -7,6 +7,9 @@
 #include <functional>
 #include <optional>
 #include <set>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "cvarl/report/paper.h"
 #include "report/text_util.h"
@@ -240,6 +243,36 @@ TableDoc table2_doc(const Results& r) {
       std::vector<std::string> row = {world == "sim" ? "simulation" : world};
       auto c = metrics_cells(m);
       row.insert(row.end(), c.begin(), c.end());
+      e.rows.push_back(std::move(row));
+    }
+    d.tables.push_back(std::move(e));
+  }
+  // How the trials ended, where results.json says (since session 12).
+  std::vector<std::pair<std::string, const Metrics*>> batches;
+  if (auto it = r.evaluation.find("sim"); it != r.evaluation.end()) {
+    batches.emplace_back("simulation", &it->second);
+  }
+  if (r.before) batches.emplace_back("real, before learning", &*r.before);
+  if (r.after) batches.emplace_back("real, after learning", &*r.after);
+  std::erase_if(batches, [](const auto& b) { return b.second->endings.empty(); });
+  if (!batches.empty()) {
+    TextTable e;
+    e.title = "How the trials ended";
+    e.note =
+        "Each trial counts once, in the first column that applies: a goal; the ball called out; "
+        "the ball outside the walls at the step limit; no pass; a pass and no shooter touching "
+        "the ball after it; a pass, a shooter touching the ball after it, and no goal.";
+    e.header = {"batch",
+                "trials",
+                "goal",
+                "ball out",
+                "ball over a wall",
+                "no pass",
+                "pass, ball untouched",
+                "pass, touched, no goal"};
+    for (const auto& [label, m] : batches) {
+      std::vector<std::string> row = {label, std::to_string(m->trials)};
+      for (int n : m->endings) row.push_back(std::to_string(n));
       e.rows.push_back(std::move(row));
     }
     d.tables.push_back(std::move(e));

@@ -109,7 +109,8 @@ class Resume : public ::testing::Test {
       } catch (const CheckpointStop&) {
       }
       const json m = manifest(probe);
-      if (!m.at("partial").is_null()) partial_at.emplace(m["partial"]["step"].get<std::string>(), k);
+      if (!m.at("partial").is_null())
+        partial_at.emplace(m["partial"]["step"].get<std::string>(), k);
       fs::remove_all(probe);
       if (partial_at.count(last)) break;
     }
@@ -219,6 +220,21 @@ TEST(CheckpointFormat, OutcomesAndIdentificationRoundTrip) {
   EXPECT_TRUE(back[0].goal && !back[0].pass && back[0].collision && back[0].steps == 17);
   EXPECT_TRUE(!back[1].goal && back[1].pass && !back[1].collision && back[1].steps == 300);
   EXPECT_THROW(outcomes_from_json(json::parse("[[1,0,2,5]]"), "x"), InputError);
+  // How the trial ended travels too; a checkpoint from before session 12 has
+  // four entries and still loads, an entry of another length does not.
+  TrialOutcome t;
+  t.pass = true;
+  t.ball_escaped = true;
+  t.touched_after_pass = true;
+  const auto t_back = outcomes_from_json(json::parse(outcomes_to_json({t}).dump()), "x");
+  ASSERT_EQ(t_back.size(), 1u);
+  EXPECT_TRUE(!t_back[0].ball_out && t_back[0].ball_escaped && t_back[0].touched_after_pass);
+  EXPECT_EQ(ending(t_back[0]), Ending::BallEscaped);
+  const auto old = outcomes_from_json(json::parse("[[0,1,0,500]]"), "x");
+  ASSERT_EQ(old.size(), 1u);
+  EXPECT_EQ(ending(old[0]), Ending::UntouchedAfterPass);
+  EXPECT_THROW(outcomes_from_json(json::parse("[[0,1,0,500,1]]"), "x"), InputError);
+  EXPECT_THROW(outcomes_from_json(json::parse("[[0,1,0,500,0,2,0]]"), "x"), InputError);
 
   Identification id;
   Table1Row row;
@@ -538,7 +554,6 @@ TEST_F(Resume, TracesAndRelativeMarginsResumeToTheSameBytes) {
   ASSERT_EQ(run_experiment(resume_options(dir)), 0);
   EXPECT_TRUE(outputs(dir) == expected);
 }
-
 
 // [schedule] restarts = 2: stopped inside the second learner's module pass
 // and in its validation, resumed, the run ends with the uninterrupted bytes.

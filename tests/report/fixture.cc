@@ -147,6 +147,21 @@ fs::path make_fixture(const std::string& name, const FixtureOptions& o, const st
                          {"after", metrics(50, 30, 21, 7, 470.0)},
                          {"transfer", "keep"}};
   }
+  // How the trials ended (since session 12; the comparison's entries are
+  // left without, as in older runs).
+  auto endings = [](int goal, int out, int escaped, int no_pass, int untouched, int touched) {
+    return json{{"goal", goal},
+                {"ball_out", out},
+                {"ball_escaped", escaped},
+                {"no_pass", no_pass},
+                {"untouched_after_pass", untouched},
+                {"touched_no_goal", touched}};
+  };
+  results["evaluation"]["sim"]["endings"] = endings(61, 9, 0, 20, 4, 6);
+  if (o.real) {
+    results["table2"]["before"]["endings"] = endings(40, 11, 3, 30, 9, 7);
+    results["table2"]["after"]["endings"] = endings(30, 4, 2, 7, 5, 2);
+  }
   results["comparison"] = {{"cva", metrics(100, 61, 44, 12, 402.5)},
                            {"raw", metrics(100, 35, 30, 20, 520.0)},
                            {"random", metrics(100, 3, 5, 25, 900.0)}};

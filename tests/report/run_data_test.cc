@@ -28,6 +28,8 @@ TEST(RunData, LoadsTheFixture) {
   EXPECT_EQ(d.results.table1[0].candidates.size(), 18u);
   ASSERT_TRUE(d.results.before.has_value());
   EXPECT_EQ(d.results.before->shoot_success, 40);
+  EXPECT_EQ(d.results.before->endings, (std::vector<int>{40, 11, 3, 30, 9, 7}));
+  EXPECT_TRUE(d.results.comparison.front().second.endings.empty());  // optional
   EXPECT_EQ(d.results.comparison.front().first, "cva");
   ASSERT_EQ(d.replays.size(), 2u);
   EXPECT_EQ(d.replays[0].name, "real_after_0");  // sorted by name
@@ -71,6 +73,16 @@ TEST(RunData, MalformedResultsNameTheFileAndKey) {
   EXPECT_EQ(error_of("{\"table1\": [], \"table2\": {\"before\": " + m + ", \"after\": " + m +
                      ", \"transfer\": 3}}"),
             "run/results.json: key 'table2.transfer': expected a string, got number");
+  const std::string e = R"("endings": {"goal": 0, "ball_out": 0, "ball_escaped": 0, "no_pass": 1, )"
+                        R"("untouched_after_pass": 0, "touched_no_goal": 0})";
+  const std::string m2 =
+      R"({"trials": 2, "shoot_success": 0, "pass_success": 0, "collisions": 0, "avg_steps": 1, )";
+  EXPECT_EQ(error_of("{\"table1\": [], \"evaluation\": {\"sim\": " + m2 + e + "}}}"),
+            "run/results.json: key 'evaluation.sim.endings': the endings sum to 1, not to the 2 "
+            "trials");
+  EXPECT_EQ(
+      error_of("{\"table1\": [], \"evaluation\": {\"sim\": " + m2 + R"("endings": {"goal": 2}}}})"),
+      "run/results.json: key 'evaluation.sim.endings.ball_out': missing");
   EXPECT_EQ(error_of("{\"table1\": [], \"evaluation\": {\"sim\": {\"trials\": -3}}}"),
             "run/results.json: key 'evaluation.sim.trials': expected a count >= 0");
   EXPECT_NE(error_of("{\"table1\": [").find("run/results.json: not valid JSON"), std::string::npos);

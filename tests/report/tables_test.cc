@@ -64,6 +64,22 @@ TEST(Table2, BeforeAndAfterBesideThePaper) {
       << md;
 }
 
+TEST(Table2, SaysHowTheTrialsEnded) {
+  const std::string md = to_markdown(table2_doc(fixture_results({}, "table2_endings")));
+  EXPECT_NE(md.find("| simulation | 100 | 61 | 9 | 0 | 20 | 4 | 6 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| real, before learning | 100 | 40 | 11 | 3 | 30 | 9 | 7 |"),
+            std::string::npos)
+      << md;
+  EXPECT_NE(md.find("| real, after learning | 50 | 30 | 4 | 2 | 7 | 5 | 2 |"), std::string::npos)
+      << md;
+  // Results without endings (before session 12) leave the table out.
+  Results r = fixture_results({}, "table2_endings_old");
+  r.before->endings.clear();
+  r.after->endings.clear();
+  r.evaluation["sim"].endings.clear();
+  EXPECT_EQ(to_markdown(table2_doc(r)).find("How the trials ended"), std::string::npos);
+}
+
 TEST(Table2, IntroNamesTheTransferRule) {
   Results r;
   r.transfer = "mode";

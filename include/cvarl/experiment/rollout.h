@@ -4,6 +4,7 @@
 // steps).
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <random>
 #include <vector>
@@ -19,18 +20,39 @@ struct TrialOutcome {
   bool pass = false;
   bool collision = false;  // at least one robot-robot collision
   int steps = 0;
+  // For telling where the shooting is lost (Ending below):
+  bool ball_out = false;            // the referee called the ball out (the trial ended)
+  bool ball_escaped = false;        // at the last step the ball's centre was outside the walls
+  bool touched_after_pass = false;  // a shooter touched the ball in a step after the pass
 };
 
-// Table 2's metrics over a set of trials.
+// How a trial ended, one of these for every trial, in this order of
+// precedence (docs/protocol.md, "How the trials ended"): a goal; the ball
+// called out; the ball outside the walls at the step limit (it left the
+// field over a wall, which only MuJoCo's ball can); no pass by the step
+// limit; a pass, and no shooter touched the ball after it; a pass, a
+// shooter touched the ball after it, and no goal. (A trial ended by the
+// pass itself, as in the passer's learning turn, counts with the last two.)
+enum class Ending { Goal, BallOut, BallEscaped, NoPass, UntouchedAfterPass, TouchedNoGoal };
+inline constexpr int kNumEndings = 6;
+Ending ending(const TrialOutcome& o);
+// The name of an ending in results.json ("goal", "ball_out", ...).
+const char* ending_name(Ending e);
+
+// Table 2's metrics over a set of trials, and how they ended.
 struct Evaluation {
   int trials = 0;
   int shoot_success = 0;
   int pass_success = 0;
   int collisions = 0;
   double avg_steps = 0;
+  std::array<int, kNumEndings> endings{};  // trials per Ending, summing to `trials`
 };
 Evaluation summarise(const std::vector<TrialOutcome>& outcomes);
-void accumulate(TrialOutcome& outcome, const env::StepResult& r);
+// Adds one step's result to `outcome`: `r` and the world's state after the
+// step, whose spec gives the roles.
+void accumulate(TrialOutcome& outcome, const env::StepResult& r, const world::WorldSpec& spec,
+                const world::WorldState& state);
 
 // One step of one trial as the robots lived it.
 struct StepRecord {

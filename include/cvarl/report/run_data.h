@@ -22,7 +22,14 @@ struct Metrics {
   int pass_success = 0;
   int collisions = 0;
   double avg_steps = 0;
+  // How the trials ended ("endings", since session 12; empty for older
+  // runs): one count per kEndingKeys entry, in that order, summing to trials.
+  std::vector<int> endings;
 };
+
+// The keys of results.json's "endings" (docs/protocol.md, "How the trials
+// ended"), in the order of precedence of the experiment's Ending.
+extern const std::vector<std::string> kEndingKeys;
 
 // One (l, n) tried during order selection.
 struct OrderCandidate {

@@ -1,0 +1,138 @@
+// How a trial ended (experiment/rollout.h): accumulate's bookkeeping of the
+// ball out, the ball outside the walls and a shooter's touch after the pass;
+// the order of precedence of the endings; and summarise's counts, which
+// agree with the evaluation's own on real trials.
+#include <gtest/gtest.h>
+
+#include <vector>
+
+#include "cvarl/experiment/protocol.h"
+#include "cvarl/experiment/rollout.h"
+#include "cvarl/experiment/sim_env.h"
+#include "cvarl/experiment/state_source.h"
+#include "experiment_fixture.h"
+
+namespace cvarl::experiment {
+namespace {
+
+using world::Role;
+
+class TrialEndings : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    cfg_ = experiment_config_from_toml(testing::tiny_table(), "tiny.toml");
+    passer_ = cfg_.world.robot_index(Role::Passer);
+    shooter_ = cfg_.world.robot_index(Role::Shooter);
+    state_.robots.resize(cfg_.world.robots.size());
+  }
+
+  // One step in which `toucher` (-1: nobody) touched the ball.
+  void step(TrialOutcome& o, int toucher, bool pass = false) {
+    state_.contacts.ball_touched_by = toucher;
+    env::StepResult r;
+    r.events.pass = pass;
+    accumulate(o, r, cfg_.world, state_);
+  }
+
+  ExperimentConfig cfg_;
+  world::WorldState state_;
+  int passer_ = 0, shooter_ = 1;
+};
+
+TEST_F(TrialEndings, OnlyAShooterTouchAfterThePassStepCounts) {
+  TrialOutcome o;
+  step(o, shooter_);                 // before any pass: not a touch after the pass
+  step(o, shooter_, /*pass=*/true);  // the pass itself arrives by the shooter's touch
+  EXPECT_TRUE(o.pass);
+  EXPECT_FALSE(o.touched_after_pass);
+  step(o, passer_);  // the passer's touch is not the shooter's
+  step(o, -1);
+  EXPECT_FALSE(o.touched_after_pass);
+  EXPECT_EQ(ending(o), Ending::UntouchedAfterPass);
+  step(o, shooter_);
+  EXPECT_TRUE(o.touched_after_pass);
+  EXPECT_EQ(ending(o), Ending::TouchedNoGoal);
+  EXPECT_EQ(o.steps, 5);
+}
+
+TEST_F(TrialEndings, TheBallOutsideTheWallsCountsAtTheLastStep) {
+  TrialOutcome o;
+  state_.ball.y = 0.5 * cfg_.world.field.width + 0.02;  // over the left wall
+  step(o, -1);
+  EXPECT_TRUE(o.ball_escaped);
+  EXPECT_EQ(ending(o), Ending::BallEscaped);
+  state_.ball.y = 0;  // back in (it cannot, but the last step decides)
+  state_.ball.x = -0.5 * cfg_.world.field.length + 0.2;
+  step(o, -1);
+  EXPECT_FALSE(o.ball_escaped);
+  EXPECT_EQ(ending(o), Ending::NoPass);
+  state_.ball.x = -0.5 * cfg_.world.field.length - 0.01;  // behind the own goal line
+  step(o, -1);
+  EXPECT_TRUE(o.ball_escaped);
+}
+
+TEST(TrialEnding, FollowsItsOrderOfPrecedence) {
+  TrialOutcome o;
+  o.pass = true;
+  o.touched_after_pass = true;
+  o.ball_escaped = true;
+  o.ball_out = true;
+  o.goal = true;
+  EXPECT_EQ(ending(o), Ending::Goal);
+  o.goal = false;
+  EXPECT_EQ(ending(o), Ending::BallOut);
+  o.ball_out = false;
+  EXPECT_EQ(ending(o), Ending::BallEscaped);
+  o.ball_escaped = false;
+  EXPECT_EQ(ending(o), Ending::TouchedNoGoal);
+  o.touched_after_pass = false;
+  EXPECT_EQ(ending(o), Ending::UntouchedAfterPass);
+  o.pass = false;
+  o.touched_after_pass = true;  // no pass: a touch does not matter
+  EXPECT_EQ(ending(o), Ending::NoPass);
+  EXPECT_STREQ(ending_name(Ending::UntouchedAfterPass), "untouched_after_pass");
+}
+
+TEST_F(TrialEndings, SummariseCountsEveryTrialOnceAndAgreesWithTheGoals) {
+  cfg_.world.referee.goal_line_out = true;  // paper.toml's is false: no ball out
+  auto env = make_sim_env(cfg_.world);
+  Team team;
+  std::vector<Behaviour> b(cfg_.world.robots.size(), Behaviour::Random);
+  for (size_t r = 0; r < b.size(); ++r)
+    team.sources.push_back(make_raw_source(cfg_.world, static_cast<int>(r)));
+  team.agents.resize(b.size());
+  TrialOptions opt;
+  opt.trials = 40;
+  opt.run_seed = 3;
+  opt.phase = 1;
+  opt.hold_min = 1;
+  opt.hold_max = 8;
+  testing::QuietProgress quiet;
+  const auto outcomes = run_trials(*env, team, b, opt, nullptr);
+  const Evaluation e = summarise(outcomes);
+  int sum = 0;
+  for (int n : e.endings) sum += n;
+  EXPECT_EQ(sum, e.trials);
+  EXPECT_EQ(e.endings[static_cast<size_t>(Ending::Goal)], e.shoot_success);
+  int passed_no_goal = 0, out = 0;
+  for (const auto& o : outcomes) {
+    passed_no_goal += o.pass && !o.goal && !o.ball_out && !o.ball_escaped;
+    out += o.ball_out && !o.goal;
+    // A trial that ended neither by a goal nor by the ball out ran to the limit.
+    if (!o.goal && !o.ball_out) {
+      EXPECT_EQ(o.steps, cfg_.world.step_limit);
+    }
+  }
+  EXPECT_EQ(e.endings[static_cast<size_t>(Ending::UntouchedAfterPass)] +
+                e.endings[static_cast<size_t>(Ending::TouchedNoGoal)],
+            passed_no_goal);
+  EXPECT_EQ(e.endings[static_cast<size_t>(Ending::BallOut)], out);
+  // Random robots in 40 trials end in several ways, the ball out among them.
+  EXPECT_GT(out, 0);
+  int kinds = 0;
+  for (int n : e.endings) kinds += n > 0;
+  EXPECT_GE(kinds, 4);
+}
+
+}  // namespace
+}  // namespace cvarl::experiment
