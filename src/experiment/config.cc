@@ -51,6 +51,7 @@ LearnConfig read_learn(const toml::table* t, const std::string& src) {
   c.motion_bins = r.integer("motion_bins", c.motion_bins, 2, 64);
   c.max_hold = r.integer("max_hold", c.max_hold, 1, 10000);
   c.stuck_action = r.string("stuck_action", c.stuck_action, {"greedy", "random"});
+  c.real_stuck_action = r.string("real_stuck_action", c.stuck_action, {"greedy", "random"});
   c.margin = r.number("margin", c.margin, 0.0, 1e6);
   c.margin_relative = r.boolean("margin_relative", c.margin_relative);
   c.margin_spread = r.string("margin_spread", c.margin_spread, {"median", "mean"});

@@ -112,7 +112,7 @@ TrialOptions base_trial_options(const ExperimentConfig& cfg, std::uint64_t seed,
   TrialOptions o;
   o.run_seed = seed;
   o.max_hold = cfg.learn.max_hold;
-  o.stuck_random = cfg.learn.stuck_action == "random";
+  o.stuck_random = (real ? cfg.learn.real_stuck_action : cfg.learn.stuck_action) == "random";
   o.gamma = cfg.learn.gamma;
   o.passer_stops_after_pass =
       (real ? cfg.schedule.real_passer_after_pass : cfg.schedule.passer_after_pass) == "stop";

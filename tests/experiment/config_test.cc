@@ -8,6 +8,7 @@
 #include <string>
 
 #include "cvarl/core/error.h"
+#include "cvarl/experiment/protocol.h"
 #include "experiment_fixture.h"
 
 namespace cvarl::experiment {
@@ -123,7 +124,8 @@ TEST(ExperimentConfig, OutOfRangeValueNamesDottedKey) {
   expect_key_error("learn", "motion_horizon", -1);
   expect_key_error("learn", "relearn_lambda", 1.5);
   expect_key_error("learn", "margin_spread", "mode");  // median or mean
-  expect_key_error("learn", "stuck_action", "stop");  // greedy or random
+  expect_key_error("learn", "stuck_action", "stop");   // greedy or random
+  expect_key_error("learn", "real_stuck_action", "wiggle");
   expect_key_error("learn", "relearn_modules", 3);
   expect_key_error("learn", "motion_bins", 1);
   expect_key_error("learn", "goal_share", 1.5);
@@ -133,6 +135,23 @@ TEST(ExperimentConfig, OutOfRangeValueNamesDottedKey) {
   expect_key_error("schedule", "passer_after_pass", "walk");  // stop or play
   expect_key_error("schedule", "passer_again_trials", -1);
   expect_key_error("schedule", "real_passer_after_pass", "run");
+}
+
+// [learn] real_stuck_action follows stuck_action unless it is set, and
+// decides the real world's trials only.
+TEST(ExperimentConfig, RealStuckActionFollowsStuckActionUnlessSet) {
+  toml::table root = tiny_table();
+  toml::table& learn = *root["learn"].as_table();
+  learn.insert_or_assign("stuck_action", "random");
+  learn.erase("real_stuck_action");
+  ExperimentConfig c = experiment_config_from_toml(root, "x.toml");
+  EXPECT_EQ(c.learn.real_stuck_action, "random");
+  EXPECT_TRUE(base_trial_options(c, 1, /*real=*/true).stuck_random);
+  learn.insert_or_assign("stuck_action", "greedy");
+  learn.insert_or_assign("real_stuck_action", "random");
+  c = experiment_config_from_toml(root, "x.toml");
+  EXPECT_FALSE(base_trial_options(c, 1, /*real=*/false).stuck_random);
+  EXPECT_TRUE(base_trial_options(c, 1, /*real=*/true).stuck_random);
 }
 
 TEST(ExperimentConfig, HoldMaxBelowHoldMinIsAnError) {

@@ -61,6 +61,9 @@ struct LearnConfig {
   // view) is taken again: "greedy" by the agent as any other decision;
   // "random": by a uniformly random action (beyond the paper; session 11).
   std::string stuck_action = "greedy";
+  // The same for the real environment's trials (default: stuck_action).
+  // MuJoCo's robots stall at walls the simulation's slide along (docs/real.md).
+  std::string real_stuck_action = "greedy";
   // Modular coordination (learn/modular_agent.h): a module accepts an action
   // that costs it at most its margin. margin_relative = false: the margin is
   // `margin` in units of a goal for every module; true: each module's margin
