@@ -82,9 +82,9 @@ void write_assets(Writer& w, const WorldSpec& spec) {
   o << "  </asset>\n";
 }
 
-void write_field(Writer& w, const WorldSpec& spec) {
+void write_field(Writer& w, const WorldSpec& spec, const RealSpec& real) {
   const double hl = spec.field.length / 2, hw = spec.field.width / 2;
-  const double t = kWallThickness / 2, wh = kWallHeight / 2;
+  const double t = kWallThickness / 2, wh = real.wall_height / 2;
   const double gw = spec.goal.width / 2, gh = spec.goal.height, gd = spec.goal.depth;
   auto& o = w.out();
   o << "    <!-- the carpet: one large plane; the field is the walled part -->\n";
@@ -247,7 +247,7 @@ std::string field_mjcf(const WorldSpec& spec, const RealSpec& real) {
        "dir=\"0.2 0.1 -1\" diffuse=\""
     << 0.4 * top << " " << 0.4 * top << " " << 0.4 * top << "\" ambient=\"" << 0.1 * amb << " "
     << 0.1 * amb << " " << 0.1 * amb << "\" specular=\"0 0 0\"/>\n";
-  write_field(w, spec);
+  write_field(w, spec, real);
   write_ball(w, spec, real);
   for (size_t i = 0; i < spec.robots.size(); ++i) write_robot(w, spec, real, static_cast<int>(i));
   o << "  </worldbody>\n";

@@ -73,6 +73,29 @@ TEST(MujocoAsset, ModelCompilesWithTheSpecsDimensions) {
   }
 }
 
+// [real] wall_height sets every field wall (the goal's side walls too),
+// standing on the floor; the goal's net box keeps the goal's height.
+TEST(MujocoAsset, WallsHaveTheConfiguredHeight) {
+  const WorldSpec spec = testing::two_robot_spec();
+  for (double h : {0.15, 0.3}) {
+    RealSpec real;
+    real.wall_height = h;
+    const MjModelPtr m = compile_mjcf(field_mjcf(spec, real));
+    int walls = 0;
+    for (int g = 0; g < m->ngeom; ++g) {
+      const char* name = mj_id2name(m.get(), mjOBJ_GEOM, g);
+      if (name == nullptr || std::string(name).rfind("wall_", 0) != 0) continue;
+      ++walls;
+      EXPECT_NEAR(2 * m->geom_size[3 * g + 2], h, 1e-9) << name;
+      EXPECT_NEAR(m->geom_pos[3 * g + 2], h / 2, 1e-9) << name;
+    }
+    EXPECT_EQ(walls, 5);  // back, left, right and the two beside the goal
+    const int net = mj_name2id(m.get(), mjOBJ_GEOM, "goal_back");
+    ASSERT_GE(net, 0);
+    EXPECT_NEAR(2 * m->geom_size[3 * net + 2], spec.goal.height, 1e-9);
+  }
+}
+
 TEST(MujocoAsset, EachRobotsCameraIsMountedAsConfigured) {
   const WorldSpec spec = testing::two_robot_spec();
   const RealSpec real = example_real();

@@ -25,7 +25,6 @@ namespace cvarl::world {
 // kMarkerHeight, the two marker blocks on top of it.
 inline constexpr double kMarkerHeight = 0.06;   // marker blocks on top, m
 inline constexpr double kWheelRadius = 0.05;    // sphere wheels, m
-inline constexpr double kWallHeight = 0.15;     // field walls, m
 inline constexpr double kWallThickness = 0.05;  // m, outside the field
 
 // Wheel order everywhere: front-left, front-right, rear-left, rear-right.

@@ -68,6 +68,12 @@ struct RealSpec {
   // contacts). Negative: the simulation's ball.restitution.
   double restitution = -1.0;
 
+  // --- the field ---
+  // Height of the field's walls, m (the goal's side walls included). At the
+  // default 0.15, under the ball's diameter, MuJoCo's ball sometimes leaves
+  // the field over a wall (results.json "ball_escaped"; docs/real.md).
+  double wall_height = 0.15;
+
   // --- MuJoCo integration ---
   double timestep = 0.005;  // s; the control period is rounded to a whole number of these
 
