@@ -9,6 +9,7 @@
 
 #include "cvarl/core/atomic_file.h"
 #include "cvarl/core/error.h"
+#include "cvarl/experiment/rollout.h"
 #include "report/json_access.h"
 
 namespace cvarl::report {
@@ -17,8 +18,14 @@ namespace fs = std::filesystem;
 using internal::JsonAccess;
 using nlohmann::json;
 
-const std::vector<std::string> kEndingKeys = {
-    "goal", "ball_out", "ball_escaped", "no_pass", "untouched_after_pass", "touched_no_goal"};
+// The experiment's own names, so the two cannot drift apart.
+const std::vector<std::string> kEndingKeys = [] {
+  std::vector<std::string> keys;
+  for (int k = 0; k < experiment::kNumEndings; ++k) {
+    keys.emplace_back(experiment::ending_name(static_cast<experiment::Ending>(k)));
+  }
+  return keys;
+}();
 
 namespace {
 

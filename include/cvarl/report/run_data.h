@@ -28,7 +28,7 @@ struct Metrics {
 };
 
 // The keys of results.json's "endings" (docs/protocol.md, "How the trials
-// ended"), in the order of precedence of the experiment's Ending.
+// ended"): experiment::ending_name of each Ending, in its order of precedence.
 extern const std::vector<std::string> kEndingKeys;
 
 // One (l, n) tried during order selection.
