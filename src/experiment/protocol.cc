@@ -158,11 +158,15 @@ std::vector<TrialOutcome> run_trials(env::Env& env, Team& team,
   // observations or states (their action is kActions[0], stop).
   std::vector<char> still(nr, 0);
   for (size_t i = 0; i < nr; ++i) still[i] = behaviour[i] == Behaviour::Still ? 1 : 0;
-  struct BlindGuard {
+  struct Guard {
     env::Env& env;
-    ~BlindGuard() { env.set_blind({}); }
+    ~Guard() {
+      env.set_blind({});
+      env.physics().set_varied(false);
+    }
   } guard{env};
   env.set_blind(still);
+  env.physics().set_varied(opt.vary_physics);
   if (first > 0) progress.update(first);
   for (int k = first; k < opt.trials; ++k) {
     std::uint64_t s = trial_seed(opt.run_seed, opt.phase, k);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <random>
 
 #include "cvarl/world/goal_geometry.h"
 #include "cvarl/world/robot_body.h"
@@ -53,9 +54,41 @@ KinematicPhysics::KinematicPhysics(WorldSpec spec) : spec_(std::move(spec)) {
   cos_.assign(n, 1.0);
   sin_.assign(n, 0.0);
   if (spec_.field.wall_stall_angle > 0) stall_cos_ = std::cos(spec_.field.wall_stall_angle);
+  nominal_ball_ = spec_.ball;
+  gain_.assign(n, 1.0);
+  steer_off_.assign(n, 0.0);
+  applied_.resize(n);
 }
 
-void KinematicPhysics::reset(const WorldState& initial, std::uint64_t /*seed*/) {
+void KinematicPhysics::vary(std::uint64_t seed) {
+  spec_.ball = nominal_ball_;
+  std::fill(gain_.begin(), gain_.end(), 1.0);
+  std::fill(steer_off_.begin(), steer_off_.end(), 0.0);
+  latency_ = 0;
+  trial_varied_ = varied_;
+  if (!varied_) return;
+  const VariationSpec& v = spec_.variation;
+  // A stream of its own: splitmix64 of the trial's seed and a tag.
+  std::uint64_t z = seed + 0x9e3779b97f4a7c15ULL * 0x7661727900000001ULL;
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+  std::mt19937_64 rng(z ^ (z >> 31));
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  spec_.ball.deceleration = nominal_ball_.deceleration * (1.0 + v.deceleration * unit(rng));
+  spec_.ball.kick_speed = nominal_ball_.kick_speed * (1.0 + v.kick_speed * unit(rng));
+  spec_.ball.restitution =
+      std::clamp(nominal_ball_.restitution * (1.0 + v.restitution * unit(rng)), 0.0, 1.0);
+  for (size_t i = 0; i < gain_.size(); ++i) {
+    gain_[i] = 1.0 + v.motor_gain * unit(rng);
+    steer_off_[i] = v.steer_offset * unit(rng);
+  }
+  latency_ = std::uniform_int_distribution<int>(0, v.latency_steps)(rng);
+}
+
+void KinematicPhysics::reset(const WorldState& initial, std::uint64_t seed) {
+  vary(seed);
+  lag_ring_.assign(static_cast<size_t>(latency_) * spec_.robots.size(), Action{});
+  lag_head_ = 0;
   state_ = initial;
   state_.robots.resize(spec_.robots.size());
   state_.contacts = Contacts{};
@@ -70,6 +103,17 @@ void KinematicPhysics::reset(const WorldState& initial, std::uint64_t /*seed*/) 
 
 void KinematicPhysics::step(std::span<const Action> actions) {
   state_.contacts = Contacts{};
+  if (latency_ > 0) {
+    // The commands of latency_ steps ago act now (stop before the first).
+    const size_t nr = spec_.robots.size();
+    Action* slot = lag_ring_.data() + lag_head_ * nr;
+    for (size_t i = 0; i < nr; ++i) {
+      applied_[i] = slot[i];
+      slot[i] = i < actions.size() ? actions[i] : Action{};
+    }
+    lag_head_ = (lag_head_ + 1) % static_cast<size_t>(latency_);
+    actions = applied_;
+  }
   const int n = std::max(1, spec_.substeps);
   const double dt = spec_.control_period / n;
   for (int k = 0; k < n; ++k) substep(actions, dt);
@@ -102,8 +146,14 @@ void KinematicPhysics::substep(std::span<const Action> actions, double dt) {
 void KinematicPhysics::drive_robot(int i, const Action& a, double dt) {
   const RobotSpec& rs = spec_.robots[i];
   RobotState& r = state_.robots[i];
-  r.speed = approach(r.speed, std::clamp(a.v, -1, 1) * rs.top_speed, rs.accel * dt);
-  r.steer = approach(r.steer, std::clamp(a.phi, -1, 1) * rs.steer_limit, rs.steer_rate * dt);
+  double target_speed = std::clamp(a.v, -1, 1) * rs.top_speed;
+  double target_steer = std::clamp(a.phi, -1, 1) * rs.steer_limit;
+  if (trial_varied_) {  // [world.variation]; skipped otherwise, so the nominal is bit-identical
+    target_speed *= gain_[i];
+    target_steer += steer_off_[i];
+  }
+  r.speed = approach(r.speed, target_speed, rs.accel * dt);
+  r.steer = approach(r.steer, target_steer, rs.steer_rate * dt);
   if (r.steer != cached_steer_[i]) {
     cached_steer_[i] = r.steer;
     tan_steer_[i] = std::tan(r.steer);

@@ -109,6 +109,17 @@ void read_world(TomlReader& w, WorldSpec& s) {
     rd.boolean("goal_line_out", s.referee.goal_line_out);
     rd.finish();
   }
+  if (const toml::table* t = w.table("variation")) {
+    TomlReader rd(*t, w.key_path("variation"), w.source());
+    rd.number("deceleration", s.variation.deceleration);
+    rd.number("kick_speed", s.variation.kick_speed);
+    rd.number("restitution", s.variation.restitution);
+    rd.number("motor_gain", s.variation.motor_gain);
+    rd.number("steer_offset", s.variation.steer_offset);
+    rd.integer("latency_steps", s.variation.latency_steps);
+    rd.boolean("validation", s.variation.validation);
+    rd.finish();
+  }
   if (const toml::array* a = w.array("robots")) {
     s.robots.clear();
     for (size_t i = 0; i < a->size(); ++i) {
@@ -203,6 +214,17 @@ void validate_world_spec(const WorldSpec& s, const std::string& src) {
   non_negative(src, "camera.min_pixels", c.min_pixels);
   bounded(src, "camera.forward", c.forward);
   non_negative(src, "referee.pass_reach", s.referee.pass_reach);
+  const VariationSpec& v = s.variation;
+  for (const auto& [key, value] : {std::pair{"variation.deceleration", v.deceleration},
+                                   {"variation.kick_speed", v.kick_speed},
+                                   {"variation.restitution", v.restitution},
+                                   {"variation.motor_gain", v.motor_gain}}) {
+    if (!(value >= 0 && value < 1)) bad(src, key, "must be in [0, 1)");
+  }
+  if (!(v.steer_offset >= 0 && v.steer_offset <= 0.5))
+    bad(src, "variation.steer_offset", "must be in [0, 0.5]");
+  if (v.latency_steps < 0 || v.latency_steps > 5)
+    bad(src, "variation.latency_steps", "must be in [0, 5]");
   // Rewards feed the Q tables: a reward of 1e300 would overflow them.
   bounded(src, "rewards.goal", s.rewards.goal);
   bounded(src, "rewards.pass", s.rewards.pass);

@@ -64,6 +64,9 @@ struct TrialOptions {
   // Once the ball has been passed, passers that do not learn stop: their
   // task (and their learned policy, whose trials ended at the pass) is over.
   bool passer_stops_after_pass = true;
+  // [world.variation]: the physics varies from trial to trial
+  // (world::Physics::set_varied; only the simulation's kinematic physics does).
+  bool vary_physics = false;
   const char* label = "trials";
   // Resuming a phase (checkpoint.h): the outcomes of its trials
   // 0 .. size-1, already run; the run continues with the next trial.

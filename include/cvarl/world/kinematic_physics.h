@@ -21,8 +21,13 @@ class KinematicPhysics final : public Physics {
   void reset(const WorldState& initial, std::uint64_t seed) override;
   void step(std::span<const Action> actions) override;
   const WorldState& state() const override { return state_; }
+  // [world.variation]: each reset while on draws the trial's ball values,
+  // motor gains, steering offsets and latency from its seed (mixed, so the
+  // draws share no stream with the caller's); off restores the spec's.
+  void set_varied(bool on) override { varied_ = on && spec_.variation.any(); }
 
  private:
+  void vary(std::uint64_t seed);  // this trial's values (nominal when not varied_)
   void substep(std::span<const Action> actions, double dt);
   void drive_robot(int i, const Action& a, double dt);
   bool separate_robots();  // true if any two robots overlapped
@@ -40,6 +45,16 @@ class KinematicPhysics final : public Physics {
   std::vector<double> yaw_rate_;   // this substep's yaw rate per robot, rad/s
   std::vector<double> cos_, sin_;  // cos and sin of each robot's heading
   double stall_cos_ = 2.0;         // cos(wall_stall_angle); > 1: never stalls
+  // [world.variation]
+  BallSpec nominal_ball_;
+  bool varied_ = false;              // set_varied
+  bool trial_varied_ = false;        // varied_ at the last reset
+  std::vector<double> gain_;         // per robot, wheel-speed gain of this trial
+  std::vector<double> steer_off_;    // per robot, front steering offset, rad
+  int latency_ = 0;                  // this trial's actuation latency, control periods
+  std::vector<Action> lag_ring_;     // latency_ x robots commands not yet applied
+  std::vector<Action> applied_;      // the commands applied this step
+  size_t lag_head_ = 0;
 };
 
 }  // namespace cvarl::world

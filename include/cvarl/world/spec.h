@@ -85,6 +85,28 @@ struct RefereeSpec {
   bool goal_line_out = true;
 };
 
+// [world.variation]: the simulation's physics varied from trial to trial
+// (domain randomisation), for the experiment's learning trials only
+// (KinematicPhysics::set_varied). Each trial draws, from its own seed,
+// every ball value as nominal x U(1 - d, 1 + d) with d the key's value,
+// each robot's wheel-speed gain as U(1 - motor_gain, 1 + motor_gain), its
+// front steering offset as U(-steer_offset, steer_offset) rad, and an
+// actuation latency of 0 .. latency_steps control periods. All 0: off.
+struct VariationSpec {
+  double deceleration = 0.0;  // relative half-widths, in [0, 1)
+  double kick_speed = 0.0;
+  double restitution = 0.0;   // the drawn value is clamped to [0, 1]
+  double motor_gain = 0.0;
+  double steer_offset = 0.0;  // rad, in [0, 0.5]
+  int latency_steps = 0;      // in [0, 5]
+  bool validation = false;    // the restarts' validation trials vary too
+
+  bool any() const {
+    return deceleration > 0 || kick_speed > 0 || restitution > 0 || motor_gain > 0 ||
+           steer_offset > 0 || latency_steps > 0;
+  }
+};
+
 struct WorldSpec {
   FieldSpec field;
   GoalSpec goal;
@@ -97,6 +119,7 @@ struct WorldSpec {
   int substeps = 4;              // integration substeps per control period
   int step_limit = 600;          // steps per trial before truncation
   Region ball_start;
+  VariationSpec variation;
 
   int robot_index(Role role) const {
     for (size_t i = 0; i < robots.size(); ++i)
