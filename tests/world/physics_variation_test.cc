@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
+#include <sstream>
 #include <set>
 #include <vector>
 
@@ -222,6 +224,30 @@ TEST(PhysicsVariation, TomlKeysAreReadAndBoundsAreNamed) {
             std::string::npos);
   EXPECT_NE(error_of("[world.variation]\nkick = 0.1\n").find("world.variation.kick"),
             std::string::npos);
+}
+
+// configs/paper.toml carries the measured setting commented out: it must
+// still parse once uncommented (the lines from "# [world.variation]" to the
+// next blank line, without their leading "# ").
+TEST(PhysicsVariation, PaperTomlsCommentedSettingParsesWhenUncommented) {
+  std::ifstream in(std::string(CVARL_SOURCE_DIR) + "/configs/paper.toml");
+  ASSERT_TRUE(in) << "configs/paper.toml";
+  std::string line, block;
+  bool inside = false;
+  while (std::getline(in, line)) {
+    if (line == "# [world.variation]") inside = true;
+    if (!inside) continue;
+    if (line.empty()) break;
+    ASSERT_EQ(line.rfind("# ", 0), 0u) << line;
+    block += line.substr(2) + "\n";
+  }
+  ASSERT_FALSE(block.empty()) << "no commented [world.variation] table in paper.toml";
+  const WorldSpec s = world_spec_from_toml(
+      toml::parse(std::string_view(block), std::string_view("paper.toml")), "paper.toml");
+  EXPECT_TRUE(s.variation.any());
+  EXPECT_DOUBLE_EQ(s.variation.deceleration, 0.5);
+  EXPECT_EQ(s.variation.latency_steps, 1);
+  EXPECT_FALSE(s.variation.validation);
 }
 
 }  // namespace
