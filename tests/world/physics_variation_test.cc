@@ -5,7 +5,6 @@
 
 #include <cmath>
 #include <fstream>
-#include <sstream>
 #include <set>
 #include <vector>
 
@@ -141,7 +140,8 @@ TEST(PhysicsVariation, LatencyDelaysEveryCommandByWholeControlPeriods) {
   varied.set_varied(true);
   // A command sequence that changes every step, so a delay shows.
   std::vector<std::vector<Action>> commands;
-  for (int k = 0; k < 12; ++k) commands.push_back({{k % 3 == 2 ? -1 : 1, (k % 2) ? 1 : -1}, {0, 0}});
+  for (int k = 0; k < 12; ++k)
+    commands.push_back({{k % 3 == 2 ? -1 : 1, (k % 2) ? 1 : -1}, {0, 0}});
   std::set<int> delays;
   for (std::uint64_t seed = 0; seed < 30; ++seed) {
     // The reference: the nominal physics fed `stop` for d steps first.

@@ -92,8 +92,7 @@ std::vector<TrialOutcome> run_trials(env::Env& env, Team& team,
 // action hold of the semi-Markov decisions, the discount of held rewards and
 // ([schedule] passer_after_pass) whether a passer that does not learn stops
 // once it has passed (real_passer_after_pass in the real environment).
-TrialOptions base_trial_options(const ExperimentConfig& cfg, std::uint64_t seed,
-                                bool real = false);
+TrialOptions base_trial_options(const ExperimentConfig& cfg, std::uint64_t seed, bool real = false);
 
 // One learner of a robot's turn under [schedule] restarts > 1: its greedy
 // validation trials and their score (task successes -

@@ -47,13 +47,13 @@ class KinematicPhysics final : public Physics {
   double stall_cos_ = 2.0;         // cos(wall_stall_angle); > 1: never stalls
   // [world.variation]
   BallSpec nominal_ball_;
-  bool varied_ = false;              // set_varied
-  bool trial_varied_ = false;        // varied_ at the last reset
-  std::vector<double> gain_;         // per robot, wheel-speed gain of this trial
-  std::vector<double> steer_off_;    // per robot, front steering offset, rad
-  int latency_ = 0;                  // this trial's actuation latency, control periods
-  std::vector<Action> lag_ring_;     // latency_ x robots commands not yet applied
-  std::vector<Action> applied_;      // the commands applied this step
+  bool varied_ = false;            // set_varied
+  bool trial_varied_ = false;      // varied_ at the last reset
+  std::vector<double> gain_;       // per robot, wheel-speed gain of this trial
+  std::vector<double> steer_off_;  // per robot, front steering offset, rad
+  int latency_ = 0;                // this trial's actuation latency, control periods
+  std::vector<Action> lag_ring_;   // latency_ x robots commands not yet applied
+  std::vector<Action> applied_;    // the commands applied this step
   size_t lag_head_ = 0;
 };
 
