@@ -6,6 +6,7 @@
 #include <random>
 
 #include "cvarl/world/goal_geometry.h"
+#include "cvarl/world/random.h"
 #include "cvarl/world/robot_body.h"
 
 namespace cvarl::world {
@@ -68,11 +69,8 @@ void KinematicPhysics::vary(std::uint64_t seed) {
   trial_varied_ = varied_;
   if (!varied_) return;
   const VariationSpec& v = spec_.variation;
-  // A stream of its own: splitmix64 of the trial's seed and a tag.
-  std::uint64_t z = seed + 0x9e3779b97f4a7c15ULL * 0x7661727900000001ULL;
-  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-  std::mt19937_64 rng(z ^ (z >> 31));
+  // A stream of its own: mix_seed of the trial's seed offset by a tag.
+  std::mt19937_64 rng(mix_seed(seed + 0x9e3779b97f4a7c15ULL * 0x7661727900000000ULL));
   std::uniform_real_distribution<double> unit(-1.0, 1.0);
   spec_.ball.deceleration = nominal_ball_.deceleration * (1.0 + v.deceleration * unit(rng));
   spec_.ball.kick_speed = nominal_ball_.kick_speed * (1.0 + v.kick_speed * unit(rng));

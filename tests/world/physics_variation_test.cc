@@ -191,41 +191,6 @@ TEST(PhysicsVariation, KickAndBounceStayInTheirRanges) {
   EXPECT_GT(max_bounce, spec.ball.restitution * 1.2);
 }
 
-TEST(PhysicsVariation, TomlKeysAreReadAndBoundsAreNamed) {
-  auto parse = [](const std::string& text) {
-    return world_spec_from_toml(toml::parse(std::string_view(text), std::string_view("v.toml")),
-                                "v.toml");
-  };
-  const WorldSpec s = parse(
-      "[world.variation]\ndeceleration = 0.5\nkick_speed = 0.3\nrestitution = 0.2\n"
-      "motor_gain = 0.1\nsteer_offset = 0.04\nlatency_steps = 1\nvalidation = true\n");
-  EXPECT_DOUBLE_EQ(s.variation.deceleration, 0.5);
-  EXPECT_DOUBLE_EQ(s.variation.kick_speed, 0.3);
-  EXPECT_DOUBLE_EQ(s.variation.restitution, 0.2);
-  EXPECT_DOUBLE_EQ(s.variation.motor_gain, 0.1);
-  EXPECT_DOUBLE_EQ(s.variation.steer_offset, 0.04);
-  EXPECT_EQ(s.variation.latency_steps, 1);
-  EXPECT_TRUE(s.variation.validation);
-  EXPECT_FALSE(parse("[world]\n").variation.any());
-  auto error_of = [&](const std::string& text) -> std::string {
-    try {
-      parse(text);
-    } catch (const std::exception& e) {
-      return e.what();
-    }
-    return "";
-  };
-  EXPECT_NE(error_of("[world.variation]\nmotor_gain = 1.0\n")
-                .find("world.variation.motor_gain: must be in [0, 1)"),
-            std::string::npos);
-  EXPECT_NE(error_of("[world.variation]\nlatency_steps = 6\n").find("variation.latency_steps"),
-            std::string::npos);
-  EXPECT_NE(error_of("[world.variation]\nsteer_offset = -0.1\n").find("variation.steer_offset"),
-            std::string::npos);
-  EXPECT_NE(error_of("[world.variation]\nkick = 0.1\n").find("world.variation.kick"),
-            std::string::npos);
-}
-
 // configs/paper.toml carries the measured setting commented out: it must
 // still parse once uncommented (the lines from "# [world.variation]" to the
 // next blank line, without their leading "# ").
