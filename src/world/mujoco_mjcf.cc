@@ -22,11 +22,18 @@ constexpr std::array<double, 3> kWheelColour = {0.08, 0.08, 0.08};
 // robots, ball). Wheels touch only the floor and the ball.
 constexpr const char* kFloorBits = "contype=\"1\" conaffinity=\"1\"";
 // Walls, nets and robot bodies take precedence in their contacts (priority)
-// with little friction: the simulation's walls and robots have none, and a
-// ball that grips a wall loses the speed the bounce gives it
-// (MujocoPhysics::bounce).
-constexpr const char* kWallBits =
-    "contype=\"2\" conaffinity=\"2\" priority=\"1\" friction=\"0.1 0.005 0.0001\"";
+// with little friction (real.wall_friction, default 0.1): the simulation's
+// walls and robots have none, and a ball that grips a wall loses the speed
+// the bounce gives it (MujocoPhysics::bounce). At 0 their contacts are
+// frictionless (condim 1), so a ball pushed into a wall cannot climb it.
+std::string wall_bits(const RealSpec& real) {
+  std::ostringstream s;
+  s.precision(6);
+  s << "contype=\"2\" conaffinity=\"2\" priority=\"1\" ";
+  if (real.wall_friction == 0.0) s << "condim=\"1\" ";
+  s << "friction=\"" << real.wall_friction << " 0.005 0.0001\"";
+  return s.str();
+}
 constexpr const char* kBallBits = "contype=\"3\" conaffinity=\"3\"";
 constexpr const char* kWheelBits = "contype=\"1\" conaffinity=\"0\"";
 constexpr const char* kVisualOnly = "contype=\"0\" conaffinity=\"0\"";
@@ -43,7 +50,7 @@ class Writer {
   std::ostringstream& out() { return out_; }
   // A box geom given by its centre and half sizes.
   void box(const std::string& name, double x, double y, double z, double hx, double hy, double hz,
-           const std::string& material, const char* bits, const std::string& extra = "") {
+           const std::string& material, const std::string& bits, const std::string& extra = "") {
     out_ << "    <geom name=\"" << name << "\" type=\"box\" pos=\"" << x << " " << y << " " << z
          << "\" size=\"" << hx << " " << hy << " " << hz << "\" material=\"" << material << "\" "
          << bits << extra << "/>\n";
@@ -83,6 +90,7 @@ void write_assets(Writer& w, const WorldSpec& spec) {
 }
 
 void write_field(Writer& w, const WorldSpec& spec, const RealSpec& real) {
+  const std::string wb = wall_bits(real);
   const double hl = spec.field.length / 2, hw = spec.field.width / 2;
   const double t = kWallThickness / 2, wh = real.wall_height / 2;
   const double gw = spec.goal.width / 2, gh = spec.goal.height, gd = spec.goal.depth;
@@ -91,22 +99,22 @@ void write_field(Writer& w, const WorldSpec& spec, const RealSpec& real) {
   o << "    <geom name=\"floor\" type=\"plane\" size=\"" << hl + 6 << " " << hw + 6
     << " 5\" material=\"floor\" " << kFloorBits << "/>\n";
   o << "    <!-- walls outside the field rectangle; the goal wall has the mouth -->\n";
-  w.box("wall_back", -hl - t, 0, wh, t, hw + 2 * t, wh, "wall", kWallBits);
-  w.box("wall_left", 0, hw + t, wh, hl, t, wh, "wall", kWallBits);
-  w.box("wall_right", 0, -hw - t, wh, hl, t, wh, "wall", kWallBits);
+  w.box("wall_back", -hl - t, 0, wh, t, hw + 2 * t, wh, "wall", wb);
+  w.box("wall_left", 0, hw + t, wh, hl, t, wh, "wall", wb);
+  w.box("wall_right", 0, -hw - t, wh, hl, t, wh, "wall", wb);
   // From the goal post (|y| = goal.width / 2) to the outer corner.
   const double half = (hw + 2 * t - gw) / 2;
   if (gw < hw) {
-    w.box("wall_goal_left", hl + t, gw + half, wh, t, half, wh, "wall", kWallBits);
-    w.box("wall_goal_right", hl + t, -gw - half, wh, t, half, wh, "wall", kWallBits);
+    w.box("wall_goal_left", hl + t, gw + half, wh, t, half, wh, "wall", wb);
+    w.box("wall_goal_right", hl + t, -gw - half, wh, t, half, wh, "wall", wb);
   }
   o << "    <!-- the goal: a flat yellow rectangle whose front face lies in the wall\n"
        "         plane x = +length/2 (what the cameras see; visual only, so the ball\n"
        "         passes it) and a grey net box of depth goal.depth behind it -->\n";
   w.box("goal_panel", hl + 0.002, 0, gh / 2, 0.002, gw, gh / 2, "goal", kVisualOnly);
-  w.box("goal_side_left", hl + gd / 2, gw + t, gh / 2, gd / 2, t, gh / 2, "net", kWallBits);
-  w.box("goal_side_right", hl + gd / 2, -gw - t, gh / 2, gd / 2, t, gh / 2, "net", kWallBits);
-  w.box("goal_back", hl + gd + t, 0, gh / 2, t, gw + 2 * t, gh / 2, "net", kWallBits);
+  w.box("goal_side_left", hl + gd / 2, gw + t, gh / 2, gd / 2, t, gh / 2, "net", wb);
+  w.box("goal_side_right", hl + gd / 2, -gw - t, gh / 2, gd / 2, t, gh / 2, "net", wb);
+  w.box("goal_back", hl + gd + t, 0, gh / 2, t, gw + 2 * t, gh / 2, "net", wb);
 }
 
 void write_ball(Writer& w, const WorldSpec& spec, const RealSpec& real) {
@@ -124,6 +132,7 @@ void write_ball(Writer& w, const WorldSpec& spec, const RealSpec& real) {
 }
 
 void write_robot(Writer& w, const WorldSpec& spec, const RealSpec& real, int i) {
+  const std::string wb = wall_bits(real);
   const RobotSpec& r = spec.robots[i];
   const std::string p = robot_prefix(i);
   const double hl = r.length / 2, hwid = r.width / 2;
@@ -145,12 +154,12 @@ void write_robot(Writer& w, const WorldSpec& spec, const RealSpec& real, int i) 
   o << "      <joint name=\"" << p << "_y\" type=\"slide\" axis=\"0 1 0\"/>\n";
   o << "      <joint name=\"" << p << "_z\" type=\"slide\" axis=\"0 0 1\"/>\n";
   o << "      <joint name=\"" << p << "_yaw\" type=\"hinge\" axis=\"0 0 1\"/>\n";
-  w.box(p + "_body", 0, 0, body_bottom + hb, hl, hwid, hb, p + "_body", kWallBits,
+  w.box(p + "_body", 0, 0, body_bottom + hb, hl, hwid, hb, p + "_body", wb,
         " mass=\"3\" solref=\"0.01 0.3\"");
   o << "      <!-- two-colour marker: raised blocks on the front and back halves -->\n";
-  w.box(p + "_marker_front", hl / 2, 0, mz, hl / 2, hwid, kMarkerHeight / 2, p + "_front",
-        kWallBits, " mass=\"0.05\"");
-  w.box(p + "_marker_back", -hl / 2, 0, mz, hl / 2, hwid, kMarkerHeight / 2, p + "_back", kWallBits,
+  w.box(p + "_marker_front", hl / 2, 0, mz, hl / 2, hwid, kMarkerHeight / 2, p + "_front", wb,
+        " mass=\"0.05\"");
+  w.box(p + "_marker_back", -hl / 2, 0, mz, hl / 2, hwid, kMarkerHeight / 2, p + "_back", wb,
         " mass=\"0.05\"");
   // Without roll the image's right axis is -y and its up axis (sin t, 0, cos t):
   // the optical axis (cos t, 0, -sin t) looks along +x pitched down by t. Roll

@@ -205,6 +205,7 @@ RealSpec real_spec_from_toml(const toml::table& root, const std::string& source)
   }
   s.timestep = r.number("timestep", s.timestep, 0.0005, 0.02);
   s.wall_height = r.number("wall_height", s.wall_height, 0.05, 2.0);
+  s.wall_friction = r.number("wall_friction", s.wall_friction, 0.0, 2.0);
   s.headlight = r.number("headlight", s.headlight, 0.0, 3.0);
   s.ambient = r.number("ambient", s.ambient, 0.0, 3.0);
   s.top_light = r.number("top_light", s.top_light, 0.0, 3.0);

@@ -96,6 +96,36 @@ TEST(MujocoAsset, WallsHaveTheConfiguredHeight) {
   }
 }
 
+// [real] wall_friction sets the sliding friction of every wall, net and
+// robot body geom (they take precedence in their contacts); 0 makes their
+// contacts frictionless (condim 1). The ball and the wheels keep theirs.
+TEST(MujocoAsset, WallsAndBodiesHaveTheConfiguredFriction) {
+  const WorldSpec spec = testing::two_robot_spec();
+  for (double mu : {0.1, 0.0, 0.4}) {
+    RealSpec real;
+    real.wall_friction = mu;
+    const MjModelPtr m = compile_mjcf(field_mjcf(spec, real));
+    int hard = 0;
+    for (int g = 0; g < m->ngeom; ++g) {
+      const char* id = mj_id2name(m.get(), mjOBJ_GEOM, g);
+      const std::string name = id ? id : "";
+      const bool wall_like = name.rfind("wall_", 0) == 0 || name.rfind("goal_side", 0) == 0 ||
+                             name == "goal_back" || name.find("_body") != std::string::npos ||
+                             name.find("_marker_") != std::string::npos;
+      if (!wall_like) continue;
+      ++hard;
+      EXPECT_EQ(m->geom_priority[g], 1) << name;
+      EXPECT_DOUBLE_EQ(m->geom_friction[3 * g], mu) << name;
+      EXPECT_EQ(m->geom_condim[g], mu == 0.0 ? 1 : 3) << name;
+    }
+    EXPECT_EQ(hard, 5 + 3 + 2 * 3);  // walls, nets, two robots' body and markers
+    const int ball = mj_name2id(m.get(), mjOBJ_GEOM, "ball");
+    ASSERT_GE(ball, 0);
+    EXPECT_EQ(m->geom_condim[ball], 6);
+    EXPECT_DOUBLE_EQ(m->geom_friction[3 * ball], 0.8);
+  }
+}
+
 TEST(MujocoAsset, EachRobotsCameraIsMountedAsConfigured) {
   const WorldSpec spec = testing::two_robot_spec();
   const RealSpec real = example_real();

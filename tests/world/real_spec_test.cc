@@ -43,6 +43,7 @@ ball_mass = 0.3
 kick_speed = 1.1
 timestep = 0.004
 wall_height = 0.3
+wall_friction = 0
 headlight = 0.7
 ambient = 1.2
 top_light = 0.8
@@ -69,6 +70,7 @@ camera_lens_offset = [-0.01, 0.03]
   EXPECT_DOUBLE_EQ(s.kick_speed, 1.1);
   EXPECT_DOUBLE_EQ(s.timestep, 0.004);
   EXPECT_DOUBLE_EQ(s.wall_height, 0.3);
+  EXPECT_DOUBLE_EQ(s.wall_friction, 0.0);
   EXPECT_DOUBLE_EQ(s.headlight, 0.7);
   EXPECT_DOUBLE_EQ(s.ambient, 1.2);
   EXPECT_DOUBLE_EQ(s.top_light, 0.8);
@@ -186,6 +188,8 @@ TEST(RealSpec, BadKeysAndValuesNameTheKey) {
   EXPECT_NE(error_of("[real]\ncamera = 1\n").find("real.camera"), std::string::npos);
   EXPECT_NE(error_of("[real]\nheadlight = -1\n").find("real.headlight"), std::string::npos);
   EXPECT_NE(error_of("[real]\nwall_height = 0.01\n").find("real.wall_height"), std::string::npos);
+  EXPECT_NE(error_of("[real]\nwall_friction = -0.1\n").find("real.wall_friction"),
+            std::string::npos);
   EXPECT_NE(error_of("real = 3\n").find("real"), std::string::npos);
   EXPECT_NE(error_of("[real]\nbogus = 1\n").find("cfg.toml:2: real.bogus"), std::string::npos);
 }

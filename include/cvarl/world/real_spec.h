@@ -73,6 +73,10 @@ struct RealSpec {
   // default 0.15, under the ball's diameter, MuJoCo's ball sometimes leaves
   // the field over a wall (results.json "ball_escaped"; docs/real.md).
   double wall_height = 0.15;
+  // Sliding friction of the walls', the nets' and the robot bodies' contacts
+  // (they take precedence over the ball's own). 0: frictionless (condim 1),
+  // so a ball pushed into a wall slides along it instead of climbing it.
+  double wall_friction = 0.1;
 
   // --- MuJoCo integration ---
   double timestep = 0.005;  // s; the control period is rounded to a whole number of these
