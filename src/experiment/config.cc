@@ -58,6 +58,7 @@ LearnConfig read_learn(const toml::table* t, const std::string& src) {
   c.lambda = r.number("lambda", c.lambda, 0.0, 1.0);
   c.relearn_lambda = r.number("relearn_lambda", c.relearn_lambda, 0.0, 1.0);
   c.relearn_modules = r.boolean("relearn_modules", c.relearn_modules);
+  c.real_replay = r.integer("real_replay", c.real_replay, 0, 100);
   c.traces = r.string("traces", c.traces, {"naive", "watkins"});
   c.transfer = r.string("transfer", c.transfer, {"mean", "mode", "keep", "requantise"});
   r.finish();

@@ -18,16 +18,16 @@ std::uint64_t splitmix(std::uint64_t x) {
   return x ^ (x >> 31);
 }
 
-StepReward split_reward(const world::WorldSpec& spec, int robot, const env::StepResult& r) {
+}  // namespace
+
+StepReward split_reward(const world::WorldSpec& spec, int robot, const world::Events& e) {
   StepReward out;
   const world::RobotSpec& rs = spec.robots[static_cast<size_t>(robot)];
-  if (r.events.collision) out.collision = spec.rewards.collision;
-  if (rs.role == world::Role::Shooter && r.events.goal) out.task = spec.rewards.goal;
-  if (rs.role == world::Role::Passer && r.events.pass) out.task = spec.rewards.pass;
+  if (e.collision) out.collision = spec.rewards.collision;
+  if (rs.role == world::Role::Shooter && e.goal) out.task = spec.rewards.goal;
+  if (rs.role == world::Role::Passer && e.pass) out.task = spec.rewards.pass;
   return out;
 }
-
-}  // namespace
 
 std::uint64_t trial_seed(std::uint64_t run_seed, int phase, int index) {
   return splitmix(splitmix(run_seed * 1315423911ULL + static_cast<std::uint64_t>(phase)) +
@@ -222,21 +222,35 @@ std::vector<TrialOutcome> run_trials(env::Env& env, Team& team,
         actions[i] = world::kActions[static_cast<size_t>(chosen)];
         src.commit(actions[i]);
       }
-      if (record != nullptr) rec.push_back({r->obs, env.state(), actions});
+      if (record != nullptr) {
+        StepRecord& sr = rec.emplace_back();
+        sr.obs = r->obs;
+        sr.state = env.state();
+        sr.actions = actions;
+      }
       r = &env.step(actions);
+      if (record != nullptr) {
+        rec.back().events = r->events;
+        rec.back().terminated = r->terminated;
+        rec.back().truncated = r->truncated;
+      }
       accumulate(outcome, *r, env.spec(), env.state());
       passed = passed || r->events.pass;
       for (size_t i = 0; i < nr; ++i) {
         Held& h = held[i];
         if (decides(i)) h.steps += 1;
         if (!learns(i)) continue;
-        StepReward step = split_reward(env.spec(), static_cast<int>(i), *r);
+        StepReward step = split_reward(env.spec(), static_cast<int>(i), r->events);
         h.reward.task += h.discount * step.task;
         h.reward.collision += h.discount * step.collision;
         h.discount *= opt.gamma;
       }
       bool terminal = r->terminated || (opt.pass_ends_trial && r->events.pass);
       if (terminal || r->truncated) {
+        if (record != nullptr) {
+          rec.back().next_obs = r->obs;
+          rec.back().next_state = env.state();
+        }
         for (size_t i = 0; i < nr; ++i) {
           if (!learns(i)) continue;
           StateSource& src = *team.sources[i];

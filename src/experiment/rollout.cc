@@ -113,9 +113,19 @@ std::vector<TrialRecord> record_random_trials(env::Env& env, int trials, std::ui
     TrialRecord rec;
     while (true) {
       policy.act(rng, actions);
-      rec.push_back({r->obs, env.state(), actions});
+      StepRecord& sr = rec.emplace_back();
+      sr.obs = r->obs;
+      sr.state = env.state();
+      sr.actions = actions;
       r = &env.step(actions);
-      if (r->terminated || r->truncated) break;
+      sr.events = r->events;
+      sr.terminated = r->terminated;
+      sr.truncated = r->truncated;
+      if (r->terminated || r->truncated) {
+        sr.next_obs = r->obs;
+        sr.next_state = env.state();
+        break;
+      }
     }
     out.push_back(std::move(rec));
     progress.update(k + 1);

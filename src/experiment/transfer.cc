@@ -4,6 +4,7 @@
 
 #include "cvarl/core/error.h"
 #include "cvarl/experiment/checkpoint.h"
+#include "cvarl/experiment/record_learning.h"
 #include "cvarl/experiment/sim_env.h"
 #include "cvarl/sysid/error_ratio.h"
 #include "cvarl/vision/pinhole_camera.h"
@@ -195,6 +196,24 @@ RealResult run_real(const ExperimentConfig& cfg, std::uint64_t seed, SimulationR
           {"greedy_agreement", old_states.rows() > 0 ? static_cast<double>(same) /
                                                            static_cast<double>(old_states.rows())
                                                      : 0.0}};
+    }
+    // [learn] real_replay: each robot's agent learns from the before
+    // trials' records, the passer's decisions up to its pass (as in its
+    // re-learning phase), the shooter's to the trial's end.
+    if (cfg.learn.real_replay > 0) {
+      RecordLearningOptions ro;
+      ro.gamma = cfg.learn.gamma;
+      ro.max_hold = cfg.learn.max_hold;
+      for (size_t r = 0; r < nr; ++r) {
+        if (!team.agents[r]) continue;
+        ro.pass_ends_trial = spec.robots[r].role == world::Role::Passer;
+        auto src = team.sources[r]->clone();
+        RecordLearningStats st;
+        for (int p = 0; p < cfg.learn.real_replay; ++p)
+          st = learn_from_records(*team.agents[r], *src, static_cast<int>(r), spec, data, ro);
+        res.transfer_check[spec.robots[r].name]["replay"] = {
+            {"passes", cfg.learn.real_replay}, {"transitions_per_pass", st.transitions}};
+      }
     }
     if (ck != nullptr) {
       std::vector<size_t> all(nr);

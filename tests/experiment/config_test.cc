@@ -127,6 +127,8 @@ TEST(ExperimentConfig, OutOfRangeValueNamesDottedKey) {
   expect_key_error("learn", "stuck_action", "stop");   // greedy or random
   expect_key_error("learn", "real_stuck_action", "wiggle");
   expect_key_error("learn", "relearn_modules", 3);
+  expect_key_error("learn", "real_replay", -1);
+  expect_key_error("learn", "real_replay", 1.5, "integer");
   expect_key_error("learn", "motion_bins", 1);
   expect_key_error("learn", "goal_share", 1.5);
   expect_key_error("schedule", "restarts", 0);

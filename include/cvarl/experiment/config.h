@@ -87,6 +87,12 @@ struct LearnConfig {
   // the modules keep learning too, each from its own reward, so the shoot
   // module can adapt to the real camera (experiment/transfer.cc).
   bool relearn_modules = false;
+  // The real environment (beyond the paper's wording, "improve the action
+  // value function again based on the obtained real data"): before the
+  // re-learning trials, each robot's transferred agent learns this many
+  // passes over the 100 "before" trials' records (record_learning.h), as
+  // its re-learning would from them. 0: the records only re-identify.
+  int real_replay = 0;
   // "naive" traces are never cut; "watkins" cuts them after an action that
   // is not the table's own greedy choice (learn/eligibility_traces.h).
   std::string traces = "naive";

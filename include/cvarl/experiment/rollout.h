@@ -59,6 +59,15 @@ struct StepRecord {
   std::vector<world::Observation> obs;  // what each robot saw at t
   world::WorldState state;              // the true state at t
   std::vector<world::Action> actions;   // u(t) of each robot
+  // The step's outcome (t -> t+1): its events and whether it ended the
+  // trial. What each robot saw after it is kept on a trial's last step only
+  // (to bootstrap a truncated trial when an agent learns from the record:
+  // record_learning.h).
+  world::Events events;
+  bool terminated = false;
+  bool truncated = false;
+  std::vector<world::Observation> next_obs;
+  world::WorldState next_state;
 };
 using TrialRecord = std::vector<StepRecord>;
 
