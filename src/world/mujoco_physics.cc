@@ -186,9 +186,7 @@ bool MujocoPhysics::kick(int robot, const mjContact& contact) {
   if (along >= target) return true;
   v[0] += (target - along) * c;
   v[1] += (target - along) * s;
-  const double br = spec_.ball.radius;
-  v[3] = -v[1] / br;
-  v[4] = v[0] / br;
+  roll_ball_without_slipping();
   touching_[robot] = 1;
   return true;
 }
@@ -225,9 +223,28 @@ void MujocoPhysics::bounce(int other, const mjContact& contact) {
   const double change = -(1.0 + restitution_) * approach;
   v[0] = ball_v_before_[0] + change * nx;
   v[1] = ball_v_before_[1] + change * ny;
+  roll_ball_without_slipping();
+}
+
+// The spin of a ball rolling without slipping at its horizontal velocity
+// (vx, vy): (-vy / r, vx / r) about the world's x and y axes; the spin
+// about the vertical is kept. A free joint's rotational velocities are in
+// the body's own frame (MuJoCo), so the world spin is rotated into it by
+// the ball's orientation. (Before session 14 the world values were written
+// there directly: right only while the ball had not turned, so a rolled
+// ball slipped after every kick and bounce and curved.)
+void MujocoPhysics::roll_ball_without_slipping() {
+  mjData* d = data_.get();
+  double* v = d->qvel + index_.ball_dof;
+  const mjtNum* q = d->qpos + index_.ball_qpos + 3;
+  mjtNum world[3];
+  mju_rotVecQuat(world, v + 3, q);
   const double br = spec_.ball.radius;
-  v[3] = -v[1] / br;
-  v[4] = v[0] / br;
+  world[0] = -v[1] / br;
+  world[1] = v[0] / br;
+  mjtNum inverse[4];
+  mju_negQuat(inverse, q);
+  mju_rotVecQuat(v + 3, world, inverse);
 }
 
 void MujocoPhysics::read_state() {

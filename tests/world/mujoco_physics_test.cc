@@ -151,6 +151,33 @@ TEST(MujocoPhysics, WallsAndRobotsBounceTheBallWithTheConfiguredRestitution) {
   EXPECT_NEAR(nominal.normal, two_robot_spec().ball.restitution, 0.15);
 }
 
+// A ball that has rolled a long way has turned many times; its bounce must
+// still give the configured restitution and keep its speed along the wall.
+// MuJoCo keeps a free joint's spin in the body's own frame: written as world
+// values (before session 14) the spin was wrong after any turn, the ball
+// slipped on the floor, and this bounce kept 0.75 of the speed along the
+// wall.
+TEST(MujocoPhysics, ABallThatHasRolledFarBouncesAsConfigured) {
+  const WorldSpec spec = two_robot_spec();
+  MujocoPhysics p(spec, RealSpec{});
+  WorldState s = state_with({-1.5, -1.0, 0}, {-1.5, -0.3, 0}, -0.5, 0.0);
+  s.ball.vx = 2.0 * std::cos(0.6);
+  s.ball.vy = 2.0 * std::sin(0.6);
+  p.reset(s, 3);
+  const Action stop[2] = {};
+  double vx_in = 0, vy_in = 0, rolled = 0, x0 = s.ball.x, y0 = s.ball.y;
+  for (int t = 0; t < 30 && p.state().ball.vy > 0; ++t) {
+    vx_in = p.state().ball.vx;
+    vy_in = p.state().ball.vy;
+    rolled = std::hypot(p.state().ball.x - x0, p.state().ball.y - y0);
+    p.step(stop);
+  }
+  ASSERT_LT(p.state().ball.vy, 0) << "the ball never reached the wall";
+  EXPECT_GT(rolled, 1.5);  // about 14 turns of the ball's circumference before the bounce
+  EXPECT_NEAR(-p.state().ball.vy / vy_in, spec.ball.restitution, 0.1);
+  EXPECT_GT(p.state().ball.vx / vx_in, 0.93);
+}
+
 TEST(MujocoPhysics, ReportsRobotAndBallContacts) {
   MujocoPhysics p(two_robot_spec(), RealSpec{});
   p.reset(state_with({-0.6, 0, 0}, {0.6, 0, M_PI}, 0.0, 1.0), 5);
@@ -234,7 +261,7 @@ RobotState drive_at_wall(double theta) {
 TEST(MujocoPhysics, ARobotDrivingSteeplyIntoAWallStalls) {
   const RobotState steep = drive_at_wall(1.2);  // 0.37 rad from the wall's normal
   EXPECT_LT(std::abs(steep.speed), 0.05);
-  EXPECT_LT(steep.pose.x, 0.3);  // the kinematic stall: 0.09 m; sliding: 0.51 m
+  EXPECT_LT(steep.pose.x, 0.3);                   // the kinematic stall: 0.09 m; sliding: 0.51 m
   const RobotState shallow = drive_at_wall(0.5);  // 1.07 rad from it
   EXPECT_GT(shallow.speed, 0.4);
   EXPECT_GT(shallow.pose.x, 1.0);  // the kinematic slide: 1.24 m

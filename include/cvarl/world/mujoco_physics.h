@@ -40,6 +40,7 @@ class MujocoPhysics : public Physics {
   void read_state();
   bool kick(int robot, const mjContact& contact);
   void bounce(int other, const mjContact& contact);
+  void roll_ball_without_slipping();
 
   WorldSpec spec_;
   RealSpec real_;
