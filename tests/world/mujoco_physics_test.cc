@@ -98,6 +98,33 @@ TEST(MujocoPhysics, BallDeceleratesAtTheConfiguredRollingFriction) {
   }
 }
 
+// Rolling at an angle to the world's axes, the ball keeps its course and
+// decelerates as configured. MuJoCo's pyramidal friction cones (before
+// session 14) are not isotropic: a ball rolling at 34 degrees curved by 3.4
+// degrees in 1.2 s and decelerated at 0.36 instead of 0.5 m/s^2; the
+// elliptic cones (the model's <option cone>) hold it within 0.1 degree.
+TEST(MujocoPhysics, ABallRollingAtAnAngleKeepsItsCourseAndDeceleration) {
+  for (double angle : {0.6, 2.3}) {
+    RealSpec real;
+    real.ball_deceleration = 0.5;
+    MujocoPhysics p(two_robot_spec(), real);
+    WorldState s = state_with({-1.5, -1.0, 0}, {-1.5, -0.3, 0}, -0.5, 0.0);
+    s.ball.vx = 2.0 * std::cos(angle);
+    s.ball.vy = 2.0 * std::sin(angle);
+    p.reset(s, 3);
+    const Action stop[2] = {};
+    p.step(stop);
+    const double v0 = std::hypot(p.state().ball.vx, p.state().ball.vy);
+    for (int t = 0; t < 8; ++t) {
+      p.step(stop);
+      EXPECT_NEAR(std::atan2(p.state().ball.vy, p.state().ball.vx), angle, 0.01)
+          << "angle " << angle << ", step " << t;
+    }
+    const double measured = (v0 - std::hypot(p.state().ball.vx, p.state().ball.vy)) / 0.8;
+    EXPECT_NEAR(measured, 0.5, 0.05) << "angle " << angle;
+  }
+}
+
 // The ratio of the ball's speed normal to what it hits after and before
 // the bounce, and of its tangential speed: rolling at 1 m/s into the side
 // wall at 45 degrees, or straight into a standing robot's side.
