@@ -229,11 +229,6 @@ std::vector<TrialOutcome> run_trials(env::Env& env, Team& team,
         sr.actions = actions;
       }
       r = &env.step(actions);
-      if (record != nullptr) {
-        rec.back().events = r->events;
-        rec.back().terminated = r->terminated;
-        rec.back().truncated = r->truncated;
-      }
       accumulate(outcome, *r, env.spec(), env.state());
       passed = passed || r->events.pass;
       for (size_t i = 0; i < nr; ++i) {
@@ -246,11 +241,8 @@ std::vector<TrialOutcome> run_trials(env::Env& env, Team& team,
         h.discount *= opt.gamma;
       }
       bool terminal = r->terminated || (opt.pass_ends_trial && r->events.pass);
+      if (record != nullptr) record_outcome(rec.back(), *r, env.state(), terminal || r->truncated);
       if (terminal || r->truncated) {
-        if (record != nullptr) {
-          rec.back().next_obs = r->obs;
-          rec.back().next_state = env.state();
-        }
         for (size_t i = 0; i < nr; ++i) {
           if (!learns(i)) continue;
           StateSource& src = *team.sources[i];

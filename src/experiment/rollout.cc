@@ -98,6 +98,17 @@ void RandomHoldPolicy::act(std::mt19937_64& rng, std::vector<world::Action>& out
   }
 }
 
+void record_outcome(StepRecord& step, const env::StepResult& r, const world::WorldState& after,
+                    bool last) {
+  step.events = r.events;
+  step.terminated = r.terminated;
+  step.truncated = r.truncated;
+  if (last) {
+    step.next_obs = r.obs;
+    step.next_state = after;
+  }
+}
+
 std::vector<TrialRecord> record_random_trials(env::Env& env, int trials, std::uint64_t seed,
                                               int hold_min, int hold_max, const char* label) {
   std::vector<TrialRecord> out;
@@ -118,14 +129,9 @@ std::vector<TrialRecord> record_random_trials(env::Env& env, int trials, std::ui
       sr.state = env.state();
       sr.actions = actions;
       r = &env.step(actions);
-      sr.events = r->events;
-      sr.terminated = r->terminated;
-      sr.truncated = r->truncated;
-      if (r->terminated || r->truncated) {
-        sr.next_obs = r->obs;
-        sr.next_state = env.state();
-        break;
-      }
+      const bool last = r->terminated || r->truncated;
+      record_outcome(sr, *r, env.state(), last);
+      if (last) break;
     }
     out.push_back(std::move(rec));
     progress.update(k + 1);

@@ -70,6 +70,11 @@ struct StepRecord {
   world::WorldState next_state;
 };
 using TrialRecord = std::vector<StepRecord>;
+// Fills the outcome of `step` from the step's result `r` and the world
+// after it; `last`: the trial ends with this step, whose next observation
+// and state are then kept.
+void record_outcome(StepRecord& step, const env::StepResult& r, const world::WorldState& after,
+                    bool last);
 
 // The estimating phase's behaviour: each robot holds a uniformly drawn
 // action for a uniformly drawn hold_min..hold_max steps.
