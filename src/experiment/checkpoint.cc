@@ -275,7 +275,7 @@ json outcomes_to_json(const std::vector<TrialOutcome>& outcomes) {
   json out = json::array();
   for (const auto& o : outcomes) {
     out.push_back({o.goal ? 1 : 0, o.pass ? 1 : 0, o.collision ? 1 : 0, o.steps, o.ball_out ? 1 : 0,
-                   o.ball_escaped ? 1 : 0, o.touched_after_pass ? 1 : 0});
+                   o.ball_escaped ? 1 : 0, o.touched_after_pass ? 1 : 0, o.shooter_still ? 1 : 0});
   }
   return out;
 }
@@ -289,18 +289,25 @@ std::vector<TrialOutcome> outcomes_from_json(const json& j, const std::string& w
     std::vector<int> v = learn::int_vector(j[k], where, key, 0, std::numeric_limits<int>::max());
     // Checkpoints written before session 12 hold the first four only; their
     // trials then count as ended without the ball out, escaped or touched.
-    const bool flags_ok = v.size() == 4 || (v.size() == 7 && v[4] <= 1 && v[5] <= 1 && v[6] <= 1);
+    // Those before session 15 hold seven: no shooter stood still.
+    const bool flags_ok = v.size() == 4 || ((v.size() == 7 || v.size() == 8) && v[4] <= 1 &&
+                                            v[5] <= 1 && v[6] <= 1 && (v.size() == 7 || v[7] <= 1));
     if (!flags_ok || v[0] > 1 || v[1] > 1 || v[2] > 1) {
       damaged(where, "key '" + key +
                          "': expected [goal, pass, collision, steps, ball_out, ball_escaped, "
-                         "touched_after_pass]");
+                         "touched_after_pass, shooter_still]");
     }
-    TrialOutcome o{v[0] == 1, v[1] == 1, v[2] == 1, v[3]};
-    if (v.size() == 7) {
+    TrialOutcome o;
+    o.goal = v[0] == 1;
+    o.pass = v[1] == 1;
+    o.collision = v[2] == 1;
+    o.steps = v[3];
+    if (v.size() >= 7) {
       o.ball_out = v[4] == 1;
       o.ball_escaped = v[5] == 1;
       o.touched_after_pass = v[6] == 1;
     }
+    if (v.size() == 8) o.shooter_still = v[7] == 1;
     out.push_back(o);
   }
   return out;

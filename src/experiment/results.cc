@@ -14,7 +14,8 @@ nlohmann::json to_json(const Evaluation& e) {
           {"pass_success", e.pass_success},
           {"collisions", e.collisions},
           {"avg_steps", e.avg_steps},
-          {"endings", std::move(endings)}};
+          {"endings", std::move(endings)},
+          {"shooter_still", e.shooter_still}};
 }
 
 nlohmann::json to_json(const Table1Row& r, bool with_candidates) {

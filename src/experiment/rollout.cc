@@ -32,6 +32,18 @@ void accumulate(TrialOutcome& o, const env::StepResult& r, const world::WorldSpe
   o.ball_out = o.ball_out || r.events.ball_out;
   o.ball_escaped = std::abs(state.ball.x) > 0.5 * spec.field.length ||
                    std::abs(state.ball.y) > 0.5 * spec.field.width;
+  if (o.still.size() != state.robots.size()) o.still.assign(state.robots.size(), {});
+  for (size_t i = 0; i < state.robots.size() && o.pass; ++i) {
+    if (spec.robots[i].role != world::Role::Shooter) continue;
+    TrialOutcome::StillSpot& spot = o.still[i];
+    const world::Pose& p = state.robots[i].pose;
+    if (spot.steps > 0 && std::hypot(p.x - spot.x, p.y - spot.y) <= kStillRadius) {
+      spot.steps += 1;
+    } else {
+      spot = {p.x, p.y, 1};
+    }
+    if (spot.steps >= kStillSteps) o.shooter_still = true;
+  }
   o.steps += 1;
 }
 
@@ -70,6 +82,7 @@ Evaluation summarise(const std::vector<TrialOutcome>& outcomes) {
     e.pass_success += o.pass ? 1 : 0;
     e.collisions += o.collision ? 1 : 0;
     e.endings[static_cast<size_t>(ending(o))] += 1;
+    e.shooter_still += o.shooter_still ? 1 : 0;
     steps += o.steps;
   }
   e.avg_steps = e.trials > 0 ? steps / e.trials : 0.0;

@@ -57,6 +57,13 @@ Metrics parse_metrics(const JsonAccess& a, const json& parent, const std::string
       a.fail(pe, fmt::format("the endings sum to {}, not to the {} trials", sum, m.trials));
     }
   }
+  if (j.contains("shooter_still")) {
+    m.shooter_still = count(a, j, p, "shooter_still");
+    if (m.shooter_still > m.trials) {
+      a.fail(JsonAccess::join(p, "shooter_still"),
+             fmt::format("{} trials of {}", m.shooter_still, m.trials));
+    }
+  }
   return m;
 }
 

@@ -261,7 +261,9 @@ TableDoc table2_doc(const Results& r) {
     e.note =
         "Each trial counts once, in the first column that applies: a goal; the ball called out; "
         "the ball outside the walls at the step limit; no pass; a pass and no shooter touching "
-        "the ball after it; a pass, a shooter touching the ball after it, and no goal.";
+        "the ball after it; a pass, a shooter touching the ball after it, and no goal. The last "
+        "column counts the trials, whatever their ending, in which a shooter stood still (within "
+        "3 cm) for 100 steps after the pass: in the real world, pressed against a wall.";
     e.header = {"batch",
                 "trials",
                 "goal",
@@ -269,10 +271,12 @@ TableDoc table2_doc(const Results& r) {
                 "ball over a wall",
                 "no pass",
                 "pass, ball untouched",
-                "pass, touched, no goal"};
+                "pass, touched, no goal",
+                "shooter still 100 steps"};
     for (const auto& [label, m] : batches) {
       std::vector<std::string> row = {label, std::to_string(m->trials)};
       for (int n : m->endings) row.push_back(std::to_string(n));
+      row.push_back(m->shooter_still >= 0 ? std::to_string(m->shooter_still) : "-");
       e.rows.push_back(std::move(row));
     }
     d.tables.push_back(std::move(e));

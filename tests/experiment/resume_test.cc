@@ -235,6 +235,20 @@ TEST(CheckpointFormat, OutcomesAndIdentificationRoundTrip) {
   EXPECT_EQ(ending(old[0]), Ending::UntouchedAfterPass);
   EXPECT_THROW(outcomes_from_json(json::parse("[[0,1,0,500,1]]"), "x"), InputError);
   EXPECT_THROW(outcomes_from_json(json::parse("[[0,1,0,500,0,2,0]]"), "x"), InputError);
+  // A shooter that stood still travels too (session 15); seven entries
+  // (sessions 12-14) load as no shooter standing still.
+  TrialOutcome still;
+  still.pass = true;
+  still.shooter_still = true;
+  const auto still_back = outcomes_from_json(json::parse(outcomes_to_json({still}).dump()), "x");
+  ASSERT_EQ(still_back.size(), 1u);
+  EXPECT_TRUE(still_back[0].shooter_still);
+  EXPECT_FALSE(t_back[0].shooter_still);
+  const auto seven = outcomes_from_json(json::parse("[[0,1,0,500,0,0,1]]"), "x");
+  ASSERT_EQ(seven.size(), 1u);
+  EXPECT_FALSE(seven[0].shooter_still);
+  EXPECT_TRUE(seven[0].touched_after_pass);
+  EXPECT_THROW(outcomes_from_json(json::parse("[[0,1,0,500,0,0,1,2]]"), "x"), InputError);
 
   Identification id;
   Table1Row row;

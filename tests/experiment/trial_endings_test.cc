@@ -71,6 +71,48 @@ TEST_F(TrialEndings, TheBallOutsideTheWallsCountsAtTheLastStep) {
   EXPECT_TRUE(o.ball_escaped);
 }
 
+// After the pass, a shooter within kStillRadius of one spot for kStillSteps
+// consecutive steps stood still; waiting before the pass, moving on, or a
+// passer standing still does not count.
+TEST_F(TrialEndings, AShooterStandingStillAfterThePassCountsAtTheHundredthStep) {
+  TrialOutcome o;
+  world::Pose& shooter = state_.robots[static_cast<size_t>(shooter_)].pose;
+  shooter = {0.5, 0.2, 0.0};
+  for (int k = 0; k < 2 * kStillSteps; ++k) step(o, -1);  // waiting for the pass
+  EXPECT_FALSE(o.shooter_still);
+  step(o, -1, /*pass=*/true);  // the first step after which the count runs
+  for (int k = 1; k < kStillSteps - 1; ++k) {
+    shooter.x = 0.5 + (k % 2 == 0 ? 0.02 : -0.02);  // jitter inside the radius
+    step(o, -1);
+  }
+  EXPECT_FALSE(o.shooter_still);  // 99 steps
+  step(o, -1);
+  EXPECT_TRUE(o.shooter_still);
+
+  // Leaving the spot restarts the count, also on coming back to it.
+  TrialOutcome moving;
+  step(moving, -1, /*pass=*/true);
+  for (int k = 1; k < 3 * kStillSteps; ++k) {
+    shooter.x = 0.5 + ((k / 50) % 2 == 0 ? 0.0 : 2.5 * kStillRadius);  // 50 steps here, 50 there
+    step(moving, -1);
+  }
+  EXPECT_FALSE(moving.shooter_still);
+
+  // The passer standing still after its pass is not the shooter.
+  TrialOutcome passer;
+  world::Pose& p = state_.robots[static_cast<size_t>(passer_)].pose;
+  p = {-1.0, 0.0, 0.0};
+  step(passer, -1, /*pass=*/true);
+  for (int k = 1; k < 2 * kStillSteps; ++k) {
+    shooter.x = 0.5 + 0.05 * k;  // the shooter drives on
+    step(passer, -1);
+  }
+  EXPECT_FALSE(passer.shooter_still);
+
+  const Evaluation e = summarise({o, moving, passer});
+  EXPECT_EQ(e.shooter_still, 1);
+}
+
 TEST(TrialEnding, FollowsItsOrderOfPrecedence) {
   TrialOutcome o;
   o.pass = true;

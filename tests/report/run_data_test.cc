@@ -83,6 +83,9 @@ TEST(RunData, MalformedResultsNameTheFileAndKey) {
   EXPECT_EQ(
       error_of("{\"table1\": [], \"evaluation\": {\"sim\": " + m2 + R"("endings": {"goal": 2}}}})"),
       "run/results.json: key 'evaluation.sim.endings.ball_out': missing");
+  EXPECT_EQ(
+      error_of("{\"table1\": [], \"evaluation\": {\"sim\": " + m2 + R"("shooter_still": 3}}})"),
+      "run/results.json: key 'evaluation.sim.shooter_still': 3 trials of 2");
   EXPECT_EQ(error_of("{\"table1\": [], \"evaluation\": {\"sim\": {\"trials\": -3}}}"),
             "run/results.json: key 'evaluation.sim.trials': expected a count >= 0");
   EXPECT_NE(error_of("{\"table1\": [").find("run/results.json: not valid JSON"), std::string::npos);

@@ -24,7 +24,21 @@ struct TrialOutcome {
   bool ball_out = false;            // the referee called the ball out (the trial ended)
   bool ball_escaped = false;        // at the last step the ball's centre was outside the walls
   bool touched_after_pass = false;  // a shooter touched the ball in a step after the pass
+  // After the pass, a shooter stood within kStillRadius of one spot for
+  // kStillSteps consecutive steps (docs/protocol.md, "Shooters standing
+  // still"): in the real world, a robot pressed against a wall or pinning
+  // the ball there. (Before the pass a shooter may wait for it.)
+  bool shooter_still = false;
+  // accumulate's bookkeeping for shooter_still, per robot: where it stopped
+  // and for how many steps it has stayed there.
+  struct StillSpot {
+    double x = 0, y = 0;
+    int steps = 0;
+  };
+  std::vector<StillSpot> still{};
 };
+inline constexpr double kStillRadius = 0.03;  // m
+inline constexpr int kStillSteps = 100;       // control steps (10 s at 0.1 s)
 
 // How a trial ended, one of these for every trial, in this order of
 // precedence (docs/protocol.md, "How the trials ended"): a goal; the ball
@@ -47,6 +61,7 @@ struct Evaluation {
   int collisions = 0;
   double avg_steps = 0;
   std::array<int, kNumEndings> endings{};  // trials per Ending, summing to `trials`
+  int shooter_still = 0;                   // trials with TrialOutcome::shooter_still
 };
 Evaluation summarise(const std::vector<TrialOutcome>& outcomes);
 // Adds one step's result to `outcome`: `r` and the world's state after the

@@ -25,6 +25,9 @@ struct Metrics {
   // How the trials ended ("endings", since session 12; empty for older
   // runs): one count per kEndingKeys entry, in that order, summing to trials.
   std::vector<int> endings;
+  // Trials in which a shooter stood still for 10 s after the pass
+  // ("shooter_still", since session 15; -1 for older runs).
+  int shooter_still = -1;
 };
 
 // The keys of results.json's "endings" (docs/protocol.md, "How the trials
