@@ -37,6 +37,10 @@ MujocoPhysics::MujocoPhysics(WorldSpec spec, RealSpec real)
   state_.robots.resize(n);
   touching_.assign(n, 0);
   touched_this_step_.assign(n, 0);
+  stalled_.assign(n, 0);
+  backoff_left_.assign(n, 0);
+  backoff_speed_.assign(n, 0.0);
+  backoff_steer_.assign(n, 0.0);
   const BallSpec ball = real_.ball(spec_.ball);
   kick_speed_ = ball.kick_speed;
   restitution_ = ball.restitution;
@@ -71,6 +75,8 @@ void MujocoPhysics::reset(const WorldState& initial, std::uint64_t seed) {
   bv[5] = 0;
   pending_.clear();
   std::fill(touching_.begin(), touching_.end(), 0);
+  std::fill(stalled_.begin(), stalled_.end(), 0);
+  std::fill(backoff_left_.begin(), backoff_left_.end(), 0);
   std::fill(ball_touch_prev_.begin(), ball_touch_prev_.end(), 0);
   for (int k = 0; k < real_.latency_steps; ++k) {
     pending_.emplace_back(spec_.robots.size(), Action{});
@@ -95,6 +101,7 @@ void MujocoPhysics::step(std::span<const Action> actions) {
     target_speed_[i] = applied[i].v * r.top_speed * real_.gain(static_cast<int>(i)) * jitter;
     target_steer_[i] = applied[i].phi * r.steer_limit + real_.offset(static_cast<int>(i));
   }
+  stall_reflex(applied);
   state_.contacts = Contacts{};
   std::fill(touched_this_step_.begin(), touched_this_step_.end(), 0);
   const double dt = model_->opt.timestep;
@@ -109,6 +116,31 @@ void MujocoPhysics::step(std::span<const Action> actions) {
   for (size_t i = 0; i < n; ++i) touching_[i] = touched_this_step_[i];
   ++state_.step;
   read_state();
+}
+
+// The stall reflex (RealSpec::stall_steps): a robot backing off follows its
+// backing-off targets instead of the applied action; otherwise one whose
+// applied action drives (v != 0) while it moved slower than kStallSpeed at
+// the end of the last period counts another stalled period, and after
+// stall_steps of them backs off from this period on: the other direction at
+// half its top speed (its motor gain applies), the mirrored steering.
+void MujocoPhysics::stall_reflex(std::span<const Action> applied) {
+  if (real_.stall_steps <= 0) return;
+  for (size_t i = 0; i < spec_.robots.size(); ++i) {
+    if (backoff_left_[i] == 0) {
+      const bool stalled = applied[i].v != 0 && std::abs(state_.robots[i].speed) < kStallSpeed;
+      stalled_[i] = stalled ? stalled_[i] + 1 : 0;
+      if (stalled_[i] < real_.stall_steps) continue;
+      const RobotSpec& r = spec_.robots[i];
+      stalled_[i] = 0;
+      backoff_left_[i] = real_.backoff_steps;
+      backoff_speed_[i] = -0.5 * applied[i].v * r.top_speed * real_.gain(static_cast<int>(i));
+      backoff_steer_[i] = -applied[i].phi * r.steer_limit + real_.offset(static_cast<int>(i));
+    }
+    target_speed_[i] = backoff_speed_[i];
+    target_steer_[i] = backoff_steer_[i];
+    backoff_left_[i] -= 1;
+  }
 }
 
 // Rate-limits speed and steering as the simulation does, then turns the

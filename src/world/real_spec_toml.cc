@@ -190,6 +190,8 @@ RealSpec real_spec_from_toml(const toml::table& root, const std::string& source)
   s.camera_lens_offset = r.numbers("camera_lens_offset", -0.25, 0.25);
   s.latency_steps = r.integer("latency_steps", s.latency_steps, 0, 10);
   s.motor_noise = r.number("motor_noise", s.motor_noise, 0.0, 1.0);
+  s.stall_steps = r.integer("stall_steps", s.stall_steps, 0, 1000);
+  s.backoff_steps = r.integer("backoff_steps", s.backoff_steps, 1, 100);
   s.ball_deceleration = r.number("ball_deceleration", s.ball_deceleration, -1.0, 10.0);
   if (s.ball_deceleration < 0 && s.ball_deceleration != -1.0) {
     r.fail("ball_deceleration", "must be >= 0 (or -1 for the simulation's value)");

@@ -294,6 +294,63 @@ TEST(MujocoPhysics, ARobotDrivingSteeplyIntoAWallStalls) {
   EXPECT_GT(shallow.pose.x, 1.0);  // the kinematic slide: 1.24 m
 }
 
+// The stall reflex (RealSpec::stall_steps): robot 0 drives into the wall
+// y = +1.5 at heading `theta`, 40 control periods at full speed (the
+// steering as given); its poses after every period.
+std::vector<RobotState> drive_into_wall(const RealSpec& real, double theta, int phi) {
+  MujocoPhysics p(two_robot_spec(), real);
+  p.reset(state_with({0, 1.0, theta}, {-1.5, -1.2, 0}, -1.5, 0.0), 1);
+  const Action go[2] = {{1, phi}, {0, 0}};
+  std::vector<RobotState> out;
+  for (int t = 0; t < 40; ++t) {
+    p.step(go);
+    out.push_back(p.state().robots[0]);
+  }
+  return out;
+}
+
+TEST(MujocoPhysics, AStalledRobotBacksOffWithTheReflexAndStaysWithout) {
+  RealSpec off;
+  RealSpec on;
+  on.stall_steps = 5;
+  on.backoff_steps = 6;
+  const double head_on = M_PI / 2;  // facing the wall
+  const auto pressed = drive_into_wall(off, head_on, 0);
+  const auto reflex = drive_into_wall(on, head_on, 0);
+  // Both reach the wall (its body's front at y = 1.5) within a second and
+  // are the same until the first stalled periods have passed.
+  EXPECT_GT(pressed[10].pose.y, 1.2);
+  for (int t = 0; t < 10; ++t) EXPECT_EQ(pressed[t].pose.y, reflex[t].pose.y) << t;
+  // Without the reflex it stays there; with it, it backs away from the wall
+  // (half speed, 0.6 s: some 10-15 cm) and drives into it again.
+  EXPECT_GT(pressed.back().pose.y, pressed[10].pose.y - 0.01);
+  double lowest = reflex[10].pose.y;
+  int backing = 0;
+  for (size_t t = 10; t < reflex.size(); ++t) {
+    lowest = std::min(lowest, reflex[t].pose.y);
+    backing += reflex[t].speed < -0.05 ? 1 : 0;
+  }
+  EXPECT_LT(lowest, pressed[10].pose.y - 0.06);
+  EXPECT_GE(backing, 4);
+}
+
+TEST(MujocoPhysics, TheStallReflexLeavesAMovingRobotAlone) {
+  RealSpec on;
+  on.stall_steps = 3;
+  MujocoPhysics a(two_robot_spec(), RealSpec{}), b(two_robot_spec(), on);
+  const WorldState s = state_with({-1.0, 0.0, 0.3}, {1.0, 1.0, 0}, 0.5, 0.5);
+  a.reset(s, 4);
+  b.reset(s, 4);
+  for (int t = 0; t < 25; ++t) {
+    const Action act[2] = {{1, t < 12 ? 1 : -1}, {0, 0}};
+    a.step(act);
+    b.step(act);
+    ASSERT_EQ(a.state().robots[0].pose.x, b.state().robots[0].pose.x) << t;
+    ASSERT_EQ(a.state().robots[0].pose.y, b.state().robots[0].pose.y) << t;
+    ASSERT_EQ(a.state().ball.x, b.state().ball.x) << t;
+  }
+}
+
 TEST(MujocoMjcf, FovyFollowsTheAspect) {
   EXPECT_NEAR(fovy_degrees(1.2, 160, 120), 2 * std::atan(std::tan(0.6) * 0.75) * 180 / M_PI, 1e-12);
   EXPECT_NEAR(rolling_friction_for(0.35, 0.11) * 5 * 9.81 / 7 / 0.11, 0.35, 1e-12);

@@ -38,6 +38,8 @@ motor_gain = [0.9, 1.1]
 steer_offset = [0.02, -0.03]
 latency_steps = 2
 motor_noise = 0.05
+stall_steps = 12
+backoff_steps = 3
 ball_deceleration = 0.5
 ball_mass = 0.3
 kick_speed = 1.1
@@ -65,6 +67,8 @@ camera_lens_offset = [-0.01, 0.03]
   EXPECT_DOUBLE_EQ(s.gain(5), 1.0);  // missing entries are neutral
   EXPECT_EQ(s.latency_steps, 2);
   EXPECT_DOUBLE_EQ(s.motor_noise, 0.05);
+  EXPECT_EQ(s.stall_steps, 12);
+  EXPECT_EQ(s.backoff_steps, 3);
   EXPECT_DOUBLE_EQ(s.ball_deceleration, 0.5);
   EXPECT_DOUBLE_EQ(s.ball_mass, 0.3);
   EXPECT_DOUBLE_EQ(s.kick_speed, 1.1);
@@ -168,6 +172,8 @@ TEST(RealSpec, AbsentTableGivesDefaults) {
   EXPECT_EQ(s.render_width, 160);
   EXPECT_EQ(s.render_height, 120);
   EXPECT_EQ(s.latency_steps, 0);
+  EXPECT_EQ(s.stall_steps, 0);  // no stall reflex
+  EXPECT_EQ(s.backoff_steps, 5);
   EXPECT_EQ(s.gl, GlBackend::Auto);
   EXPECT_EQ(s.physics_kind, "mujoco");
   EXPECT_EQ(s.camera_kind, "rendered");
@@ -190,6 +196,8 @@ TEST(RealSpec, BadKeysAndValuesNameTheKey) {
   EXPECT_NE(error_of("[real]\nwall_height = 0.01\n").find("real.wall_height"), std::string::npos);
   EXPECT_NE(error_of("[real]\nwall_friction = -0.1\n").find("real.wall_friction"),
             std::string::npos);
+  EXPECT_NE(error_of("[real]\nstall_steps = -1\n").find("real.stall_steps"), std::string::npos);
+  EXPECT_NE(error_of("[real]\nbackoff_steps = 0\n").find("real.backoff_steps"), std::string::npos);
   EXPECT_NE(error_of("real = 3\n").find("real"), std::string::npos);
   EXPECT_NE(error_of("[real]\nbogus = 1\n").find("cfg.toml:2: real.bogus"), std::string::npos);
 }

@@ -18,6 +18,9 @@
 
 namespace cvarl::world {
 
+// A robot stalls (RealSpec::stall_steps) while it moves slower than this, m/s.
+inline constexpr double kStallSpeed = 0.02;
+
 class MujocoPhysics : public Physics {
  public:
   // Throws RunError if the generated model does not compile.
@@ -35,6 +38,7 @@ class MujocoPhysics : public Physics {
   const RealSpec& real_spec() const { return real_; }
 
  private:
+  void stall_reflex(std::span<const Action> applied);
   void apply_commands(double dt);
   void scan_contacts();
   void read_state();
@@ -53,6 +57,10 @@ class MujocoPhysics : public Physics {
   std::vector<double> target_speed_, target_steer_;  // of the applied action
   std::vector<double> cmd_speed_, cmd_steer_;        // rate-limited commands
   std::vector<char> touching_, touched_this_step_;   // ball contact, for the kicker
+  // The stall reflex: periods stalled so far, periods of backing off left,
+  // and the backing off's speed and steering targets.
+  std::vector<int> stalled_, backoff_left_;
+  std::vector<double> backoff_speed_, backoff_steer_;
   double kick_speed_ = 0;
   // The bounce: the ball's velocity before the current MuJoCo step, and the
   // geoms it touched in the previous / the current step (by geom id).

@@ -41,6 +41,14 @@ struct RealSpec {
   // Relative Gaussian jitter of the wheel speed, redrawn every control
   // period from the episode's seed (0 = none).
   double motor_noise = 0.0;
+  // The stall reflex (beyond the paper; the robots' firmware, below the
+  // learned policy): a robot commanded to drive that has moved slower than
+  // kStallSpeed for `stall_steps` control periods in a row drives the other
+  // way, steering the other way, at half its top speed for `backoff_steps`
+  // periods; then its commands act again. 0 = no reflex (MuJoCo's robots
+  // stay pressed against a wall; docs/real.md, session 15).
+  int stall_steps = 0;
+  int backoff_steps = 5;
 
   // --- cameras (per robot like the actuation; a missing entry means the
   // [world.camera] value, or 0 for roll and lens offset): manufacturing
