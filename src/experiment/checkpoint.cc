@@ -290,8 +290,9 @@ std::vector<TrialOutcome> outcomes_from_json(const json& j, const std::string& w
     // Checkpoints written before session 12 hold the first four only; their
     // trials then count as ended without the ball out, escaped or touched.
     // Those before session 15 hold seven: no shooter stood still.
-    const bool flags_ok = v.size() == 4 || ((v.size() == 7 || v.size() == 8) && v[4] <= 1 &&
-                                            v[5] <= 1 && v[6] <= 1 && (v.size() == 7 || v[7] <= 1));
+    const bool flags_ok =
+        v.size() == 4 || ((v.size() == 7 || v.size() == 8) &&
+                          std::all_of(v.begin() + 4, v.end(), [](int f) { return f <= 1; }));
     if (!flags_ok || v[0] > 1 || v[1] > 1 || v[2] > 1) {
       damaged(where, "key '" + key +
                          "': expected [goal, pass, collision, steps, ball_out, ball_escaped, "

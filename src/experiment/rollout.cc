@@ -33,8 +33,8 @@ void accumulate(TrialOutcome& o, const env::StepResult& r, const world::WorldSpe
   o.ball_escaped = std::abs(state.ball.x) > 0.5 * spec.field.length ||
                    std::abs(state.ball.y) > 0.5 * spec.field.width;
   if (o.still.size() != state.robots.size()) o.still.assign(state.robots.size(), {});
-  for (size_t i = 0; i < state.robots.size() && o.pass; ++i) {
-    if (spec.robots[i].role != world::Role::Shooter) continue;
+  for (size_t i = 0; i < state.robots.size(); ++i) {
+    if (!o.pass || spec.robots[i].role != world::Role::Shooter) continue;
     TrialOutcome::StillSpot& spot = o.still[i];
     const world::Pose& p = state.robots[i].pose;
     if (spot.steps > 0 && std::hypot(p.x - spot.x, p.y - spot.y) <= kStillRadius) {
