@@ -2,6 +2,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
 #include <map>
 #include <set>
 
@@ -257,6 +258,7 @@ class ModularAdapter final : public Agent {
     role_ = role;
     margin_relative_ = cfg.margin_relative;
     spread_mean_ = cfg.margin_spread == "mean";
+    own_holds_ = cfg.module_holds == "own";
     set_traces(cfg);
   }
   ModularAdapter(learn::ModularAgent agent, world::Role role, bool coordinated)
@@ -286,17 +288,60 @@ class ModularAdapter final : public Agent {
                      const Eigen::VectorXd& s2, learn::StepEnd end, int steps) {
     const double rewards[2] = {r.task, r.collision};
     for (int i = 0; i < 2; ++i) {
-      learn::Module& m = agent_.module(i);
-      const int cell = m.cell(s.data());
-      const bool greedy = m.q.best_action(cell) == a;  // before the update
-      const double delta = agent_.update_module(i, s.data(), a, rewards[i], s2.data(), end, steps);
-      traces_[static_cast<size_t>(i)].propagate_with(
-          cell, a, std::pow(gamma_ * traces_[0].lambda(), steps), greedy,
-          [&](std::int64_t tc, int ta, double w) {
-            const int c = static_cast<int>(tc);
-            m.nudge(c, ta, m.learner.next_alpha(c, ta) * delta * w);
-          });
+      if (own_holds_) {
+        hold_module(i, s, a, rewards[i], s2, end, steps);
+      } else {
+        update_module(i, s, a, rewards[i], s2, end, steps);
+      }
     }
+  }
+
+  void update_module(int i, const Eigen::VectorXd& s, int a, double reward,
+                     const Eigen::VectorXd& s2, learn::StepEnd end, int steps) {
+    learn::Module& m = agent_.module(i);
+    const int cell = m.cell(s.data());
+    const bool greedy = m.q.best_action(cell) == a;  // before the update
+    const double delta = agent_.update_module(i, s.data(), a, reward, s2.data(), end, steps);
+    traces_[static_cast<size_t>(i)].propagate_with(
+        cell, a, std::pow(gamma_ * traces_[0].lambda(), steps), greedy,
+        [&](std::int64_t tc, int ta, double w) {
+          const int c = static_cast<int>(tc);
+          m.nudge(c, ta, m.learner.next_alpha(c, ta) * delta * w);
+        });
+  }
+
+  // [learn] module_holds = "own": module i's transition goes on through the
+  // robot's decisions while its own cell and the action stay the same; it
+  // is learned when the cell or the action changes, at a terminal step, or
+  // at the trial's end (end_trial, bootstrapping from the last state).
+  void hold_module(int i, const Eigen::VectorXd& s, int a, double reward, const Eigen::VectorXd& s2,
+                   learn::StepEnd end, int steps) {
+    learn::Module& m = agent_.module(i);
+    ModuleHold& h = holds_[static_cast<size_t>(i)];
+    const int cell = m.cell(s.data());
+    if (h.active && (h.action != a || h.cell != cell)) flush_hold(i, s, learn::StepEnd::kContinue);
+    if (!h.active) {
+      h = ModuleHold{};
+      h.active = true;
+      h.start = s;
+      h.action = a;
+      h.cell = cell;
+    }
+    h.reward += h.discount * reward;
+    h.discount *= std::pow(gamma_, steps);
+    h.steps += steps;
+    h.last = s2;
+    if (end == learn::StepEnd::kTerminated) {
+      flush_hold(i, s2, end);
+    } else if (m.cell(s2.data()) != cell) {
+      flush_hold(i, s2, end);
+    }
+  }
+
+  void flush_hold(int i, const Eigen::VectorXd& next, learn::StepEnd end) {
+    ModuleHold& h = holds_[static_cast<size_t>(i)];
+    h.active = false;
+    update_module(i, h.start, h.action, h.reward, next, end, h.steps);
   }
 
   // The re-learning area's update, and its traces.
@@ -351,11 +396,16 @@ class ModularAdapter final : public Agent {
   }
 
   void end_trial() override {
+    for (int i = 0; i < 2; ++i) {
+      ModuleHold& h = holds_[static_cast<size_t>(i)];
+      if (h.active) flush_hold(i, h.last, learn::StepEnd::kContinue);
+    }
     for (auto& t : traces_) t.clear();
     relearn_traces_.clear();
   }
   double gamma() const { return agent_.module(0).learner.options().gamma; }
   void set_modules_learn(bool on) { modules_learn_ = on; }
+  void set_own_holds(bool on) { own_holds_ = on; }
   void set_margin_relative(bool on, bool spread_mean) {
     margin_relative_ = on;
     spread_mean_ = spread_mean;
@@ -488,6 +538,7 @@ class ModularAdapter final : public Agent {
     if (spread_mean_) j["margin_spread"] = "mean";
     if (relearn_traces_.lambda() > 0) j["relearn_lambda"] = relearn_traces_.lambda();
     if (modules_learn_) j["relearn_modules"] = true;
+    if (own_holds_) j["module_holds"] = "own";
     return j;
   }
 
@@ -504,6 +555,19 @@ class ModularAdapter final : public Agent {
   bool margin_relative_ = false;
   bool spread_mean_ = false;    // relative margins over the mean spread, not the median
   bool modules_learn_ = false;  // keep_modules_learning() was called
+  bool own_holds_ = false;      // [learn] module_holds = "own"
+  // A module's transition in progress ([learn] module_holds = "own"); held
+  // within one trial only, so checkpoints (between trials) never see one.
+  struct ModuleHold {
+    bool active = false;
+    Eigen::VectorXd start, last;  // its first state, and the latest next state
+    int action = 0;
+    int cell = 0;
+    double reward = 0;    // discounted to the start
+    double discount = 1;  // gamma^steps
+    int steps = 0;
+  };
+  std::array<ModuleHold, 2> holds_{};
   double gamma_ = 0.99;
   std::vector<learn::EligibilityTraces> traces_ = std::vector<learn::EligibilityTraces>(2);
   learn::EligibilityTraces relearn_traces_;
@@ -647,11 +711,21 @@ std::unique_ptr<Agent> load_agent(const nlohmann::json& j, world::Role role) {
     }
     const double relearn_lambda = take_lambda("relearn_lambda");
     const bool modules_learn = take_bool("relearn_modules");
+    bool own_holds = false;
+    if (doc.contains("module_holds")) {
+      if (!doc["module_holds"].is_string() ||
+          (doc["module_holds"] != "own" && doc["module_holds"] != "combined")) {
+        throw InputError("agent: key 'module_holds': expected \"combined\" or \"own\"");
+      }
+      own_holds = doc["module_holds"] == "own";
+      doc.erase("module_holds");
+    }
     auto a = std::make_unique<ModularAdapter>(learn::ModularAgent::from_json(doc), role,
                                               doc["coordinated"].get<bool>());
     a->set_margin_relative(relative, spread_mean);
     a->set_traces(a->gamma(), lambda, kind, relearn_lambda);
     a->set_modules_learn(modules_learn);
+    a->set_own_holds(own_holds);
     return a;
   }
   auto a = std::make_unique<TabularAdapter>(learn::TabularAgent::from_json(doc));

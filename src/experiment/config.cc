@@ -57,6 +57,7 @@ LearnConfig read_learn(const toml::table* t, const std::string& src) {
   c.margin_spread = r.string("margin_spread", c.margin_spread, {"median", "mean"});
   c.lambda = r.number("lambda", c.lambda, 0.0, 1.0);
   c.relearn_lambda = r.number("relearn_lambda", c.relearn_lambda, 0.0, 1.0);
+  c.module_holds = r.string("module_holds", c.module_holds, {"combined", "own"});
   c.relearn_modules = r.boolean("relearn_modules", c.relearn_modules);
   c.real_replay = r.integer("real_replay", c.real_replay, 0, 100);
   c.traces = r.string("traces", c.traces, {"naive", "watkins"});

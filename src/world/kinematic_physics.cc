@@ -44,6 +44,14 @@ void small_sincos(double a, double& s, double& c) {
   c = std::cos(a);
 }
 
+// Slack on the contact tests' bounding circles (m): a pair skipped is at
+// least this far from touching, many orders above the rounding of the exact
+// tests, so skipping it changes no result.
+constexpr double kReachMargin = 1e-6;
+
+// Whether the offset (dx, dy) is longer than `reach`.
+bool beyond(double dx, double dy, double reach) { return dx * dx + dy * dy > reach * reach; }
+
 }  // namespace
 
 KinematicPhysics::KinematicPhysics(WorldSpec spec) : spec_(std::move(spec)) {
@@ -52,6 +60,9 @@ KinematicPhysics::KinematicPhysics(WorldSpec spec) : spec_(std::move(spec)) {
   tan_steer_.assign(n, 0.0);
   cached_steer_.assign(n, 0.0);
   yaw_rate_.assign(n, 0.0);
+  for (const RobotSpec& r : spec_.robots) {
+    reach_.push_back(0.5 * std::hypot(r.length, r.width) + kReachMargin);
+  }
   cos_.assign(n, 1.0);
   sin_.assign(n, 0.0);
   if (spec_.field.wall_stall_angle > 0) stall_cos_ = std::cos(spec_.field.wall_stall_angle);
@@ -196,6 +207,7 @@ bool KinematicPhysics::separate_robots() {
     for (int j = i + 1; j < n; ++j) {
       RobotState& a = state_.robots[i];
       RobotState& b = state_.robots[j];
+      if (beyond(a.pose.x - b.pose.x, a.pose.y - b.pose.y, reach_[i] + reach_[j])) continue;
       const Penetration p = box_penetration(box(i), box(j));
       if (!p.hit) continue;
       state_.contacts.robot_robot = true;
@@ -293,6 +305,7 @@ void KinematicPhysics::ball_robot_contact(int i) {
   RobotState& r = state_.robots[i];
   BallState& ball = state_.ball;
   const double rad = spec_.ball.radius;
+  if (beyond(ball.x - r.pose.x, ball.y - r.pose.y, reach_[i] + rad)) return;
   const BodyBox box = this->box(i);
   const ClosestPoint q = closest_point(box, ball.x, ball.y);
   double nx, ny;

@@ -123,8 +123,9 @@ TEST(ExperimentConfig, OutOfRangeValueNamesDottedKey) {
   expect_key_error("learn", "traces", "peng");  // naive or watkins
   expect_key_error("learn", "motion_horizon", -1);
   expect_key_error("learn", "relearn_lambda", 1.5);
-  expect_key_error("learn", "margin_spread", "mode");  // median or mean
-  expect_key_error("learn", "stuck_action", "stop");   // greedy or random
+  expect_key_error("learn", "margin_spread", "mode");     // median or mean
+  expect_key_error("learn", "module_holds", "sideways");  // combined or own
+  expect_key_error("learn", "stuck_action", "stop");      // greedy or random
   expect_key_error("learn", "real_stuck_action", "wiggle");
   expect_key_error("learn", "relearn_modules", 3);
   expect_key_error("learn", "real_replay", -1);

@@ -155,6 +155,27 @@ TEST(KinematicPhysics, FrontBumperKicksTheBall) {
   EXPECT_NEAR(physics.state().ball.vy, 0.0, 1e-12);
 }
 
+// A ball rolling onto a body's corner along its diagonal touches it at the
+// farthest any ball touches a body, the body's circumradius plus the ball's
+// radius from its centre: the contact tests' bounding circles must keep it.
+TEST(KinematicPhysics, ABallRollingOntoACornerAlongTheDiagonalBouncesOff) {
+  const WorldSpec spec = default_world_spec();
+  KinematicPhysics physics(spec);
+  WorldState s = parked_state(spec);
+  const RobotSpec& r = spec.robots[0];
+  s.robots[0].pose = {0.0, 0.0, 0.3};
+  const double diag = std::atan2(r.width, r.length) + 0.3;  // centre -> front-left corner
+  const double reach = 0.5 * std::hypot(r.length, r.width) + spec.ball.radius;
+  const double ux = std::cos(diag), uy = std::sin(diag);
+  s.ball = {(reach + 0.002) * ux, (reach + 0.002) * uy, -0.1 * ux, -0.1 * uy};  // 1 cm a step
+  physics.reset(s, 0);
+  physics.step(std::vector<Action>(2));
+  const BallState& b = physics.state().ball;
+  EXPECT_EQ(physics.state().contacts.ball_touched_by, 0);
+  EXPECT_GT(b.vx * ux + b.vy * uy, 0.0);  // going away from the corner
+  EXPECT_GE(std::hypot(b.x, b.y), reach - 1e-9);
+}
+
 TEST(KinematicPhysics, RobotsNeverOverlapOrLeaveTheField) {
   const WorldSpec spec = default_world_spec();
   KinematicPhysics physics(spec);

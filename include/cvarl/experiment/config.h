@@ -87,6 +87,14 @@ struct LearnConfig {
   // the modules keep learning too, each from its own reward, so the shoot
   // module can adapt to the real camera (experiment/transfer.cc).
   bool relearn_modules = false;
+  // How long a module's transition lasts (beyond the paper; session 16).
+  // "combined": one transition per decision of the robot, which ends when
+  // the combined discrete state (every module's cell) changes, so a module
+  // whose own cell stays the same bootstraps from itself whenever another
+  // module's cell changes. "own": each module's transition lasts while its
+  // own cell and the action stay the same (Asada's rule per module), and
+  // learns gamma^k over all of it (docs/learning.md, "Module holds").
+  std::string module_holds = "combined";
   // The real environment (beyond the paper's wording, "improve the action
   // value function again based on the obtained real data"): before the
   // re-learning trials, each robot's transferred agent learns this many

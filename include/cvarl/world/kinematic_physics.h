@@ -42,7 +42,10 @@ class KinematicPhysics final : public Physics {
   WorldState state_;
   std::vector<double> tan_steer_;  // cache of tan(steer) per robot
   std::vector<double> cached_steer_;
-  std::vector<double> yaw_rate_;   // this substep's yaw rate per robot, rad/s
+  std::vector<double> yaw_rate_;  // this substep's yaw rate per robot, rad/s
+  // Per robot, the body's circumradius (half its diagonal) plus a margin far
+  // above rounding: contact tests skip pairs farther apart than the sum.
+  std::vector<double> reach_;
   std::vector<double> cos_, sin_;  // cos and sin of each robot's heading
   double stall_cos_ = 2.0;         // cos(wall_stall_angle); > 1: never stalls
   // [world.variation]
