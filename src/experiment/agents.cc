@@ -699,27 +699,24 @@ std::unique_ptr<Agent> load_agent(const nlohmann::json& j, world::Role role) {
     if (!doc.contains("coordinated") || !doc["coordinated"].is_boolean()) {
       throw InputError("agent: key 'coordinated': expected true or false");
     }
-    const bool relative = take_bool("margin_relative");
-    bool spread_mean = false;
-    if (doc.contains("margin_spread")) {
-      if (!doc["margin_spread"].is_string() ||
-          (doc["margin_spread"] != "mean" && doc["margin_spread"] != "median")) {
-        throw InputError("agent: key 'margin_spread': expected \"median\" or \"mean\"");
+    // An optional string, `first` (the default, when absent) or `second`:
+    // whether it is `second`, taken out of `doc`.
+    auto take_second = [&doc](const char* key, const char* first, const char* second) {
+      if (!doc.contains(key)) return false;
+      const nlohmann::json& v = doc[key];
+      if (!v.is_string() || (v != first && v != second)) {
+        throw InputError(
+            fmt::format("agent: key '{}': expected \"{}\" or \"{}\"", key, first, second));
       }
-      spread_mean = doc["margin_spread"] == "mean";
-      doc.erase("margin_spread");
-    }
+      const bool out = v == second;
+      doc.erase(key);
+      return out;
+    };
+    const bool relative = take_bool("margin_relative");
+    const bool spread_mean = take_second("margin_spread", "median", "mean");
     const double relearn_lambda = take_lambda("relearn_lambda");
     const bool modules_learn = take_bool("relearn_modules");
-    bool own_holds = false;
-    if (doc.contains("module_holds")) {
-      if (!doc["module_holds"].is_string() ||
-          (doc["module_holds"] != "own" && doc["module_holds"] != "combined")) {
-        throw InputError("agent: key 'module_holds': expected \"combined\" or \"own\"");
-      }
-      own_holds = doc["module_holds"] == "own";
-      doc.erase("module_holds");
-    }
+    const bool own_holds = take_second("module_holds", "combined", "own");
     auto a = std::make_unique<ModularAdapter>(learn::ModularAgent::from_json(doc), role,
                                               doc["coordinated"].get<bool>());
     a->set_margin_relative(relative, spread_mean);

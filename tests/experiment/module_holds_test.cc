@@ -10,29 +10,13 @@
 
 #include "cvarl/core/error.h"
 #include "cvarl/experiment/agent.h"
+#include "modular_fixture.h"
 
 namespace cvarl::experiment {
 namespace {
 
-// Ball, goal and passer, one continuous axis each, uniform in [-1, 1] and
-// always in view: with 2 bins a module's cell is "below / above 0".
-std::vector<Segment> segments() {
-  return {{"ball", 0, 2, 1}, {"goal", 2, 2, 3}, {"passer", 4, 2, 5}};
-}
-
-Eigen::MatrixXd samples() {
-  std::mt19937_64 rng(5);
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
-  Eigen::MatrixXd s(2000, 6);
-  for (Eigen::Index r = 0; r < s.rows(); ++r) {
-    for (int t = 0; t < 3; ++t) {
-      s(r, 2 * t) = u(rng);
-      s(r, 2 * t + 1) = 1.0;
-    }
-  }
-  return s;
-}
-
+// Ball, goal and passer, one axis each (modular_fixture.h): with 2 bins a
+// module's cell is "below / above 0" of its target's axis.
 // alpha = max(0.5, 1 / (1 + visits)): 1 at a pair's first update, 0.5 after.
 std::unique_ptr<Agent> shooter(const std::string& holds) {
   LearnConfig c;
@@ -42,7 +26,8 @@ std::unique_ptr<Agent> shooter(const std::string& holds) {
   c.alpha_min = 0.5;
   c.alpha_power = 1.0;
   c.module_holds = holds;
-  return make_modular_agent(segments(), world::Role::Shooter, samples(), c);
+  return make_modular_agent(testing::three_targets(), world::Role::Shooter,
+                            testing::uniform_samples(5), c);
 }
 
 Eigen::VectorXd state(double ball, double passer) {

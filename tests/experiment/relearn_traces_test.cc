@@ -12,27 +12,10 @@
 
 #include "cvarl/core/error.h"
 #include "cvarl/experiment/agent.h"
+#include "modular_fixture.h"
 
 namespace cvarl::experiment {
 namespace {
-
-std::vector<Segment> segments() {
-  return {{"ball", 0, 2, 1}, {"goal", 2, 2, 3}, {"passer", 4, 2, 5}};
-}
-
-// One continuous axis per target, uniform in [-1, 1], always in view.
-Eigen::MatrixXd samples() {
-  std::mt19937_64 rng(3);
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
-  Eigen::MatrixXd s(2000, 6);
-  for (Eigen::Index r = 0; r < s.rows(); ++r) {
-    for (int t = 0; t < 3; ++t) {
-      s(r, 2 * t) = u(rng);
-      s(r, 2 * t + 1) = 1.0;
-    }
-  }
-  return s;
-}
 
 LearnConfig config(double relearn_lambda) {
   LearnConfig c;
@@ -59,8 +42,8 @@ Eigen::VectorXd state(double ball, double passer) {
 // re-learning area after coordinate(). x3 (passer > 0) is untrained: every
 // module is indifferent there, a no-more-learning area.
 std::unique_ptr<Agent> conflicted(double relearn_lambda) {
-  auto agent =
-      make_modular_agent(segments(), world::Role::Shooter, samples(), config(relearn_lambda));
+  auto agent = make_modular_agent(testing::three_targets(), world::Role::Shooter,
+                                  testing::uniform_samples(3), config(relearn_lambda));
   for (int rep = 0; rep < 20; ++rep) {
     for (double ball : {-0.5, 0.5}) {
       const Eigen::VectorXd x = state(ball, -0.5);
@@ -131,7 +114,8 @@ TEST(RelearnTraces, LambdaAndMarginSpreadSurviveTheAgentFile) {
   LearnConfig c = config(0.7);
   c.margin_relative = true;
   c.margin_spread = "mean";
-  auto agent = make_modular_agent(segments(), world::Role::Shooter, samples(), c);
+  auto agent = make_modular_agent(testing::three_targets(), world::Role::Shooter,
+                                  testing::uniform_samples(3), c);
   const nlohmann::json j = agent->to_json();
   EXPECT_DOUBLE_EQ(j["relearn_lambda"].get<double>(), 0.7);
   EXPECT_EQ(j["margin_spread"], "mean");
@@ -154,7 +138,8 @@ TEST(MarginSpread, MeanSeesTheRareCellsWhereAModuleCares) {
     c.margin_relative = true;
     c.margin = 0.5;
     c.margin_spread = spread;
-    auto agent = make_modular_agent(segments(), world::Role::Shooter, samples(), c);
+    auto agent = make_modular_agent(testing::three_targets(), world::Role::Shooter,
+                                    testing::uniform_samples(3), c);
     for (double ball : {-0.7, 0.7}) {
       for (double passer : {-0.7, 0.0, 0.7}) {
         const Eigen::VectorXd x = state(ball, passer);
@@ -206,7 +191,8 @@ TEST(RelearnModules, AFreshTransferStartsAtTheFloorLearningRate) {
   LearnConfig c = config(0.0);
   c.alpha_min = 0.05;
   c.alpha_power = 0.6;
-  auto agent = make_modular_agent(segments(), world::Role::Shooter, samples(), c);
+  auto agent = make_modular_agent(testing::three_targets(), world::Role::Shooter,
+                                  testing::uniform_samples(3), c);
   agent->coordinate();
   agent->keep_modules_learning();
   const Eigen::VectorXd x = state(0.5, 0.5);
@@ -218,7 +204,8 @@ TEST(GoalShare, TheShootModuleSharesItsStepsAcrossTheGoalsEntries) {
   LearnConfig c = config(0.0);
   c.goal_axes = 1;
   c.goal_share = 0.5;
-  auto agent = make_modular_agent(segments(), world::Role::Shooter, samples(), c);
+  auto agent = make_modular_agent(testing::three_targets(), world::Role::Shooter,
+                                  testing::uniform_samples(3), c);
   // The shoot module reads ball, ball visibility, goal, goal visibility (2
   // bins each): cell = ball bin + 2 + 4 goal bin + 8.
   const nlohmann::json before = agent->to_json()["modules"][0];
@@ -233,7 +220,7 @@ TEST(GoalShare, TheShootModuleSharesItsStepsAcrossTheGoalsEntries) {
   EXPECT_DOUBLE_EQ(v[11][1].get<double>(), 0.0);  // the ball on the other side
   // The passer's task module does not read the goal: nothing to share.
   auto passer = make_modular_agent({{"ball", 0, 2, 1}, {"shooter", 2, 2, 3}}, world::Role::Passer,
-                                   samples().leftCols(4), c);
+                                   testing::uniform_samples(3).leftCols(4), c);
   EXPECT_FALSE(passer->to_json()["modules"][0].contains("share"));
 }
 
