@@ -331,11 +331,7 @@ class ModularAdapter final : public Agent {
     h.discount *= std::pow(gamma_, steps);
     h.steps += steps;
     h.last = s2;
-    if (end == learn::StepEnd::kTerminated) {
-      flush_hold(i, s2, end);
-    } else if (m.cell(s2.data()) != cell) {
-      flush_hold(i, s2, end);
-    }
+    if (end == learn::StepEnd::kTerminated || m.cell(s2.data()) != cell) flush_hold(i, s2, end);
   }
 
   void flush_hold(int i, const Eigen::VectorXd& next, learn::StepEnd end) {
