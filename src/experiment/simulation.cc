@@ -21,6 +21,7 @@ constexpr int kPhasePasser = 2;
 constexpr int kPhaseShooter = 3;
 constexpr int kPhaseEvaluate = 4;
 constexpr int kPhasePasserAgain = 5;
+constexpr int kPhaseShooterFinal = 6;
 
 int sim_interval(const Checkpoint* ck) { return ck != nullptr ? ck->options().every_sim : 0; }
 
@@ -71,6 +72,32 @@ MethodResult learn_and_evaluate(env::Env& env, Team& team, const ExperimentConfi
 
   bool learning = team.agents[passer] != nullptr;
   if (learning) {
+    // A turn's learners and their curves, kept for a later choice
+    // ([schedule] shooter_choice = "final").
+    struct Learners {
+      std::vector<std::unique_ptr<Agent>> agents;
+      std::vector<std::vector<Curve>> curves;
+      size_t chosen = 0;
+    };
+    auto validate = [&](size_t robot, const std::vector<Behaviour>& b, int phase,
+                        bool pass_ends_trial, const std::string& tag, const std::string& who) {
+      std::vector<Behaviour> bv = b;
+      bv[robot] = Behaviour::Greedy;
+      TrialOptions vopt = base;
+      vopt.pass_ends_trial = pass_ends_trial;
+      vopt.trials = cfg.schedule.restart_trials;
+      vopt.vary_physics = spec.variation.validation;
+      vopt.phase = phase + 500;  // the same validation trials for every learner
+      std::string l3 = phase_label(fmt::format("{} validation", who).c_str());
+      vopt.label = l3.c_str();
+      return summarise(trials(fmt::format("{}.validation", tag), bv, vopt, nullptr, 0));
+    };
+    // A learner's validation score: its task successes -
+    // restart_collision_weight per trial with a collision.
+    auto score_of = [&](world::Role role, const Evaluation& v) {
+      const int task = role == world::Role::Shooter ? v.shoot_success : v.pass_success;
+      return task - cfg.schedule.restart_collision_weight * v.collisions;
+    };
     // One robot's turn: its modules learn for two thirds of its trials, then
     // it coordinates them and re-learns for the rest; the others behave as
     // `b`. With [schedule] restarts K > 1 the turn is run K times from the
@@ -78,9 +105,10 @@ MethodResult learn_and_evaluate(env::Env& env, Team& team, const ExperimentConfi
     // restart_trials greedy validation trials, and the one with the highest
     // validation score (its task successes - restart_collision_weight per
     // trial with a collision) goes on; candidate 0 is the K = 1 run
-    // (docs/learning.md, "Restarts").
+    // (docs/learning.md, "Restarts"). With `keep`, every learner (as it was
+    // after its validation) and its curves are kept there too.
     auto turn = [&](size_t robot, std::vector<Behaviour> b, int n, int phase, bool pass_ends_trial,
-                    const char* name) {
+                    const char* name, Learners* keep = nullptr) {
       const int restarts = cfg.schedule.restarts;
       const std::unique_ptr<Agent> untrained = restarts > 1 ? team.agents[robot]->clone() : nullptr;
       const world::Role role = spec.robots[robot].role;
@@ -120,21 +148,16 @@ MethodResult learn_and_evaluate(env::Env& env, Team& team, const ExperimentConfi
           out.curves.insert(out.curves.end(), c.begin(), c.end());
           return;
         }
-        std::vector<Behaviour> bv = b;
-        bv[robot] = Behaviour::Greedy;
-        TrialOptions vopt = base;
-        vopt.pass_ends_trial = pass_ends_trial;
-        vopt.trials = cfg.schedule.restart_trials;
-        vopt.vary_physics = spec.variation.validation;
-        vopt.phase = phase + 500;  // the same validation trials for every learner
-        std::string l3 = phase_label(fmt::format("{} validation", who).c_str());
-        vopt.label = l3.c_str();
-        const Evaluation v =
-            summarise(trials(fmt::format("{}.validation", tag), bv, vopt, nullptr, 0));
-        const int task = role == world::Role::Shooter ? v.shoot_success : v.pass_success;
-        const double score = task - cfg.schedule.restart_collision_weight * v.collisions;
+        const Evaluation v = validate(robot, b, phase, pass_ends_trial, tag, who);
+        const double score = score_of(role, v);
         out.restarts.push_back({name, k, v, score});
-        if (k == 0 || score > best_score) {
+        const bool better = k == 0 || score > best_score;
+        if (keep != nullptr) {
+          keep->agents.push_back(team.agents[robot]->clone());
+          keep->curves.push_back(c);
+          if (better) keep->chosen = static_cast<size_t>(k);
+        }
+        if (better) {
           best_score = score;
           best = std::move(team.agents[robot]);
           best_curves = std::move(c);
@@ -147,14 +170,48 @@ MethodResult learn_and_evaluate(env::Env& env, Team& team, const ExperimentConfi
     // frozen and the shooter learns.
     turn(passer, std::vector<Behaviour>(nr, Behaviour::Still), cfg.schedule.passer_trials,
          kPhasePasser, true, "passer");
+    const bool final_choice = cfg.schedule.shooter_choice == "final" && cfg.schedule.restarts > 1 &&
+                              cfg.schedule.passer_again_trials > 0;
+    Learners shooters;
+    const size_t shooter_curves = out.curves.size();
     turn(shooter, std::vector<Behaviour>(nr, Behaviour::Greedy), cfg.schedule.shooter_trials,
-         kPhaseShooter, false, "shooter");
+         kPhaseShooter, false, "shooter", final_choice ? &shooters : nullptr);
     // [schedule] passer_again_trials: the passer's second turn, the shooter
     // playing, trials running on after a pass; the modules learn too.
     if (cfg.schedule.passer_again_trials > 0) {
       team.agents[passer]->keep_modules_learning();
       turn(passer, std::vector<Behaviour>(nr, Behaviour::Greedy), cfg.schedule.passer_again_trials,
            kPhasePasserAgain, false, "passer_again");
+    }
+    // [schedule] shooter_choice = "final": the shooter's learners are
+    // validated again with the passer as it is after its second turn (the
+    // partner of the evaluation), and the best of them by the same score
+    // goes on; a tie keeps the first choice (docs/learning.md, "Choosing the
+    // shooter after the passer's second turn").
+    if (final_choice) {
+      const std::vector<Behaviour> b(nr, Behaviour::Greedy);
+      const size_t first = out.restarts.size();
+      for (size_t k = 0; k < shooters.agents.size(); ++k) {
+        team.agents[shooter] = shooters.agents[k]->clone();
+        const std::string tag =
+            k == 0 ? std::string("shooter_final") : fmt::format("shooter_final.restart{}", k);
+        const std::string who =
+            fmt::format("shooter, final choice (learner {}/{})", k + 1, shooters.agents.size());
+        const Evaluation v = validate(shooter, b, kPhaseShooterFinal, false, tag, who);
+        out.restarts.push_back(
+            {"shooter_final", static_cast<int>(k), v, score_of(world::Role::Shooter, v)});
+      }
+      size_t best = shooters.chosen;
+      for (size_t k = 0; k < shooters.agents.size(); ++k) {
+        if (out.restarts[first + k].score > out.restarts[first + best].score) best = k;
+      }
+      team.agents[shooter] = std::move(shooters.agents[best]);
+      // The shooter's learning curves are the chosen learner's.
+      auto it = out.curves.begin() + static_cast<std::ptrdiff_t>(shooter_curves);
+      const auto& chosen_curves = shooters.curves[shooters.chosen];
+      out.curves.erase(it, it + static_cast<std::ptrdiff_t>(chosen_curves.size()));
+      out.curves.insert(out.curves.begin() + static_cast<std::ptrdiff_t>(shooter_curves),
+                        shooters.curves[best].begin(), shooters.curves[best].end());
     }
   }
 

@@ -27,6 +27,9 @@ toml::table tiny_root() {
 
 ExperimentConfig tiny_config() { return experiment_config_from_toml(tiny_root(), "tiny.toml"); }
 
+// A seed on which the tiny config's last passer changes the shooter's choice.
+constexpr std::uint64_t kFinalChoiceSeed = 4;
+
 std::string agents_text(const SimulationResult& r) {
   std::string s;
   for (const auto& a : r.cva.agents) s += a.dump() + "\n";
@@ -152,6 +155,66 @@ TEST(Simulation, RestartsKeepTheLearnerWithTheBestValidation) {
   EXPECT_GT(collided, 0) << "no validation collided: the weight is not tested";
   // The same seed gives the same choice and agents.
   const SimulationResult c = run_simulation(three, 4);
+  EXPECT_EQ(agents_text(b), agents_text(c));
+}
+
+// [schedule] shooter_choice = "final": after the passer's second turn every
+// shooter learner is validated again with that passer, and the best of them
+// by the same score goes on (a tie keeps the first choice); nothing before
+// it changes.
+TEST(Simulation, TheFinalShooterChoiceValidatesEveryLearnerWithTheLastPasser) {
+  testing::QuietProgress quiet;
+  toml::table root = tiny_root();
+  root["schedule"].as_table()->insert_or_assign("restarts", 3);
+  root["schedule"].as_table()->insert_or_assign("restart_trials", 6);
+  root["schedule"].as_table()->insert_or_assign("restart_collision_weight", 2.0);
+  root["schedule"].as_table()->insert_or_assign("passer_again_trials", 8);
+  root["schedule"].as_table()->insert_or_assign("passer_after_pass", "play");
+  const ExperimentConfig first = experiment_config_from_toml(root, "tiny.toml");
+  EXPECT_EQ(first.schedule.shooter_choice, "first");
+  root["schedule"].as_table()->insert_or_assign("shooter_choice", "final");
+  const ExperimentConfig final_choice = experiment_config_from_toml(root, "tiny.toml");
+  const std::uint64_t seed = kFinalChoiceSeed;
+  const SimulationResult a = run_simulation(first, seed);
+  const SimulationResult b = run_simulation(final_choice, seed);
+  const size_t passer = static_cast<size_t>(first.world.robot_index(world::Role::Passer));
+  const size_t shooter = static_cast<size_t>(first.world.robot_index(world::Role::Shooter));
+
+  // passer x3, shooter x3, passer_again x3, then shooter_final x3.
+  ASSERT_EQ(a.cva.restarts.size(), 9u);
+  ASSERT_EQ(b.cva.restarts.size(), 12u);
+  for (size_t k = 0; k < 9; ++k) {
+    EXPECT_EQ(a.cva.restarts[k].robot, b.cva.restarts[k].robot);
+    EXPECT_EQ(a.cva.restarts[k].score, b.cva.restarts[k].score) << k;
+  }
+  EXPECT_EQ(a.cva.agents[passer], b.cva.agents[passer]);
+  int chosen = -1;  // the first choice, as in run_simulation
+  for (int k = 0; k < 3; ++k) {
+    if (chosen < 0 || a.cva.restarts[3 + k].score > a.cva.restarts[3 + chosen].score) chosen = k;
+  }
+  int best = chosen;
+  for (int k = 0; k < 3; ++k) {
+    const RestartResult& r = b.cva.restarts[9 + static_cast<size_t>(k)];
+    EXPECT_EQ(r.robot, "shooter_final");
+    EXPECT_EQ(r.learner, k);
+    EXPECT_EQ(r.validation.trials, 6);
+    EXPECT_DOUBLE_EQ(r.score, r.validation.shoot_success - 2.0 * r.validation.collisions);
+    if (r.score > b.cva.restarts[9 + static_cast<size_t>(best)].score) best = k;
+  }
+  // The seed is one where the last passer changes the choice, so that the
+  // swap of agents is what is tested.
+  ASSERT_NE(best, chosen) << "seed " << seed << " does not change the choice";
+  EXPECT_NE(a.cva.agents[shooter], b.cva.agents[shooter]);
+  // The other learner's curves replace the first choice's.
+  bool curves_differ = false;
+  for (size_t k = 0; k < a.cva.curves.size() && k < b.cva.curves.size(); ++k) {
+    if (a.cva.curves[k].phase == "shooter")
+      curves_differ |= a.cva.curves[k].values != b.cva.curves[k].values;
+  }
+  EXPECT_EQ(a.cva.curves.size(), b.cva.curves.size());
+  EXPECT_TRUE(curves_differ);
+  // And it is reproducible.
+  const SimulationResult c = run_simulation(final_choice, seed);
   EXPECT_EQ(agents_text(b), agents_text(c));
 }
 

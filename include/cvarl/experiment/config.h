@@ -128,6 +128,12 @@ struct ScheduleConfig {
   int restarts = 1;
   int restart_trials = 50;
   double restart_collision_weight = 0.3;
+  // When the shooter's learner is chosen: "first", by its validation right
+  // after its turn (the passer of the first turn playing); "final", once
+  // more after the passer's second turn, every learner validated with that
+  // passer, the evaluation's partner (needs restarts > 1 and
+  // passer_again_trials > 0; otherwise the same as "first").
+  std::string shooter_choice = "first";
   // What a passer that does not learn does once it has passed: "stop" (its
   // learned task is over: it stands still) or "play" (it goes on with its
   // learned policy, the paper's "other robots execute actions based on the
