@@ -81,7 +81,7 @@ ScheduleConfig read_schedule(const toml::table* t, const std::string& src) {
   c.restart_trials = r.integer("restart_trials", c.restart_trials, 1, 1000000);
   c.restart_collision_weight =
       r.number("restart_collision_weight", c.restart_collision_weight, 0.0, 1000.0);
-  c.shooter_choice = r.string("shooter_choice", c.shooter_choice, {"first", "final"});
+  c.shooter_choice = r.string("shooter_choice", c.shooter_choice, {"first", "final", "pooled"});
   r.finish();
   return c;
 }

@@ -77,6 +77,7 @@ MethodResult learn_and_evaluate(env::Env& env, Team& team, const ExperimentConfi
     struct Learners {
       std::vector<std::unique_ptr<Agent>> agents;
       std::vector<std::vector<Curve>> curves;
+      std::vector<double> scores;  // their validation scores
       size_t chosen = 0;
     };
     auto validate = [&](size_t robot, const std::vector<Behaviour>& b, int phase,
@@ -155,6 +156,7 @@ MethodResult learn_and_evaluate(env::Env& env, Team& team, const ExperimentConfi
         if (keep != nullptr) {
           keep->agents.push_back(team.agents[robot]->clone());
           keep->curves.push_back(c);
+          keep->scores.push_back(score);
           if (better) keep->chosen = static_cast<size_t>(k);
         }
         if (better) {
@@ -170,7 +172,7 @@ MethodResult learn_and_evaluate(env::Env& env, Team& team, const ExperimentConfi
     // frozen and the shooter learns.
     turn(passer, std::vector<Behaviour>(nr, Behaviour::Still), cfg.schedule.passer_trials,
          kPhasePasser, true, "passer");
-    const bool final_choice = cfg.schedule.shooter_choice == "final" && cfg.schedule.restarts > 1 &&
+    const bool final_choice = cfg.schedule.shooter_choice != "first" && cfg.schedule.restarts > 1 &&
                               cfg.schedule.passer_again_trials > 0;
     Learners shooters;
     const size_t shooter_curves = out.curves.size();
@@ -183,11 +185,12 @@ MethodResult learn_and_evaluate(env::Env& env, Team& team, const ExperimentConfi
       turn(passer, std::vector<Behaviour>(nr, Behaviour::Greedy), cfg.schedule.passer_again_trials,
            kPhasePasserAgain, false, "passer_again");
     }
-    // [schedule] shooter_choice = "final": the shooter's learners are
-    // validated again with the passer as it is after its second turn (the
-    // partner of the evaluation), and the best of them by the same score
-    // goes on; a tie keeps the first choice (docs/learning.md, "Choosing the
-    // shooter after the passer's second turn").
+    // [schedule] shooter_choice = "final" or "pooled": the shooter's
+    // learners are validated again with the passer as it is after its second
+    // turn (the partner of the evaluation), and the best of them goes on by
+    // the same score over this validation ("final") or over both of its
+    // validations ("pooled"); a tie keeps the first choice (docs/learning.md,
+    // "Choosing the shooter after the passer's second turn").
     if (final_choice) {
       const std::vector<Behaviour> b(nr, Behaviour::Greedy);
       const size_t first = out.restarts.size();
@@ -201,9 +204,15 @@ MethodResult learn_and_evaluate(env::Env& env, Team& team, const ExperimentConfi
         out.restarts.push_back(
             {"shooter_final", static_cast<int>(k), v, score_of(world::Role::Shooter, v)});
       }
+      // "pooled": a learner's score is the sum over both its validations.
+      const bool pooled = cfg.schedule.shooter_choice == "pooled";
+      std::vector<double> score(shooters.agents.size());
+      for (size_t k = 0; k < score.size(); ++k) {
+        score[k] = out.restarts[first + k].score + (pooled ? shooters.scores[k] : 0.0);
+      }
       size_t best = shooters.chosen;
-      for (size_t k = 0; k < shooters.agents.size(); ++k) {
-        if (out.restarts[first + k].score > out.restarts[first + best].score) best = k;
+      for (size_t k = 0; k < score.size(); ++k) {
+        if (score[k] > score[best]) best = k;
       }
       team.agents[shooter] = std::move(shooters.agents[best]);
       // The shooter's learning curves are the chosen learner's.

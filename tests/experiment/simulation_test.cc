@@ -216,6 +216,23 @@ TEST(Simulation, TheFinalShooterChoiceValidatesEveryLearnerWithTheLastPasser) {
   // And it is reproducible.
   const SimulationResult c = run_simulation(final_choice, seed);
   EXPECT_EQ(agents_text(b), agents_text(c));
+
+  // "pooled": the same validations, each learner scored over both of its.
+  root["schedule"].as_table()->insert_or_assign("shooter_choice", "pooled");
+  const SimulationResult p = run_simulation(experiment_config_from_toml(root, "tiny.toml"), seed);
+  ASSERT_EQ(p.cva.restarts.size(), 12u);
+  int pooled = chosen;
+  auto both = [&](int k) {
+    EXPECT_EQ(p.cva.restarts[9 + static_cast<size_t>(k)].score,
+              b.cva.restarts[9 + static_cast<size_t>(k)].score);
+    return b.cva.restarts[3 + static_cast<size_t>(k)].score +
+           b.cva.restarts[9 + static_cast<size_t>(k)].score;
+  };
+  for (int k = 0; k < 3; ++k) {
+    if (both(k) > both(pooled)) pooled = k;
+  }
+  EXPECT_EQ(p.cva.agents[shooter] == a.cva.agents[shooter], pooled == chosen) << pooled;
+  EXPECT_EQ(p.cva.agents[shooter] == b.cva.agents[shooter], pooled == best) << pooled;
 }
 
 // [schedule] passer_again_trials: after the shooter's turn the passer

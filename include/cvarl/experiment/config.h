@@ -132,7 +132,8 @@ struct ScheduleConfig {
   // after its turn (the passer of the first turn playing); "final", once
   // more after the passer's second turn, every learner validated with that
   // passer, the evaluation's partner (needs restarts > 1 and
-  // passer_again_trials > 0; otherwise the same as "first").
+  // passer_again_trials > 0; otherwise the same as "first"); "pooled": as
+  // "final", each learner scored over both of its validations.
   std::string shooter_choice = "first";
   // What a passer that does not learn does once it has passed: "stop" (its
   // learned task is over: it stands still) or "play" (it goes on with its
