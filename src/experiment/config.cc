@@ -82,6 +82,7 @@ ScheduleConfig read_schedule(const toml::table* t, const std::string& src) {
   c.restart_collision_weight =
       r.number("restart_collision_weight", c.restart_collision_weight, 0.0, 1000.0);
   c.shooter_choice = r.string("shooter_choice", c.shooter_choice, {"first", "final", "pooled"});
+  c.evaluate_learners = r.boolean("evaluate_learners", c.evaluate_learners);
   r.finish();
   return c;
 }

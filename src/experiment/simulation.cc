@@ -69,6 +69,14 @@ MethodResult learn_and_evaluate(env::Env& env, Team& team, const ExperimentConfi
   // What every trial of this method shares: the run's seed and the action
   // hold of the semi-Markov decisions.
   TrialOptions base = base_trial_options(cfg, seed);
+  // The evaluation's trials (`label` must outlive them).
+  auto evaluation_options = [&](const std::string& label) {
+    TrialOptions o = base;
+    o.trials = cfg.evaluation.sim_trials;
+    o.phase = kPhaseEvaluate;
+    o.label = label.c_str();
+    return o;
+  };
 
   bool learning = team.agents[passer] != nullptr;
   if (learning) {
@@ -174,10 +182,11 @@ MethodResult learn_and_evaluate(env::Env& env, Team& team, const ExperimentConfi
          kPhasePasser, true, "passer");
     const bool final_choice = cfg.schedule.shooter_choice != "first" && cfg.schedule.restarts > 1 &&
                               cfg.schedule.passer_again_trials > 0;
+    const bool evaluate_learners = cfg.schedule.evaluate_learners && cfg.schedule.restarts > 1;
     Learners shooters;
     const size_t shooter_curves = out.curves.size();
     turn(shooter, std::vector<Behaviour>(nr, Behaviour::Greedy), cfg.schedule.shooter_trials,
-         kPhaseShooter, false, "shooter", final_choice ? &shooters : nullptr);
+         kPhaseShooter, false, "shooter", final_choice || evaluate_learners ? &shooters : nullptr);
     // [schedule] passer_again_trials: the passer's second turn, the shooter
     // playing, trials running on after a pass; the modules learn too.
     if (cfg.schedule.passer_again_trials > 0) {
@@ -222,14 +231,28 @@ MethodResult learn_and_evaluate(env::Env& env, Team& team, const ExperimentConfi
       out.curves.insert(out.curves.begin() + static_cast<std::ptrdiff_t>(shooter_curves),
                         shooters.curves[best].begin(), shooters.curves[best].end());
     }
+    // [schedule] evaluate_learners: every shooter learner plays the
+    // evaluation's trials with the team as it goes on (an instrument for
+    // the choice: the chosen learner's entry is the evaluation itself).
+    if (evaluate_learners) {
+      std::unique_ptr<Agent> chosen = std::move(team.agents[shooter]);
+      for (size_t k = 0; k < shooters.agents.size(); ++k) {
+        team.agents[shooter] = shooters.agents[k] ? shooters.agents[k]->clone() : chosen->clone();
+        const std::string label = phase_label(
+            fmt::format("shooter learner {}/{} evaluation", k + 1, shooters.agents.size()).c_str());
+        const Evaluation v = summarise(trials(fmt::format("shooter_eval.restart{}.evaluation", k),
+                                              std::vector<Behaviour>(nr, Behaviour::Greedy),
+                                              evaluation_options(label), nullptr, 0));
+        out.restarts.push_back(
+            {"shooter_eval", static_cast<int>(k), v, score_of(world::Role::Shooter, v)});
+      }
+      team.agents[shooter] = std::move(chosen);
+    }
   }
 
   std::vector<Behaviour> eval(nr, learning ? Behaviour::Greedy : Behaviour::Random);
-  TrialOptions opt = base;
-  opt.trials = cfg.evaluation.sim_trials;
-  opt.phase = kPhaseEvaluate;
   std::string l = phase_label("evaluation");
-  opt.label = l.c_str();
+  const TrialOptions opt = evaluation_options(l);
   std::vector<TrialRecord> recorded;
   out.evaluation = summarise(trials("evaluation", eval, opt, &recorded, 2));
   for (size_t k = 0; k < recorded.size() && k < 2; ++k)

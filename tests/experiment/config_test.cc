@@ -133,7 +133,8 @@ TEST(ExperimentConfig, OutOfRangeValueNamesDottedKey) {
   expect_key_error("learn", "motion_bins", 1);
   expect_key_error("learn", "goal_share", 1.5);
   expect_key_error("schedule", "restarts", 0);
-  expect_key_error("schedule", "shooter_choice", "best");  // first or final
+  expect_key_error("schedule", "shooter_choice", "best");  // first, final or pooled
+  expect_key_error("schedule", "evaluate_learners", 3);
   expect_key_error("schedule", "restart_trials", 0);
   expect_key_error("schedule", "restart_collision_weight", -0.1);
   expect_key_error("schedule", "passer_after_pass", "walk");  // stop or play

@@ -11,6 +11,7 @@
 
 #include "cvarl/core/error.h"
 #include "cvarl/experiment/protocol.h"
+#include "cvarl/experiment/results.h"
 #include "cvarl/experiment/rollout.h"
 #include "cvarl/experiment/sim_env.h"
 #include "experiment_fixture.h"
@@ -233,6 +234,34 @@ TEST(Simulation, TheFinalShooterChoiceValidatesEveryLearnerWithTheLastPasser) {
   }
   EXPECT_EQ(p.cva.agents[shooter] == a.cva.agents[shooter], pooled == chosen) << pooled;
   EXPECT_EQ(p.cva.agents[shooter] == b.cva.agents[shooter], pooled == best) << pooled;
+
+  // [schedule] evaluate_learners: every shooter learner plays the
+  // evaluation's trials too; the chosen one's are the evaluation, and
+  // nothing else changes. Both ways of choosing ("first" keeps copies of
+  // every learner, "final" moves the chosen one on).
+  root["schedule"].as_table()->insert_or_assign("evaluate_learners", true);
+  for (const char* choice : {"first", "final"}) {
+    root["schedule"].as_table()->insert_or_assign("shooter_choice", choice);
+    const SimulationResult e = run_simulation(experiment_config_from_toml(root, "tiny.toml"), seed);
+    const SimulationResult& without = std::string(choice) == "first" ? a : b;
+    const int picked = std::string(choice) == "first" ? chosen : best;
+    ASSERT_EQ(e.cva.restarts.size(), without.cva.restarts.size() + 3) << choice;
+    for (size_t k = 0; k < without.cva.restarts.size(); ++k) {
+      EXPECT_EQ(e.cva.restarts[k].score, without.cva.restarts[k].score) << choice << " " << k;
+    }
+    EXPECT_EQ(agents_text(e), agents_text(without)) << choice;
+    EXPECT_EQ(to_json(e.cva.evaluation), to_json(without.cva.evaluation)) << choice;
+    const size_t at = without.cva.restarts.size();
+    for (int k = 0; k < 3; ++k) {
+      const RestartResult& r = e.cva.restarts[at + static_cast<size_t>(k)];
+      EXPECT_EQ(r.robot, "shooter_eval");
+      EXPECT_EQ(r.learner, k);
+      EXPECT_EQ(r.validation.trials, final_choice.evaluation.sim_trials);
+    }
+    EXPECT_EQ(to_json(e.cva.restarts[at + static_cast<size_t>(picked)].validation),
+              to_json(without.cva.evaluation))
+        << choice << ": the chosen learner's entry is the evaluation";
+  }
 }
 
 // [schedule] passer_again_trials: after the shooter's turn the passer

@@ -135,6 +135,11 @@ struct ScheduleConfig {
   // passer_again_trials > 0; otherwise the same as "first"); "pooled": as
   // "final", each learner scored over both of its validations.
   std::string shooter_choice = "first";
+  // An instrument for the choice: every shooter learner (restarts > 1) also
+  // plays the evaluation's trials with the final passer; results.json's
+  // `restarts` lists them as robot "shooter_eval". Costs restarts x
+  // [evaluation] sim_trials trials per method.
+  bool evaluate_learners = false;
   // What a passer that does not learn does once it has passed: "stop" (its
   // learned task is over: it stands still) or "play" (it goes on with its
   // learned policy, the paper's "other robots execute actions based on the
