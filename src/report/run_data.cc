@@ -186,6 +186,19 @@ Results parse_results(const std::string& text, const std::string& source) {
     }
   }
   if (root.contains("swap") && !root["swap"].is_null()) r.swap = a.object(root, "", "swap");
+  if (root.contains("restarts") && root["restarts"].contains("cva")) {
+    const json& l = a.array(a.object(root, "", "restarts"), "restarts", "cva");
+    for (size_t i = 0; i < l.size(); ++i) {
+      const std::string at = JsonAccess::index("restarts.cva", i);
+      LearnerScore s;
+      s.turn = a.string(l[i], at, "robot");
+      s.learner = static_cast<int>(a.integer(l[i], at, "learner"));
+      s.score = a.number(l[i], at, "score");
+      if (s.learner < 0 || s.learner > 1000)
+        a.fail(JsonAccess::join(at, "learner"), "out of range");
+      r.learners.push_back(std::move(s));
+    }
+  }
   return r;
 }
 

@@ -162,6 +162,52 @@ TextTable swap_table(const nlohmann::json& swap) {
 
 std::string fraction(int k, int n) { return fmt::format("{}/{}", k, n); }
 
+namespace {
+
+// The CVA learners of every turn ([schedule] restarts): a row per learner,
+// a column per turn in the order the turns ran, each cell the learner's
+// score there, the first best of a column marked.
+TextTable learners_table(const std::vector<LearnerScore>& learners) {
+  std::vector<std::string> turns;
+  int rows = 0;
+  for (const auto& l : learners) {
+    if (std::find(turns.begin(), turns.end(), l.turn) == turns.end()) turns.push_back(l.turn);
+    rows = std::max(rows, l.learner + 1);
+  }
+  std::vector<std::vector<std::string>> cells(static_cast<size_t>(rows),
+                                              std::vector<std::string>(turns.size(), kDash));
+  for (size_t c = 0; c < turns.size(); ++c) {
+    const LearnerScore* best = nullptr;
+    for (const auto& l : learners) {
+      if (l.turn != turns[c]) continue;
+      cells[static_cast<size_t>(l.learner)][c] = num(l.score, 1);
+      if (best == nullptr || l.score > best->score) best = &l;
+    }
+    cells[static_cast<size_t>(best->learner)][c] += " *";
+  }
+  TextTable t;
+  t.title = "The CVA robots' learners (restarts)";
+  t.note =
+      "Each turn is learned by every learner from the same untrained agent; a score is the "
+      "learner's successes in its greedy validation minus the collision weight per trial with a "
+      "collision. * marks each column's best: the learner that went on, except that "
+      "shooter_final (the shooter's learners validated again after the passer's second turn) "
+      "chooses by the sum of both shooter columns with shooter_choice = \"pooled\"; "
+      "shooter_eval is each shooter learner's play of the evaluation's trials "
+      "(evaluate_learners).";
+  t.header = {"learner"};
+  t.header.insert(t.header.end(), turns.begin(), turns.end());
+  for (int k = 0; k < rows; ++k) {
+    std::vector<std::string> row = {std::to_string(k)};
+    row.insert(row.end(), cells[static_cast<size_t>(k)].begin(),
+               cells[static_cast<size_t>(k)].end());
+    t.rows.push_back(std::move(row));
+  }
+  return t;
+}
+
+}  // namespace
+
 TableDoc table1_doc(const Results& r) {
   TableDoc d;
   d.heading = "Table 1: The estimated dimension";
@@ -296,6 +342,7 @@ TableDoc table2_doc(const Results& r) {
     }
     d.tables.push_back(std::move(c));
   }
+  if (!r.learners.empty()) d.tables.push_back(learners_table(r.learners));
   if (r.swap.is_object() && !r.swap.empty()) d.tables.push_back(swap_table(r.swap));
   return d;
 }

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "cvarl/core/atomic_file.h"
+#include "cvarl/core/error.h"
 #include "report/fixture.h"
 
 namespace cvarl::report {
@@ -103,6 +104,39 @@ TEST(Table2, WithoutTheRealWorldShowsThePaperAndSaysSo) {
   const std::string md = to_markdown(table2_doc(fixture_results(o, "table2_sim")));
   EXPECT_NE(md.find("No real-environment results in this run"), std::string::npos) << md;
   EXPECT_NE(md.find("| success of shooting | - | 57/100 | - | 32/50 |"), std::string::npos) << md;
+}
+
+// results.json's restarts (CVA): a row per learner, a column per turn in
+// the order they ran, each column's first best marked; other methods'
+// restarts are not shown.
+TEST(Table2, ShowsTheLearnersOfEveryTurn) {
+  const std::string json = R"({"table1": [], "restarts": {
+    "cva": [{"robot": "passer", "learner": 0, "score": 48},
+            {"robot": "passer", "learner": 1, "score": 49.5},
+            {"robot": "passer", "learner": 2, "score": 49.5},
+            {"robot": "shooter", "learner": 0, "score": 31},
+            {"robot": "shooter", "learner": 1, "score": -2},
+            {"robot": "shooter", "learner": 2, "score": 12}],
+    "raw": [{"robot": "passer", "learner": 0, "score": 7}]}})";
+  const Results r = parse_results(json, "results.json");
+  ASSERT_EQ(r.learners.size(), 6u);
+  const std::string md = to_markdown(table2_doc(r));
+  EXPECT_NE(md.find("| learner | passer | shooter |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| 0 | 48.0 | 31.0 * |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| 1 | 49.5 * | -2.0 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| 2 | 49.5 | 12.0 |"), std::string::npos) << md;
+  EXPECT_EQ(md.find("7.0"), std::string::npos) << md;
+  // Without restarts the table is left out; a bad entry names its key.
+  EXPECT_EQ(to_markdown(table2_doc(parse_results(R"({"table1": []})", "r.json")))
+                .find("learners (restarts)"),
+            std::string::npos);
+  try {
+    parse_results(R"({"table1": [], "restarts": {"cva": [{"robot": "passer", "learner": 0}]}})",
+                  "r.json");
+    FAIL() << "no error for an entry without a score";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("restarts.cva[0].score"), std::string::npos) << e.what();
+  }
 }
 
 TEST(TablesHtml, EscapesAndMarksThePaperColumns) {

@@ -49,6 +49,15 @@ struct Table1Entry {
   std::vector<OrderCandidate> candidates;  // may be empty
 };
 
+// One learner of one turn of the CVA robots (results.json "restarts", with
+// [schedule] restarts > 1): `turn` is the entry's robot ("passer",
+// "shooter", "passer_again", "shooter_final", "shooter_eval").
+struct LearnerScore {
+  std::string turn;
+  int learner = 0;
+  double score = 0;
+};
+
 struct Results {
   std::uint64_t seed = 0;
   std::vector<Table1Entry> table1;
@@ -57,7 +66,8 @@ struct Results {
   std::string transfer;  // table2.transfer: the run's [learn] transfer rule ("" if absent)
   // Baselines in the simulation, "cva" first then the others by name.
   std::vector<std::pair<std::string, Metrics>> comparison;
-  nlohmann::json swap;  // null when absent; rendered generically
+  nlohmann::json swap;                 // null when absent; rendered generically
+  std::vector<LearnerScore> learners;  // the CVA method's restarts, in file order
 };
 
 // One learning curve of curves.csv: `phase` "cva:passer" splits into
