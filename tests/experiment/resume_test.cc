@@ -592,6 +592,34 @@ TEST_F(Resume, RestartsResumeToTheSameBytes) {
   }
 }
 
+// [schedule] shooter_choice = "pooled": stopped inside a shooter learner's
+// second validation (after the passer's second turn), resumed, the run ends
+// with the uninterrupted bytes: the kept learners come back from the
+// checkpoint of the shooter's turn.
+TEST_F(Resume, TheFinalShooterChoiceResumesToTheSameBytes) {
+  toml::table root = resume_table();
+  root["schedule"].as_table()->insert_or_assign("restarts", 2);
+  root["schedule"].as_table()->insert_or_assign("restart_trials", 4);
+  root["schedule"].as_table()->insert_or_assign("passer_after_pass", "play");
+  root["schedule"].as_table()->insert_or_assign("passer_again_trials", 6);
+  root["schedule"].as_table()->insert_or_assign("shooter_choice", "pooled");
+  config_ = tmp_.write("pooled.toml", root);
+  const fs::path ref = tmp_.path() / "ref";
+  ASSERT_EQ(run_experiment(options(ref)), 0);
+  const auto expected = outputs(ref);
+  const json results = json::parse(expected.at("results.json"));
+  int finals = 0;
+  for (const auto& e : results.at("restarts").at("cva")) finals += e.at("robot") == "shooter_final";
+  ASSERT_EQ(finals, 2);
+  std::map<std::string, int> partial_at =
+      partial_checkpoints_until("cva.shooter_final.restart1.validation");
+  for (const char* step :
+       {"cva.shooter_final.validation", "cva.shooter_final.restart1.validation"}) {
+    ASSERT_TRUE(partial_at.count(step)) << step;
+    expect_stop_and_resume_to(step, partial_at[step], expected);
+  }
+}
+
 // [schedule] passer_after_pass = "play" and passer_again_trials: stopped
 // inside the passer's second turn (both stages), resumed, the run ends with
 // the uninterrupted bytes.
