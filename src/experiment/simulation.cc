@@ -81,12 +81,20 @@ MethodResult learn_and_evaluate(env::Env& env, Team& team, const ExperimentConfi
   bool learning = team.agents[passer] != nullptr;
   if (learning) {
     // A turn's learners and their curves, kept for a later choice
-    // ([schedule] shooter_choice = "final").
+    // ([schedule] shooter_choice, evaluate_learners).
     struct Learners {
       std::vector<std::unique_ptr<Agent>> agents;
       std::vector<std::vector<Curve>> curves;
       std::vector<double> scores;  // their validation scores
-      size_t chosen = 0;
+    };
+    // The choice among learners: the first with the highest score, starting
+    // from `first` (which a tie keeps).
+    auto best_of = [](const std::vector<double>& score, size_t first) {
+      size_t best = first;
+      for (size_t k = 0; k < score.size(); ++k) {
+        if (score[k] > score[best]) best = k;
+      }
+      return best;
     };
     auto validate = [&](size_t robot, const std::vector<Behaviour>& b, int phase,
                         bool pass_ends_trial, const std::string& tag, const std::string& who) {
@@ -160,14 +168,12 @@ MethodResult learn_and_evaluate(env::Env& env, Team& team, const ExperimentConfi
         const Evaluation v = validate(robot, b, phase, pass_ends_trial, tag, who);
         const double score = score_of(role, v);
         out.restarts.push_back({name, k, v, score});
-        const bool better = k == 0 || score > best_score;
         if (keep != nullptr) {
           keep->agents.push_back(team.agents[robot]->clone());
           keep->curves.push_back(c);
           keep->scores.push_back(score);
-          if (better) keep->chosen = static_cast<size_t>(k);
         }
-        if (better) {
+        if (k == 0 || score > best_score) {
           best_score = score;
           best = std::move(team.agents[robot]);
           best_curves = std::move(c);
@@ -219,14 +225,12 @@ MethodResult learn_and_evaluate(env::Env& env, Team& team, const ExperimentConfi
       for (size_t k = 0; k < score.size(); ++k) {
         score[k] = out.restarts[first + k].score + (pooled ? shooters.scores[k] : 0.0);
       }
-      size_t best = shooters.chosen;
-      for (size_t k = 0; k < score.size(); ++k) {
-        if (score[k] > score[best]) best = k;
-      }
+      const size_t chosen = best_of(shooters.scores, 0);  // the turn's own choice
+      const size_t best = best_of(score, chosen);
       team.agents[shooter] = std::move(shooters.agents[best]);
       // The shooter's learning curves are the chosen learner's.
       auto it = out.curves.begin() + static_cast<std::ptrdiff_t>(shooter_curves);
-      const auto& chosen_curves = shooters.curves[shooters.chosen];
+      const auto& chosen_curves = shooters.curves[chosen];
       out.curves.erase(it, it + static_cast<std::ptrdiff_t>(chosen_curves.size()));
       out.curves.insert(out.curves.begin() + static_cast<std::ptrdiff_t>(shooter_curves),
                         shooters.curves[best].begin(), shooters.curves[best].end());
