@@ -8,6 +8,7 @@
 
 #include "cvarl/core/error.h"
 #include "cvarl/experiment/agent.h"
+#include "cvarl/experiment/blocked_source.h"
 #include "cvarl/learn/eligibility_traces.h"
 #include "cvarl/learn/modular_agent.h"
 #include "cvarl/learn/tabular_agent.h"
@@ -231,9 +232,12 @@ class ModularAdapter final : public Agent {
  public:
   ModularAdapter(const std::vector<Segment>& segs, world::Role role, const Eigen::MatrixXd& samples,
                  const LearnConfig& cfg) {
-    std::set<std::string> task_targets = {"ball"}, others;
+    // The blocked entry (blocked_source.h), when there is one, goes to the
+    // task module: being blocked is what keeps it from its task.
+    std::set<std::string> task_targets = {"ball", kSelfTarget}, others;
     for (const auto& s : segs) {
-      if (s.target != "ball" && s.target != "goal") others.insert(s.target);
+      if (s.target != "ball" && s.target != "goal" && s.target != kSelfTarget)
+        others.insert(s.target);
     }
     if (role == world::Role::Shooter) {
       task_targets.insert("goal");

@@ -8,6 +8,7 @@
 #include <thread>
 
 #include "cvarl/core/error.h"
+#include "cvarl/experiment/blocked_source.h"
 #include "cvarl/experiment/checkpoint.h"
 #include "cvarl/experiment/protocol.h"
 #include "cvarl/experiment/sim_env.h"
@@ -285,6 +286,7 @@ Team make_team(const std::string& method, const world::WorldSpec& spec, const Mo
     } else {
       throw InputError("unknown method " + method);
     }
+    if (cfg.learn.blocked_entry) src = with_blocked_entry(std::move(src), r);
     std::unique_ptr<Agent> agent;
     if (method != "random") {
       Eigen::MatrixXd samples = replay_states(*src, r, data);

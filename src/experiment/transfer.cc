@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include "cvarl/core/error.h"
+#include "cvarl/experiment/blocked_source.h"
 #include "cvarl/experiment/checkpoint.h"
 #include "cvarl/experiment/record_learning.h"
 #include "cvarl/experiment/sim_env.h"
@@ -151,10 +152,14 @@ RealResult run_real(const ExperimentConfig& cfg, std::uint64_t seed, SimulationR
   const bool keep = cfg.learn.transfer == "keep" || requantise;
   Team team;
   for (size_t r = 0; r < nr; ++r) {
-    team.sources.push_back(
-        keep ? sim.team.sources[r]->clone()
-             : make_cva_source(spec, static_cast<int>(r), res.identification.models[r],
-                               cfg.learn.axes_per_target, cfg.learn.motion_horizon));
+    if (keep) {
+      team.sources.push_back(sim.team.sources[r]->clone());
+      continue;
+    }
+    auto src = make_cva_source(spec, static_cast<int>(r), res.identification.models[r],
+                               cfg.learn.axes_per_target, cfg.learn.motion_horizon);
+    if (cfg.learn.blocked_entry) src = with_blocked_entry(std::move(src), static_cast<int>(r));
+    team.sources.push_back(std::move(src));
   }
   if (!need_data) {
     team.agents.resize(nr);

@@ -132,8 +132,14 @@ void KinematicPhysics::step(std::span<const Action> actions) {
 void KinematicPhysics::substep(std::span<const Action> actions, double dt) {
   const int n = static_cast<int>(state_.robots.size());
   for (int i = 0; i < n; ++i) {
-    drive_robot(i, i < static_cast<int>(actions.size()) ? actions[i] : Action{}, dt);
-    if (stall_cos_ <= 1.0) stall_at_walls(i);
+    if (stall_cos_ <= 1.0) {
+      const Pose before = state_.robots[i].pose;
+      const double c0 = cos_[i], s0 = sin_[i];
+      drive_robot(i, i < static_cast<int>(actions.size()) ? actions[i] : Action{}, dt);
+      stall_at_walls(i, before, c0, s0);
+    } else {
+      drive_robot(i, i < static_cast<int>(actions.size()) ? actions[i] : Action{}, dt);
+    }
   }
   // Walls first (driving or turning may have pushed a body into one), then
   // robot pairs (which respect the walls); repeat while any pair touched,
@@ -246,9 +252,12 @@ void KinematicPhysics::keep_robot_in_field(int i) {
 // [world.field] wall_stall_angle: a robot whose own motion took its body
 // into a wall, within the angle of that wall's normal, goes back along its
 // motion until it touches the wall and stops (speed 0): wheels that do not
-// slip sideways cannot slide the body along the wall. Nearer parallel it
+// slip sideways cannot slide the body along the wall. Nor can they turn it
+// there: the heading goes back to where the substep began (`before`, with
+// its cached cos c0 and sin s0), as a MuJoCo robot pressed against a wall
+// stays at its angle whatever its steering (session 18). Nearer parallel it
 // is left to keep_robot_in_field, which slides it along.
-void KinematicPhysics::stall_at_walls(int i) {
+void KinematicPhysics::stall_at_walls(int i, const Pose& before, double c0, double s0) {
   RobotState& r = state_.robots[i];
   if (r.speed == 0.0) return;
   const BodyBox b = box(i);
@@ -269,6 +278,16 @@ void KinematicPhysics::stall_at_walls(int i) {
   r.pose.x -= mx * back;
   r.pose.y -= my * back;
   r.speed = 0.0;
+  if (r.pose.theta == before.theta) return;
+  // Undo the substep's turn about the body centre; a corner that the turn
+  // back takes into the wall moves the body out along the wall's normal.
+  r.pose.theta = before.theta;
+  cos_[i] = c0;
+  sin_[i] = s0;
+  const BodyBox nb = box(i);
+  const double nx = extent_x(nb), ny = extent_y(nb);
+  r.pose.x = std::clamp(r.pose.x, -hx + nx, hx - nx);
+  r.pose.y = std::clamp(r.pose.y, -hy + ny, hy - ny);
 }
 
 // Constant rolling deceleration; the last partial substep stops the ball

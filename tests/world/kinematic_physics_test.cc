@@ -242,6 +242,40 @@ TEST(KinematicPhysics, ARobotDrivingSteeplyIntoAWallStallsThere) {
   EXPECT_GT(slides.pose.x, steep.pose.x + 0.3);  // 0.51 against 0.09 m
 }
 
+// A robot stalled at a wall does not turn there, whatever its steering (a
+// MuJoCo robot pressed against a wall stays at its angle); without the
+// stall it turns along the wall.
+TEST(KinematicPhysics, ARobotStalledAtAWallDoesNotTurnThere) {
+  WorldSpec spec = default_world_spec();
+  spec.field.wall_stall_angle = M_PI / 4;
+  KinematicPhysics physics(spec);
+  WorldState s = parked_state(spec);
+  s.robots[0].pose = {0.0, 1.2, M_PI / 2};  // facing the wall y = +1.5, 0.075 m from it
+  physics.reset(s, 0);
+  const std::vector<Action> left = {{1, 1}, {0, 0}};
+  for (int k = 0; k < 3; ++k) physics.step(left);  // it turns left until its front meets the wall
+  const double met = physics.state().robots[0].pose.theta;
+  EXPECT_GT(met, M_PI / 2);
+  EXPECT_LT(met, M_PI / 2 + M_PI / 4);  // still within the stall angle of the normal
+  for (int k = 0; k < 27; ++k) physics.step(left);
+  const RobotState r = physics.state().robots[0];
+  EXPECT_EQ(r.speed, 0.0);
+  EXPECT_NEAR(r.pose.theta, met, 0.01);
+  const BodyBox b = body_box(spec.robots[0], r.pose);
+  EXPECT_NEAR(b.cy + extent_y(b), 1.5, 0.01);  // against the wall
+  // Reversing frees it.
+  const std::vector<Action> back = {{-1, 0}, {0, 0}};
+  for (int k = 0; k < 10; ++k) physics.step(back);
+  EXPECT_LT(physics.state().robots[0].pose.y, r.pose.y - 0.2);
+  // With walls that never stall, the same commands turn it along the wall.
+  spec.field.wall_stall_angle = 0.0;
+  KinematicPhysics slides(spec);
+  slides.reset(s, 0);
+  for (int k = 0; k < 30; ++k) slides.step(left);
+  const double turned = slides.state().robots[0].pose.theta - met;
+  EXPECT_GT(std::abs(std::remainder(turned, 2 * M_PI)), 1.0);
+}
+
 // Reversing into a wall stalls as driving forward does.
 TEST(KinematicPhysics, ReversingIntoAWallStallsToo) {
   WorldSpec spec = default_world_spec();

@@ -32,7 +32,8 @@ class KinematicPhysics final : public Physics {
   void drive_robot(int i, const Action& a, double dt);
   bool separate_robots();  // true if any two robots overlapped
   void keep_robot_in_field(int i);
-  void stall_at_walls(int i);  // [world.field] wall_stall_angle
+  // [world.field] wall_stall_angle; the pose and heading cos/sin before the substep.
+  void stall_at_walls(int i, const Pose& before, double c0, double s0);
   void roll_ball(double dt);
   void ball_robot_contact(int i);
   void ball_walls();
