@@ -1,5 +1,6 @@
 #include "cvarl/experiment/blocked_source.h"
 
+#include <algorithm>
 #include <array>
 #include <utility>
 
@@ -22,19 +23,22 @@ class BlockedSource final : public StateSource {
         segments_(o.segments_),
         state_(o.state_),
         drive_(o.drive_),
-        committed_(o.committed_) {}
+        committed_(o.committed_),
+        since_blocked_(o.since_blocked_) {}
 
   void reset() override {
     inner_->reset();
     drive_.fill(0);
     committed_ = 0;
+    since_blocked_ = kBlockedMemory;
     state_.setZero();
   }
   void observe(const world::Observation& obs, const world::WorldState& ws) override {
     inner_->observe(obs, ws);
     const Eigen::VectorXd& s = inner_->state();
     state_.head(s.size()) = s;
-    state_[s.size()] = blocked(ws) ? 1.0 : 0.0;
+    since_blocked_ = blocked(ws) ? 0 : std::min(since_blocked_ + 1, kBlockedMemory);
+    state_[s.size()] = since_blocked_ < kBlockedMemory ? 1.0 : 0.0;
   }
   void commit(const world::Action& a) override {
     inner_->commit(a);
@@ -65,6 +69,7 @@ class BlockedSource final : public StateSource {
   Eigen::VectorXd state_;
   std::array<int, kBlockedPeriods> drive_{};  // v of the last actions, newest first
   int committed_ = 0;
+  int since_blocked_ = kBlockedMemory;  // observations since the last blocked one
 };
 
 }  // namespace

@@ -92,6 +92,24 @@ TEST(BlockedEntry, IsOneWhileTheLastCommandsDriveOneWayAndTheRobotDoesNotMoveTha
   EXPECT_EQ(src->state()[2], 1.0);
 }
 
+TEST(BlockedEntry, StaysOneForTheMemoryAfterTheRobotIsFree) {
+  auto src = with_blocked_entry(std::make_unique<FixedSource>(), 1);
+  for (int k = 0; k < 3; ++k) {
+    src->observe({}, moving_at(0.5));
+    src->commit({1, 0});
+  }
+  src->observe({}, moving_at(0.0));  // blocked
+  ASSERT_EQ(src->state()[2], 1.0);
+  src->commit({-1, 0});  // it backs off, and is free from the next observation on
+  for (int k = 1; k < kBlockedMemory; ++k) {
+    src->observe({}, moving_at(-0.2));
+    EXPECT_EQ(src->state()[2], 1.0) << k;
+    src->commit({-1, 0});
+  }
+  src->observe({}, moving_at(-0.4));
+  EXPECT_EQ(src->state()[2], 0.0);
+}
+
 TEST(BlockedEntry, ResetForgetsTheCommandsAndACloneKeepsThem) {
   auto src = with_blocked_entry(std::make_unique<FixedSource>(), 1);
   for (int k = 0; k < 3; ++k) src->commit({1, 0});
@@ -101,6 +119,10 @@ TEST(BlockedEntry, ResetForgetsTheCommandsAndACloneKeepsThem) {
   EXPECT_EQ(src->state()[2], 0.0);
   copy->observe({}, moving_at(0.0));
   EXPECT_EQ(copy->state()[2], 1.0);
+  // ... and the memory: blocked, then reset, is not blocked.
+  copy->reset();
+  copy->observe({}, moving_at(0.5));
+  EXPECT_EQ(copy->state()[2], 0.0);
 }
 
 // Robot 0 of the default world drives straight at heading theta from (0,

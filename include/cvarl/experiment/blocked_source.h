@@ -8,7 +8,10 @@
 // beside its camera state, as a wheel-encoder check on a real robot would:
 // 1 while the robot has been commanded to drive the same way for the last
 // kBlockedPeriods control periods and moves that way slower than
-// kBlockedSpeed, else 0. The simulation's robots stall too with
+// kBlockedSpeed, and for kBlockedMemory - 1 observations after that; else 0.
+// The memory matters: a robot's decision holds while its cell stays the
+// same, so without it a robot that backs off a wall is unblocked at the
+// next step, decides again, and has backed off 1 cm (session 18). The simulation's robots stall too with
 // `[world.field] wall_stall_angle` > 0, so the agents can learn there what
 // to do when blocked (docs/learning.md, "A robot that feels blocked").
 #pragma once
@@ -21,6 +24,7 @@ namespace cvarl::experiment {
 
 inline constexpr int kBlockedPeriods = 3;
 inline constexpr double kBlockedSpeed = 0.03;  // m/s, along the commanded direction
+inline constexpr int kBlockedMemory = 5;       // observations the entry stays 1
 
 // The name of the entry's segment; ModularAdapter gives it to the task module.
 inline constexpr const char* kSelfTarget = "self";
