@@ -1,7 +1,7 @@
 #include "cvarl/experiment/blocked_source.h"
 
-#include <algorithm>
 #include <array>
+#include <cmath>
 #include <utility>
 
 namespace cvarl::experiment {
@@ -10,8 +10,8 @@ namespace {
 
 class BlockedSource final : public StateSource {
  public:
-  BlockedSource(std::unique_ptr<StateSource> inner, int robot)
-      : inner_(std::move(inner)), robot_(robot) {
+  BlockedSource(std::unique_ptr<StateSource> inner, int robot, double control_period)
+      : inner_(std::move(inner)), robot_(robot), period_(control_period) {
     segments_ = inner_->segments();
     const int off = segments_.empty() ? 0 : segments_.back().offset + segments_.back().size;
     segments_.push_back({kSelfTarget, off, 1, -1});
@@ -20,25 +20,34 @@ class BlockedSource final : public StateSource {
   BlockedSource(const BlockedSource& o)
       : inner_(o.inner_->clone()),
         robot_(o.robot_),
+        period_(o.period_),
         segments_(o.segments_),
         state_(o.state_),
         drive_(o.drive_),
         committed_(o.committed_),
-        since_blocked_(o.since_blocked_) {}
+        blocked_(o.blocked_),
+        travelled_(o.travelled_) {}
 
   void reset() override {
     inner_->reset();
     drive_.fill(0);
     committed_ = 0;
-    since_blocked_ = kBlockedMemory;
+    blocked_ = false;
+    travelled_ = 0.0;
     state_.setZero();
   }
   void observe(const world::Observation& obs, const world::WorldState& ws) override {
     inner_->observe(obs, ws);
     const Eigen::VectorXd& s = inner_->state();
     state_.head(s.size()) = s;
-    since_blocked_ = blocked(ws) ? 0 : std::min(since_blocked_ + 1, kBlockedMemory);
-    state_[s.size()] = since_blocked_ < kBlockedMemory ? 1.0 : 0.0;
+    if (blocked_now(ws)) {
+      blocked_ = true;
+      travelled_ = 0.0;
+    } else if (blocked_) {
+      travelled_ += std::abs(ws.robots[static_cast<size_t>(robot_)].speed) * period_;
+      if (travelled_ >= kFreeDistance) blocked_ = false;
+    }
+    state_[s.size()] = blocked_ ? 1.0 : 0.0;
   }
   void commit(const world::Action& a) override {
     inner_->commit(a);
@@ -53,7 +62,7 @@ class BlockedSource final : public StateSource {
   }
 
  private:
-  bool blocked(const world::WorldState& ws) const {
+  bool blocked_now(const world::WorldState& ws) const {
     if (committed_ < kBlockedPeriods) return false;
     const int v = drive_[0];
     if (v == 0) return false;
@@ -65,17 +74,20 @@ class BlockedSource final : public StateSource {
 
   std::unique_ptr<StateSource> inner_;
   int robot_;
+  double period_;
   std::vector<Segment> segments_;
   Eigen::VectorXd state_;
   std::array<int, kBlockedPeriods> drive_{};  // v of the last actions, newest first
   int committed_ = 0;
-  int since_blocked_ = kBlockedMemory;  // observations since the last blocked one
+  bool blocked_ = false;
+  double travelled_ = 0.0;  // m, since the robot was last blocked
 };
 
 }  // namespace
 
-std::unique_ptr<StateSource> with_blocked_entry(std::unique_ptr<StateSource> inner, int robot) {
-  return std::make_unique<BlockedSource>(std::move(inner), robot);
+std::unique_ptr<StateSource> with_blocked_entry(std::unique_ptr<StateSource> inner, int robot,
+                                                double control_period) {
+  return std::make_unique<BlockedSource>(std::move(inner), robot, control_period);
 }
 
 }  // namespace cvarl::experiment

@@ -286,7 +286,7 @@ Team make_team(const std::string& method, const world::WorldSpec& spec, const Mo
     } else {
       throw InputError("unknown method " + method);
     }
-    if (cfg.learn.blocked_entry) src = with_blocked_entry(std::move(src), r);
+    if (cfg.learn.blocked_entry) src = with_blocked_entry(std::move(src), r, spec.control_period);
     std::unique_ptr<Agent> agent;
     if (method != "random") {
       Eigen::MatrixXd samples = replay_states(*src, r, data);

@@ -158,7 +158,8 @@ RealResult run_real(const ExperimentConfig& cfg, std::uint64_t seed, SimulationR
     }
     auto src = make_cva_source(spec, static_cast<int>(r), res.identification.models[r],
                                cfg.learn.axes_per_target, cfg.learn.motion_horizon);
-    if (cfg.learn.blocked_entry) src = with_blocked_entry(std::move(src), static_cast<int>(r));
+    if (cfg.learn.blocked_entry)
+      src = with_blocked_entry(std::move(src), static_cast<int>(r), spec.control_period);
     team.sources.push_back(std::move(src));
   }
   if (!need_data) {

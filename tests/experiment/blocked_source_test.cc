@@ -41,7 +41,7 @@ world::WorldState moving_at(double speed) {
 // Robot 1 observes `speed` after having committed `commands` (v values,
 // oldest first); its blocked entry.
 double entry_after(const std::vector<int>& commands, double speed) {
-  auto src = with_blocked_entry(std::make_unique<FixedSource>(), 1);
+  auto src = with_blocked_entry(std::make_unique<FixedSource>(), 1, 0.1);
   for (int v : commands) {
     src->observe({}, moving_at(0.5));
     src->commit({v, 0});
@@ -51,7 +51,7 @@ double entry_after(const std::vector<int>& commands, double speed) {
 }
 
 TEST(BlockedEntry, AddsOneSelfSegmentAfterTheCameraState) {
-  auto src = with_blocked_entry(std::make_unique<FixedSource>(), 1);
+  auto src = with_blocked_entry(std::make_unique<FixedSource>(), 1, 0.1);
   ASSERT_EQ(src->segments().size(), 2u);
   const Segment& self = src->segments()[1];
   EXPECT_EQ(self.target, kSelfTarget);
@@ -81,7 +81,7 @@ TEST(BlockedEntry, IsOneWhileTheLastCommandsDriveOneWayAndTheRobotDoesNotMoveTha
   EXPECT_EQ(entry_after({1, 1, 1, 0}, 0.0), 0.0);
   EXPECT_EQ(entry_after({1, 1, -1, -1, -1}, 0.0), 1.0);
   // Each robot reads its own speed: robot 0 drives on while robot 1 stands.
-  auto src = with_blocked_entry(std::make_unique<FixedSource>(), 0);
+  auto src = with_blocked_entry(std::make_unique<FixedSource>(), 0, 0.1);
   for (int k = 0; k < 3; ++k) src->commit({1, 0});
   world::WorldState ws = moving_at(0.0);
   ws.robots[0].speed = 0.5;
@@ -92,26 +92,45 @@ TEST(BlockedEntry, IsOneWhileTheLastCommandsDriveOneWayAndTheRobotDoesNotMoveTha
   EXPECT_EQ(src->state()[2], 1.0);
 }
 
-TEST(BlockedEntry, StaysOneForTheMemoryAfterTheRobotIsFree) {
-  auto src = with_blocked_entry(std::make_unique<FixedSource>(), 1);
+// After a blockage the entry stays 1, standing still as long as it likes,
+// until the robot has travelled kFreeDistance (0.1 m) by its own odometry.
+TEST(BlockedEntry, StaysOneUntilTheRobotHasTravelledClear) {
+  auto src = with_blocked_entry(std::make_unique<FixedSource>(), 1, 0.1);
   for (int k = 0; k < 3; ++k) {
     src->observe({}, moving_at(0.5));
     src->commit({1, 0});
   }
   src->observe({}, moving_at(0.0));  // blocked
   ASSERT_EQ(src->state()[2], 1.0);
-  src->commit({-1, 0});  // it backs off, and is free from the next observation on
-  for (int k = 1; k < kBlockedMemory; ++k) {
-    src->observe({}, moving_at(-0.2));
+  for (int k = 0; k < 20; ++k) {  // it stops: still blocked
+    src->commit({0, 0});
+    src->observe({}, moving_at(0.0));
     EXPECT_EQ(src->state()[2], 1.0) << k;
-    src->commit({-1, 0});
   }
-  src->observe({}, moving_at(-0.4));
+  // It backs off at 0.3 m/s: 0.03 m per period, free after the fourth.
+  for (int k = 1; k <= 3; ++k) {
+    src->commit({-1, 0});
+    src->observe({}, moving_at(-0.3));
+    EXPECT_EQ(src->state()[2], 1.0) << k;
+  }
+  src->commit({-1, 0});
+  src->observe({}, moving_at(-0.3));
   EXPECT_EQ(src->state()[2], 0.0);
+  // Blocked again after 3 more periods driving: the odometry starts over.
+  for (int k = 0; k < 3; ++k) {
+    src->commit({1, 0});
+    src->observe({}, moving_at(0.3));
+  }
+  EXPECT_EQ(src->state()[2], 0.0);
+  src->observe({}, moving_at(0.0));
+  EXPECT_EQ(src->state()[2], 1.0);
+  src->commit({-1, 0});
+  src->observe({}, moving_at(-0.3));
+  EXPECT_EQ(src->state()[2], 1.0);  // 0.03 m: not yet free
 }
 
 TEST(BlockedEntry, ResetForgetsTheCommandsAndACloneKeepsThem) {
-  auto src = with_blocked_entry(std::make_unique<FixedSource>(), 1);
+  auto src = with_blocked_entry(std::make_unique<FixedSource>(), 1, 0.1);
   for (int k = 0; k < 3; ++k) src->commit({1, 0});
   auto copy = src->clone();
   src->reset();
@@ -119,9 +138,9 @@ TEST(BlockedEntry, ResetForgetsTheCommandsAndACloneKeepsThem) {
   EXPECT_EQ(src->state()[2], 0.0);
   copy->observe({}, moving_at(0.0));
   EXPECT_EQ(copy->state()[2], 1.0);
-  // ... and the memory: blocked, then reset, is not blocked.
+  // ... and the blockage: blocked, then reset, is not blocked.
   copy->reset();
-  copy->observe({}, moving_at(0.5));
+  copy->observe({}, moving_at(0.0));
   EXPECT_EQ(copy->state()[2], 0.0);
 }
 
@@ -137,7 +156,7 @@ std::vector<double> entries_driving_at_wall(double theta, double stall_angle) {
   s.robots[1].pose = {-1.5, -1.0, 0.0};
   s.ball = {1.7, -1.3, 0, 0};
   physics.reset(s, 0);
-  auto src = with_blocked_entry(std::make_unique<FixedSource>(), 0);
+  auto src = with_blocked_entry(std::make_unique<FixedSource>(), 0, spec.control_period);
   const std::vector<world::Action> act = {{1, 0}, {0, 0}};
   std::vector<double> out;
   for (int k = 0; k < 30; ++k) {
