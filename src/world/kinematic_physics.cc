@@ -76,7 +76,7 @@ void KinematicPhysics::vary(std::uint64_t seed) {
   spec_.ball = nominal_ball_;
   std::fill(gain_.begin(), gain_.end(), 1.0);
   std::fill(steer_off_.begin(), steer_off_.end(), 0.0);
-  latency_ = 0;
+  latency_ = spec_.latency_steps;
   trial_varied_ = varied_;
   if (!varied_) return;
   const VariationSpec& v = spec_.variation;
@@ -91,7 +91,7 @@ void KinematicPhysics::vary(std::uint64_t seed) {
     gain_[i] = 1.0 + v.motor_gain * unit(rng);
     steer_off_[i] = v.steer_offset * unit(rng);
   }
-  latency_ = std::uniform_int_distribution<int>(0, v.latency_steps)(rng);
+  latency_ = spec_.latency_steps + std::uniform_int_distribution<int>(0, v.latency_steps)(rng);
 }
 
 void KinematicPhysics::reset(const WorldState& initial, std::uint64_t seed) {

@@ -134,6 +134,7 @@ void read_world(TomlReader& w, WorldSpec& s) {
   w.number("control_period", s.control_period);
   w.integer("substeps", s.substeps);
   w.integer("step_limit", s.step_limit);
+  w.integer("latency_steps", s.latency_steps);
   if (w.has("ball_start")) read_region(w, "ball_start", s.ball_start);
   w.finish();
 }
@@ -236,6 +237,7 @@ void validate_world_spec(const WorldSpec& s, const std::string& src) {
     bad(src, "substeps", "must be in [1, " + std::to_string(kMaxSubsteps) + "]");
   if (s.step_limit <= 0 || s.step_limit > kMaxStepLimit)
     bad(src, "step_limit", "must be in [1, " + std::to_string(kMaxStepLimit) + "]");
+  if (s.latency_steps < 0 || s.latency_steps > 5) bad(src, "latency_steps", "must be in [0, 5]");
   if (s.robots.empty()) bad(src, "robots", "needs at least one passer and one shooter");
   if (s.robot_index(Role::Passer) < 0) bad(src, "robots", "needs a robot with role \"passer\"");
   if (s.robot_index(Role::Shooter) < 0) bad(src, "robots", "needs a robot with role \"shooter\"");

@@ -276,6 +276,36 @@ TEST(KinematicPhysics, ARobotStalledAtAWallDoesNotTurnThere) {
   EXPECT_GT(std::abs(std::remainder(turned, 2 * M_PI)), 1.0);
 }
 
+// [world] latency_steps: the robot acts on each command that many control
+// periods late, standing still before the first; the motion is the
+// undelayed one shifted by the latency.
+TEST(KinematicPhysics, LatencyDelaysEveryCommandByWholePeriods) {
+  WorldSpec spec = default_world_spec();
+  WorldState s = parked_state(spec);
+  s.robots[0].pose = {0.0, 0.0, 0.3};
+  const std::vector<std::vector<Action>> commands = {
+      {{1, 0}, {0, 0}}, {{1, 1}, {0, 0}}, {{-1, -1}, {0, 0}}, {{1, 0}, {0, 0}}};
+  std::vector<RobotState> prompt, late;
+  for (int lat : {0, 2}) {
+    spec.latency_steps = lat;
+    KinematicPhysics physics(spec);
+    physics.reset(s, 0);
+    for (int k = 0; k < 6; ++k) {
+      physics.step(commands[static_cast<size_t>(k) % commands.size()]);
+      (lat == 0 ? prompt : late).push_back(physics.state().robots[0]);
+    }
+  }
+  EXPECT_EQ(late[0].speed, 0.0);
+  EXPECT_EQ(late[1].speed, 0.0);
+  EXPECT_EQ(late[1].pose.x, 0.0);
+  for (size_t k = 2; k < late.size(); ++k) {
+    EXPECT_EQ(late[k].pose.x, prompt[k - 2].pose.x) << k;
+    EXPECT_EQ(late[k].pose.theta, prompt[k - 2].pose.theta) << k;
+    EXPECT_EQ(late[k].speed, prompt[k - 2].speed) << k;
+  }
+  EXPECT_GT(prompt[0].speed, 0.0);
+}
+
 // Reversing into a wall stalls as driving forward does.
 TEST(KinematicPhysics, ReversingIntoAWallStallsToo) {
   WorldSpec spec = default_world_spec();

@@ -46,6 +46,8 @@ TEST(SpecToml, BadValuesAreNamed) {
   EXPECT_NE(error_of("[world.ball]\nradius = -0.1\n").find("world.ball.radius"), std::string::npos);
   EXPECT_NE(error_of("[world.camera]\nhfov = 3.5\n").find("world.camera.hfov"), std::string::npos);
   EXPECT_NE(error_of("[world]\nstep_limit = 0\n").find("world.step_limit"), std::string::npos);
+  EXPECT_NE(error_of("[world]\nlatency_steps = 6\n").find("world.latency_steps: must be in [0, 5]"),
+            std::string::npos);
   EXPECT_NE(error_of("[world.field]\nwall_stall_angle = 1.6\n")
                 .find("world.field.wall_stall_angle: must be in [0, pi/2)"),
             std::string::npos);

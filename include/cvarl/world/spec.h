@@ -20,17 +20,17 @@ struct FieldSpec {
 };
 
 struct GoalSpec {
-  double width = 1.2;   // mouth width along y, m, centred on y = 0
-  double height = 0.5;  // crossbar height, m
-  double depth = 0.3;   // how deep the net box is behind the wall, m
+  double width = 1.2;                               // mouth width along y, m, centred on y = 0
+  double height = 0.5;                              // crossbar height, m
+  double depth = 0.3;                               // how deep the net box is behind the wall, m
   std::array<double, 3> colour = {1.0, 0.85, 0.0};  // RGB in [0,1], yellow
 };
 
 struct BallSpec {
-  double radius = 0.11;         // m
-  double deceleration = 0.35;   // rolling deceleration, m/s^2
-  double restitution = 0.6;     // wall bounce, normal speed ratio
-  double kick_speed = 1.4;      // speed given by a robot's front bumper moving into it, m/s
+  double radius = 0.11;        // m
+  double deceleration = 0.35;  // rolling deceleration, m/s^2
+  double restitution = 0.6;    // wall bounce, normal speed ratio
+  double kick_speed = 1.4;     // speed given by a robot's front bumper moving into it, m/s
   std::array<double, 3> colour = {1.0, 0.45, 0.0};  // orange
 };
 
@@ -42,23 +42,23 @@ struct Region {  // axis-aligned start region, m
 struct RobotSpec {
   std::string name;  // "passer", "shooter", ...
   Role role = Role::Shooter;
-  double length = 0.45;         // body, m
-  double width = 0.35;          // body, m
-  double height = 0.30;         // body box height seen by the cameras, m
-  double wheelbase = 0.30;      // front-rear axle distance, m
-  double top_speed = 0.5;       // |v| = 1 maps to this, m/s
-  double steer_limit = 0.45;    // |phi| = 1 maps to this front angle, rad
-  double accel = 1.5;           // speed change limit, m/s^2
-  double steer_rate = 3.0;      // steering change limit, rad/s
+  double length = 0.45;       // body, m
+  double width = 0.35;        // body, m
+  double height = 0.30;       // body box height seen by the cameras, m
+  double wheelbase = 0.30;    // front-rear axle distance, m
+  double top_speed = 0.5;     // |v| = 1 maps to this, m/s
+  double steer_limit = 0.45;  // |phi| = 1 maps to this front angle, rad
+  double accel = 1.5;         // speed change limit, m/s^2
+  double steer_rate = 3.0;    // steering change limit, rad/s
   Region start;
-  std::array<double, 3> colour = {0.1, 0.3, 0.9};          // body
-  std::array<double, 3> marker_front = {0.0, 0.8, 0.2};    // two-colour marker: front
-  std::array<double, 3> marker_back = {0.9, 0.1, 0.8};     // two-colour marker: back
+  std::array<double, 3> colour = {0.1, 0.3, 0.9};        // body
+  std::array<double, 3> marker_front = {0.0, 0.8, 0.2};  // two-colour marker: front
+  std::array<double, 3> marker_back = {0.9, 0.1, 0.8};   // two-colour marker: back
 };
 
 struct CameraSpec {
-  double hfov = 1.2;      // horizontal field of view, rad
-  int width = 160;        // image size, px
+  double hfov = 1.2;  // horizontal field of view, rad
+  int width = 160;    // image size, px
   int height = 120;
   double mount_height = 0.35;  // m above the floor
   double tilt = 0.35;          // downward tilt, rad
@@ -95,7 +95,7 @@ struct RefereeSpec {
 struct VariationSpec {
   double deceleration = 0.0;  // relative half-widths, in [0, 1)
   double kick_speed = 0.0;
-  double restitution = 0.0;   // the drawn value is clamped to [0, 1]
+  double restitution = 0.0;  // the drawn value is clamped to [0, 1]
   double motor_gain = 0.0;
   double steer_offset = 0.0;  // rad, in [0, 0.5]
   int latency_steps = 0;      // in [0, 5]
@@ -115,9 +115,13 @@ struct WorldSpec {
   CameraSpec camera;
   RewardSpec rewards;
   RefereeSpec referee;
-  double control_period = 0.1;   // s per step
-  int substeps = 4;              // integration substeps per control period
-  int step_limit = 600;          // steps per trial before truncation
+  double control_period = 0.1;  // s per step
+  int substeps = 4;             // integration substeps per control period
+  int step_limit = 600;         // steps per trial before truncation
+  // The simulation's robots act on each command this many control periods
+  // late (stop before the first), in [0, 5]; [world.variation] latency_steps
+  // adds 0..its value per trial. The real world's is [real] latency_steps.
+  int latency_steps = 0;
   Region ball_start;
   VariationSpec variation;
 
