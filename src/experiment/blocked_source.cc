@@ -24,14 +24,12 @@ class BlockedSource final : public StateSource {
         segments_(o.segments_),
         state_(o.state_),
         drive_(o.drive_),
-        committed_(o.committed_),
         blocked_(o.blocked_),
         travelled_(o.travelled_) {}
 
   void reset() override {
     inner_->reset();
     drive_.fill(0);
-    committed_ = 0;
     blocked_ = false;
     travelled_ = 0.0;
     state_.setZero();
@@ -53,7 +51,6 @@ class BlockedSource final : public StateSource {
     inner_->commit(a);
     for (size_t k = drive_.size() - 1; k > 0; --k) drive_[k] = drive_[k - 1];
     drive_[0] = a.v;
-    ++committed_;
   }
   const Eigen::VectorXd& state() const override { return state_; }
   const std::vector<Segment>& segments() const override { return segments_; }
@@ -63,8 +60,7 @@ class BlockedSource final : public StateSource {
 
  private:
   bool blocked_now(const world::WorldState& ws) const {
-    if (committed_ < kBlockedPeriods) return false;
-    const int v = drive_[0];
+    const int v = drive_[0];  // 0 (stop) also before the first kBlockedPeriods commands
     if (v == 0) return false;
     for (int d : drive_) {
       if (d != v) return false;
@@ -78,7 +74,6 @@ class BlockedSource final : public StateSource {
   std::vector<Segment> segments_;
   Eigen::VectorXd state_;
   std::array<int, kBlockedPeriods> drive_{};  // v of the last actions, newest first
-  int committed_ = 0;
   bool blocked_ = false;
   double travelled_ = 0.0;  // m, since the robot was last blocked
 };
