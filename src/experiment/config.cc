@@ -48,8 +48,8 @@ LearnConfig read_learn(const toml::table* t, const std::string& src) {
   c.goal_axes = r.integer("goal_axes", c.goal_axes, -1, 60);
   c.goal_share = r.number("goal_share", c.goal_share, 0.0, 1.0);
   c.motion_horizon = r.integer("motion_horizon", c.motion_horizon, 0, 1000);
-  c.blocked_entry = r.boolean("blocked_entry", c.blocked_entry);
   c.motion_bins = r.integer("motion_bins", c.motion_bins, 2, 64);
+  c.blocked_entry = r.boolean("blocked_entry", c.blocked_entry);
   c.max_hold = r.integer("max_hold", c.max_hold, 1, 10000);
   c.stuck_action = r.string("stuck_action", c.stuck_action, {"greedy", "random"});
   c.real_stuck_action = r.string("real_stuck_action", c.stuck_action, {"greedy", "random"});

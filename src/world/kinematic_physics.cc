@@ -132,14 +132,10 @@ void KinematicPhysics::step(std::span<const Action> actions) {
 void KinematicPhysics::substep(std::span<const Action> actions, double dt) {
   const int n = static_cast<int>(state_.robots.size());
   for (int i = 0; i < n; ++i) {
-    if (stall_cos_ <= 1.0) {
-      const Pose before = state_.robots[i].pose;
-      const double c0 = cos_[i], s0 = sin_[i];
-      drive_robot(i, i < static_cast<int>(actions.size()) ? actions[i] : Action{}, dt);
-      stall_at_walls(i, before, c0, s0);
-    } else {
-      drive_robot(i, i < static_cast<int>(actions.size()) ? actions[i] : Action{}, dt);
-    }
+    const Pose before = state_.robots[i].pose;
+    const double c0 = cos_[i], s0 = sin_[i];
+    drive_robot(i, i < static_cast<int>(actions.size()) ? actions[i] : Action{}, dt);
+    if (stall_cos_ <= 1.0) stall_at_walls(i, before, c0, s0);
   }
   // Walls first (driving or turning may have pushed a body into one), then
   // robot pairs (which respect the walls); repeat while any pair touched,
@@ -254,8 +250,8 @@ void KinematicPhysics::keep_robot_in_field(int i) {
 // motion until it touches the wall and stops (speed 0): wheels that do not
 // slip sideways cannot slide the body along the wall. Nor can they turn it
 // there: the heading goes back to where the substep began (`before`, with
-// its cached cos c0 and sin s0), as a MuJoCo robot pressed against a wall
-// stays at its angle whatever its steering (session 18). Nearer parallel it
+// its cached cos c0 and sin s0), as the MuJoCo robots of a scratch run
+// stayed at their angle once stalled (docs/world.md, session 18). Nearer parallel it
 // is left to keep_robot_in_field, which slides it along.
 void KinematicPhysics::stall_at_walls(int i, const Pose& before, double c0, double s0) {
   RobotState& r = state_.robots[i];
@@ -284,10 +280,7 @@ void KinematicPhysics::stall_at_walls(int i, const Pose& before, double c0, doub
   r.pose.theta = before.theta;
   cos_[i] = c0;
   sin_[i] = s0;
-  const BodyBox nb = box(i);
-  const double nx = extent_x(nb), ny = extent_y(nb);
-  r.pose.x = std::clamp(r.pose.x, -hx + nx, hx - nx);
-  r.pose.y = std::clamp(r.pose.y, -hy + ny, hy - ny);
+  keep_robot_in_field(i);
 }
 
 // Constant rolling deceleration; the last partial substep stops the ball

@@ -51,11 +51,11 @@ struct LearnConfig {
   // many steps, and the task module reads the ball's in motion_bins
   // equal-frequency bins. 0: no motion entry (the paper's state).
   int motion_horizon = 0;
+  int motion_bins = 3;
   // Beyond the paper: every robot's state gains a proprioceptive entry, 1
   // while it is blocked (experiment/blocked_source.h), read by its task
   // module.
   bool blocked_entry = false;
-  int motion_bins = 3;
   // Semi-Markov decisions (Asada et al.'s answer to the state-action
   // deviation problem): a robot holds its action until its discrete state
   // changes or max_hold steps pass; one Q update per decision with gamma^k.
