@@ -70,6 +70,8 @@ KinematicPhysics::KinematicPhysics(WorldSpec spec) : spec_(std::move(spec)) {
   gain_.assign(n, 1.0);
   steer_off_.assign(n, 0.0);
   applied_.resize(n);
+  touching_.assign(n, 0);
+  touched_.assign(n, 0);
 }
 
 void KinematicPhysics::vary(std::uint64_t seed) {
@@ -102,6 +104,8 @@ void KinematicPhysics::reset(const WorldState& initial, std::uint64_t seed) {
   state_.robots.resize(spec_.robots.size());
   state_.contacts = Contacts{};
   state_.step = 0;
+  std::fill(touching_.begin(), touching_.end(), 0);
+  std::fill(touched_.begin(), touched_.end(), 0);
   for (size_t i = 0; i < state_.robots.size(); ++i) {
     cached_steer_[i] = state_.robots[i].steer;
     tan_steer_[i] = std::tan(cached_steer_[i]);
@@ -126,6 +130,11 @@ void KinematicPhysics::step(std::span<const Action> actions) {
   const int n = std::max(1, spec_.substeps);
   const double dt = spec_.control_period / n;
   for (int k = 0; k < n; ++k) substep(actions, dt);
+  if (spec_.ball.solid) {
+    // The kicker re-arms once a robot has spent a whole step off the ball.
+    touching_.swap(touched_);
+    std::fill(touched_.begin(), touched_.end(), 0);
+  }
   ++state_.step;
 }
 
@@ -147,6 +156,9 @@ void KinematicPhysics::substep(std::span<const Action> actions, double dt) {
   roll_ball(dt);
   for (int i = 0; i < n; ++i) ball_robot_contact(i);
   ball_walls();
+  if (spec_.ball.solid) {
+    for (int i = 0; i < n; ++i) hold_robot_off_ball(i);
+  }
 }
 
 // 4-wheel opposite-phase steering: front wheels at +delta, rear at -delta,
@@ -356,6 +368,7 @@ void KinematicPhysics::ball_robot_contact(int i) {
     front = q.local_x >= box.half_length - 1e-9;
   }
   state_.contacts.ball_touched_by = i;
+  if (spec_.ball.solid) touched_[i] = 1;
   // Velocity of the body's surface point at the contact.
   const double rx = ball.x - nx * rad - r.pose.x;
   const double ry = ball.y - ny * rad - r.pose.y;
@@ -367,9 +380,50 @@ void KinematicPhysics::ball_robot_contact(int i) {
   const double rel = ball_n - surface_n;
   if (rel >= 0) return;  // already separating
   double out_n = surface_n - spec_.ball.restitution * rel;
-  if (front && r.speed > 0) out_n += spec_.ball.kick_speed;
+  if (!spec_.ball.solid) {
+    if (front && r.speed > 0) out_n += spec_.ball.kick_speed;
+  } else {
+    if (front && r.speed > kKickMinSpeed && !touching_[i]) {
+      out_n += spec_.ball.kick_speed;
+      touching_[i] = 1;  // one kick per touch
+    }
+  }
   ball.vx += (out_n - ball_n) * nx;
   ball.vy += (out_n - ball_n) * ny;
+}
+
+// [world.ball] solid: the ball's contacts and the walls have placed the
+// ball; if it still overlaps robot i, something holds it there (a wall, the
+// net, another robot), and the robot cannot push it through: the body moves
+// back out of it along the contact normal. A robot whose motion went into
+// the ball within the stall angle of that normal (wall_stall_angle, pi/4
+// when 0) stops there (speed 0), as MuJoCo's robots stall against a pinned
+// ball; at shallower angles it keeps its speed and pushes the ball along
+// what holds it.
+void KinematicPhysics::hold_robot_off_ball(int i) {
+  RobotState& r = state_.robots[i];
+  const BallState& ball = state_.ball;
+  const double rad = spec_.ball.radius;
+  if (beyond(ball.x - r.pose.x, ball.y - r.pose.y, reach_[i] + rad)) return;
+  const BodyBox box = this->box(i);
+  const ClosestPoint q = closest_point(box, ball.x, ball.y);
+  // A wall's clamp can leave the centre inside a body hugging that wall;
+  // the next substep's ball_robot_contact moves it out through a face.
+  if (q.inside) return;
+  const double dx = ball.x - q.x, dy = ball.y - q.y;
+  const double d2 = dx * dx + dy * dy;
+  if (d2 >= rad * rad || d2 <= 0) return;
+  const double d = std::sqrt(d2);
+  const double nx = dx / d, ny = dy / d;  // from the body towards the ball
+  const double depth = rad - d;
+  r.pose.x -= nx * depth;
+  r.pose.y -= ny * depth;
+  keep_robot_in_field(i);
+  touched_[i] = 1;
+  const double sign = r.speed > 0 ? 1.0 : -1.0;
+  const double into = sign * (cos_[i] * nx + sin_[i] * ny);
+  const double stall_cos = stall_cos_ <= 1.0 ? stall_cos_ : std::cos(0.25 * std::numbers::pi);
+  if (r.speed != 0.0 && into >= stall_cos) r.speed = 0.0;
 }
 
 // Walls bounce the ball with restitution. The goal-line wall is open over

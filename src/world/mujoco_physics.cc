@@ -208,7 +208,7 @@ bool MujocoPhysics::kick(int robot, const mjContact& contact) {
   const double speed = d->qvel[r.dof_x] * c + d->qvel[r.dof_y] * s;
   const double local_x =
       (contact.pos[0] - d->qpos[r.qpos_x]) * c + (contact.pos[1] - d->qpos[r.qpos_y]) * s;
-  if (speed <= 0.05 || local_x < spec_.robots[robot].length / 2 - 0.03) return false;
+  if (speed <= kKickMinSpeed || local_x < spec_.robots[robot].length / 2 - 0.03) return false;
   double* v = d->qvel + index_.ball_dof;
   // The simulation's kick: the bumper's bounce (restitution times the
   // approach speed before this step) plus kick_speed.

@@ -79,6 +79,7 @@ void read_world(TomlReader& w, WorldSpec& s) {
     rd.number("deceleration", s.ball.deceleration);
     rd.number("restitution", s.ball.restitution);
     rd.number("kick_speed", s.ball.kick_speed);
+    rd.boolean("solid", s.ball.solid);
     rd.colour("colour", s.ball.colour);
     rd.finish();
   }

@@ -37,6 +37,9 @@ class KinematicPhysics final : public Physics {
   void roll_ball(double dt);
   void ball_robot_contact(int i);
   void ball_walls();
+  // [world.ball] solid: a robot that still overlaps the ball after the
+  // ball's contacts and walls moves out of it and stalls against it.
+  void hold_robot_off_ball(int i);
   BodyBox box(int i) const;  // robot i's body from the cached heading trig
 
   WorldSpec spec_;
@@ -59,6 +62,9 @@ class KinematicPhysics final : public Physics {
   std::vector<Action> lag_ring_;   // latency_ x robots commands not yet applied
   std::vector<Action> applied_;    // the commands applied this step
   size_t lag_head_ = 0;
+  // [world.ball] solid: per robot, whether it touched the ball during the
+  // last control step (its kicker is disarmed) and during this one.
+  std::vector<char> touching_, touched_;
 };
 
 }  // namespace cvarl::world

@@ -26,11 +26,20 @@ struct GoalSpec {
   std::array<double, 3> colour = {1.0, 0.85, 0.0};  // RGB in [0,1], yellow
 };
 
+// The slowest forward speed (m/s) at which MuJoCo's kicker fires, and the
+// simulation's with [world.ball] solid.
+inline constexpr double kKickMinSpeed = 0.05;
+
 struct BallSpec {
   double radius = 0.11;        // m
   double deceleration = 0.35;  // rolling deceleration, m/s^2
   double restitution = 0.6;    // wall bounce, normal speed ratio
   double kick_speed = 1.4;     // speed given by a robot's front bumper moving into it, m/s
+  // As MuJoCo's ball is (beyond the paper; false is the paper's bumper): a
+  // robot cannot push it through a wall or another robot but stalls against
+  // it, and the front bumper kicks once per touch, only above
+  // kKickMinSpeed, re-armed after a control period off the ball.
+  bool solid = false;
   std::array<double, 3> colour = {1.0, 0.45, 0.0};  // orange
 };
 
