@@ -144,7 +144,7 @@ MethodResult learn_and_evaluate(env::Env& env, Team& team, const ExperimentConfi
         opt.eps_start = cfg.learn.epsilon_start;
         opt.eps_end = cfg.learn.epsilon_end;
         opt.gamma = cfg.learn.gamma;
-        opt.vary_physics = true;  // [world.variation], when set
+        opt.vary_physics = spec.variation.learning;  // [world.variation], when set
         const int modules = n * 2 / 3;
         const std::string who = restarts > 1
                                     ? fmt::format("{} (learner {}/{})", name, k + 1, restarts)

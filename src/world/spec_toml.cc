@@ -119,6 +119,7 @@ void read_world(TomlReader& w, WorldSpec& s) {
     rd.number("steer_offset", s.variation.steer_offset);
     rd.integer("latency_steps", s.variation.latency_steps);
     rd.boolean("validation", s.variation.validation);
+    rd.boolean("learning", s.variation.learning);
     rd.finish();
   }
   if (const toml::array* a = w.array("robots")) {
@@ -227,6 +228,8 @@ void validate_world_spec(const WorldSpec& s, const std::string& src) {
     bad(src, "variation.steer_offset", "must be in [0, 0.5]");
   if (v.latency_steps < 0 || v.latency_steps > 5)
     bad(src, "variation.latency_steps", "must be in [0, 5]");
+  if (!v.learning && !v.validation)
+    bad(src, "variation.learning", "false varies nothing unless variation.validation is true");
   // Rewards feed the Q tables: a reward of 1e300 would overflow them.
   bounded(src, "rewards.goal", s.rewards.goal);
   bounded(src, "rewards.pass", s.rewards.pass);

@@ -113,7 +113,13 @@ TEST(SpecToml, VariationKeysAreReadAndBoundsAreNamed) {
   EXPECT_DOUBLE_EQ(s.variation.steer_offset, 0.04);
   EXPECT_EQ(s.variation.latency_steps, 1);
   EXPECT_TRUE(s.variation.validation);
+  EXPECT_TRUE(s.variation.learning);
   EXPECT_FALSE(parse("[world]\n").variation.any());
+  EXPECT_FALSE(
+      parse("[world.variation]\nvalidation = true\nlearning = false\n").variation.learning);
+  EXPECT_NE(error_of("[world.variation]\nlatency_steps = 1\nlearning = false\n")
+                .find("world.variation.learning: false varies nothing unless"),
+            std::string::npos);
   EXPECT_NE(error_of("[world.variation]\nmotor_gain = 1.0\n")
                 .find("world.variation.motor_gain: must be in [0, 1)"),
             std::string::npos);

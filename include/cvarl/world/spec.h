@@ -109,6 +109,9 @@ struct VariationSpec {
   double steer_offset = 0.0;  // rad, in [0, 0.5]
   int latency_steps = 0;      // in [0, 5]
   bool validation = false;    // the restarts' validation trials vary too
+  // false (with validation): the learning trials keep the spec's physics,
+  // and only the validations that choose among the restarts' learners vary.
+  bool learning = true;
 
   bool any() const {
     return deceleration > 0 || kick_speed > 0 || restitution > 0 || motor_gain > 0 ||
