@@ -5,6 +5,7 @@
 #include "cvarl/core/error.h"
 #include "cvarl/experiment/blocked_source.h"
 #include "cvarl/experiment/checkpoint.h"
+#include "cvarl/experiment/delayed_action_source.h"
 #include "cvarl/experiment/record_learning.h"
 #include "cvarl/experiment/sim_env.h"
 #include "cvarl/sysid/error_ratio.h"
@@ -113,6 +114,12 @@ RealResult run_real(const ExperimentConfig& cfg, std::uint64_t seed, SimulationR
   const int every = ck != nullptr ? ck->options().every_real : 0;
   RealResult res;
 
+  // [learn] real_action_delay: from here on the estimators are fed the
+  // commands as the real robots act on them ("keep" clones these sources).
+  if (cfg.learn.real_action_delay) {
+    for (auto& src : sim.team.sources)
+      src = with_action_delay(std::move(src), cfg.real.latency_steps);
+  }
   // The simulation's robots as they are, exploring 20 % of the time.
   TrialOptions opt = base_trial_options(cfg, seed, /*real=*/true);
   opt.explore_rate = cfg.learn.explore_real;

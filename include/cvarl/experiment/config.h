@@ -56,6 +56,10 @@ struct LearnConfig {
   // while it is blocked (experiment/blocked_source.h), read by its task
   // module.
   bool blocked_entry = false;
+  // Beyond the paper: in the real world every robot's state estimator is
+  // fed the command that acts now, [real] latency_steps old
+  // (experiment/delayed_action_source.h).
+  bool real_action_delay = false;
   // Semi-Markov decisions (Asada et al.'s answer to the state-action
   // deviation problem): a robot holds its action until its discrete state
   // changes or max_hold steps pass; one Q update per decision with gamma^k.
