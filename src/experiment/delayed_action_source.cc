@@ -1,5 +1,6 @@
 #include "cvarl/experiment/delayed_action_source.h"
 
+#include <algorithm>
 #include <utility>
 #include <vector>
 
