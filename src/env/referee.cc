@@ -58,6 +58,13 @@ Judgement Referee::judge(const world::WorldState& state, std::span<double> rewar
   if (j.events.collision)
     for (int i = 0; i < n; ++i) rewards[i] += s.rewards.collision;
 
+  // Pressed against a wall: every step of it, to that robot (beyond the paper).
+  j.events.at_wall = c.robots_at_wall;
+  if (s.rewards.wall != 0.0) {
+    for (int i = 0; i < n && i < 32; ++i)
+      if ((c.robots_at_wall >> i) & 1u) rewards[i] += s.rewards.wall;
+  }
+
   // Goal and ball out.
   j.events.goal = c.ball_in_goal || world::ball_in_goal(s, state.ball);
   if (j.events.goal) {

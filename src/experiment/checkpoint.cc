@@ -29,7 +29,9 @@ constexpr const char* kFormat = "cvarl.checkpoint";
 constexpr const char* kStepFormat = "cvarl.checkpoint_step";
 constexpr int kVersion = 1;
 constexpr char kTrialsMagic[8] = {'C', 'V', 'T', 'R', 'I', 'A', 'L', 'S'};
-constexpr std::uint32_t kTrialsVersion = 1;
+// Version 2 (session 20) adds Contacts::robots_at_wall; version 1 files
+// still load, with no robot at a wall.
+constexpr std::uint32_t kTrialsVersion = 2;
 
 // The binary trial format writes every field of these structs; a new field
 // must be added to encode_trials/decode_trials (and this check updated).
@@ -37,7 +39,7 @@ static_assert(sizeof(world::RobotState) == 5 * sizeof(double));
 static_assert(sizeof(world::BallState) == 4 * sizeof(double));
 static_assert(sizeof(world::Features) == 2 * sizeof(int) + 8 + 11 * sizeof(double));
 static_assert(sizeof(world::Action) == 2 * sizeof(int));
-static_assert(sizeof(world::Contacts) == 3 * sizeof(int));
+static_assert(sizeof(world::Contacts) == 4 * sizeof(int));
 
 [[noreturn]] void damaged(const std::string& where, const std::string& what) {
   throw InputError(where + ": " + what);
@@ -198,6 +200,7 @@ std::string encode_trials(const std::vector<TrialRecord>& trials, size_t from, s
       w.i32(ws.contacts.ball_touched_by);
       w.u8(ws.contacts.ball_hit_goal_line ? 1 : 0);
       w.u8(ws.contacts.ball_in_goal ? 1 : 0);
+      w.u32(ws.contacts.robots_at_wall);
       w.u64(static_cast<std::uint64_t>(ws.step));
       w.u32(static_cast<std::uint32_t>(s.actions.size()));
       for (const world::Action& a : s.actions) {
@@ -216,7 +219,8 @@ void decode_trials(std::string_view bytes, const std::string& where,
   if (r.bytes(sizeof kTrialsMagic) != std::string_view(kTrialsMagic, sizeof kTrialsMagic)) {
     damaged(where, "not a cvarl trials file");
   }
-  if (r.u32() != kTrialsVersion) damaged(where, "unsupported trials file version");
+  const std::uint32_t version = r.u32();
+  if (version < 1 || version > kTrialsVersion) damaged(where, "unsupported trials file version");
   auto flag = [&](const char* what) {
     std::uint8_t b = r.u8();
     if (b > 1) damaged(where, fmt::format("{}: expected 0 or 1, got {}", what, b));
@@ -257,6 +261,7 @@ void decode_trials(std::string_view bytes, const std::string& where,
       ws.contacts.ball_touched_by = r.i32();
       ws.contacts.ball_hit_goal_line = flag("ball_hit_goal_line");
       ws.contacts.ball_in_goal = flag("ball_in_goal");
+      if (version >= 2) ws.contacts.robots_at_wall = r.u32();
       ws.step = static_cast<std::int64_t>(r.u64());
       s.actions.resize(r.count(8, "action"));
       for (world::Action& a : s.actions) {
@@ -275,7 +280,8 @@ json outcomes_to_json(const std::vector<TrialOutcome>& outcomes) {
   json out = json::array();
   for (const auto& o : outcomes) {
     out.push_back({o.goal ? 1 : 0, o.pass ? 1 : 0, o.collision ? 1 : 0, o.steps, o.ball_out ? 1 : 0,
-                   o.ball_escaped ? 1 : 0, o.touched_after_pass ? 1 : 0, o.shooter_still ? 1 : 0});
+                   o.ball_escaped ? 1 : 0, o.touched_after_pass ? 1 : 0, o.shooter_still ? 1 : 0,
+                   o.shooter_wall_steps});
   }
   return out;
 }
@@ -289,14 +295,18 @@ std::vector<TrialOutcome> outcomes_from_json(const json& j, const std::string& w
     std::vector<int> v = learn::int_vector(j[k], where, key, 0, std::numeric_limits<int>::max());
     // Checkpoints written before session 12 hold the first four only; their
     // trials then count as ended without the ball out, escaped or touched.
-    // Those before session 15 hold seven: no shooter stood still.
+    // Those before session 15 hold seven: no shooter stood still. Those
+    // before session 20 hold eight: no steps at a wall counted.
+    const size_t flags_end = std::min<size_t>(v.size(), 8);
     const bool flags_ok =
-        v.size() == 4 || ((v.size() == 7 || v.size() == 8) &&
-                          std::all_of(v.begin() + 4, v.end(), [](int f) { return f <= 1; }));
+        v.size() == 4 ||
+        ((v.size() >= 7 && v.size() <= 9) &&
+         std::all_of(v.begin() + 4, v.begin() + static_cast<std::ptrdiff_t>(flags_end),
+                     [](int f) { return f <= 1; }));
     if (!flags_ok || v[0] > 1 || v[1] > 1 || v[2] > 1) {
       damaged(where, "key '" + key +
                          "': expected [goal, pass, collision, steps, ball_out, ball_escaped, "
-                         "touched_after_pass, shooter_still]");
+                         "touched_after_pass, shooter_still, shooter_wall_steps]");
     }
     TrialOutcome o;
     o.goal = v[0] == 1;
@@ -308,7 +318,8 @@ std::vector<TrialOutcome> outcomes_from_json(const json& j, const std::string& w
       o.ball_escaped = v[5] == 1;
       o.touched_after_pass = v[6] == 1;
     }
-    if (v.size() == 8) o.shooter_still = v[7] == 1;
+    if (v.size() >= 8) o.shooter_still = v[7] == 1;
+    if (v.size() == 9) o.shooter_wall_steps = v[8];
     out.push_back(o);
   }
   return out;

@@ -15,7 +15,8 @@ nlohmann::json to_json(const Evaluation& e) {
           {"collisions", e.collisions},
           {"avg_steps", e.avg_steps},
           {"endings", std::move(endings)},
-          {"shooter_still", e.shooter_still}};
+          {"shooter_still", e.shooter_still},
+          {"shooter_wall_steps", e.shooter_wall_steps}};
 }
 
 nlohmann::json to_json(const Table1Row& r, bool with_candidates) {

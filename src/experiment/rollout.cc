@@ -33,6 +33,13 @@ void accumulate(TrialOutcome& o, const env::StepResult& r, const world::WorldSpe
   o.ball_escaped = std::abs(state.ball.x) > 0.5 * spec.field.length ||
                    std::abs(state.ball.y) > 0.5 * spec.field.width;
   if (o.still.size() != state.robots.size()) o.still.assign(state.robots.size(), {});
+  for (size_t i = 0; i < state.robots.size() && i < 32; ++i) {
+    if (spec.robots[i].role == world::Role::Shooter &&
+        ((state.contacts.robots_at_wall >> i) & 1u)) {
+      o.shooter_wall_steps += 1;
+      break;
+    }
+  }
   for (size_t i = 0; i < state.robots.size(); ++i) {
     if (!o.pass || spec.robots[i].role != world::Role::Shooter) continue;
     TrialOutcome::StillSpot& spot = o.still[i];
@@ -83,6 +90,7 @@ Evaluation summarise(const std::vector<TrialOutcome>& outcomes) {
     e.collisions += o.collision ? 1 : 0;
     e.endings[static_cast<size_t>(ending(o))] += 1;
     e.shooter_still += o.shooter_still ? 1 : 0;
+    e.shooter_wall_steps += o.shooter_wall_steps;
     steps += o.steps;
   }
   e.avg_steps = e.trials > 0 ? steps / e.trials : 0.0;

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <string_view>
 
 #include "cvarl/core/error.h"
 #include "cvarl/world/mujoco_errors.h"
@@ -76,6 +77,13 @@ FieldIndex index_field_model(const mjModel* m, int num_robots) {
     r.geoms = {id_of(m, mjOBJ_GEOM, p + "_body"), id_of(m, mjOBJ_GEOM, p + "_marker_front"),
                id_of(m, mjOBJ_GEOM, p + "_marker_back")};
     idx.robots.push_back(r);
+  }
+  idx.geom_wall.assign(m->ngeom, 0);
+  for (int g = 0; g < m->ngeom; ++g) {
+    const char* name = mj_id2name(m, mjOBJ_GEOM, g);
+    if (!name) continue;
+    const std::string_view n(name);
+    idx.geom_wall[g] = n.starts_with("wall_") || n.starts_with("goal_side_") || n == "goal_back";
   }
   // A geom belongs to robot i if its body's root is robot i's chassis.
   for (int g = 0; g < m->ngeom; ++g) {

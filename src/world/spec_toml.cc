@@ -102,6 +102,7 @@ void read_world(TomlReader& w, WorldSpec& s) {
     rd.number("goal", s.rewards.goal);
     rd.number("pass", s.rewards.pass);
     rd.number("collision", s.rewards.collision);
+    rd.number("wall", s.rewards.wall);
     rd.finish();
   }
   if (const toml::table* t = w.table("referee")) {
@@ -234,6 +235,7 @@ void validate_world_spec(const WorldSpec& s, const std::string& src) {
   bounded(src, "rewards.goal", s.rewards.goal);
   bounded(src, "rewards.pass", s.rewards.pass);
   bounded(src, "rewards.collision", s.rewards.collision);
+  bounded(src, "rewards.wall", s.rewards.wall);
   positive(src, "control_period", s.control_period);
   // Upper bounds keep a typo from turning a run into a hang or an
   // allocation of gigabytes: far beyond any useful value, far below trouble.

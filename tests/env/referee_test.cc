@@ -170,5 +170,36 @@ TEST(Referee, BallRollingToTheShooterWithoutAPasserTouchIsNoPass) {
   EXPECT_EQ(t.passes, 0);
 }
 
+// [world.rewards] wall: every step a robot is pressed against a wall costs
+// it `wall`, in the steps the physics reports, and nothing to the others;
+// 0 (the paper's rewards) costs nothing.
+TEST(Referee, AWallRewardIsPaidForEveryStepAtTheWall) {
+  WorldSpec spec = world::default_world_spec();
+  spec.rewards.wall = -0.01;
+  WorldState s = start(spec);
+  s.robots[0].pose = {0.0, 1.0, M_PI / 2};  // 0.275 m from the wall y = +1.5, facing it
+  world::KinematicPhysics physics(spec);
+  physics.reset(s, 0);
+  Referee ref(spec);
+  ref.reset(physics.state());
+  double paid[2] = {0, 0};
+  int pressed = 0;
+  for (int k = 0; k < 40; ++k) {
+    physics.step(std::vector<Action>{{1, 0}, {0, 0}});
+    std::vector<double> r(2, 0.0);
+    const Judgement j = ref.judge(physics.state(), r);
+    EXPECT_EQ(j.events.at_wall, physics.state().contacts.robots_at_wall);
+    pressed += (j.events.at_wall & 1u) ? 1 : 0;
+    paid[0] += r[0];
+    paid[1] += r[1];
+  }
+  EXPECT_GT(pressed, 25);  // it reaches the wall in under 10 steps and pushes on
+  EXPECT_NEAR(paid[0], -0.01 * pressed, 1e-12);
+  EXPECT_EQ(paid[1], 0.0);
+  spec.rewards.wall = 0.0;
+  const Tally t = play(spec, s, {{1, 0}, {0, 0}}, 40);
+  EXPECT_EQ(t.rewards[0], 0.0);
+}
+
 }  // namespace
 }  // namespace cvarl::env

@@ -165,7 +165,7 @@ TEST(CheckpointFormat, RecordedTrialsRoundTripBitExactly) {
   std::vector<TrialRecord> back;
   decode_trials(bytes, "test.bin", back);
   ASSERT_EQ(back.size(), 2u);
-  size_t steps = 0, visible = 0;
+  size_t steps = 0, visible = 0, at_wall = 0;
   for (size_t t = 0; t < 2; ++t) {
     const TrialRecord& a = trials[t + 1];
     const TrialRecord& b = back[t];
@@ -193,12 +193,15 @@ TEST(CheckpointFormat, RecordedTrialsRoundTripBitExactly) {
       EXPECT_EQ(std::memcmp(&wa.ball, &wb.ball, sizeof wa.ball), 0);
       EXPECT_EQ(wa.contacts.robot_robot, wb.contacts.robot_robot);
       EXPECT_EQ(wa.contacts.ball_touched_by, wb.contacts.ball_touched_by);
+      EXPECT_EQ(wa.contacts.robots_at_wall, wb.contacts.robots_at_wall);
+      at_wall += wa.contacts.robots_at_wall != 0 ? 1 : 0;
       EXPECT_EQ(wa.step, wb.step);
       EXPECT_EQ(a[s].actions, b[s].actions);
     }
   }
   EXPECT_GT(steps, 10u);
   EXPECT_GT(visible, 0u);
+  EXPECT_GT(at_wall, 0u);                       // random play meets the walls
   EXPECT_EQ(encode_trials(back, 0, 2), bytes);  // and encoding is a function of the trials
 
   // A truncated or foreign file is refused with the file named.
@@ -211,6 +214,44 @@ TEST(CheckpointFormat, RecordedTrialsRoundTripBitExactly) {
   }
   EXPECT_THROW(decode_trials("not a trials file at all", "x.bin", sink), InputError);
   EXPECT_THROW(decode_trials(bytes + "x", "x.bin", sink), InputError);
+}
+
+// A trials file of version 1 (before session 20) has no robots_at_wall and
+// loads as no robot at a wall; version 2 carries it; a later one is refused.
+std::string one_step_trials_file(std::uint32_t version, std::uint32_t at_wall) {
+  std::string b("CVTRIALS", 8);
+  auto u32 = [&](std::uint32_t v) {
+    for (int k = 0; k < 4; ++k) b.push_back(static_cast<char>((v >> (8 * k)) & 0xff));
+  };
+  u32(version);
+  u32(1);                          // trials
+  u32(1);                          // steps
+  u32(0);                          // observations
+  u32(0);                          // robots
+  b.append(32, '\0');              // the ball: 4 doubles, all 0
+  b.push_back(0);                  // robot_robot
+  u32(0xffffffffu);                // ball_touched_by -1
+  b.push_back(0);                  // ball_hit_goal_line
+  b.push_back(0);                  // ball_in_goal
+  if (version >= 2) u32(at_wall);  // robots_at_wall
+  b.append(8, '\0');               // step
+  u32(0);                          // actions
+  b += "END\n";
+  return b;
+}
+
+TEST(CheckpointFormat, TrialsFilesOfVersionOneStillLoad) {
+  std::vector<TrialRecord> v1, v2, v3;
+  decode_trials(one_step_trials_file(1, 0), "v1.bin", v1);
+  ASSERT_EQ(v1.size(), 1u);
+  ASSERT_EQ(v1[0].size(), 1u);
+  EXPECT_EQ(v1[0][0].state.contacts.ball_touched_by, -1);
+  EXPECT_EQ(v1[0][0].state.contacts.robots_at_wall, 0u);
+  decode_trials(one_step_trials_file(2, 6), "v2.bin", v2);
+  ASSERT_EQ(v2.size(), 1u);
+  EXPECT_EQ(v2[0][0].state.contacts.robots_at_wall, 6u);
+  EXPECT_EQ(encode_trials(v2, 0, 1), one_step_trials_file(2, 6));
+  EXPECT_THROW(decode_trials(one_step_trials_file(3, 0), "v3.bin", v3), InputError);
 }
 
 TEST(CheckpointFormat, OutcomesAndIdentificationRoundTrip) {
@@ -249,6 +290,19 @@ TEST(CheckpointFormat, OutcomesAndIdentificationRoundTrip) {
   EXPECT_FALSE(seven[0].shooter_still);
   EXPECT_TRUE(seven[0].touched_after_pass);
   EXPECT_THROW(outcomes_from_json(json::parse("[[0,1,0,500,0,0,1,2]]"), "x"), InputError);
+  // The steps a shooter spent at a wall travel too (session 20); eight
+  // entries load as none.
+  TrialOutcome walled;
+  walled.shooter_wall_steps = 37;
+  const auto walled_back = outcomes_from_json(json::parse(outcomes_to_json({walled}).dump()), "x");
+  ASSERT_EQ(walled_back.size(), 1u);
+  EXPECT_EQ(walled_back[0].shooter_wall_steps, 37);
+  EXPECT_EQ(still_back[0].shooter_wall_steps, 0);
+  const auto eight = outcomes_from_json(json::parse("[[0,1,0,500,0,0,1,1]]"), "x");
+  ASSERT_EQ(eight.size(), 1u);
+  EXPECT_EQ(eight[0].shooter_wall_steps, 0);
+  EXPECT_TRUE(eight[0].shooter_still);
+  EXPECT_THROW(outcomes_from_json(json::parse("[[0,1,0,500,0,0,1,1,3,0]]"), "x"), InputError);
 
   Identification id;
   Table1Row row;

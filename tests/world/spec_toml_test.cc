@@ -71,6 +71,15 @@ TEST(SpecToml, GoalLineOutIsReadAndDefaultsToTrue) {
   EXPECT_FALSE(off.referee.goal_line_out);
 }
 
+TEST(SpecToml, TheWallRewardIsReadDefaultsToNoneAndIsBounded) {
+  EXPECT_EQ(world_spec_from_toml(toml::parse("[world.ball]\nradius = 0.1\n"), "x").rewards.wall,
+            0.0);
+  EXPECT_EQ(world_spec_from_toml(toml::parse("[world.rewards]\nwall = -0.01\n"), "x").rewards.wall,
+            -0.01);
+  EXPECT_NE(error_of("[world.rewards]\nwall = -1e7\n").find("world.rewards.wall: must be in"),
+            std::string::npos);
+}
+
 TEST(SpecToml, RobotsNeedAPasserAndAShooter) {
   const std::string only_shooter =
       "[[world.robots]]\nname = \"a\"\nrole = \"shooter\"\nstart = { x = 0.5, y = 0, theta = 0 }\n";

@@ -29,6 +29,9 @@ struct TrialOutcome {
   // still"): in the real world, a robot pressed against a wall or pinning
   // the ball there. (Before the pass a shooter may wait for it.)
   bool shooter_still = false;
+  // Steps in which a shooter was pressed against a wall (world::Contacts::
+  // robots_at_wall), at any time in the trial.
+  int shooter_wall_steps = 0;
   // accumulate's bookkeeping for shooter_still, per robot: where it stopped
   // and for how many steps it has stayed there.
   struct StillSpot {
@@ -62,6 +65,7 @@ struct Evaluation {
   double avg_steps = 0;
   std::array<int, kNumEndings> endings{};  // trials per Ending, summing to `trials`
   int shooter_still = 0;                   // trials with TrialOutcome::shooter_still
+  int shooter_wall_steps = 0;              // TrialOutcome::shooter_wall_steps, summed
 };
 Evaluation summarise(const std::vector<TrialOutcome>& outcomes);
 // Adds one step's result to `outcome`: `r` and the world's state after the

@@ -49,6 +49,9 @@ struct FieldIndex {
   std::array<int, 2> goal_line_walls{};  // the goal wall on either side of the mouth (or -1)
   // For every geom: the robot it belongs to, or -1.
   std::vector<int> geom_robot;
+  // For every geom: 1 for the field's walls and the goal's net ("wall_*",
+  // "goal_side_*", "goal_back"), which a robot can be pressed against.
+  std::vector<char> geom_wall;
 };
 
 // Looks every named piece up; throws RunError if one is missing.

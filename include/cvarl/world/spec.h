@@ -81,6 +81,9 @@ struct RewardSpec {
   double goal = 1.0;
   double pass = 1.0;
   double collision = -0.3;
+  // Beyond the paper (0: none): to a robot, for every control step its body
+  // is pressed against a wall, in its task reward (docs/world.md, "Rewards").
+  double wall = 0.0;
 };
 
 struct RefereeSpec {

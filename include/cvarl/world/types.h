@@ -62,6 +62,10 @@ struct Contacts {
   // (x >= length/2 - radius with |y| < goal.width/2). The referee also checks
   // the end-of-step state, so a world may leave this false.
   bool ball_in_goal = false;
+  // Bit i: robot i's body pressed against a wall (or the goal's net) during
+  // the step: the kinematic physics clamped or stalled it there, MuJoCo
+  // reported a contact. Robots beyond 32 are not reported.
+  std::uint32_t robots_at_wall = 0;
 };
 
 struct WorldState {
@@ -122,10 +126,11 @@ inline void lay_out_observation(int robot, int robots, Observation& o) {
 }
 
 struct Events {
-  bool goal = false;       // ball entered the goal mouth
-  bool pass = false;       // a ball last kicked by a passer reached a shooter
-  bool collision = false;  // two robots touched
-  bool ball_out = false;   // ball left the field (not through the goal)
+  bool goal = false;          // ball entered the goal mouth
+  bool pass = false;          // a ball last kicked by a passer reached a shooter
+  bool collision = false;     // two robots touched
+  bool ball_out = false;      // ball left the field (not through the goal)
+  std::uint32_t at_wall = 0;  // bit i: robot i pressed against a wall (Contacts::robots_at_wall)
 };
 
 }  // namespace cvarl::world
