@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 #include "cvarl/core/error.h"
 #include "cvarl/world/mujoco_mjcf.h"
@@ -123,7 +124,11 @@ void MujocoPhysics::step(std::span<const Action> actions) {
 // applied action drives (v != 0) while it moved slower than kStallSpeed at
 // the end of the last period counts another stalled period, and after
 // stall_steps of them backs off from this period on: the other direction at
-// half its top speed (its motor gain applies), the mirrored steering.
+// half its top speed (its motor gain applies), the mirrored steering, or
+// with backoff_turn the full lock that turns its heading towards the field's
+// centre: reversing at speed v < 0 with front angle delta turns the heading
+// at v tan(delta) / (L/2), so delta takes the sign opposite to the turn
+// wanted.
 void MujocoPhysics::stall_reflex(std::span<const Action> applied) {
   if (real_.stall_steps <= 0) return;
   for (size_t i = 0; i < spec_.robots.size(); ++i) {
@@ -135,7 +140,14 @@ void MujocoPhysics::stall_reflex(std::span<const Action> applied) {
       stalled_[i] = 0;
       backoff_left_[i] = real_.backoff_steps;
       backoff_speed_[i] = -0.5 * applied[i].v * r.top_speed * real_.gain(static_cast<int>(i));
-      backoff_steer_[i] = -applied[i].phi * r.steer_limit + real_.offset(static_cast<int>(i));
+      double steer = -applied[i].phi * r.steer_limit;
+      if (real_.backoff_turn) {
+        const Pose& p = state_.robots[i].pose;
+        const double turn = std::remainder(std::atan2(-p.y, -p.x) - p.theta, 2 * std::numbers::pi);
+        const double away = applied[i].v > 0 ? 1.0 : -1.0;  // backing off a forward push reverses
+        steer = (turn >= 0 ? -away : away) * r.steer_limit;
+      }
+      backoff_steer_[i] = steer + real_.offset(static_cast<int>(i));
     }
     target_speed_[i] = backoff_speed_[i];
     target_steer_[i] = backoff_steer_[i];

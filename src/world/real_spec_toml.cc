@@ -68,6 +68,13 @@ class RealTableReader {
     return out;
   }
 
+  bool boolean(const std::string& key, bool def) {
+    const toml::node* n = get(key);
+    if (!n) return def;
+    if (!n->is_boolean()) fail(key, "must be true or false");
+    return *n->value<bool>();
+  }
+
   std::string string(const std::string& key, const std::string& def) {
     const toml::node* n = get(key);
     if (!n) return def;
@@ -192,6 +199,7 @@ RealSpec real_spec_from_toml(const toml::table& root, const std::string& source)
   s.motor_noise = r.number("motor_noise", s.motor_noise, 0.0, 1.0);
   s.stall_steps = r.integer("stall_steps", s.stall_steps, 0, 1000);
   s.backoff_steps = r.integer("backoff_steps", s.backoff_steps, 1, 100);
+  s.backoff_turn = r.boolean("backoff_turn", s.backoff_turn);
   s.ball_deceleration = r.number("ball_deceleration", s.ball_deceleration, -1.0, 10.0);
   if (s.ball_deceleration < 0 && s.ball_deceleration != -1.0) {
     r.fail("ball_deceleration", "must be >= 0 (or -1 for the simulation's value)");

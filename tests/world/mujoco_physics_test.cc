@@ -334,6 +334,39 @@ TEST(MujocoPhysics, AStalledRobotBacksOffWithTheReflexAndStaysWithout) {
   EXPECT_GE(backing, 4);
 }
 
+// With backoff_turn the reflex backs off on full lock, turning the robot's
+// heading towards the field's centre (here: from facing the wall y = +1.5,
+// heading pi/2 at x = 0.5, towards -x, heading up to pi), where the
+// mirrored steering of a head-on push backs it off straight.
+std::vector<RobotState> turn_off_wall(bool turn) {
+  RealSpec real;
+  real.stall_steps = 5;
+  real.backoff_steps = 10;
+  real.backoff_turn = turn;
+  MujocoPhysics p(two_robot_spec(), real);
+  p.reset(state_with({0.5, 1.0, M_PI / 2}, {-1.5, -1.2, 0}, -1.5, 0.0), 1);
+  const Action go[2] = {{1, 0}, {0, 0}};
+  std::vector<RobotState> out;
+  for (int t = 0; t < 24; ++t) {
+    p.step(go);
+    out.push_back(p.state().robots[0]);
+  }
+  return out;
+}
+
+TEST(MujocoPhysics, TheTurningReflexTurnsTowardsTheFieldsCentre) {
+  const auto straight = turn_off_wall(false);
+  const auto turning = turn_off_wall(true);
+  double straight_most = 0, turning_most = 0;
+  for (size_t t = 0; t < straight.size(); ++t) {
+    straight_most = std::max(straight_most, std::abs(straight[t].pose.theta - M_PI / 2));
+    turning_most = std::max(turning_most, turning[t].pose.theta - M_PI / 2);
+  }
+  EXPECT_LT(straight_most, 0.05);  // backs off straight and drives in again
+  EXPECT_GT(turning_most, 0.25);   // 10 periods at up to a quarter metre a second on full lock
+  EXPECT_GT(turning.back().pose.theta, M_PI / 2 + 0.25);  // and it drives on at that angle
+}
+
 TEST(MujocoPhysics, TheStallReflexLeavesAMovingRobotAlone) {
   RealSpec on;
   on.stall_steps = 3;

@@ -40,6 +40,7 @@ latency_steps = 2
 motor_noise = 0.05
 stall_steps = 12
 backoff_steps = 3
+backoff_turn = true
 ball_deceleration = 0.5
 ball_mass = 0.3
 kick_speed = 1.1
@@ -69,6 +70,7 @@ camera_lens_offset = [-0.01, 0.03]
   EXPECT_DOUBLE_EQ(s.motor_noise, 0.05);
   EXPECT_EQ(s.stall_steps, 12);
   EXPECT_EQ(s.backoff_steps, 3);
+  EXPECT_TRUE(s.backoff_turn);
   EXPECT_DOUBLE_EQ(s.ball_deceleration, 0.5);
   EXPECT_DOUBLE_EQ(s.ball_mass, 0.3);
   EXPECT_DOUBLE_EQ(s.kick_speed, 1.1);
@@ -174,6 +176,7 @@ TEST(RealSpec, AbsentTableGivesDefaults) {
   EXPECT_EQ(s.latency_steps, 0);
   EXPECT_EQ(s.stall_steps, 0);  // no stall reflex
   EXPECT_EQ(s.backoff_steps, 5);
+  EXPECT_FALSE(s.backoff_turn);
   EXPECT_EQ(s.gl, GlBackend::Auto);
   EXPECT_EQ(s.physics_kind, "mujoco");
   EXPECT_EQ(s.camera_kind, "rendered");
@@ -198,6 +201,8 @@ TEST(RealSpec, BadKeysAndValuesNameTheKey) {
             std::string::npos);
   EXPECT_NE(error_of("[real]\nstall_steps = -1\n").find("real.stall_steps"), std::string::npos);
   EXPECT_NE(error_of("[real]\nbackoff_steps = 0\n").find("real.backoff_steps"), std::string::npos);
+  EXPECT_NE(error_of("[real]\nbackoff_turn = 1\n").find("real.backoff_turn: must be true or false"),
+            std::string::npos);
   EXPECT_NE(error_of("real = 3\n").find("real"), std::string::npos);
   EXPECT_NE(error_of("[real]\nbogus = 1\n").find("cfg.toml:2: real.bogus"), std::string::npos);
 }

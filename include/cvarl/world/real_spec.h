@@ -49,6 +49,11 @@ struct RealSpec {
   // stay pressed against a wall; docs/real.md, session 15).
   int stall_steps = 0;
   int backoff_steps = 5;
+  // true: the reflex turns while it backs off (session 20): full steering
+  // lock, to the side that turns the robot's heading towards the field's
+  // centre, so that it does not drive straight back into the wall; false:
+  // the mirrored steering (a robot that drove head-on backs off straight).
+  bool backoff_turn = false;
 
   // --- cameras (per robot like the actuation; a missing entry means the
   // [world.camera] value, or 0 for roll and lens offset): manufacturing
