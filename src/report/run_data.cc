@@ -64,6 +64,14 @@ Metrics parse_metrics(const JsonAccess& a, const json& parent, const std::string
              fmt::format("{} trials of {}", m.shooter_still, m.trials));
     }
   }
+  if (j.contains("shooter_wall_steps")) {
+    m.shooter_wall_steps = count(a, j, p, "shooter_wall_steps");
+    if (static_cast<double>(m.shooter_wall_steps) > m.avg_steps * m.trials + 0.5) {
+      a.fail(JsonAccess::join(p, "shooter_wall_steps"),
+             fmt::format("{} steps, more than the trials' {}", m.shooter_wall_steps,
+                         std::llround(m.avg_steps * m.trials)));
+    }
+  }
   return m;
 }
 

@@ -309,7 +309,9 @@ TableDoc table2_doc(const Results& r) {
         "the ball outside the walls at the step limit; no pass; a pass and no shooter touching "
         "the ball after it; a pass, a shooter touching the ball after it, and no goal. The last "
         "column counts the trials, whatever their ending, in which a shooter stood still (within "
-        "3 cm) for 100 steps after the pass: in the real world, pressed against a wall.";
+        "3 cm) for 100 steps after the pass: in the real world, pressed against a wall. "
+        "\"Shooter at a wall\" is the share of all the batch's steps in which a shooter was "
+        "pressed against a wall (since session 20).";
     e.header = {"batch",
                 "trials",
                 "goal",
@@ -318,11 +320,17 @@ TableDoc table2_doc(const Results& r) {
                 "no pass",
                 "pass, ball untouched",
                 "pass, touched, no goal",
-                "shooter still 100 steps"};
+                "shooter still 100 steps",
+                "shooter at a wall"};
     for (const auto& [label, m] : batches) {
       std::vector<std::string> row = {label, std::to_string(m->trials)};
       for (int n : m->endings) row.push_back(std::to_string(n));
       row.push_back(m->shooter_still >= 0 ? std::to_string(m->shooter_still) : "-");
+      const double steps = m->avg_steps * m->trials;
+      row.push_back(
+          m->shooter_wall_steps >= 0 && steps > 0
+              ? fmt::format("{:.0f} %", 100.0 * static_cast<double>(m->shooter_wall_steps) / steps)
+              : "-");
       e.rows.push_back(std::move(row));
     }
     d.tables.push_back(std::move(e));

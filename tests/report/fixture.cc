@@ -161,7 +161,8 @@ fs::path make_fixture(const std::string& name, const FixtureOptions& o, const st
   if (o.real) {
     results["table2"]["before"]["endings"] = endings(40, 11, 3, 30, 9, 7);
     results["table2"]["after"]["endings"] = endings(30, 4, 2, 7, 5, 2);
-    results["table2"]["after"]["shooter_still"] = 6;  // since session 15 (before: older)
+    results["table2"]["after"]["shooter_still"] = 6;          // since session 15 (before: older)
+    results["table2"]["after"]["shooter_wall_steps"] = 1000;  // since session 20
   }
   results["comparison"] = {{"cva", metrics(100, 61, 44, 12, 402.5)},
                            {"raw", metrics(100, 35, 30, 20, 520.0)},

@@ -28,6 +28,9 @@ struct Metrics {
   // Trials in which a shooter stood still for 10 s after the pass
   // ("shooter_still", since session 15; -1 for older runs).
   int shooter_still = -1;
+  // Steps in which a shooter was pressed against a wall, summed over the
+  // trials ("shooter_wall_steps", since session 20; -1 for older runs).
+  long long shooter_wall_steps = -1;
 };
 
 // The keys of results.json's "endings" (docs/protocol.md, "How the trials
