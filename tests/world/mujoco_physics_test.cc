@@ -294,15 +294,16 @@ TEST(MujocoPhysics, ARobotDrivingSteeplyIntoAWallStalls) {
   EXPECT_GT(shallow.pose.x, 1.0);  // the kinematic slide: 1.24 m
 }
 
-// The stall reflex (RealSpec::stall_steps): robot 0 drives into the wall
-// y = +1.5 at heading `theta`, 40 control periods at full speed (the
-// steering as given); its poses after every period.
-std::vector<RobotState> drive_into_wall(const RealSpec& real, double theta, int phi) {
+// The stall reflex (RealSpec::stall_steps): robot 0 drives from (x, 1.0)
+// into the wall y = +1.5 at heading `theta`, `periods` control periods at
+// full speed (the steering as given); its poses after every period.
+std::vector<RobotState> drive_into_wall(const RealSpec& real, double theta, int phi, double x = 0.0,
+                                        int periods = 40) {
   MujocoPhysics p(two_robot_spec(), real);
-  p.reset(state_with({0, 1.0, theta}, {-1.5, -1.2, 0}, -1.5, 0.0), 1);
+  p.reset(state_with({x, 1.0, theta}, {-1.5, -1.2, 0}, -1.5, 0.0), 1);
   const Action go[2] = {{1, phi}, {0, 0}};
   std::vector<RobotState> out;
-  for (int t = 0; t < 40; ++t) {
+  for (int t = 0; t < periods; ++t) {
     p.step(go);
     out.push_back(p.state().robots[0]);
   }
@@ -343,15 +344,7 @@ std::vector<RobotState> turn_off_wall(bool turn) {
   real.stall_steps = 5;
   real.backoff_steps = 10;
   real.backoff_turn = turn;
-  MujocoPhysics p(two_robot_spec(), real);
-  p.reset(state_with({0.5, 1.0, M_PI / 2}, {-1.5, -1.2, 0}, -1.5, 0.0), 1);
-  const Action go[2] = {{1, 0}, {0, 0}};
-  std::vector<RobotState> out;
-  for (int t = 0; t < 24; ++t) {
-    p.step(go);
-    out.push_back(p.state().robots[0]);
-  }
-  return out;
+  return drive_into_wall(real, M_PI / 2, 0, 0.5, 24);
 }
 
 TEST(MujocoPhysics, TheTurningReflexTurnsTowardsTheFieldsCentre) {
