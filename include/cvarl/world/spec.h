@@ -82,7 +82,7 @@ struct RewardSpec {
   double pass = 1.0;
   double collision = -0.3;
   // Beyond the paper (0: none): to a robot, for every control step its body
-  // is pressed against a wall, in its task reward (docs/world.md, "Rewards").
+  // is pressed against a wall, in its task reward (docs/world.md, "Referee").
   double wall = 0.0;
 };
 
