@@ -61,8 +61,8 @@ Judgement Referee::judge(const world::WorldState& state, std::span<double> rewar
   // Pressed against a wall: every step of it, to that robot (beyond the paper).
   j.events.at_wall = c.robots_at_wall;
   if (s.rewards.wall != 0.0) {
-    for (int i = 0; i < n && i < 32; ++i)
-      if ((c.robots_at_wall >> i) & 1u) rewards[i] += s.rewards.wall;
+    for (int i = 0; i < n; ++i)
+      if (c.robots_at_wall & world::robot_bit(i)) rewards[i] += s.rewards.wall;
   }
 
   // Goal and ball out.

@@ -26,7 +26,7 @@ StepReward split_reward(const world::WorldSpec& spec, int robot, const world::Ev
   if (e.collision) out.collision = spec.rewards.collision;
   if (rs.role == world::Role::Shooter && e.goal) out.task = spec.rewards.goal;
   if (rs.role == world::Role::Passer && e.pass) out.task = spec.rewards.pass;
-  if (robot < 32 && ((e.at_wall >> robot) & 1u)) out.task += spec.rewards.wall;
+  if (e.at_wall & world::robot_bit(robot)) out.task += spec.rewards.wall;
   return out;
 }
 

@@ -33,9 +33,9 @@ void accumulate(TrialOutcome& o, const env::StepResult& r, const world::WorldSpe
   o.ball_escaped = std::abs(state.ball.x) > 0.5 * spec.field.length ||
                    std::abs(state.ball.y) > 0.5 * spec.field.width;
   if (o.still.size() != state.robots.size()) o.still.assign(state.robots.size(), {});
-  for (size_t i = 0; i < state.robots.size() && i < 32; ++i) {
+  for (size_t i = 0; i < state.robots.size(); ++i) {
     if (spec.robots[i].role == world::Role::Shooter &&
-        ((state.contacts.robots_at_wall >> i) & 1u)) {
+        (state.contacts.robots_at_wall & world::robot_bit(static_cast<int>(i)))) {
       o.shooter_wall_steps += 1;
       break;
     }

@@ -255,7 +255,7 @@ void KinematicPhysics::keep_robot_in_field(int i) {
   const double hy = 0.5 * spec_.field.width;
   const double x = std::clamp(r.pose.x, -hx + ex, hx - ex);
   const double y = std::clamp(r.pose.y, -hy + ey, hy - ey);
-  if ((x != r.pose.x || y != r.pose.y) && i < 32) state_.contacts.robots_at_wall |= 1u << i;
+  if (x != r.pose.x || y != r.pose.y) state_.contacts.robots_at_wall |= robot_bit(i);
   r.pose.x = x;
   r.pose.y = y;
 }
@@ -286,7 +286,7 @@ void KinematicPhysics::stall_at_walls(int i, const Pose& before, double c0, doub
     if (depth[w] > 0 && into[w] >= stall_cos_) back = std::max(back, depth[w] / into[w]);
   }
   if (back <= 0.0) return;
-  if (i < 32) state_.contacts.robots_at_wall |= 1u << i;
+  state_.contacts.robots_at_wall |= robot_bit(i);
   r.pose.x -= mx * back;
   r.pose.y -= my * back;
   r.speed = 0.0;

@@ -78,15 +78,13 @@ FieldIndex index_field_model(const mjModel* m, int num_robots) {
                id_of(m, mjOBJ_GEOM, p + "_marker_back")};
     idx.robots.push_back(r);
   }
+  // A geom belongs to robot i if its body's root is robot i's chassis; the
+  // walls and the net are known by their names.
   idx.geom_wall.assign(m->ngeom, 0);
   for (int g = 0; g < m->ngeom; ++g) {
     const char* name = mj_id2name(m, mjOBJ_GEOM, g);
-    if (!name) continue;
-    const std::string_view n(name);
+    const std::string_view n = name ? name : "";
     idx.geom_wall[g] = n.starts_with("wall_") || n.starts_with("goal_side_") || n == "goal_back";
-  }
-  // A geom belongs to robot i if its body's root is robot i's chassis.
-  for (int g = 0; g < m->ngeom; ++g) {
     const int root = m->body_rootid[m->geom_bodyid[g]];
     for (int i = 0; i < num_robots; ++i) {
       if (root == idx.robots[i].body) idx.geom_robot[g] = i;

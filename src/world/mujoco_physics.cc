@@ -186,7 +186,7 @@ void MujocoPhysics::scan_contacts() {
     if (r1 >= 0 && r2 >= 0 && r1 != r2) state_.contacts.robot_robot = true;
     const int pressed =
         r1 >= 0 && index_.geom_wall[g2] ? r1 : (r2 >= 0 && index_.geom_wall[g1] ? r2 : -1);
-    if (pressed >= 0 && pressed < 32) state_.contacts.robots_at_wall |= 1u << pressed;
+    state_.contacts.robots_at_wall |= robot_bit(pressed);
     const int toucher = g1 == index_.ball_geom ? r2 : (g2 == index_.ball_geom ? r1 : -1);
     const int other = g1 == index_.ball_geom ? g2 : (g2 == index_.ball_geom ? g1 : -1);
     bool kicked = false;

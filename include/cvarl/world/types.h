@@ -68,6 +68,10 @@ struct Contacts {
   std::uint32_t robots_at_wall = 0;
 };
 
+// Robot i's bit in a per-robot mask such as Contacts::robots_at_wall (0 for
+// robots beyond 32, which the masks do not report).
+constexpr std::uint32_t robot_bit(int i) { return i >= 0 && i < 32 ? 1u << i : 0u; }
+
 struct WorldState {
   std::vector<RobotState> robots;
   BallState ball;
