@@ -80,6 +80,9 @@ ScheduleConfig read_schedule(const toml::table* t, const std::string& src) {
       r.string("real_passer_after_pass", c.passer_after_pass, {"stop", "play"});
   c.passer_again_trials = r.integer("passer_again_trials", c.passer_again_trials, 0, 10000000);
   c.restarts = r.integer("restarts", c.restarts, 1, 100);
+  c.shooter_restarts = r.integer("shooter_restarts", c.shooter_restarts, 0, 100);
+  c.real_choice = r.integer("real_choice", c.real_choice, 1, 100);
+  c.real_choice_trials = r.integer("real_choice_trials", c.real_choice_trials, 1, 1000000);
   c.restart_trials = r.integer("restart_trials", c.restart_trials, 1, 1000000);
   c.restart_collision_weight =
       r.number("restart_collision_weight", c.restart_collision_weight, 0.0, 1000.0);

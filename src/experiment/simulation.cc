@@ -126,8 +126,7 @@ MethodResult learn_and_evaluate(env::Env& env, Team& team, const ExperimentConfi
     // (docs/learning.md, "Restarts"). With `keep`, every learner (as it was
     // after its validation) and its curves are kept there too.
     auto turn = [&](size_t robot, std::vector<Behaviour> b, int n, int phase, bool pass_ends_trial,
-                    const char* name, Learners* keep = nullptr) {
-      const int restarts = cfg.schedule.restarts;
+                    const char* name, int restarts, Learners* keep = nullptr) {
       const std::unique_ptr<Agent> untrained = restarts > 1 ? team.agents[robot]->clone() : nullptr;
       const world::Role role = spec.robots[robot].role;
       std::unique_ptr<Agent> best;
@@ -186,20 +185,41 @@ MethodResult learn_and_evaluate(env::Env& env, Team& team, const ExperimentConfi
     // The passer learns with the shooter standing still; then the passer is
     // frozen and the shooter learns.
     turn(passer, std::vector<Behaviour>(nr, Behaviour::Still), cfg.schedule.passer_trials,
-         kPhasePasser, true, "passer");
-    const bool final_choice = cfg.schedule.shooter_choice != "first" && cfg.schedule.restarts > 1 &&
+         kPhasePasser, true, "passer", cfg.schedule.restarts);
+    const int shooter_restarts = cfg.schedule.shooter_learners();
+    const bool final_choice = cfg.schedule.shooter_choice != "first" && shooter_restarts > 1 &&
                               cfg.schedule.passer_again_trials > 0;
-    const bool evaluate_learners = cfg.schedule.evaluate_learners && cfg.schedule.restarts > 1;
+    const bool evaluate_learners = cfg.schedule.evaluate_learners && shooter_restarts > 1;
+    const bool real_choice = cfg.schedule.real_choice > 1 && shooter_restarts > 1;
     Learners shooters;
+    // [schedule] real_choice: the shooter's learners that the real world
+    // chooses among (transfer.cc): the chosen one first, then the others by
+    // their score (the earlier learner on a tie), real_choice in all.
+    auto keep_candidates = [&](const std::vector<double>& score, size_t chosen) {
+      if (!real_choice) return;
+      std::vector<size_t> order(score.size());
+      for (size_t k = 0; k < order.size(); ++k) order[k] = k;
+      std::stable_sort(order.begin(), order.end(),
+                       [&](size_t a, size_t b) { return score[a] > score[b]; });
+      std::erase(order, chosen);
+      order.insert(order.begin(), chosen);
+      order.resize(std::min(order.size(), static_cast<size_t>(cfg.schedule.real_choice)));
+      for (size_t k : order) {
+        out.shooter_candidates.push_back(
+            {static_cast<int>(k), score[k], shooters.agents[k]->to_json()});
+      }
+    };
     const size_t shooter_curves = out.curves.size();
     turn(shooter, std::vector<Behaviour>(nr, Behaviour::Greedy), cfg.schedule.shooter_trials,
-         kPhaseShooter, false, "shooter", final_choice || evaluate_learners ? &shooters : nullptr);
+         kPhaseShooter, false, "shooter", shooter_restarts,
+         final_choice || evaluate_learners || real_choice ? &shooters : nullptr);
+    if (!final_choice) keep_candidates(shooters.scores, best_of(shooters.scores, 0));
     // [schedule] passer_again_trials: the passer's second turn, the shooter
     // playing, trials running on after a pass; the modules learn too.
     if (cfg.schedule.passer_again_trials > 0) {
       team.agents[passer]->keep_modules_learning();
       turn(passer, std::vector<Behaviour>(nr, Behaviour::Greedy), cfg.schedule.passer_again_trials,
-           kPhasePasserAgain, false, "passer_again");
+           kPhasePasserAgain, false, "passer_again", cfg.schedule.restarts);
     }
     // [schedule] shooter_choice = "final" or "pooled": the shooter's
     // learners are validated again with the passer as it is after its second
@@ -228,6 +248,7 @@ MethodResult learn_and_evaluate(env::Env& env, Team& team, const ExperimentConfi
       }
       const size_t chosen = best_of(shooters.scores, 0);  // the turn's own choice
       const size_t best = best_of(score, chosen);
+      keep_candidates(score, best);
       team.agents[shooter] = std::move(shooters.agents[best]);
       // The shooter's learning curves are the chosen learner's.
       auto it = out.curves.begin() + static_cast<std::ptrdiff_t>(shooter_curves);

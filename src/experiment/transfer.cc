@@ -23,6 +23,7 @@ constexpr int kPhaseRealBefore = 21;
 constexpr int kPhaseRealPasser = 22;
 constexpr int kPhaseRealShooter = 23;
 constexpr int kPhaseRealAfter = 24;
+constexpr int kPhaseRealChoice = 25;
 
 // Index of `target` among the modelled targets of `robot`, or -1.
 int model_slot(const world::WorldSpec& spec, int robot, int target_index) {
@@ -72,6 +73,53 @@ nlohmann::json swap_check(const world::WorldSpec& spec, const Identification& id
     }
   }
   return out;
+}
+
+// [schedule] real_choice: each of the simulation's shooter candidates (its
+// chosen learner first) plays real_choice_trials greedy trials with the
+// simulation's passer, on the same trials (one phase for all); the best by
+// its score (shots - restart_collision_weight x trials with a collision; a
+// tie keeps the earlier candidate) becomes the simulation team's shooter,
+// which the transfer then carries on.
+void choose_real_shooter(const ExperimentConfig& cfg, std::uint64_t seed, SimulationResult& sim,
+                         Checkpoint* ck, const std::function<env::Env&()>& get_env,
+                         RealResult& res) {
+  const std::vector<ShooterCandidate>& cands = sim.cva.shooter_candidates;
+  if (cands.size() < 2) return;
+  const world::WorldSpec& spec = cfg.world;
+  const size_t nr = spec.robots.size();
+  const size_t shooter = static_cast<size_t>(spec.robot_index(world::Role::Shooter));
+  const int every = ck != nullptr ? ck->options().every_real : 0;
+  TrialOptions opt = base_trial_options(cfg, seed, /*real=*/true);
+  opt.trials = cfg.schedule.real_choice_trials;
+  opt.phase = kPhaseRealChoice;
+  size_t best = 0;
+  double best_score = 0;
+  std::vector<std::unique_ptr<Agent>> agents;
+  for (size_t k = 0; k < cands.size(); ++k) {
+    Team team;
+    for (size_t r = 0; r < nr; ++r) {
+      team.sources.push_back(sim.team.sources[r]->clone());
+      team.agents.push_back(r == shooter
+                                ? load_agent(cands[k].agent, world::Role::Shooter)
+                                : (sim.team.agents[r] ? sim.team.agents[r]->clone() : nullptr));
+    }
+    const std::string label =
+        fmt::format("real: shooter choice (learner {}/{})", k + 1, cands.size());
+    opt.label = label.c_str();
+    const Evaluation v = summarise(
+        checkpointed_trials(ck, fmt::format("real.choice{}", k), get_env, spec, team,
+                            std::vector<Behaviour>(nr, Behaviour::Greedy), opt, every, nullptr, 0));
+    const double score = v.shoot_success - cfg.schedule.restart_collision_weight * v.collisions;
+    res.choice.push_back({cands[k].learner, cands[k].sim_score, v, score});
+    if (k == 0 || score > best_score) {
+      best = k;
+      best_score = score;
+    }
+    agents.push_back(std::move(team.agents[shooter]));
+  }
+  res.chosen_learner = cands[best].learner;
+  sim.team.agents[shooter] = std::move(agents[best]);
 }
 
 }  // namespace
@@ -131,6 +179,8 @@ RealResult run_real(const ExperimentConfig& cfg, std::uint64_t seed, SimulationR
   res.before = summarise(checkpointed_trials(ck, "real.before", get_env, spec, sim.team,
                                              std::vector<Behaviour>(nr, Behaviour::Explore), opt,
                                              every, &data, need_data ? -1 : 0));
+
+  if (cfg.schedule.real_choice > 1) choose_real_shooter(cfg, seed, sim, ck, get_env, res);
 
   // Re-identify every model on the real data, and the swap check.
   if (ck != nullptr && ck->finished("real.identify")) {

@@ -207,6 +207,22 @@ Results parse_results(const std::string& text, const std::string& source) {
       r.learners.push_back(std::move(s));
     }
   }
+  // [schedule] real_choice: the shooter candidates' scores in the real
+  // world, a column of their own ("real_choice"), in the order they played.
+  if (root.contains("real_choice")) {
+    const json& rc = a.object(root, "", "real_choice");
+    const json& l = a.array(rc, "real_choice", "candidates");
+    for (size_t i = 0; i < l.size(); ++i) {
+      const std::string at = JsonAccess::index("real_choice.candidates", i);
+      LearnerScore s;
+      s.turn = "real_choice";
+      s.learner = static_cast<int>(a.integer(l[i], at, "learner"));
+      s.score = a.number(l[i], at, "score");
+      if (s.learner < 0 || s.learner > 1000)
+        a.fail(JsonAccess::join(at, "learner"), "out of range");
+      r.learners.push_back(std::move(s));
+    }
+  }
   return r;
 }
 

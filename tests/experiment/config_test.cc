@@ -135,6 +135,9 @@ TEST(ExperimentConfig, OutOfRangeValueNamesDottedKey) {
   expect_key_error("learn", "motion_bins", 1);
   expect_key_error("learn", "goal_share", 1.5);
   expect_key_error("schedule", "restarts", 0);
+  expect_key_error("schedule", "shooter_restarts", -1);
+  expect_key_error("schedule", "real_choice", 0);
+  expect_key_error("schedule", "real_choice_trials", 0);
   expect_key_error("schedule", "shooter_choice", "best");  // first, final or pooled
   expect_key_error("schedule", "evaluate_learners", 3);
   expect_key_error("schedule", "restart_trials", 0);

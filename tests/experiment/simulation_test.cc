@@ -159,6 +159,35 @@ TEST(Simulation, RestartsKeepTheLearnerWithTheBestValidation) {
   EXPECT_EQ(agents_text(b), agents_text(c));
 }
 
+// [schedule] shooter_restarts: the shooter's turn has its own number of
+// learners, the passer's keep `restarts`; the shooter's learners are the
+// first ones of the same turn with more learners (the same trial seeds),
+// and 0 means `restarts`.
+TEST(Simulation, TheShootersTurnCanHaveItsOwnNumberOfLearners) {
+  testing::QuietProgress quiet;
+  auto config = [](int shooter_restarts) {
+    toml::table root = tiny_root();
+    root["schedule"].as_table()->insert_or_assign("restarts", 3);
+    root["schedule"].as_table()->insert_or_assign("restart_trials", 5);
+    root["schedule"].as_table()->insert_or_assign("shooter_restarts", shooter_restarts);
+    return experiment_config_from_toml(root, "tiny.toml");
+  };
+  EXPECT_EQ(config(0).schedule.shooter_learners(), 3);
+  const SimulationResult three = run_simulation(config(0), 4);
+  const SimulationResult two = run_simulation(config(2), 4);
+  ASSERT_EQ(three.cva.restarts.size(), 6u);
+  ASSERT_EQ(two.cva.restarts.size(), 5u);
+  const int passer = config(2).world.robot_index(world::Role::Passer);
+  for (size_t k = 0; k < 5; ++k) {
+    const RestartResult& r = two.cva.restarts[k];
+    EXPECT_EQ(r.robot, k < 3 ? "passer" : "shooter") << k;
+    EXPECT_EQ(r.learner, static_cast<int>(k < 3 ? k : k - 3));
+    EXPECT_EQ(to_json(r.validation), to_json(three.cva.restarts[k].validation)) << k;
+  }
+  const size_t p = static_cast<size_t>(passer);
+  EXPECT_EQ(three.cva.agents[p], two.cva.agents[p]);
+}
+
 // [world.variation] learning = false with validation = true: the learners
 // learn on the spec's physics, exactly as without the table, and only the
 // validations that choose among them vary; with learning = true the

@@ -134,6 +134,10 @@ struct ScheduleConfig {
   // learning reward's). 1: the paper's single learner. Every method of the
   // comparison gets the same.
   int restarts = 1;
+  // The shooter's turn alone: this many learners instead of `restarts`
+  // (0: as `restarts`). Beyond the paper (session 21): fewer, longer
+  // learners at the same cost (restarts x shooter_trials).
+  int shooter_restarts = 0;
   int restart_trials = 50;
   double restart_collision_weight = 0.3;
   // When the shooter's learner is chosen: "first", by its validation right
@@ -148,6 +152,18 @@ struct ScheduleConfig {
   // `restarts` lists them as robot "shooter_eval". Costs restarts x
   // [evaluation] sim_trials trials per method.
   bool evaluate_learners = false;
+  // The real world's choice among the shooter's learners (beyond the paper,
+  // session 21): 1 (off) keeps the simulation's choice; K > 1 carries the
+  // K best of them (by the simulation's choice score, its chosen one first)
+  // to the real world, where after the "before" trials each plays
+  // real_choice_trials greedy trials and the best by the same score (shots -
+  // restart_collision_weight x trials with a collision; a tie keeps the
+  // earlier) goes on to the re-learning and the "after" trials. Needs the
+  // shooter's turn to have several learners.
+  int real_choice = 1;
+  int real_choice_trials = 20;
+  // The learners of the shooter's turn: shooter_restarts, or restarts.
+  int shooter_learners() const { return shooter_restarts > 0 ? shooter_restarts : restarts; }
   // What a passer that does not learn does once it has passed: "stop" (its
   // learned task is over: it stands still) or "play" (it goes on with its
   // learned policy, the paper's "other robots execute actions based on the

@@ -108,6 +108,15 @@ struct RestartResult {
   double score = 0;
 };
 
+// A shooter learner carried to the real world for its choice there
+// ([schedule] real_choice): its index among the turn's learners, its score
+// in the simulation's choice, and the agent.
+struct ShooterCandidate {
+  int learner = 0;
+  double sim_score = 0;
+  nlohmann::json agent;
+};
+
 struct MethodResult {
   std::string method;
   std::vector<RestartResult> restarts;  // empty when restarts = 1
@@ -116,6 +125,9 @@ struct MethodResult {
   std::vector<nlohmann::json> agents;  // per robot (null when it had none)
   std::vector<std::string> agent_notes;
   std::vector<TrialRecord> samples;  // the first evaluation trials, for replays
+  // [schedule] real_choice > 1: the simulation's chosen shooter first, then
+  // its next best learners (empty otherwise).
+  std::vector<ShooterCandidate> shooter_candidates;
 };
 
 struct SimulationResult {
