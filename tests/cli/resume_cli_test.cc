@@ -23,6 +23,8 @@
 #include <thread>
 #include <vector>
 
+#include "real_choice_config.h"
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -276,13 +278,8 @@ TEST_F(ResumeCli, TheRealChoiceKilledBetweenItsCandidatesResumesToTheSameBytes) 
       "evaluation",
       toml::table{{"sim_trials", 10}, {"real_before_trials", 6}, {"real_after_trials", 2}});
   toml::table& sch = *t["schedule"].as_table();
+  cvarl::testing::set_real_choice(sch, 2, 4);
   sch.insert_or_assign("relearn_trials", 2);
-  sch.insert_or_assign("restarts", 2);
-  sch.insert_or_assign("restart_trials", 3);
-  sch.insert_or_assign("passer_again_trials", 4);
-  sch.insert_or_assign("shooter_choice", "pooled");
-  sch.insert_or_assign("real_choice", 2);
-  sch.insert_or_assign("real_choice_trials", 4);
   t["sysid"].as_table()->insert_or_assign("max_lag", 2);
   t.insert_or_assign("baselines", toml::table{{"methods", toml::array{}}});
   {

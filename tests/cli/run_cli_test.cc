@@ -19,6 +19,7 @@
 
 #include "cvarl/experiment/config.h"
 #include "cvarl/sysid/model.h"
+#include "real_choice_config.h"
 
 namespace {
 
@@ -216,14 +217,9 @@ TEST_F(RunCli, TheRealChoicePlaysTheBestLearnersAndKeepsTheBestThere) {
   toml::table root = tiny_config();
   root["learn"].as_table()->insert_or_assign("transfer", "keep");
   toml::table& sch = *root["schedule"].as_table();
-  sch.insert_or_assign("restarts", 3);
-  sch.insert_or_assign("restart_trials", 4);
+  cvarl::testing::set_real_choice(sch, 3, 4);
   sch.insert_or_assign("restart_collision_weight", 2.0);
-  sch.insert_or_assign("passer_again_trials", 6);
-  sch.insert_or_assign("shooter_choice", "pooled");
   sch.insert_or_assign("relearn_trials", 0);
-  sch.insert_or_assign("real_choice", 3);
-  sch.insert_or_assign("real_choice_trials", 4);
   const fs::path cfg = write("choice.toml", root);
   const fs::path out = dir_ / "run";
   const Outcome r = run("-q run --world both --seed 5 --no-report --config " + cfg.string() +

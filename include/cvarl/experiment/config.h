@@ -158,8 +158,9 @@ struct ScheduleConfig {
   // to the real world, where after the "before" trials each plays
   // real_choice_trials greedy trials and the best by the same score (shots -
   // restart_collision_weight x trials with a collision; a tie keeps the
-  // earlier) goes on to the re-learning and the "after" trials. Needs the
-  // shooter's turn to have several learners.
+  // earlier) goes on to the re-learning and the "after" trials. With fewer
+  // than K learners all of them play; with one learner (restarts and
+  // shooter_restarts 1) there is nothing to choose and the key does nothing.
   int real_choice = 1;
   int real_choice_trials = 20;
   // The learners of the shooter's turn: shooter_restarts, or restarts.
