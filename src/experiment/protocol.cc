@@ -264,4 +264,9 @@ std::vector<TrialOutcome> run_trials(env::Env& env, Team& team,
   return outcomes;
 }
 
+double learner_score(world::Role role, const Evaluation& v, double collision_weight) {
+  const int task = role == world::Role::Shooter ? v.shoot_success : v.pass_success;
+  return task - collision_weight * v.collisions;
+}
+
 }  // namespace cvarl::experiment

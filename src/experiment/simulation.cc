@@ -110,11 +110,8 @@ MethodResult learn_and_evaluate(env::Env& env, Team& team, const ExperimentConfi
       vopt.label = l3.c_str();
       return summarise(trials(fmt::format("{}.validation", tag), bv, vopt, nullptr, 0));
     };
-    // A learner's validation score: its task successes -
-    // restart_collision_weight per trial with a collision.
     auto score_of = [&](world::Role role, const Evaluation& v) {
-      const int task = role == world::Role::Shooter ? v.shoot_success : v.pass_success;
-      return task - cfg.schedule.restart_collision_weight * v.collisions;
+      return learner_score(role, v, cfg.schedule.restart_collision_weight);
     };
     // One robot's turn: its modules learn for two thirds of its trials, then
     // it coordinates them and re-learns for the rest; the others behave as

@@ -110,7 +110,8 @@ void choose_real_shooter(const ExperimentConfig& cfg, std::uint64_t seed, Simula
     const Evaluation v = summarise(
         checkpointed_trials(ck, fmt::format("real.choice{}", k), get_env, spec, team,
                             std::vector<Behaviour>(nr, Behaviour::Greedy), opt, every, nullptr, 0));
-    const double score = v.shoot_success - cfg.schedule.restart_collision_weight * v.collisions;
+    const double score =
+        learner_score(world::Role::Shooter, v, cfg.schedule.restart_collision_weight);
     res.choice.push_back({cands[k].learner, cands[k].sim_score, v, score});
     if (k == 0 || score > best_score) {
       best = k;

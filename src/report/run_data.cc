@@ -157,6 +157,18 @@ std::vector<T> read_dir_files(const fs::path& dir, const std::string& ext, F&& p
   return out;
 }
 
+// One learner's entry at `at` (results.json restarts.cva[i] or
+// real_choice.candidates[i]): its index and score, in the column `turn`.
+LearnerScore learner_score(const JsonAccess& a, const json& entry, const std::string& at,
+                           std::string turn) {
+  LearnerScore s;
+  s.turn = std::move(turn);
+  s.learner = static_cast<int>(a.integer(entry, at, "learner"));
+  s.score = a.number(entry, at, "score");
+  if (s.learner < 0 || s.learner > 1000) a.fail(JsonAccess::join(at, "learner"), "out of range");
+  return s;
+}
+
 }  // namespace
 
 Results parse_results(const std::string& text, const std::string& source) {
@@ -198,13 +210,7 @@ Results parse_results(const std::string& text, const std::string& source) {
     const json& l = a.array(a.object(root, "", "restarts"), "restarts", "cva");
     for (size_t i = 0; i < l.size(); ++i) {
       const std::string at = JsonAccess::index("restarts.cva", i);
-      LearnerScore s;
-      s.turn = a.string(l[i], at, "robot");
-      s.learner = static_cast<int>(a.integer(l[i], at, "learner"));
-      s.score = a.number(l[i], at, "score");
-      if (s.learner < 0 || s.learner > 1000)
-        a.fail(JsonAccess::join(at, "learner"), "out of range");
-      r.learners.push_back(std::move(s));
+      r.learners.push_back(learner_score(a, l[i], at, a.string(l[i], at, "robot")));
     }
   }
   // [schedule] real_choice: the shooter candidates' scores in the real
@@ -214,13 +220,7 @@ Results parse_results(const std::string& text, const std::string& source) {
     const json& l = a.array(rc, "real_choice", "candidates");
     for (size_t i = 0; i < l.size(); ++i) {
       const std::string at = JsonAccess::index("real_choice.candidates", i);
-      LearnerScore s;
-      s.turn = "real_choice";
-      s.learner = static_cast<int>(a.integer(l[i], at, "learner"));
-      s.score = a.number(l[i], at, "score");
-      if (s.learner < 0 || s.learner > 1000)
-        a.fail(JsonAccess::join(at, "learner"), "out of range");
-      r.learners.push_back(std::move(s));
+      r.learners.push_back(learner_score(a, l[i], at, "real_choice"));
     }
   }
   return r;

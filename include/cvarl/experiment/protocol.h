@@ -98,6 +98,12 @@ std::vector<TrialOutcome> run_trials(env::Env& env, Team& team,
 // once it has passed (real_passer_after_pass in the real environment).
 TrialOptions base_trial_options(const ExperimentConfig& cfg, std::uint64_t seed, bool real = false);
 
+// A learner's score in a choice among learners (the simulation's
+// validations, the real world's [schedule] real_choice): its task successes
+// (shots for a shooter, passes for a passer) - collision_weight per trial
+// with a collision.
+double learner_score(world::Role role, const Evaluation& v, double collision_weight);
+
 // One learner of a robot's turn under [schedule] restarts > 1: its greedy
 // validation trials and their score (task successes -
 // [schedule] restart_collision_weight x trials with a collision).
