@@ -47,6 +47,11 @@ class BlockedSource final : public StateSource {
     }
     state_[s.size()] = blocked_ ? 1.0 : 0.0;
   }
+  void look_ahead(const std::vector<world::Action>& pending) override {
+    inner_->look_ahead(pending);
+    const Eigen::VectorXd& s = inner_->state();
+    state_.head(s.size()) = s;
+  }
   void commit(const world::Action& a) override {
     inner_->commit(a);
     for (size_t k = drive_.size() - 1; k > 0; --k) drive_[k] = drive_[k - 1];

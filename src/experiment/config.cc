@@ -51,6 +51,7 @@ LearnConfig read_learn(const toml::table* t, const std::string& src) {
   c.motion_bins = r.integer("motion_bins", c.motion_bins, 2, 64);
   c.blocked_entry = r.boolean("blocked_entry", c.blocked_entry);
   c.real_action_delay = r.boolean("real_action_delay", c.real_action_delay);
+  c.real_lookahead = r.boolean("real_lookahead", c.real_lookahead);
   c.max_hold = r.integer("max_hold", c.max_hold, 1, 10000);
   c.stuck_action = r.string("stuck_action", c.stuck_action, {"greedy", "random"});
   c.real_stuck_action = r.string("real_stuck_action", c.stuck_action, {"greedy", "random"});

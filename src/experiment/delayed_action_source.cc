@@ -10,10 +10,13 @@ namespace {
 
 class DelayedActionSource final : public StateSource {
  public:
-  DelayedActionSource(std::unique_ptr<StateSource> inner, int steps)
-      : inner_(std::move(inner)), pending_(static_cast<size_t>(steps)) {}
+  DelayedActionSource(std::unique_ptr<StateSource> inner, int steps, bool look_ahead)
+      : inner_(std::move(inner)), pending_(static_cast<size_t>(steps)), look_ahead_(look_ahead) {}
   DelayedActionSource(const DelayedActionSource& o)
-      : inner_(o.inner_->clone()), pending_(o.pending_), head_(o.head_) {}
+      : inner_(o.inner_->clone()),
+        pending_(o.pending_),
+        head_(o.head_),
+        look_ahead_(o.look_ahead_) {}
 
   void reset() override {
     inner_->reset();
@@ -22,6 +25,12 @@ class DelayedActionSource final : public StateSource {
   }
   void observe(const world::Observation& obs, const world::WorldState& ws) override {
     inner_->observe(obs, ws);
+    if (!look_ahead_) return;
+    ordered_.clear();  // the pending commands, oldest (acting now) first
+    for (size_t k = 0; k < pending_.size(); ++k) {
+      ordered_.push_back(pending_[(head_ + k) % pending_.size()]);
+    }
+    inner_->look_ahead(ordered_);
   }
   void commit(const world::Action& a) override {
     inner_->commit(pending_[head_]);  // chosen pending_.size() commits ago
@@ -38,13 +47,16 @@ class DelayedActionSource final : public StateSource {
   std::unique_ptr<StateSource> inner_;
   std::vector<world::Action> pending_;  // ring of the commands not yet acting
   size_t head_ = 0;                     // the oldest
+  bool look_ahead_ = false;
+  std::vector<world::Action> ordered_;  // observe's scratch
 };
 
 }  // namespace
 
-std::unique_ptr<StateSource> with_action_delay(std::unique_ptr<StateSource> inner, int steps) {
+std::unique_ptr<StateSource> with_action_delay(std::unique_ptr<StateSource> inner, int steps,
+                                              bool look_ahead) {
   if (steps <= 0) return inner;
-  return std::make_unique<DelayedActionSource>(std::move(inner), steps);
+  return std::make_unique<DelayedActionSource>(std::move(inner), steps, look_ahead);
 }
 
 }  // namespace cvarl::experiment

@@ -74,11 +74,18 @@ class CvaSource final : public StateSource {
         y_fill_ = m.C * estimators_[i].state() + m.y_mean;
         s = &estimators_[i].observe(y_fill_);
       }
-      const Segment& seg = segments_[i];
-      state_.segment(seg.offset, axes_[i]) = s->head(axes_[i]);
-      if (seg.motion >= 0) state_[seg.motion] = motion_[i].dot(*s);
-      state_[seg.visibility] = f.visible ? 1.0 : 0.0;
+      write_segment(i, *s);
+      state_[segments_[i].visibility] = f.visible ? 1.0 : 0.0;
     }
+  }
+  void look_ahead(const std::vector<world::Action>& pending) override {
+    if (pending.empty()) return;
+    ahead_u_.resize(pending.size());
+    for (size_t k = 0; k < pending.size(); ++k) {
+      ahead_u_[k].resize(2);
+      ahead_u_[k] << pending[k].v, pending[k].phi;
+    }
+    for (size_t i = 0; i < targets_.size(); ++i) write_segment(i, estimators_[i].ahead(ahead_u_));
   }
   void commit(const world::Action& a) override {
     u_ << a.v, a.phi;
@@ -89,6 +96,13 @@ class CvaSource final : public StateSource {
   std::unique_ptr<StateSource> clone() const override { return std::make_unique<CvaSource>(*this); }
 
  private:
+  // Target i's leading axes and motion entry from its decision state s.
+  void write_segment(size_t i, const Eigen::VectorXd& s) {
+    const Segment& seg = segments_[i];
+    state_.segment(seg.offset, axes_[i]) = s.head(axes_[i]);
+    if (seg.motion >= 0) state_[seg.motion] = motion_[i].dot(s);
+  }
+
   std::vector<int> targets_;
   std::vector<sysid::Model> models_;
   std::vector<sysid::OnlineEstimator> estimators_;
@@ -98,6 +112,7 @@ class CvaSource final : public StateSource {
   Eigen::VectorXd state_;
   Eigen::VectorXd u_;
   Eigen::VectorXd y_fill_;
+  std::vector<Eigen::VectorXd> ahead_u_;  // look_ahead's commands as model inputs
 };
 
 }  // namespace

@@ -164,10 +164,12 @@ RealResult run_real(const ExperimentConfig& cfg, std::uint64_t seed, SimulationR
   RealResult res;
 
   // [learn] real_action_delay: from here on the estimators are fed the
-  // commands as the real robots act on them ("keep" clones these sources).
-  if (cfg.learn.real_action_delay) {
+  // commands as the real robots act on them ("keep" clones these sources);
+  // real_lookahead: and each robot decides on the state its models predict
+  // for the period in which its command will act.
+  if (cfg.learn.real_action_delay || cfg.learn.real_lookahead) {
     for (auto& src : sim.team.sources)
-      src = with_action_delay(std::move(src), cfg.real.latency_steps);
+      src = with_action_delay(std::move(src), cfg.real.latency_steps, cfg.learn.real_lookahead);
   }
   // The simulation's robots as they are, exploring 20 % of the time.
   TrialOptions opt = base_trial_options(cfg, seed, /*real=*/true);

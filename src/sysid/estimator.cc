@@ -73,6 +73,25 @@ void OnlineEstimator::commit(const Eigen::Ref<const Eigen::VectorXd>& u) {
   }
 }
 
+Eigen::VectorXd OnlineEstimator::ahead(const std::vector<Eigen::VectorXd>& pending) const {
+  if (!have_y_) throw InputError("OnlineEstimator::ahead: called before observe");
+  if (pending.empty()) return s_;
+  for (const Eigen::VectorXd& u : pending) {
+    if (u.size() != model_.m) {
+      throw InputError("OnlineEstimator::ahead: expected " + std::to_string(model_.m) +
+                       " inputs, got " + std::to_string(u.size()));
+    }
+  }
+  Eigen::VectorXd z = s_;
+  z.noalias() += (model_.B - model_.K * model_.D) * (pending.front() - model_.u_mean);
+  for (size_t k = 1; k < pending.size(); ++k) {
+    Eigen::VectorXd next = model_.A * z;
+    next.noalias() += model_.B * (pending[k] - model_.u_mean);
+    z.swap(next);
+  }
+  return model_.A * z;
+}
+
 PredictionErrors evaluate(const Model& model, const Dataset& data) {
   if (data.inputs() != model.m || data.outputs() != model.q) {
     throw InputError("the data have " + std::to_string(data.inputs()) + " inputs and " +

@@ -130,6 +130,7 @@ TEST(ExperimentConfig, OutOfRangeValueNamesDottedKey) {
   expect_key_error("learn", "relearn_modules", 3);
   expect_key_error("learn", "blocked_entry", "yes");
   expect_key_error("learn", "real_action_delay", 1);
+  expect_key_error("learn", "real_lookahead", 1);
   expect_key_error("learn", "real_replay", -1);
   expect_key_error("learn", "real_replay", 1.5, "integer");
   expect_key_error("learn", "motion_bins", 1);

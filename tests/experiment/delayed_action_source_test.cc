@@ -11,6 +11,12 @@
 namespace cvarl::experiment {
 namespace {
 
+std::vector<int> vs_of(const std::vector<world::Action>& log) {
+  std::vector<int> out;
+  for (const world::Action& a : log) out.push_back(a.v * 10 + a.phi);
+  return out;
+}
+
 // Records the actions committed to it in a log it shares with its clones'
 // owner; its state is the last committed v.
 class RecordingSource final : public StateSource {
@@ -23,6 +29,10 @@ class RecordingSource final : public StateSource {
     log_->push_back(a);
     state_[0] = a.v;
   }
+  void look_ahead(const std::vector<world::Action>& pending) override {
+    looked_.push_back(vs_of(pending));
+  }
+  std::vector<std::vector<int>> looked_;  // every look_ahead's commands (v * 10 + phi)
   const Eigen::VectorXd& state() const override { return state_; }
   const std::vector<Segment>& segments() const override { return segs_; }
   std::unique_ptr<StateSource> clone() const override {
@@ -35,11 +45,7 @@ class RecordingSource final : public StateSource {
   std::vector<Segment> segs_ = {{"ball", 0, 1, -1}};
 };
 
-std::vector<int> vs(const std::vector<world::Action>& log) {
-  std::vector<int> out;
-  for (const world::Action& a : log) out.push_back(a.v * 10 + a.phi);
-  return out;
-}
+std::vector<int> vs(const std::vector<world::Action>& log) { return vs_of(log); }
 
 TEST(DelayedActions, TheInnerSourceSeesEachCommandStepsLate) {
   auto log = std::make_shared<std::vector<world::Action>>();
@@ -63,6 +69,34 @@ TEST(DelayedActions, TheInnerSourceSeesEachCommandStepsLate) {
   src->commit({1, 1});
   src->commit({1, 1});
   EXPECT_EQ(vs(*log), (std::vector<int>{0, 0, 11}));
+}
+
+// With look_ahead, every observe() hands the inner source the commands
+// still pending, oldest (the one acting now) first; without it, none.
+TEST(DelayedActions, LookAheadHandsTheInnerSourceThePendingCommandsOldestFirst) {
+  auto log = std::make_shared<std::vector<world::Action>>();
+  auto inner = std::make_unique<RecordingSource>(log);
+  RecordingSource* rec = inner.get();
+  auto src = with_action_delay(std::move(inner), 2, /*look_ahead=*/true);
+  const world::Observation obs;
+  const world::WorldState ws;
+  src->observe(obs, ws);
+  src->commit({1, 0});
+  src->observe(obs, ws);
+  src->commit({1, 1});
+  src->observe(obs, ws);
+  src->commit({-1, -1});
+  src->observe(obs, ws);
+  EXPECT_EQ(rec->looked_, (std::vector<std::vector<int>>{{0, 0}, {0, 10}, {10, 11}, {11, -11}}));
+  EXPECT_EQ(vs(*log), (std::vector<int>{0, 0, 10}));  // the inner source is still fed late
+
+  auto plain_inner = std::make_unique<RecordingSource>(log);
+  RecordingSource* plain_rec = plain_inner.get();
+  auto plain = with_action_delay(std::move(plain_inner), 2);
+  plain->observe(obs, ws);
+  plain->commit({1, 0});
+  plain->observe(obs, ws);
+  EXPECT_TRUE(plain_rec->looked_.empty());
 }
 
 TEST(DelayedActions, NoLatencyIsTheInnerSourceItself) {

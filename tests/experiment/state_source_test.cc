@@ -195,6 +195,48 @@ TEST_F(StateSources, CvaSourceReplaysIdenticallyAfterResetAndClone) {
 }
 
 
+// look_ahead puts each target's leading axes of its estimator's ahead()
+// in place of the decision state (the motion entry too), and leaves the
+// visibility entries; the next observe() starts from the estimator again.
+TEST_F(StateSources, CvaLookAheadIsEachModelsPredictionOfItsDecisionState) {
+  auto env = make_sim_env(spec_);
+  auto data = record_random_trials(*env, 1, 23, 1, 8, "random");
+  const auto models = models_for(shooter_, {3, 2, 3});
+  auto src = make_cva_source(spec_, shooter_, models, 2, 4);
+  std::vector<sysid::OnlineEstimator> est(models.begin(), models.end());
+  const std::vector<world::Action> pending = {{1, 1}, {-1, 0}};
+  std::vector<Eigen::VectorXd> u;
+  for (const world::Action& a : pending) u.push_back((Eigen::VectorXd(2) << a.v, a.phi).finished());
+  const auto targets = modelled_targets(spec_, shooter_);
+  ASSERT_GT(data[0].size(), 12u);
+  double moved = 0;
+  for (size_t t = 0; t < 12; ++t) {
+    const auto& step = data[0][t];
+    const world::Observation& obs = step.obs[static_cast<size_t>(shooter_)];
+    src->observe(obs, step.state);
+    const Eigen::VectorXd now = src->state();
+    src->look_ahead(pending);
+    const Eigen::VectorXd& ahead = src->state();
+    for (size_t i = 0; i < targets.size(); ++i) {
+      const world::Features& f = obs.targets[static_cast<size_t>(targets[i])];
+      Eigen::VectorXd y = Eigen::Map<const Eigen::VectorXd>(f.v.data(), f.size());
+      if (!f.visible) y = models[i].C * est[i].state() + models[i].y_mean;
+      est[i].observe(y);
+      const Eigen::VectorXd want = est[i].ahead(u);
+      const Segment& seg = src->segments()[i];
+      const int axes = std::min(2, models[i].n);
+      for (int k = 0; k < axes; ++k) EXPECT_NEAR(ahead[seg.offset + k], want[k], 1e-12);
+      EXPECT_NEAR(ahead[seg.motion], motion_direction(models[i], 4).dot(want), 1e-12);
+      EXPECT_EQ(ahead[seg.visibility], now[seg.visibility]);
+      moved = std::max(moved, std::abs(ahead[seg.offset] - now[seg.offset]));
+    }
+    const world::Action& a = step.actions[static_cast<size_t>(shooter_)];
+    src->commit(a);
+    for (auto& e : est) e.commit((Eigen::VectorXd(2) << a.v, a.phi).finished());
+  }
+  EXPECT_GT(moved, 1e-6);
+}
+
 // A constant-velocity model (position, velocity; the position observed):
 // C (A^h - I) = [0 h], so the predicted-motion entry is h x the velocity.
 TEST(MotionDirection, IsThePredictedChangeOverTheHorizon) {

@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <vector>
+
 #include "cvarl/core/error.h"
 #include "cvarl/sysid/cva.h"
 #include "cvarl/sysid/random_system.h"
@@ -45,6 +48,55 @@ TEST(OnlineEstimator, StateIsZeroThenTheWindowFormulaThenTheRecursion) {
   est.reset();
   EXPECT_EQ(est.steps(), 0);
   EXPECT_EQ(est.state().norm(), 0.0);
+}
+
+// ahead(pending) is the decision state the estimator itself would reach
+// after committing the pending inputs, if every later output were the one
+// its model predicts (C x + D (u - u_mean) + y_mean, then C x + y_mean for
+// the last, mean-action decision): the innovation-free prediction.
+TEST(OnlineEstimator, AheadIsTheDecisionStateAfterThePendingInputsWithNoInnovation) {
+  const Model model = fitted(3);
+  ASSERT_GT(model.D.cwiseAbs().maxCoeff(), 0.0);  // the D term is exercised
+  const Model truth = random_system(3, 2, 2, 31);
+  const Sequence s = simulate(truth, 1, 40, 35).episodes[0];
+  OnlineEstimator est(model);
+  double moved = 0;
+  for (long t = 0; t < 30; ++t) {
+    const Eigen::VectorXd y = s.y.row(t).transpose(), u = s.u.row(t).transpose();
+    const Eigen::VectorXd decision = est.observe(y);
+    EXPECT_EQ(est.ahead({}), decision);
+    if (t > model.l) {
+      for (long k = 1; k <= 3; ++k) {
+        std::vector<Eigen::VectorXd> pending;
+        for (long j = 0; j < k; ++j) pending.push_back(s.u.row(t + 1 + j).transpose());
+        const Eigen::VectorXd predicted = est.ahead(pending);
+        OnlineEstimator twin = est;
+        for (long j = 0; j < k; ++j) {
+          twin.commit(pending[static_cast<size_t>(j)]);
+          const Eigen::VectorXd x = twin.state();
+          Eigen::VectorXd y_next = model.C * x + model.y_mean;
+          if (j + 1 < k) y_next += model.D * (pending[static_cast<size_t>(j + 1)] - model.u_mean);
+          twin.observe(y_next);
+        }
+        const Eigen::VectorXd expect = twin.ahead({});
+        EXPECT_LT((predicted - expect).norm(), 1e-12 * (1 + expect.norm())) << "t=" << t << " k=" << k;
+        moved = std::max(moved, (predicted - decision).norm());
+      }
+    }
+    // ahead() leaves the estimator as it was: the recursion goes on exactly.
+    const Eigen::VectorXd x = est.state();
+    const Eigen::VectorXd e = y - model.y_mean - model.C * x;
+    const Eigen::VectorXd du = u - model.u_mean;
+    est.commit(u);
+    if (t >= model.l) {
+      const Eigen::VectorXd next = model.A * x + model.B * du + model.K * (e - model.D * du);
+      EXPECT_LT((est.state() - next).norm(), 1e-12 * (1 + next.norm()));
+    }
+  }
+  EXPECT_GT(moved, 1e-3);  // the prediction differs from the current decision state
+  EXPECT_THROW(est.ahead({model.u_mean}), InputError);  // after commit, before observe
+  est.observe(Eigen::VectorXd::Zero(model.q));
+  EXPECT_THROW(est.ahead({Eigen::VectorXd::Zero(model.m + 1)}), InputError);
 }
 
 TEST(OnlineEstimator, WrongSizesAndOrderAreErrors) {

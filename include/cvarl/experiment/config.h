@@ -60,6 +60,10 @@ struct LearnConfig {
   // fed the command that acts now, [real] latency_steps old
   // (experiment/delayed_action_source.h).
   bool real_action_delay = false;
+  // Beyond the paper: as real_action_delay, and each robot chooses its
+  // command on its models' prediction of the state in the period the
+  // command will act (with_action_delay's look_ahead; docs/learning.md).
+  bool real_lookahead = false;
   // Semi-Markov decisions (Asada et al.'s answer to the state-action
   // deviation problem): a robot holds its action until its discrete state
   // changes or max_hold steps pass; one Q update per decision with gamma^k.

@@ -17,7 +17,16 @@
 namespace cvarl::experiment {
 
 // `inner` committed each action `steps` commits late (Action{} for the
-// first `steps`); state and segments are inner's. steps = 0 returns inner.
-std::unique_ptr<StateSource> with_action_delay(std::unique_ptr<StateSource> inner, int steps);
+// first `steps`); segments are inner's. steps = 0 returns inner.
+//
+// look_ahead (`[learn] real_lookahead`): after every observe(), the state is
+// inner's prediction of itself once the `steps` pending commands have
+// acted (StateSource::look_ahead). A robot that acts a period late then
+// chooses its command on the state of the period in which the command will
+// act, which is what the simulation's policy was learned on: the robots'
+// local predictive models bridge their latency. Without it the state is
+// inner's own.
+std::unique_ptr<StateSource> with_action_delay(std::unique_ptr<StateSource> inner, int steps,
+                                              bool look_ahead = false);
 
 }  // namespace cvarl::experiment

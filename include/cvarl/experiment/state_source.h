@@ -47,6 +47,12 @@ class StateSource {
   virtual const Eigen::VectorXd& state() const = 0;
   virtual const std::vector<Segment>& segments() const = 0;
   virtual std::unique_ptr<StateSource> clone() const = 0;
+  // Called after observe(): state() becomes the source's prediction of the
+  // state once the commands `pending` (oldest first) have acted, for a
+  // robot that acts on its commands late (experiment/delayed_action_source.h).
+  // The CVA source predicts with its models (sysid::OnlineEstimator::ahead);
+  // sources without a model keep their state.
+  virtual void look_ahead(const std::vector<world::Action>& pending) { (void)pending; }
 };
 
 // Which targets robot `robot` models: the ball, the goal (shooters only: the

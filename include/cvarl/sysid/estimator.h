@@ -32,6 +32,14 @@ class OnlineEstimator {
   // The action u(t) actually taken: x(t+1) = A x + B (u - u_mean) + K e with
   // e = y - y_mean - C x - D (u - u_mean).
   void commit(const Eigen::Ref<const Eigen::VectorXd>& u);
+  // After observe(y(t)): the decision state k = pending.size() periods on,
+  // s(t+k) = E[x(t+k+1) | data to t], when the inputs u(t) .. u(t+k-1) are
+  // `pending` (oldest first; in data units) and every later innovation is
+  // zero: z = s(t) + (B - K D)(u(t) - u_mean), z <- A z + B (u - u_mean) for
+  // the later ones, then A z. No pending input gives s(t) itself. The
+  // estimator's own state is not changed. Used by a robot that acts on its
+  // commands late (experiment/delayed_action_source.h).
+  Eigen::VectorXd ahead(const std::vector<Eigen::VectorXd>& pending) const;
 
   int dim() const { return model_.n; }
   // x(t): the state before y(t) is used (the prior of the current step).
