@@ -54,7 +54,7 @@ class DelayedActionSource final : public StateSource {
 }  // namespace
 
 std::unique_ptr<StateSource> with_action_delay(std::unique_ptr<StateSource> inner, int steps,
-                                              bool look_ahead) {
+                                               bool look_ahead) {
   if (steps <= 0) return inner;
   return std::make_unique<DelayedActionSource>(std::move(inner), steps, look_ahead);
 }

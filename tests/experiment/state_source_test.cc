@@ -194,7 +194,6 @@ TEST_F(StateSources, CvaSourceReplaysIdenticallyAfterResetAndClone) {
   EXPECT_GT(a.cwiseAbs().maxCoeff(), 0.0);
 }
 
-
 // look_ahead puts each target's leading axes of its estimator's ahead()
 // in place of the decision state (the motion entry too), and leaves the
 // visibility entries; the next observe() starts from the estimator again.

@@ -79,7 +79,8 @@ TEST(OnlineEstimator, AheadIsTheDecisionStateAfterThePendingInputsWithNoInnovati
           twin.observe(y_next);
         }
         const Eigen::VectorXd expect = twin.ahead({});
-        EXPECT_LT((predicted - expect).norm(), 1e-12 * (1 + expect.norm())) << "t=" << t << " k=" << k;
+        EXPECT_LT((predicted - expect).norm(), 1e-12 * (1 + expect.norm()))
+            << "t=" << t << " k=" << k;
         moved = std::max(moved, (predicted - decision).norm());
       }
     }

@@ -27,6 +27,6 @@ namespace cvarl::experiment {
 // local predictive models bridge their latency. Without it the state is
 // inner's own.
 std::unique_ptr<StateSource> with_action_delay(std::unique_ptr<StateSource> inner, int steps,
-                                              bool look_ahead = false);
+                                               bool look_ahead = false);
 
 }  // namespace cvarl::experiment
