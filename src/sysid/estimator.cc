@@ -82,8 +82,12 @@ Eigen::VectorXd OnlineEstimator::ahead(const std::vector<Eigen::VectorXd>& pendi
                        " inputs, got " + std::to_string(u.size()));
     }
   }
+  // As commit() forms its next state: with vectors only, no B - K D product.
+  const Eigen::VectorXd du = pending.front() - model_.u_mean;
+  const Eigen::VectorXd d_du = model_.D * du;
   Eigen::VectorXd z = s_;
-  z.noalias() += (model_.B - model_.K * model_.D) * (pending.front() - model_.u_mean);
+  z.noalias() += model_.B * du;
+  z.noalias() -= model_.K * d_du;
   for (size_t k = 1; k < pending.size(); ++k) {
     Eigen::VectorXd next = model_.A * z;
     next.noalias() += model_.B * (pending[k] - model_.u_mean);

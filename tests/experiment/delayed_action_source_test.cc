@@ -11,7 +11,7 @@
 namespace cvarl::experiment {
 namespace {
 
-std::vector<int> vs_of(const std::vector<world::Action>& log) {
+std::vector<int> vs(const std::vector<world::Action>& log) {
   std::vector<int> out;
   for (const world::Action& a : log) out.push_back(a.v * 10 + a.phi);
   return out;
@@ -30,7 +30,7 @@ class RecordingSource final : public StateSource {
     state_[0] = a.v;
   }
   void look_ahead(const std::vector<world::Action>& pending) override {
-    looked_.push_back(vs_of(pending));
+    looked_.push_back(vs(pending));
   }
   std::vector<std::vector<int>> looked_;  // every look_ahead's commands (v * 10 + phi)
   const Eigen::VectorXd& state() const override { return state_; }
@@ -44,8 +44,6 @@ class RecordingSource final : public StateSource {
   Eigen::VectorXd state_;
   std::vector<Segment> segs_ = {{"ball", 0, 1, -1}};
 };
-
-std::vector<int> vs(const std::vector<world::Action>& log) { return vs_of(log); }
 
 TEST(DelayedActions, TheInnerSourceSeesEachCommandStepsLate) {
   auto log = std::make_shared<std::vector<world::Action>>();
