@@ -15,8 +15,12 @@ struct CliRun {
   std::string err;
 };
 
+// Each test has its own stderr file: ctest runs the tests of this file as
+// separate processes at once, and a shared file mixed their messages.
 CliRun run_cvarl(const std::string& args) {
-  const std::string err_path = testing::TempDir() + "/world_cli_stderr.txt";
+  const std::string err_path = testing::TempDir() + "/world_cli_" +
+                               testing::UnitTest::GetInstance()->current_test_info()->name() +
+                               "_stderr.txt";
   const std::string cmd = std::string(CVARL_BINARY) + " -q " + args + " 2>" + err_path;
   const int status = std::system(cmd.c_str());
   CliRun r;
