@@ -16,7 +16,8 @@ nlohmann::json to_json(const Evaluation& e) {
           {"avg_steps", e.avg_steps},
           {"endings", std::move(endings)},
           {"shooter_still", e.shooter_still},
-          {"shooter_wall_steps", e.shooter_wall_steps}};
+          {"shooter_wall_steps", e.shooter_wall_steps},
+          {"collisions_after_pass", e.collisions_after_pass}};
 }
 
 nlohmann::json to_json(const Table1Row& r, bool with_candidates) {

@@ -26,6 +26,7 @@ void accumulate(TrialOutcome& o, const env::StepResult& r, const world::WorldSpe
       spec.robots[static_cast<size_t>(toucher)].role == world::Role::Shooter) {
     o.touched_after_pass = true;
   }
+  if (o.pass && r.events.collision) o.collision_after_pass = true;
   o.goal = o.goal || r.events.goal;
   o.pass = o.pass || r.events.pass;
   o.collision = o.collision || r.events.collision;
@@ -91,6 +92,7 @@ Evaluation summarise(const std::vector<TrialOutcome>& outcomes) {
     e.endings[static_cast<size_t>(ending(o))] += 1;
     e.shooter_still += o.shooter_still ? 1 : 0;
     e.shooter_wall_steps += o.shooter_wall_steps;
+    e.collisions_after_pass += o.collision_after_pass ? 1 : 0;
     steps += o.steps;
   }
   e.avg_steps = e.trials > 0 ? steps / e.trials : 0.0;

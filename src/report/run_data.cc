@@ -72,6 +72,14 @@ Metrics parse_metrics(const JsonAccess& a, const json& parent, const std::string
                          std::llround(m.avg_steps * m.trials)));
     }
   }
+  if (j.contains("collisions_after_pass")) {
+    m.collisions_after_pass = count(a, j, p, "collisions_after_pass");
+    if (m.collisions_after_pass > m.collisions) {
+      a.fail(JsonAccess::join(p, "collisions_after_pass"),
+             fmt::format("{} trials, more than the {} with a collision", m.collisions_after_pass,
+                         m.collisions));
+    }
+  }
   return m;
 }
 

@@ -313,7 +313,9 @@ TableDoc table2_doc(const Results& r) {
         "column counts the trials, whatever their ending, in which a shooter stood still (within "
         "3 cm) for 100 steps after the pass: in the real world, pressed against a wall. "
         "\"Shooter at a wall\" is the share of all the batch's steps in which a shooter was "
-        "pressed against a wall (since session 20).";
+        "pressed against a wall (since session 20). \"Collisions after the pass\" counts the "
+        "trials with a collision between robots after the pass, of all those with a collision "
+        "(since session 23).";
     e.header = {"batch",
                 "trials",
                 "goal",
@@ -323,7 +325,8 @@ TableDoc table2_doc(const Results& r) {
                 "pass, ball untouched",
                 "pass, touched, no goal",
                 "shooter still 100 steps",
-                "shooter at a wall"};
+                "shooter at a wall",
+                "collisions after the pass"};
     for (const auto& [label, m] : batches) {
       std::vector<std::string> row = {label, std::to_string(m->trials)};
       for (int n : m->endings) row.push_back(std::to_string(n));
@@ -333,6 +336,9 @@ TableDoc table2_doc(const Results& r) {
           m->shooter_wall_steps >= 0 && steps > 0
               ? fmt::format("{:.0f} %", 100.0 * static_cast<double>(m->shooter_wall_steps) / steps)
               : "-");
+      row.push_back(m->collisions_after_pass >= 0
+                        ? fmt::format("{} of {}", m->collisions_after_pass, m->collisions)
+                        : "-");
       e.rows.push_back(std::move(row));
     }
     d.tables.push_back(std::move(e));

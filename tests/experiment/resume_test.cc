@@ -302,7 +302,21 @@ TEST(CheckpointFormat, OutcomesAndIdentificationRoundTrip) {
   ASSERT_EQ(eight.size(), 1u);
   EXPECT_EQ(eight[0].shooter_wall_steps, 0);
   EXPECT_TRUE(eight[0].shooter_still);
-  EXPECT_THROW(outcomes_from_json(json::parse("[[0,1,0,500,0,0,1,1,3,0]]"), "x"), InputError);
+  // A collision after the pass travels too (session 23); nine entries load
+  // as none, and one after the pass must be one of the trial's collisions.
+  TrialOutcome late;
+  late.pass = late.collision = late.collision_after_pass = true;
+  const auto late_back = outcomes_from_json(json::parse(outcomes_to_json({late}).dump()), "x");
+  ASSERT_EQ(late_back.size(), 1u);
+  EXPECT_TRUE(late_back[0].collision_after_pass);
+  EXPECT_FALSE(walled_back[0].collision_after_pass);
+  const auto nine = outcomes_from_json(json::parse("[[0,1,1,500,0,0,1,1,3]]"), "x");
+  ASSERT_EQ(nine.size(), 1u);
+  EXPECT_TRUE(nine[0].collision);
+  EXPECT_FALSE(nine[0].collision_after_pass);
+  EXPECT_THROW(outcomes_from_json(json::parse("[[0,1,0,500,0,0,1,1,3,1]]"), "x"), InputError);
+  EXPECT_THROW(outcomes_from_json(json::parse("[[0,1,1,500,0,0,1,1,3,2]]"), "x"), InputError);
+  EXPECT_THROW(outcomes_from_json(json::parse("[[0,1,1,500,0,0,1,1,3,1,0]]"), "x"), InputError);
 
   Identification id;
   Table1Row row;

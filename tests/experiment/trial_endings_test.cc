@@ -27,10 +27,11 @@ class TrialEndings : public ::testing::Test {
   }
 
   // One step in which `toucher` (-1: nobody) touched the ball.
-  void step(TrialOutcome& o, int toucher, bool pass = false) {
+  void step(TrialOutcome& o, int toucher, bool pass = false, bool collision = false) {
     state_.contacts.ball_touched_by = toucher;
     env::StepResult r;
     r.events.pass = pass;
+    r.events.collision = collision;
     accumulate(o, r, cfg_.world, state_);
   }
 
@@ -53,6 +54,33 @@ TEST_F(TrialEndings, OnlyAShooterTouchAfterThePassStepCounts) {
   EXPECT_TRUE(o.touched_after_pass);
   EXPECT_EQ(ending(o), Ending::TouchedNoGoal);
   EXPECT_EQ(o.steps, 5);
+}
+
+// A collision counts after the pass from the step after the pass's on; one
+// before it, or in the step of the pass, counts as a collision only.
+TEST_F(TrialEndings, ACollisionAfterThePassStepCountsAsOneAfterThePass) {
+  TrialOutcome before;
+  step(before, -1, false, /*collision=*/true);
+  step(before, -1, /*pass=*/true);
+  step(before, -1);
+  EXPECT_TRUE(before.collision);
+  EXPECT_FALSE(before.collision_after_pass);
+  TrialOutcome at_pass;
+  step(at_pass, -1, /*pass=*/true, /*collision=*/true);
+  EXPECT_TRUE(at_pass.collision);
+  EXPECT_FALSE(at_pass.collision_after_pass);
+  TrialOutcome after;
+  step(after, -1, /*pass=*/true);
+  step(after, -1);
+  EXPECT_FALSE(after.collision_after_pass);
+  step(after, -1, false, /*collision=*/true);
+  EXPECT_TRUE(after.collision);
+  EXPECT_TRUE(after.collision_after_pass);
+  TrialOutcome none;
+  step(none, -1, /*pass=*/true);
+  const Evaluation e = summarise({before, at_pass, after, none});
+  EXPECT_EQ(e.collisions, 3);
+  EXPECT_EQ(e.collisions_after_pass, 1);
 }
 
 TEST_F(TrialEndings, TheBallOutsideTheWallsCountsAtTheLastStep) {

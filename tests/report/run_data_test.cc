@@ -90,6 +90,10 @@ TEST(RunData, MalformedResultsNameTheFileAndKey) {
                      R"("shooter_wall_steps": 3}}})"),
             "run/results.json: key 'evaluation.sim.shooter_wall_steps': 3 steps, more than the "
             "trials' 2");
+  EXPECT_EQ(error_of("{\"table1\": [], \"evaluation\": {\"sim\": " + m2 +
+                     R"("collisions_after_pass": 1}}})"),
+            "run/results.json: key 'evaluation.sim.collisions_after_pass': 1 trials, more than the "
+            "0 with a collision");
   EXPECT_EQ(error_of("{\"table1\": [], \"evaluation\": {\"sim\": {\"trials\": -3}}}"),
             "run/results.json: key 'evaluation.sim.trials': expected a count >= 0");
   EXPECT_NE(error_of("{\"table1\": [").find("run/results.json: not valid JSON"), std::string::npos);

@@ -32,6 +32,9 @@ struct TrialOutcome {
   // Steps in which a shooter was pressed against a wall (world::Contacts::
   // robots_at_wall), at any time in the trial.
   int shooter_wall_steps = 0;
+  // A robot-robot collision in a step after the one with the pass (of those
+  // counted in `collision`: where the real world's collisions happen).
+  bool collision_after_pass = false;
   // accumulate's bookkeeping for shooter_still, per robot: where it stopped
   // and for how many steps it has stayed there.
   struct StillSpot {
@@ -66,6 +69,7 @@ struct Evaluation {
   std::array<int, kNumEndings> endings{};  // trials per Ending, summing to `trials`
   int shooter_still = 0;                   // trials with TrialOutcome::shooter_still
   int shooter_wall_steps = 0;              // TrialOutcome::shooter_wall_steps, summed
+  int collisions_after_pass = 0;           // trials with TrialOutcome::collision_after_pass
 };
 Evaluation summarise(const std::vector<TrialOutcome>& outcomes);
 // Adds one step's result to `outcome`: `r` and the world's state after the

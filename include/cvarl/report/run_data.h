@@ -31,6 +31,9 @@ struct Metrics {
   // Steps in which a shooter was pressed against a wall, summed over the
   // trials ("shooter_wall_steps", since session 20; -1 for older runs).
   long long shooter_wall_steps = -1;
+  // Trials with a robot-robot collision in a step after the pass, of the
+  // `collisions` ("collisions_after_pass", since session 23; -1 for older runs).
+  int collisions_after_pass = -1;
 };
 
 // The keys of results.json's "endings" (docs/protocol.md, "How the trials
