@@ -76,9 +76,11 @@ ScheduleConfig read_schedule(const toml::table* t, const std::string& src) {
   c.shooter_trials = r.integer("shooter_trials", c.shooter_trials, 1, 10000000);
   c.curve_window = r.integer("curve_window", c.curve_window, 1, 100000);
   c.relearn_trials = r.integer("relearn_trials", c.relearn_trials, 0, 10000000);
-  c.passer_after_pass = r.string("passer_after_pass", c.passer_after_pass, {"stop", "play"});
+  c.passer_after_pass =
+      r.string("passer_after_pass", c.passer_after_pass, {"stop", "play", "back"});
   c.real_passer_after_pass =
-      r.string("real_passer_after_pass", c.passer_after_pass, {"stop", "play"});
+      r.string("real_passer_after_pass", c.passer_after_pass, {"stop", "play", "back"});
+  c.passer_back_steps = r.integer("passer_back_steps", c.passer_back_steps, 1, 1000);
   c.passer_again_trials = r.integer("passer_again_trials", c.passer_again_trials, 0, 10000000);
   c.restarts = r.integer("restarts", c.restarts, 1, 100);
   c.shooter_restarts = r.integer("shooter_restarts", c.shooter_restarts, 0, 100);

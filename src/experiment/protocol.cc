@@ -115,8 +115,10 @@ TrialOptions base_trial_options(const ExperimentConfig& cfg, std::uint64_t seed,
   o.max_hold = cfg.learn.max_hold;
   o.stuck_random = (real ? cfg.learn.real_stuck_action : cfg.learn.stuck_action) == "random";
   o.gamma = cfg.learn.gamma;
-  o.passer_stops_after_pass =
-      (real ? cfg.schedule.real_passer_after_pass : cfg.schedule.passer_after_pass) == "stop";
+  const std::string& after_pass =
+      real ? cfg.schedule.real_passer_after_pass : cfg.schedule.passer_after_pass;
+  o.passer_stops_after_pass = after_pass == "stop" || after_pass == "back";
+  o.passer_back_steps = after_pass == "back" ? cfg.schedule.passer_back_steps : 0;
   return o;
 }
 
@@ -181,6 +183,7 @@ std::vector<TrialOutcome> run_trials(env::Env& env, Team& team,
     TrialOutcome outcome;
     TrialRecord rec;
     bool passed = false;
+    std::vector<int> backed(nr, 0);  // steps each passer drove backwards after the pass
     while (true) {
       random.act(rng, random_actions);
       for (size_t i = 0; i < nr; ++i) {
@@ -195,7 +198,10 @@ std::vector<TrialOutcome> run_trials(env::Env& env, Team& team,
                                   behaviour[i] != Behaviour::Learn &&
                                   env.spec().robots[i].role == world::Role::Passer;
         if (done_passing) {
-          chosen = 0;  // the passer's task ended with its pass: it stops
+          // The passer's task ended with its pass: it stops, after backing
+          // out of the shooter's way with passer_back_steps.
+          chosen = backed[i] < opt.passer_back_steps ? 4 : 0;
+          backed[i] += chosen == 4 ? 1 : 0;
         } else if (behaviour[i] == Behaviour::Random) {
           chosen = action_index(random_actions[i]);
         } else if (decides(i)) {

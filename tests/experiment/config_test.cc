@@ -143,9 +143,10 @@ TEST(ExperimentConfig, OutOfRangeValueNamesDottedKey) {
   expect_key_error("schedule", "evaluate_learners", 3);
   expect_key_error("schedule", "restart_trials", 0);
   expect_key_error("schedule", "restart_collision_weight", -0.1);
-  expect_key_error("schedule", "passer_after_pass", "walk");  // stop or play
+  expect_key_error("schedule", "passer_after_pass", "walk");  // stop, play or back
   expect_key_error("schedule", "passer_again_trials", -1);
   expect_key_error("schedule", "real_passer_after_pass", "run");
+  expect_key_error("schedule", "passer_back_steps", 0);
 }
 
 // [learn] real_stuck_action follows stuck_action unless it is set, and

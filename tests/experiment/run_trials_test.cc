@@ -295,11 +295,11 @@ int pass_step(env::Env& env, const TrialRecord& trial, std::uint64_t seed) {
 }
 
 // protocol.h: "Once the ball has been passed, passers that do not learn
-// stop". Returns, over the trials with a pass, the passer's steps after the
-// pass and how many of them moved.
-std::pair<int, int> passer_moves_after_pass(env::Env& env, Team& team, Behaviour passer_b,
-                                            const std::vector<Behaviour>& b_all, int trials,
-                                            size_t passer) {
+// stop". Returns, for each trial with a pass, the passer's actions in the
+// steps after the pass.
+std::vector<std::vector<world::Action>> passer_actions_after_pass(
+    env::Env& env, Team& team, Behaviour passer_b, const std::vector<Behaviour>& b_all, int trials,
+    size_t passer, int back_steps = 0) {
   TrialOptions opt;
   opt.trials = trials;
   opt.run_seed = 11;
@@ -308,18 +308,34 @@ std::pair<int, int> passer_moves_after_pass(env::Env& env, Team& team, Behaviour
   opt.explore_rate = 1.0;
   opt.max_hold = 3;
   opt.passer_stops_after_pass = true;
+  opt.passer_back_steps = back_steps;
   opt.pass_ends_trial = false;
   std::vector<Behaviour> b = b_all;
   b[passer] = passer_b;
   std::vector<TrialRecord> rec;
   run_trials(env, team, b, opt, &rec);
-  int after = 0, moved = 0;
+  std::vector<std::vector<world::Action>> out;
   for (size_t k = 0; k < rec.size(); ++k) {
     const int tp = pass_step(env, rec[k], trial_seed(opt.run_seed, opt.phase, static_cast<int>(k)));
     if (tp < 0) continue;
+    auto& acts = out.emplace_back();
     for (size_t t = static_cast<size_t>(tp) + 1; t < rec[k].size(); ++t) {
+      acts.push_back(rec[k][t].actions[passer]);
+    }
+  }
+  return out;
+}
+
+// Over the trials with a pass: the passer's steps after the pass, and how
+// many of them moved.
+std::pair<int, int> passer_moves_after_pass(env::Env& env, Team& team, Behaviour passer_b,
+                                            const std::vector<Behaviour>& b_all, int trials,
+                                            size_t passer) {
+  int after = 0, moved = 0;
+  for (const auto& acts : passer_actions_after_pass(env, team, passer_b, b_all, trials, passer)) {
+    for (const world::Action& a : acts) {
       ++after;
-      moved += rec[k][t].actions[passer] == world::kActions[0] ? 0 : 1;
+      moved += a == world::kActions[0] ? 0 : 1;
     }
   }
   return {after, moved};
@@ -332,6 +348,34 @@ TEST_F(RunTrials, PasserThatDoesNotLearnStopsAfterItsPass) {
                               behaviour(Behaviour::Explore, Behaviour::Still), 40, passer_);
   ASSERT_GT(after, 0) << "no pass in 40 trials: nothing checked";
   EXPECT_EQ(moved, 0) << "the passer moved after its pass";
+}
+
+// passer_after_pass = "back": the passer drives straight backwards for the
+// first passer_back_steps steps after the pass's step, then stands still.
+TEST_F(RunTrials, APasserBacksOutOfTheWayThenStops) {
+  Team team = make_team(/*modular=*/true);
+  const int back = 5;
+  const auto trials =
+      passer_actions_after_pass(*env_, team, Behaviour::Explore,
+                                behaviour(Behaviour::Explore, Behaviour::Still), 40, passer_, back);
+  int checked = 0;
+  for (const auto& acts : trials) {
+    for (size_t t = 0; t < acts.size(); ++t) {
+      const world::Action want = world::kActions[t < back ? 4 : 0];
+      EXPECT_EQ(acts[t], want) << "step " << t << " after the pass";
+    }
+    checked += acts.size() > static_cast<size_t>(back) ? 1 : 0;
+  }
+  ASSERT_GT(checked, 0) << "no trial ran on past the backing out: nothing checked";
+  // The options of a config that asks for it, in the real world only.
+  toml::table root = testing::tiny_table();
+  root["schedule"].as_table()->insert_or_assign("real_passer_after_pass", "back");
+  root["schedule"].as_table()->insert_or_assign("passer_back_steps", 7);
+  const ExperimentConfig cfg = experiment_config_from_toml(root, "tiny.toml");
+  const TrialOptions real = base_trial_options(cfg, 1, /*real=*/true);
+  EXPECT_TRUE(real.passer_stops_after_pass);
+  EXPECT_EQ(real.passer_back_steps, 7);
+  EXPECT_EQ(base_trial_options(cfg, 1).passer_back_steps, 0);
 }
 
 TEST_F(RunTrials, LearningPasserKeepsActingAfterAPass) {

@@ -179,6 +179,10 @@ struct ScheduleConfig {
   // The same in the real environment's trials (read after
   // passer_after_pass, which is its default).
   std::string real_passer_after_pass = "stop";
+  // "back" (either key): the passer drives straight backwards for
+  // passer_back_steps steps after its pass, out of the shooter's way, then
+  // stops (beyond the paper; docs/real.md, session 23).
+  int passer_back_steps = 10;
   // "We repeat this": > 0 gives the passer a second turn of this many
   // trials after the shooter's, with the shooter playing greedily and the
   // trials running on after a pass (to a goal or the step limit), so it

@@ -68,6 +68,11 @@ struct TrialOptions {
   // Once the ball has been passed, passers that do not learn stop: their
   // task (and their learned policy, whose trials ended at the pass) is over.
   bool passer_stops_after_pass = true;
+  // With passer_stops_after_pass: such a passer first drives straight
+  // backwards (kActions[4]) for this many steps after the pass's step,
+  // clearing the shooter's way, and then stops ([schedule] passer_after_pass
+  // = "back").
+  int passer_back_steps = 0;
   // [world.variation]: the physics varies from trial to trial
   // (world::Physics::set_varied; only the simulation's kinematic physics does).
   bool vary_physics = false;
