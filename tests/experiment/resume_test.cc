@@ -254,69 +254,73 @@ TEST(CheckpointFormat, TrialsFilesOfVersionOneStillLoad) {
   EXPECT_THROW(decode_trials(one_step_trials_file(3, 0), "v3.bin", v3), InputError);
 }
 
+// One outcome through a checkpoint's JSON, and one checkpoint line read.
+TrialOutcome round_trip(const TrialOutcome& o) {
+  const auto back = outcomes_from_json(json::parse(outcomes_to_json({o}).dump()), "x");
+  EXPECT_EQ(back.size(), 1u);
+  return back.empty() ? TrialOutcome{} : back[0];
+}
+TrialOutcome read_line(const std::string& line) {
+  const auto back = outcomes_from_json(json::parse("[" + line + "]"), "x");
+  EXPECT_EQ(back.size(), 1u);
+  return back.empty() ? TrialOutcome{} : back[0];
+}
+
 TEST(CheckpointFormat, OutcomesAndIdentificationRoundTrip) {
   const std::vector<TrialOutcome> o = {{true, false, true, 17}, {false, true, false, 300}};
   const auto back = outcomes_from_json(json::parse(outcomes_to_json(o).dump()), "x");
   ASSERT_EQ(back.size(), 2u);
   EXPECT_TRUE(back[0].goal && !back[0].pass && back[0].collision && back[0].steps == 17);
   EXPECT_TRUE(!back[1].goal && back[1].pass && !back[1].collision && back[1].steps == 300);
-  EXPECT_THROW(outcomes_from_json(json::parse("[[1,0,2,5]]"), "x"), InputError);
+  EXPECT_THROW(read_line("[1,0,2,5]"), InputError);
   // How the trial ended travels too; a checkpoint from before session 12 has
   // four entries and still loads, an entry of another length does not.
   TrialOutcome t;
   t.pass = true;
   t.ball_escaped = true;
   t.touched_after_pass = true;
-  const auto t_back = outcomes_from_json(json::parse(outcomes_to_json({t}).dump()), "x");
-  ASSERT_EQ(t_back.size(), 1u);
-  EXPECT_TRUE(!t_back[0].ball_out && t_back[0].ball_escaped && t_back[0].touched_after_pass);
-  EXPECT_EQ(ending(t_back[0]), Ending::BallEscaped);
-  const auto old = outcomes_from_json(json::parse("[[0,1,0,500]]"), "x");
-  ASSERT_EQ(old.size(), 1u);
-  EXPECT_EQ(ending(old[0]), Ending::UntouchedAfterPass);
-  EXPECT_THROW(outcomes_from_json(json::parse("[[0,1,0,500,1]]"), "x"), InputError);
-  EXPECT_THROW(outcomes_from_json(json::parse("[[0,1,0,500,0,2,0]]"), "x"), InputError);
+  const TrialOutcome t_back = round_trip(t);
+  EXPECT_TRUE(!t_back.ball_out && t_back.ball_escaped && t_back.touched_after_pass);
+  EXPECT_EQ(ending(t_back), Ending::BallEscaped);
+  const TrialOutcome old = read_line("[0,1,0,500]");
+  EXPECT_EQ(ending(old), Ending::UntouchedAfterPass);
+  EXPECT_THROW(read_line("[0,1,0,500,1]"), InputError);
+  EXPECT_THROW(read_line("[0,1,0,500,0,2,0]"), InputError);
   // A shooter that stood still travels too (session 15); seven entries
   // (sessions 12-14) load as no shooter standing still.
   TrialOutcome still;
   still.pass = true;
   still.shooter_still = true;
-  const auto still_back = outcomes_from_json(json::parse(outcomes_to_json({still}).dump()), "x");
-  ASSERT_EQ(still_back.size(), 1u);
-  EXPECT_TRUE(still_back[0].shooter_still);
-  EXPECT_FALSE(t_back[0].shooter_still);
-  const auto seven = outcomes_from_json(json::parse("[[0,1,0,500,0,0,1]]"), "x");
-  ASSERT_EQ(seven.size(), 1u);
-  EXPECT_FALSE(seven[0].shooter_still);
-  EXPECT_TRUE(seven[0].touched_after_pass);
-  EXPECT_THROW(outcomes_from_json(json::parse("[[0,1,0,500,0,0,1,2]]"), "x"), InputError);
+  const TrialOutcome still_back = round_trip(still);
+  EXPECT_TRUE(still_back.shooter_still);
+  EXPECT_FALSE(t_back.shooter_still);
+  const TrialOutcome seven = read_line("[0,1,0,500,0,0,1]");
+  EXPECT_FALSE(seven.shooter_still);
+  EXPECT_TRUE(seven.touched_after_pass);
+  EXPECT_THROW(read_line("[0,1,0,500,0,0,1,2]"), InputError);
   // The steps a shooter spent at a wall travel too (session 20); eight
   // entries load as none.
   TrialOutcome walled;
   walled.shooter_wall_steps = 37;
-  const auto walled_back = outcomes_from_json(json::parse(outcomes_to_json({walled}).dump()), "x");
-  ASSERT_EQ(walled_back.size(), 1u);
-  EXPECT_EQ(walled_back[0].shooter_wall_steps, 37);
-  EXPECT_EQ(still_back[0].shooter_wall_steps, 0);
-  const auto eight = outcomes_from_json(json::parse("[[0,1,0,500,0,0,1,1]]"), "x");
-  ASSERT_EQ(eight.size(), 1u);
-  EXPECT_EQ(eight[0].shooter_wall_steps, 0);
-  EXPECT_TRUE(eight[0].shooter_still);
+  const TrialOutcome walled_back = round_trip(walled);
+  EXPECT_EQ(walled_back.shooter_wall_steps, 37);
+  EXPECT_EQ(still_back.shooter_wall_steps, 0);
+  const TrialOutcome eight = read_line("[0,1,0,500,0,0,1,1]");
+  EXPECT_EQ(eight.shooter_wall_steps, 0);
+  EXPECT_TRUE(eight.shooter_still);
   // A collision after the pass travels too (session 23); nine entries load
   // as none, and one after the pass must be one of the trial's collisions.
   TrialOutcome late;
   late.pass = late.collision = late.collision_after_pass = true;
-  const auto late_back = outcomes_from_json(json::parse(outcomes_to_json({late}).dump()), "x");
-  ASSERT_EQ(late_back.size(), 1u);
-  EXPECT_TRUE(late_back[0].collision_after_pass);
-  EXPECT_FALSE(walled_back[0].collision_after_pass);
-  const auto nine = outcomes_from_json(json::parse("[[0,1,1,500,0,0,1,1,3]]"), "x");
-  ASSERT_EQ(nine.size(), 1u);
-  EXPECT_TRUE(nine[0].collision);
-  EXPECT_FALSE(nine[0].collision_after_pass);
-  EXPECT_THROW(outcomes_from_json(json::parse("[[0,1,0,500,0,0,1,1,3,1]]"), "x"), InputError);
-  EXPECT_THROW(outcomes_from_json(json::parse("[[0,1,1,500,0,0,1,1,3,2]]"), "x"), InputError);
-  EXPECT_THROW(outcomes_from_json(json::parse("[[0,1,1,500,0,0,1,1,3,1,0]]"), "x"), InputError);
+  const TrialOutcome late_back = round_trip(late);
+  EXPECT_TRUE(late_back.collision_after_pass);
+  EXPECT_FALSE(walled_back.collision_after_pass);
+  const TrialOutcome nine = read_line("[0,1,1,500,0,0,1,1,3]");
+  EXPECT_TRUE(nine.collision);
+  EXPECT_FALSE(nine.collision_after_pass);
+  EXPECT_THROW(read_line("[0,1,0,500,0,0,1,1,3,1]"), InputError);
+  EXPECT_THROW(read_line("[0,1,1,500,0,0,1,1,3,2]"), InputError);
+  EXPECT_THROW(read_line("[0,1,1,500,0,0,1,1,3,1,0]"), InputError);
 
   Identification id;
   Table1Row row;
