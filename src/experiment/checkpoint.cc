@@ -281,7 +281,8 @@ json outcomes_to_json(const std::vector<TrialOutcome>& outcomes) {
   for (const auto& o : outcomes) {
     out.push_back({o.goal ? 1 : 0, o.pass ? 1 : 0, o.collision ? 1 : 0, o.steps, o.ball_out ? 1 : 0,
                    o.ball_escaped ? 1 : 0, o.touched_after_pass ? 1 : 0, o.shooter_still ? 1 : 0,
-                   o.shooter_wall_steps, o.collision_after_pass ? 1 : 0});
+                   o.shooter_wall_steps, o.collision_after_pass ? 1 : 0, o.ball_wall_steps,
+                   o.ball_corner_steps});
   }
   return out;
 }
@@ -297,19 +298,20 @@ std::vector<TrialOutcome> outcomes_from_json(const json& j, const std::string& w
     // trials then count as ended without the ball out, escaped or touched.
     // Those before session 15 hold seven: no shooter stood still. Those
     // before session 20 hold eight: no steps at a wall counted. Those
-    // before session 23 hold nine: no collision after the pass.
+    // before session 23 hold nine: no collision after the pass, and no
+    // steps with the ball at a wall or in a corner.
     const size_t flags_end = std::min<size_t>(v.size(), 8);
     const bool flags_ok =
         v.size() == 4 ||
-        ((v.size() >= 7 && v.size() <= 10) &&
+        (((v.size() >= 7 && v.size() <= 9) || v.size() == 12) &&
          std::all_of(v.begin() + 4, v.begin() + static_cast<std::ptrdiff_t>(flags_end),
                      [](int f) { return f <= 1; }) &&
-         (v.size() < 10 || v[9] <= v[2]));  // after the pass: of the collisions
+         (v.size() < 12 || (v[9] <= v[2] && v[11] <= v[10] && v[10] <= v[3])));
     if (!flags_ok || v[0] > 1 || v[1] > 1 || v[2] > 1) {
       damaged(where, "key '" + key +
                          "': expected [goal, pass, collision, steps, ball_out, ball_escaped, "
                          "touched_after_pass, shooter_still, shooter_wall_steps, "
-                         "collision_after_pass]");
+                         "collision_after_pass, ball_wall_steps, ball_corner_steps]");
     }
     TrialOutcome o;
     o.goal = v[0] == 1;
@@ -323,7 +325,11 @@ std::vector<TrialOutcome> outcomes_from_json(const json& j, const std::string& w
     }
     if (v.size() >= 8) o.shooter_still = v[7] == 1;
     if (v.size() >= 9) o.shooter_wall_steps = v[8];
-    if (v.size() == 10) o.collision_after_pass = v[9] == 1;
+    if (v.size() == 12) {
+      o.collision_after_pass = v[9] == 1;
+      o.ball_wall_steps = v[10];
+      o.ball_corner_steps = v[11];
+    }
     out.push_back(o);
   }
   return out;

@@ -17,7 +17,9 @@ nlohmann::json to_json(const Evaluation& e) {
           {"endings", std::move(endings)},
           {"shooter_still", e.shooter_still},
           {"shooter_wall_steps", e.shooter_wall_steps},
-          {"collisions_after_pass", e.collisions_after_pass}};
+          {"collisions_after_pass", e.collisions_after_pass},
+          {"ball_wall_steps", e.ball_wall_steps},
+          {"ball_corner_steps", e.ball_corner_steps}};
 }
 
 nlohmann::json to_json(const Table1Row& r, bool with_candidates) {

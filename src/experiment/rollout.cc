@@ -33,6 +33,10 @@ void accumulate(TrialOutcome& o, const env::StepResult& r, const world::WorldSpe
   o.ball_out = o.ball_out || r.events.ball_out;
   o.ball_escaped = std::abs(state.ball.x) > 0.5 * spec.field.length ||
                    std::abs(state.ball.y) > 0.5 * spec.field.width;
+  const bool at_end = std::abs(state.ball.x) > 0.5 * spec.field.length - kBallWallMargin;
+  const bool at_side = std::abs(state.ball.y) > 0.5 * spec.field.width - kBallWallMargin;
+  o.ball_wall_steps += at_end || at_side ? 1 : 0;
+  o.ball_corner_steps += at_end && at_side ? 1 : 0;
   if (o.still.size() != state.robots.size()) o.still.assign(state.robots.size(), {});
   for (size_t i = 0; i < state.robots.size(); ++i) {
     if (spec.robots[i].role == world::Role::Shooter &&
@@ -93,6 +97,8 @@ Evaluation summarise(const std::vector<TrialOutcome>& outcomes) {
     e.shooter_still += o.shooter_still ? 1 : 0;
     e.shooter_wall_steps += o.shooter_wall_steps;
     e.collisions_after_pass += o.collision_after_pass ? 1 : 0;
+    e.ball_wall_steps += o.ball_wall_steps;
+    e.ball_corner_steps += o.ball_corner_steps;
     steps += o.steps;
   }
   e.avg_steps = e.trials > 0 ? steps / e.trials : 0.0;

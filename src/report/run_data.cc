@@ -80,6 +80,20 @@ Metrics parse_metrics(const JsonAccess& a, const json& parent, const std::string
                          m.collisions));
     }
   }
+  if (j.contains("ball_wall_steps") || j.contains("ball_corner_steps")) {
+    m.ball_wall_steps = count(a, j, p, "ball_wall_steps");
+    m.ball_corner_steps = count(a, j, p, "ball_corner_steps");
+    if (static_cast<double>(m.ball_wall_steps) > m.avg_steps * m.trials + 0.5) {
+      a.fail(JsonAccess::join(p, "ball_wall_steps"),
+             fmt::format("{} steps, more than the trials' {}", m.ball_wall_steps,
+                         std::llround(m.avg_steps * m.trials)));
+    }
+    if (m.ball_corner_steps > m.ball_wall_steps) {
+      a.fail(JsonAccess::join(p, "ball_corner_steps"),
+             fmt::format("{} steps, more than the {} at a wall", m.ball_corner_steps,
+                         m.ball_wall_steps));
+    }
+  }
   return m;
 }
 

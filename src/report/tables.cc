@@ -315,7 +315,8 @@ TableDoc table2_doc(const Results& r) {
         "\"Shooter at a wall\" is the share of all the batch's steps in which a shooter was "
         "pressed against a wall (since session 20). \"Collisions after the pass\" counts the "
         "trials with a collision between robots after the pass, of all those with a collision "
-        "(since session 23).";
+        "(since session 23). \"Ball at a wall / in a corner\" is the share of the steps with "
+        "the ball's centre within 0.3 m of a wall, and of two walls (since session 23).";
     e.header = {"batch",
                 "trials",
                 "goal",
@@ -326,7 +327,8 @@ TableDoc table2_doc(const Results& r) {
                 "pass, touched, no goal",
                 "shooter still 100 steps",
                 "shooter at a wall",
-                "collisions after the pass"};
+                "collisions after the pass",
+                "ball at a wall / in a corner"};
     for (const auto& [label, m] : batches) {
       std::vector<std::string> row = {label, std::to_string(m->trials)};
       for (int n : m->endings) row.push_back(std::to_string(n));
@@ -338,6 +340,11 @@ TableDoc table2_doc(const Results& r) {
               : "-");
       row.push_back(m->collisions_after_pass >= 0
                         ? fmt::format("{} of {}", m->collisions_after_pass, m->collisions)
+                        : "-");
+      row.push_back(m->ball_wall_steps >= 0 && steps > 0
+                        ? fmt::format("{:.0f} % / {:.0f} %",
+                                      100.0 * static_cast<double>(m->ball_wall_steps) / steps,
+                                      100.0 * static_cast<double>(m->ball_corner_steps) / steps)
                         : "-");
       e.rows.push_back(std::move(row));
     }

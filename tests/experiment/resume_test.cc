@@ -308,19 +308,31 @@ TEST(CheckpointFormat, OutcomesAndIdentificationRoundTrip) {
   const TrialOutcome eight = read_line("[0,1,0,500,0,0,1,1]");
   EXPECT_EQ(eight.shooter_wall_steps, 0);
   EXPECT_TRUE(eight.shooter_still);
-  // A collision after the pass travels too (session 23); nine entries load
-  // as none, and one after the pass must be one of the trial's collisions.
+  // A collision after the pass and the ball's steps at a wall and in a
+  // corner travel too (session 23); nine entries load as none. The one after
+  // the pass must be one of the trial's collisions, the corner steps some of
+  // the wall steps, and those some of the trial's.
   TrialOutcome late;
   late.pass = late.collision = late.collision_after_pass = true;
+  late.steps = 300;
+  late.ball_wall_steps = 120;
+  late.ball_corner_steps = 45;
   const TrialOutcome late_back = round_trip(late);
   EXPECT_TRUE(late_back.collision_after_pass);
+  EXPECT_EQ(late_back.ball_wall_steps, 120);
+  EXPECT_EQ(late_back.ball_corner_steps, 45);
   EXPECT_FALSE(walled_back.collision_after_pass);
   const TrialOutcome nine = read_line("[0,1,1,500,0,0,1,1,3]");
   EXPECT_TRUE(nine.collision);
   EXPECT_FALSE(nine.collision_after_pass);
-  EXPECT_THROW(read_line("[0,1,0,500,0,0,1,1,3,1]"), InputError);
-  EXPECT_THROW(read_line("[0,1,1,500,0,0,1,1,3,2]"), InputError);
-  EXPECT_THROW(read_line("[0,1,1,500,0,0,1,1,3,1,0]"), InputError);
+  EXPECT_EQ(nine.ball_wall_steps, 0);
+  EXPECT_NO_THROW(read_line("[0,1,1,500,0,0,1,1,3,1,500,2]"));
+  EXPECT_THROW(read_line("[0,1,0,500,0,0,1,1,3,1,0,0]"), InputError);  // no collision at all
+  EXPECT_THROW(read_line("[0,1,1,500,0,0,1,1,3,2,0,0]"), InputError);
+  EXPECT_THROW(read_line("[0,1,1,500,0,0,1,1,3,1,10,11]"), InputError);  // corner > wall
+  EXPECT_THROW(read_line("[0,1,1,500,0,0,1,1,3,1,501,0]"), InputError);  // wall > steps
+  EXPECT_THROW(read_line("[0,1,1,500,0,0,1,1,3,1]"), InputError);        // ten entries
+  EXPECT_THROW(read_line("[0,1,1,500,0,0,1,1,3,1,0,0,0]"), InputError);
 
   Identification id;
   Table1Row row;

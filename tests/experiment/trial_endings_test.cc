@@ -83,6 +83,28 @@ TEST_F(TrialEndings, ACollisionAfterThePassStepCountsAsOneAfterThePass) {
   EXPECT_EQ(e.collisions_after_pass, 1);
 }
 
+// The ball's steps within kBallWallMargin of one wall line, and of two.
+TEST_F(TrialEndings, TheBallsStepsAtAWallAndInACornerCount) {
+  TrialOutcome o;
+  const double hx = 0.5 * cfg_.world.field.length, hy = 0.5 * cfg_.world.field.width;
+  state_.ball.x = 0;
+  state_.ball.y = 0;
+  step(o, -1);  // mid-field
+  state_.ball.x = hx - kBallWallMargin + 0.01;
+  step(o, -1);  // at the goal-line wall
+  state_.ball.x = -(hx - kBallWallMargin + 0.01);
+  state_.ball.y = -(hy - 0.12);
+  step(o, -1);  // in the corner behind the shooter
+  state_.ball.x = 0;
+  state_.ball.y = hy - kBallWallMargin - 0.01;
+  step(o, -1);  // just off the side wall
+  EXPECT_EQ(o.ball_wall_steps, 2);
+  EXPECT_EQ(o.ball_corner_steps, 1);
+  const Evaluation e = summarise({o, o});
+  EXPECT_EQ(e.ball_wall_steps, 4);
+  EXPECT_EQ(e.ball_corner_steps, 2);
+}
+
 TEST_F(TrialEndings, TheBallOutsideTheWallsCountsAtTheLastStep) {
   TrialOutcome o;
   state_.ball.y = 0.5 * cfg_.world.field.width + 0.02;  // over the left wall

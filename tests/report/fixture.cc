@@ -164,6 +164,8 @@ fs::path make_fixture(const std::string& name, const FixtureOptions& o, const st
     results["table2"]["after"]["shooter_still"] = 6;          // since session 15 (before: older)
     results["table2"]["after"]["shooter_wall_steps"] = 1000;  // since session 20
     results["table2"]["after"]["collisions_after_pass"] = 3;  // since session 23
+    results["table2"]["after"]["ball_wall_steps"] = 11750;    // 50 % of 50 x 470
+    results["table2"]["after"]["ball_corner_steps"] = 2350;   // 10 %
   }
   results["comparison"] = {{"cva", metrics(100, 61, 44, 12, 402.5)},
                            {"raw", metrics(100, 35, 30, 20, 520.0)},

@@ -94,6 +94,13 @@ TEST(RunData, MalformedResultsNameTheFileAndKey) {
                      R"("collisions_after_pass": 1}}})"),
             "run/results.json: key 'evaluation.sim.collisions_after_pass': 1 trials, more than the "
             "0 with a collision");
+  EXPECT_EQ(error_of("{\"table1\": [], \"evaluation\": {\"sim\": " + m2 +
+                     R"("ball_wall_steps": 1, "ball_corner_steps": 2}}})"),
+            "run/results.json: key 'evaluation.sim.ball_corner_steps': 2 steps, more than the 1 "
+            "at a wall");
+  EXPECT_EQ(
+      error_of("{\"table1\": [], \"evaluation\": {\"sim\": " + m2 + R"("ball_wall_steps": 1}}})"),
+      "run/results.json: key 'evaluation.sim.ball_corner_steps': missing");
   EXPECT_EQ(error_of("{\"table1\": [], \"evaluation\": {\"sim\": {\"trials\": -3}}}"),
             "run/results.json: key 'evaluation.sim.trials': expected a count >= 0");
   EXPECT_NE(error_of("{\"table1\": [").find("run/results.json: not valid JSON"), std::string::npos);

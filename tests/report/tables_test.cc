@@ -67,17 +67,19 @@ TEST(Table2, BeforeAndAfterBesideThePaper) {
 
 TEST(Table2, SaysHowTheTrialsEnded) {
   const std::string md = to_markdown(table2_doc(fixture_results({}, "table2_endings")));
-  // The last three columns, where results.json has them: the trials with a
+  // The last four columns, where results.json has them: the trials with a
   // shooter standing still after the pass (since session 15), the share
   // of the steps with a shooter at a wall (since session 20: 1000 of 50 x
-  // 470) and the collisions after the pass of all (since session 23).
-  EXPECT_NE(md.find("| simulation | 100 | 61 | 9 | 0 | 20 | 4 | 6 | - | - | - |"),
+  // 470), the collisions after the pass of all and the ball's share of the
+  // steps at a wall and in a corner (since session 23).
+  EXPECT_NE(md.find("| simulation | 100 | 61 | 9 | 0 | 20 | 4 | 6 | - | - | - | - |"),
             std::string::npos)
       << md;
-  EXPECT_NE(md.find("| real, before learning | 100 | 40 | 11 | 3 | 30 | 9 | 7 | - | - | - |"),
+  EXPECT_NE(md.find("| real, before learning | 100 | 40 | 11 | 3 | 30 | 9 | 7 | - | - | - | - |"),
             std::string::npos)
       << md;
-  EXPECT_NE(md.find("| real, after learning | 50 | 30 | 4 | 2 | 7 | 5 | 2 | 6 | 4 % | 3 of "),
+  EXPECT_NE(md.find("| real, after learning | 50 | 30 | 4 | 2 | 7 | 5 | 2 | 6 | 4 % | 3 of 7 | 50 "
+                    "% / 10 % |"),
             std::string::npos)
       << md;
   // Results without endings (before session 12) leave the table out.

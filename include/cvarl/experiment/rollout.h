@@ -35,6 +35,11 @@ struct TrialOutcome {
   // A robot-robot collision in a step after the one with the pass (of those
   // counted in `collision`: where the real world's collisions happen).
   bool collision_after_pass = false;
+  // Steps after which the ball's centre was within kBallWallMargin of a
+  // wall line (corners included), and of two (a corner): where a trial's
+  // play went on.
+  int ball_wall_steps = 0;
+  int ball_corner_steps = 0;
   // accumulate's bookkeeping for shooter_still, per robot: where it stopped
   // and for how many steps it has stayed there.
   struct StillSpot {
@@ -43,8 +48,9 @@ struct TrialOutcome {
   };
   std::vector<StillSpot> still{};
 };
-inline constexpr double kStillRadius = 0.03;  // m
-inline constexpr int kStillSteps = 100;       // control steps (10 s at 0.1 s)
+inline constexpr double kStillRadius = 0.03;    // m
+inline constexpr int kStillSteps = 100;         // control steps (10 s at 0.1 s)
+inline constexpr double kBallWallMargin = 0.3;  // m, ball centre to a wall line
 
 // How a trial ended, one of these for every trial, in this order of
 // precedence (docs/protocol.md, "How the trials ended"): a goal; the ball
@@ -70,6 +76,8 @@ struct Evaluation {
   int shooter_still = 0;                   // trials with TrialOutcome::shooter_still
   int shooter_wall_steps = 0;              // TrialOutcome::shooter_wall_steps, summed
   int collisions_after_pass = 0;           // trials with TrialOutcome::collision_after_pass
+  int ball_wall_steps = 0;                 // TrialOutcome::ball_wall_steps, summed
+  int ball_corner_steps = 0;               // TrialOutcome::ball_corner_steps, summed
 };
 Evaluation summarise(const std::vector<TrialOutcome>& outcomes);
 // Adds one step's result to `outcome`: `r` and the world's state after the

@@ -34,6 +34,11 @@ struct Metrics {
   // Trials with a robot-robot collision in a step after the pass, of the
   // `collisions` ("collisions_after_pass", since session 23; -1 for older runs).
   int collisions_after_pass = -1;
+  // Steps with the ball within 0.3 m of a wall, and of two walls (a corner),
+  // summed over the trials ("ball_wall_steps", "ball_corner_steps", since
+  // session 23; -1 for older runs).
+  long long ball_wall_steps = -1;
+  long long ball_corner_steps = -1;
 };
 
 // The keys of results.json's "endings" (docs/protocol.md, "How the trials
