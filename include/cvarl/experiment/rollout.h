@@ -37,7 +37,7 @@ struct TrialOutcome {
   bool collision_after_pass = false;
   // Steps after which the ball's centre was within kBallWallMargin of a
   // wall line (corners included), and of two (a corner): where a trial's
-  // play went on.
+  // play went on. A ball beyond a wall line (it left the field) counts too.
   int ball_wall_steps = 0;
   int ball_corner_steps = 0;
   // accumulate's bookkeeping for shooter_still, per robot: where it stopped
