@@ -183,7 +183,7 @@ std::vector<TrialOutcome> run_trials(env::Env& env, Team& team,
     TrialOutcome outcome;
     TrialRecord rec;
     bool passed = false;
-    std::vector<int> backed(nr, 0);  // steps each passer drove backwards after the pass
+    int steps_after_pass = 0;  // steps run since the step with the pass
     while (true) {
       random.act(rng, random_actions);
       for (size_t i = 0; i < nr; ++i) {
@@ -200,8 +200,7 @@ std::vector<TrialOutcome> run_trials(env::Env& env, Team& team,
         if (done_passing) {
           // The passer's task ended with its pass: it stops, after backing
           // out of the shooter's way with passer_back_steps.
-          chosen = backed[i] < opt.passer_back_steps ? 4 : 0;
-          backed[i] += chosen == 4 ? 1 : 0;
+          chosen = steps_after_pass < opt.passer_back_steps ? 4 : 0;
         } else if (behaviour[i] == Behaviour::Random) {
           chosen = action_index(random_actions[i]);
         } else if (decides(i)) {
@@ -237,6 +236,7 @@ std::vector<TrialOutcome> run_trials(env::Env& env, Team& team,
       }
       r = &env.step(actions);
       accumulate(outcome, *r, env.spec(), env.state());
+      if (passed) ++steps_after_pass;
       passed = passed || r->events.pass;
       for (size_t i = 0; i < nr; ++i) {
         Held& h = held[i];

@@ -64,13 +64,16 @@ Metrics parse_metrics(const JsonAccess& a, const json& parent, const std::string
              fmt::format("{} trials of {}", m.shooter_still, m.trials));
     }
   }
+  // A count of steps: at most the batch's steps (trials x avg_steps).
+  auto within_the_steps = [&](const char* k, long long steps) {
+    if (static_cast<double>(steps) > m.avg_steps * m.trials + 0.5) {
+      a.fail(JsonAccess::join(p, k), fmt::format("{} steps, more than the trials' {}", steps,
+                                                 std::llround(m.avg_steps * m.trials)));
+    }
+  };
   if (j.contains("shooter_wall_steps")) {
     m.shooter_wall_steps = count(a, j, p, "shooter_wall_steps");
-    if (static_cast<double>(m.shooter_wall_steps) > m.avg_steps * m.trials + 0.5) {
-      a.fail(JsonAccess::join(p, "shooter_wall_steps"),
-             fmt::format("{} steps, more than the trials' {}", m.shooter_wall_steps,
-                         std::llround(m.avg_steps * m.trials)));
-    }
+    within_the_steps("shooter_wall_steps", m.shooter_wall_steps);
   }
   if (j.contains("collisions_after_pass")) {
     m.collisions_after_pass = count(a, j, p, "collisions_after_pass");
@@ -83,11 +86,7 @@ Metrics parse_metrics(const JsonAccess& a, const json& parent, const std::string
   if (j.contains("ball_wall_steps") || j.contains("ball_corner_steps")) {
     m.ball_wall_steps = count(a, j, p, "ball_wall_steps");
     m.ball_corner_steps = count(a, j, p, "ball_corner_steps");
-    if (static_cast<double>(m.ball_wall_steps) > m.avg_steps * m.trials + 0.5) {
-      a.fail(JsonAccess::join(p, "ball_wall_steps"),
-             fmt::format("{} steps, more than the trials' {}", m.ball_wall_steps,
-                         std::llround(m.avg_steps * m.trials)));
-    }
+    within_the_steps("ball_wall_steps", m.ball_wall_steps);
     if (m.ball_corner_steps > m.ball_wall_steps) {
       a.fail(JsonAccess::join(p, "ball_corner_steps"),
              fmt::format("{} steps, more than the {} at a wall", m.ball_corner_steps,
