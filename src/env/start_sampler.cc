@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "cvarl/core/error.h"
+#include "cvarl/world/corner_fillets.h"
 #include "cvarl/world/robot_body.h"
 
 namespace cvarl::env {
@@ -16,6 +17,11 @@ bool robot_fits(const world::WorldSpec& spec, const world::WorldState& s, int i)
   const world::BodyBox b = world::body_box(spec.robots[i], s.robots[i].pose);
   if (std::abs(b.cx) + world::extent_x(b) > 0.5 * spec.field.length) return false;
   if (std::abs(b.cy) + world::extent_y(b) > 0.5 * spec.field.width) return false;
+  if (spec.field.corner_fillet > 0) {
+    for (const world::CornerFillet& f : world::corner_fillets(spec.field)) {
+      if (world::fillet_depth(f, b) > 0) return false;
+    }
+  }
   world::BodyBox grown = b;
   grown.half_length += kClearance;
   grown.half_width += kClearance;
@@ -30,6 +36,11 @@ bool ball_fits(const world::WorldSpec& spec, const world::WorldState& s) {
   const double r = spec.ball.radius;
   if (std::abs(s.ball.x) + r > 0.5 * spec.field.length) return false;
   if (std::abs(s.ball.y) + r > 0.5 * spec.field.width) return false;
+  if (spec.field.corner_fillet > 0) {
+    for (const world::CornerFillet& f : world::corner_fillets(spec.field)) {
+      if (world::fillet_depth(f, s.ball.x, s.ball.y, r) > 0) return false;
+    }
+  }
   for (size_t i = 0; i < spec.robots.size(); ++i) {
     const world::BodyBox b = world::body_box(spec.robots[i], s.robots[i].pose);
     const world::ClosestPoint q = world::closest_point(b, s.ball.x, s.ball.y);

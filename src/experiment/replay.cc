@@ -11,6 +11,7 @@ void write_replay(const std::filesystem::path& path, const world::WorldSpec& spe
   nlohmann::json j;
   j["world"] = world_name;
   j["field"] = {{"length", spec.field.length}, {"width", spec.field.width}};
+  if (spec.field.corner_fillet > 0) j["field"]["corner_fillet"] = spec.field.corner_fillet;
   j["goal"] = {{"width", spec.goal.width}};
   j["ball_radius"] = spec.ball.radius;
   nlohmann::json robots = nlohmann::json::array();
@@ -29,7 +30,8 @@ void write_replay(const std::filesystem::path& path, const world::WorldSpec& spe
     for (const auto& r : ws.robots) poses.push_back({r.pose.x, r.pose.y, r.pose.theta});
     nlohmann::json events = nlohmann::json::array();
     if (ws.contacts.robot_robot) events.push_back("collision");
-    steps.push_back({{"t", t}, {"robots", poses}, {"ball", {ws.ball.x, ws.ball.y}}, {"events", events}});
+    steps.push_back(
+        {{"t", t}, {"robots", poses}, {"ball", {ws.ball.x, ws.ball.y}}, {"events", events}});
   }
   j["steps"] = steps;
   write_file_atomic(path, j.dump() + "\n");

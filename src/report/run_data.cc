@@ -303,6 +303,12 @@ Replay parse_replay(const std::string& text, const std::string& source, const st
     r.field_length = a.number(f, "field", "length");
     r.field_width = a.number(f, "field", "width");
     if (r.field_length <= 0 || r.field_width <= 0) a.fail("field", "length and width must be > 0");
+    if (f.contains("corner_fillet")) {
+      r.corner_fillet = a.number(f, "field", "corner_fillet");
+      if (!(r.corner_fillet >= 0 &&
+            r.corner_fillet <= 0.5 * std::min(r.field_length, r.field_width)))
+        a.fail("field.corner_fillet", "must be in [0, half the field's length and width]");
+    }
   }
   if (root.contains("goal")) r.goal_width = a.number(a.object(root, "", "goal"), "goal", "width");
   if (root.contains("ball_radius")) r.ball_radius = a.number(root, "", "ball_radius");

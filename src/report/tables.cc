@@ -11,6 +11,7 @@
 #include <utility>
 #include <vector>
 
+#include "cvarl/experiment/rollout.h"
 #include "cvarl/report/paper.h"
 #include "report/text_util.h"
 
@@ -315,8 +316,11 @@ TableDoc table2_doc(const Results& r) {
         "\"Shooter at a wall\" is the share of all the batch's steps in which a shooter was "
         "pressed against a wall (since session 20). \"Collisions after the pass\" counts the "
         "trials with a collision between robots after the pass, of all those with a collision "
-        "(since session 23). \"Ball at a wall / in a corner\" is the share of the steps with "
-        "the ball's centre within 0.3 m of a wall, and of two walls (since session 23).";
+        "(since session 23). " +
+        fmt::format(
+            "\"Ball at a wall / in a corner\" is the share of the steps with the ball's centre "
+            "within {:g} m of a wall, and of two walls (since session 23).",
+            experiment::kBallWallMargin);
     e.header = {"batch",
                 "trials",
                 "goal",

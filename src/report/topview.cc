@@ -51,14 +51,38 @@ void draw_field(cairo_t* cr, const Replay& r, const TopViewLayout& L) {
   cairo_stroke(cr);
   cairo_arc(cr, L.px(0), L.py(0), 0.3 * L.scale, 0, 2 * M_PI);
   cairo_stroke(cr);
-  // Walls, open at the goal mouth.
+  // Walls, open at the goal mouth; corner fillets (since session 24) cut
+  // the corners at 45 degrees.
   set_colour(cr, kWall);
+  const double c = r.corner_fillet;
+  if (c > 0) {
+    for (int sx : {1, -1}) {
+      for (int sy : {1, -1}) {
+        cairo_move_to(cr, L.px(sx * hl), L.py(sy * hw));
+        cairo_line_to(cr, L.px(sx * (hl - c)), L.py(sy * hw));
+        cairo_line_to(cr, L.px(sx * hl), L.py(sy * (hw - c)));
+        cairo_close_path(cr);
+        cairo_fill(cr);
+      }
+    }
+  }
   cairo_set_line_width(cr, 3);
   cairo_move_to(cr, L.px(hl), L.py(gw));
-  cairo_line_to(cr, L.px(hl), L.py(hw));
-  cairo_line_to(cr, L.px(-hl), L.py(hw));
-  cairo_line_to(cr, L.px(-hl), L.py(-hw));
-  cairo_line_to(cr, L.px(hl), L.py(-hw));
+  if (c > 0) {
+    cairo_line_to(cr, L.px(hl), L.py(hw - c));
+    cairo_line_to(cr, L.px(hl - c), L.py(hw));
+    cairo_line_to(cr, L.px(-hl + c), L.py(hw));
+    cairo_line_to(cr, L.px(-hl), L.py(hw - c));
+    cairo_line_to(cr, L.px(-hl), L.py(-hw + c));
+    cairo_line_to(cr, L.px(-hl + c), L.py(-hw));
+    cairo_line_to(cr, L.px(hl - c), L.py(-hw));
+    cairo_line_to(cr, L.px(hl), L.py(-hw + c));
+  } else {
+    cairo_line_to(cr, L.px(hl), L.py(hw));
+    cairo_line_to(cr, L.px(-hl), L.py(hw));
+    cairo_line_to(cr, L.px(-hl), L.py(-hw));
+    cairo_line_to(cr, L.px(hl), L.py(-hw));
+  }
   cairo_line_to(cr, L.px(hl), L.py(-gw));
   cairo_stroke(cr);
   cairo_set_line_width(cr, 1.5);

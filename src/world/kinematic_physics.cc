@@ -5,6 +5,7 @@
 #include <numbers>
 #include <random>
 
+#include "cvarl/world/corner_fillets.h"
 #include "cvarl/world/goal_geometry.h"
 #include "cvarl/world/random.h"
 #include "cvarl/world/robot_body.h"
@@ -66,6 +67,8 @@ KinematicPhysics::KinematicPhysics(WorldSpec spec) : spec_(std::move(spec)) {
   cos_.assign(n, 1.0);
   sin_.assign(n, 0.0);
   if (spec_.field.wall_stall_angle > 0) stall_cos_ = std::cos(spec_.field.wall_stall_angle);
+  filleted_ = spec_.field.corner_fillet > 0;
+  fillets_ = corner_fillets(spec_.field);
   nominal_ball_ = spec_.ball;
   gain_.assign(n, 1.0);
   steer_off_.assign(n, 0.0);
@@ -258,6 +261,16 @@ void KinematicPhysics::keep_robot_in_field(int i) {
   if (x != r.pose.x || y != r.pose.y) state_.contacts.robots_at_wall |= robot_bit(i);
   r.pose.x = x;
   r.pose.y = y;
+  if (!filleted_) return;
+  // A corner's fillet pushes the body out along its normal, away from both
+  // walls of that corner.
+  for (const CornerFillet& f : fillets_) {
+    const double d = fillet_depth(f, box(i));
+    if (d <= 0) continue;
+    r.pose.x -= f.ux * d;
+    r.pose.y -= f.uy * d;
+    state_.contacts.robots_at_wall |= robot_bit(i);
+  }
 }
 
 // [world.field] wall_stall_angle: a robot whose own motion took its body
@@ -284,6 +297,12 @@ void KinematicPhysics::stall_at_walls(int i, const Pose& before, double c0, doub
   double back = 0.0;
   for (int w = 0; w < 4; ++w) {
     if (depth[w] > 0 && into[w] >= stall_cos_) back = std::max(back, depth[w] / into[w]);
+  }
+  if (filleted_) {  // the corner fillets are walls too
+    for (const CornerFillet& f : fillets_) {
+      const double d = fillet_depth(f, b), in = mx * f.ux + my * f.uy;
+      if (d > 0 && in >= stall_cos_) back = std::max(back, d / in);
+    }
   }
   if (back <= 0.0) return;
   state_.contacts.robots_at_wall |= robot_bit(i);
@@ -430,10 +449,12 @@ void KinematicPhysics::hold_robot_off_ball(int i) {
   if (r.speed != 0.0 && into >= stall_cos) r.speed = 0.0;
 }
 
-// Walls bounce the ball with restitution. The goal-line wall is open over
-// the mouth (|y| < goal.width / 2): there the ball enters the net box,
-// which also bounces it. Touching the goal-line wall outside the mouth is
-// reported as contacts.ball_hit_goal_line (the referee calls it out).
+// Walls bounce the ball with restitution, and so do the corner fillets
+// ([world.field] corner_fillet). The goal-line wall is open over the mouth
+// (|y| < goal.width / 2): there the ball enters the net box, which also
+// bounces it. Touching the goal-line wall outside the mouth is reported as
+// contacts.ball_hit_goal_line (the referee calls it out); a goal-line
+// corner's fillet is not the goal line.
 void KinematicPhysics::ball_walls() {
   BallState& b = state_.ball;
   const double rad = spec_.ball.radius;
@@ -453,6 +474,21 @@ void KinematicPhysics::ball_walls() {
       if (v < 0) v = -e * v;
     }
   };
+  // The corner fillets first: pushing the ball out of one moves it away
+  // from both walls of that corner. Not in the net box (x > length/2).
+  if (filleted_ && b.x <= hx) {
+    for (const CornerFillet& f : fillets_) {
+      const double d = fillet_depth(f, b.x, b.y, rad);
+      if (d <= 0) continue;
+      b.x -= f.ux * d;
+      b.y -= f.uy * d;
+      const double vn = b.vx * f.ux + b.vy * f.uy;
+      if (vn > 0) {
+        b.vx -= (1 + e) * vn * f.ux;
+        b.vy -= (1 + e) * vn * f.uy;
+      }
+    }
+  }
   bounce_min(b.x, b.vx, -hx + rad);
   const bool in_net = b.x > hx - rad && std::abs(b.y) < mouth;
   if (in_net) {

@@ -3,6 +3,9 @@
 
 #include <cmath>
 #include <sstream>
+#include <string>
+
+#include "cvarl/world/corner_fillets.h"
 
 namespace cvarl::world {
 namespace {
@@ -89,6 +92,29 @@ void write_assets(Writer& w, const WorldSpec& spec) {
   o << "  </asset>\n";
 }
 
+// [world.field] corner_fillet: a wall plate across each corner, its inner
+// face on the fillet's line (world/corner_fillets.h) and wall_thickness
+// thick behind it; its ends reach into the two walls. Named "wall_fillet_*",
+// so MujocoPhysics treats it as a wall (bounce, robots at a wall).
+void write_fillets(Writer& w, const WorldSpec& spec, const std::string& wb, double wh) {
+  const double c = spec.field.corner_fillet;
+  if (c <= 0) return;
+  w.out() << "    <!-- corner fillets: 45-degree walls with legs of " << c << " m -->\n";
+  const double t = kWallThickness / 2;
+  const double half_face = c / std::sqrt(2.0);  // half the hypotenuse, c sqrt(2) / 2
+  for (const CornerFillet& f : corner_fillets(spec.field)) {
+    // The plate's centre: t behind the middle of the fillet's line.
+    const double cx = f.sx * (0.5 * spec.field.length - 0.5 * c) + f.ux * t;
+    const double cy = f.sy * (0.5 * spec.field.width - 0.5 * c) + f.uy * t;
+    std::ostringstream e;
+    e.precision(6);
+    e << " euler=\"0 0 " << std::atan2(f.uy, f.ux) << "\"";
+    const std::string name =
+        std::string("wall_fillet_") + (f.sx > 0 ? "px" : "nx") + (f.sy > 0 ? "py" : "ny");
+    w.box(name, cx, cy, wh, t, half_face, wh, "wall", wb, e.str());
+  }
+}
+
 void write_field(Writer& w, const WorldSpec& spec, const RealSpec& real) {
   const std::string wb = wall_bits(real);
   const double hl = spec.field.length / 2, hw = spec.field.width / 2;
@@ -108,6 +134,7 @@ void write_field(Writer& w, const WorldSpec& spec, const RealSpec& real) {
     w.box("wall_goal_left", hl + t, gw + half, wh, t, half, wh, "wall", wb);
     w.box("wall_goal_right", hl + t, -gw - half, wh, t, half, wh, "wall", wb);
   }
+  write_fillets(w, spec, wb, wh);
   o << "    <!-- the goal: a flat yellow rectangle whose front face lies in the wall\n"
        "         plane x = +length/2 (what the cameras see; visual only, so the ball\n"
        "         passes it) and a grey net box of depth goal.depth behind it -->\n";

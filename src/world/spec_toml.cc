@@ -1,5 +1,7 @@
 #include "cvarl/world/spec_toml.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -63,6 +65,7 @@ void read_world(TomlReader& w, WorldSpec& s) {
     rd.number("length", s.field.length);
     rd.number("width", s.field.width);
     rd.number("wall_stall_angle", s.field.wall_stall_angle);
+    rd.number("corner_fillet", s.field.corner_fillet);
     rd.finish();
   }
   if (const toml::table* t = w.table("goal")) {
@@ -194,6 +197,13 @@ void validate_world_spec(const WorldSpec& s, const std::string& src) {
     bad(src, "field.wall_stall_angle", "must be in [0, pi/2)");
   positive(src, "goal.width", s.goal.width);
   if (s.goal.width >= s.field.width) bad(src, "goal.width", "must be smaller than field.width");
+  // The goal-line fillets end at the goal posts at most.
+  const double max_fillet = std::min(0.5 * s.field.length, 0.5 * (s.field.width - s.goal.width));
+  if (!(s.field.corner_fillet >= 0 && s.field.corner_fillet <= max_fillet))
+    bad(src, "field.corner_fillet",
+        fmt::format("must be in [0, {:g}] (half the length, and the goal-line wall beside the "
+                    "mouth)",
+                    max_fillet));
   positive(src, "goal.height", s.goal.height);
   non_negative(src, "goal.depth", s.goal.depth);
   positive(src, "ball.radius", s.ball.radius);

@@ -9,6 +9,7 @@
 #include "cvarl/env/feature_columns.h"
 #include "cvarl/env/random_policy.h"
 #include "cvarl/env/simulation_env.h"
+#include "cvarl/world/corner_fillets.h"
 #include "cvarl/world/spec_toml.h"
 #include "cvarl/world/trajectory_hash.h"
 
@@ -54,6 +55,30 @@ TEST(Env, StartStatesLieInTheStartRegions) {
     EXPECT_GE(s.ball.x, spec.ball_start.x_min);
     EXPECT_LE(s.ball.x, spec.ball_start.x_max);
   }
+}
+
+// With corner fillets, starts that would put a body or the ball into one are
+// drawn again: paper.toml's passer starts next to a goal-line corner, and a
+// 0.9 m fillet cuts into its start region (bodies up to x + y = 2.8 there,
+// the fillet's line at x + y = 2.6).
+TEST(Env, StartStatesKeepClearOfTheCornerFillets) {
+  world::WorldSpec spec = world::default_world_spec();
+  spec.field.corner_fillet = 0.9;
+  Env env = make_simulation_env(spec);
+  int near_the_line = 0;
+  for (std::uint64_t seed = 0; seed < 200; ++seed) {
+    env.reset(seed);
+    const world::WorldState& s = env.state();
+    for (const world::CornerFillet& f : world::corner_fillets(spec.field)) {
+      for (size_t i = 0; i < spec.robots.size(); ++i) {
+        const double d = world::fillet_depth(f, world::body_box(spec.robots[i], s.robots[i].pose));
+        EXPECT_LE(d, 0.0) << "seed " << seed << ", robot " << i;
+        if (d > -0.1) ++near_the_line;
+      }
+      EXPECT_LE(world::fillet_depth(f, s.ball.x, s.ball.y, spec.ball.radius), 0.0);
+    }
+  }
+  EXPECT_GT(near_the_line, 3);  // the region does reach the fillet
 }
 
 TEST(Env, ObservationsFollowTheDocumentedLayoutAndEncoding) {

@@ -4,9 +4,11 @@
 #include <cmath>
 
 #include "cvarl/core/atomic_file.h"
+#include "cvarl/core/error.h"
 #include "cvarl/report/camera_strip.h"
 #include "cvarl/report/curves_figure.h"
 #include "cvarl/report/order_figure.h"
+#include "cvarl/report/run_data.h"
 #include "cvarl/report/topview.h"
 #include "report/fixture.h"
 
@@ -50,6 +52,45 @@ TEST(TopView, PathsAreDrawnWhereTheRobotsWent) {
   const Colour goal = colour_at(png, static_cast<int>(std::lround(L.px(2.1))),
                                 static_cast<int>(std::lround(L.py(0.5))));
   EXPECT_TRUE(near(goal, {0.98, 0.86, 0.25}, 3)) << goal.r << "," << goal.g << "," << goal.b;
+}
+
+// Corner fillets (since session 24): the corners are filled with the wall's
+// grey; without them the corner is the field's green.
+TEST(TopView, CornerFilletsAreDrawnInTheCorners) {
+  Replay r = testing::fixture_sim_replay(40);
+  auto corner = [](const Replay& rp) {
+    const Figure f = topview_figure(rp);
+    const auto png = testing::read_png(render_png(f.width, f.height, f.draw));
+    const TopViewLayout L = topview_layout(rp, 10, 40, 620, 420);
+    // 0.1 m inside the -x-y corner along both walls: inside a 0.5 m fillet.
+    return colour_at(png, static_cast<int>(std::lround(L.px(-1.9))),
+                     static_cast<int>(std::lround(L.py(-1.4))));
+  };
+  const Colour square = corner(r);
+  EXPECT_TRUE(near(square, {0.80, 0.90, 0.76}, 3))
+      << square.r << "," << square.g << "," << square.b;
+  r.corner_fillet = 0.5;
+  const Colour filleted = corner(r);
+  EXPECT_TRUE(near(filleted, {0.30, 0.30, 0.30}, 3))
+      << filleted.r << "," << filleted.g << "," << filleted.b;
+}
+
+// A replay's field may name its corner fillet; a bad one is an error.
+TEST(TopView, AReplayReadsItsCornerFillet) {
+  const std::string base =
+      R"({"world": "sim", "goal": {"width": 1.2}, "robots": [], "steps": [], "field": )";
+  EXPECT_DOUBLE_EQ(
+      parse_replay(base + R"({"length": 4, "width": 3}})", "r.json", "r").corner_fillet, 0.0);
+  EXPECT_DOUBLE_EQ(
+      parse_replay(base + R"({"length": 4, "width": 3, "corner_fillet": 0.3}})", "r.json", "r")
+          .corner_fillet,
+      0.3);
+  try {
+    parse_replay(base + R"({"length": 4, "width": 3, "corner_fillet": 2}})", "r.json", "r");
+    ADD_FAILURE() << "a 2 m fillet accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("corner_fillet"), std::string::npos) << e.what();
+  }
 }
 
 TEST(OrderFigure, OnePanelPerPairAndNoneWithoutCandidates) {

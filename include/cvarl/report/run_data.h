@@ -34,7 +34,7 @@ struct Metrics {
   // Trials with a robot-robot collision in a step after the pass, of the
   // `collisions` ("collisions_after_pass", since session 23; -1 for older runs).
   int collisions_after_pass = -1;
-  // Steps with the ball within 0.3 m of a wall, and of two walls (a corner),
+  // Steps with the ball within experiment::kBallWallMargin of a wall, and of two walls (a corner),
   // summed over the trials ("ball_wall_steps", "ball_corner_steps", since
   // session 23; -1 for older runs).
   long long ball_wall_steps = -1;
@@ -111,6 +111,7 @@ struct Replay {
   std::string name;   // file stem, e.g. "sim_eval_0"
   std::string world;  // "sim" or "real"
   double field_length = 4, field_width = 3, goal_width = 1.2, ball_radius = 0.11;
+  double corner_fillet = 0;  // field.corner_fillet, m (since session 24; absent: 0)
   std::vector<ReplayRobot> robots;
   std::vector<ReplayStep> steps;
 };

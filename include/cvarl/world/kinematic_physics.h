@@ -7,8 +7,10 @@
 // docs/world.md describes every rule and its reason.
 #pragma once
 
+#include <array>
 #include <vector>
 
+#include "cvarl/world/corner_fillets.h"
 #include "cvarl/world/physics.h"
 #include "cvarl/world/robot_body.h"
 #include "cvarl/world/spec.h"
@@ -52,6 +54,8 @@ class KinematicPhysics final : public Physics {
   std::vector<double> reach_;
   std::vector<double> cos_, sin_;  // cos and sin of each robot's heading
   double stall_cos_ = 2.0;         // cos(wall_stall_angle); > 1: never stalls
+  bool filleted_ = false;          // [world.field] corner_fillet > 0
+  std::array<CornerFillet, 4> fillets_;
   // [world.variation]
   BallSpec nominal_ball_;
   bool varied_ = false;            // set_varied

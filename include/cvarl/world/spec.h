@@ -17,6 +17,9 @@ struct FieldSpec {
   // stops there (its wheels do not slip sideways, as MuJoCo's robots show);
   // at shallower angles, and always with 0, its body slides along the wall.
   double wall_stall_angle = 0.0;  // rad, in [0, pi/2)
+  // > 0: each corner is cut by a wall at 45 degrees with legs this long
+  // along the two walls (world/corner_fillets.h); 0: square corners.
+  double corner_fillet = 0.0;  // m, in [0, min(length/2, (width - goal.width)/2)]
 };
 
 struct GoalSpec {
