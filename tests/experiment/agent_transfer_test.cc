@@ -16,6 +16,7 @@ namespace {
 TEST(AgentTransfer, ToTheSameLayoutKeepsEveryGreedyActionAndTheReLearnedRows) {
   testing::QuietProgress quiet;
   toml::table root = testing::tiny_table();
+  testing::square_corners(root);
   testing::set_table(root, "schedule",
                      toml::table{{"passer_trials", 30},
                                  {"shooter_trials", 30},

@@ -45,6 +45,16 @@ inline toml::table tiny_table() {
   return root;
 }
 
+// Square corners (no [world.field] corner_fillet). The tests that need a
+// seed with some property (a choice kept or changed, a re-learned row
+// reached) found their seeds on square corners, before paper.toml's corner
+// fillets (session 24); the field makes no difference to what they test.
+inline void square_corners(toml::table& root) {
+  toml::table* world = root["world"].as_table();
+  if (!world->contains("field")) world->insert_or_assign("field", toml::table{});
+  (*world)["field"].as_table()->insert_or_assign("corner_fillet", 0.0);
+}
+
 inline std::string to_text(const toml::table& t) {
   std::ostringstream ss;
   ss << t << "\n";

@@ -196,6 +196,7 @@ TEST(Simulation, VariedValidationsAloneLeaveTheLearningAsItWas) {
   testing::QuietProgress quiet;
   auto config = [](bool vary, bool learning) {
     toml::table root = tiny_root();
+    testing::square_corners(root);
     root["schedule"].as_table()->insert_or_assign("restarts", 2);
     root["schedule"].as_table()->insert_or_assign("restart_trials", 5);
     if (vary) {
@@ -238,6 +239,7 @@ TEST(Simulation, VariedValidationsAloneLeaveTheLearningAsItWas) {
 TEST(Simulation, TheFinalShooterChoiceValidatesEveryLearnerWithTheLastPasser) {
   testing::QuietProgress quiet;
   toml::table root = tiny_root();
+  testing::square_corners(root);
   root["schedule"].as_table()->insert_or_assign("restarts", 3);
   root["schedule"].as_table()->insert_or_assign("restart_trials", 6);
   root["schedule"].as_table()->insert_or_assign("restart_collision_weight", 2.0);
