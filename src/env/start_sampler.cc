@@ -72,8 +72,10 @@ world::WorldState sample_start_state(const world::WorldSpec& spec, world::Rng& r
     s.ball.y = world::uniform(rng, b.y_min, b.y_max);
     if (ball_fits(spec, s)) return s;
   }
-  throw InputError("world start regions: no start without overlaps in " +
-                   std::to_string(kMaxTries) + " draws; widen robots[].start or ball_start");
+  throw InputError(
+      "world start regions: no start clear of the walls, the corner fillets and "
+      "the other bodies in " +
+      std::to_string(kMaxTries) + " draws; widen robots[].start or ball_start");
 }
 
 }  // namespace cvarl::env

@@ -4,8 +4,10 @@
 
 #include <gtest/gtest.h>
 
+#include <string>
 #include <vector>
 
+#include "cvarl/core/error.h"
 #include "cvarl/env/feature_columns.h"
 #include "cvarl/env/random_policy.h"
 #include "cvarl/env/simulation_env.h"
@@ -79,6 +81,20 @@ TEST(Env, StartStatesKeepClearOfTheCornerFillets) {
     }
   }
   EXPECT_GT(near_the_line, 3);  // the region does reach the fillet
+}
+
+// A start region that a fillet covers whole is an input error that says so.
+TEST(Env, AStartRegionInsideAFilletIsAnInputError) {
+  world::WorldSpec spec = world::default_world_spec();
+  spec.field.corner_fillet = 0.9;  // its line at x + y = 2.6 in the +x+y corner
+  spec.robots[0].start = {1.55, 1.6, 1.05, 1.1, 0.0, 0.1};
+  Env env = make_simulation_env(spec);
+  try {
+    env.reset(1);
+    ADD_FAILURE() << "a start inside the fillet was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("corner fillets"), std::string::npos) << e.what();
+  }
 }
 
 TEST(Env, ObservationsFollowTheDocumentedLayoutAndEncoding) {
