@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "cvarl/world/corner_fillets.h"
+
 namespace cvarl::report {
 
 namespace {
@@ -52,15 +54,19 @@ void draw_field(cairo_t* cr, const Replay& r, const TopViewLayout& L) {
   cairo_arc(cr, L.px(0), L.py(0), 0.3 * L.scale, 0, 2 * M_PI);
   cairo_stroke(cr);
   // Walls, open at the goal mouth; corner fillets (since session 24) cut
-  // the corners at 45 degrees.
+  // the corners at 45 degrees, or along corner_segments chords of a
+  // quarter circle (session 25).
   set_colour(cr, kWall);
   const double c = r.corner_fillet;
+  // Corner (sx, sy)'s outline from the side wall to the end wall.
+  auto outline = [&](int sx, int sy) {
+    return world::fillet_outline(r.field_length, r.field_width, c, r.corner_segments, sx, sy);
+  };
   if (c > 0) {
     for (int sx : {1, -1}) {
       for (int sy : {1, -1}) {
         cairo_move_to(cr, L.px(sx * hl), L.py(sy * hw));
-        cairo_line_to(cr, L.px(sx * (hl - c)), L.py(sy * hw));
-        cairo_line_to(cr, L.px(sx * hl), L.py(sy * (hw - c)));
+        for (const auto& v : outline(sx, sy)) cairo_line_to(cr, L.px(v[0]), L.py(v[1]));
         cairo_close_path(cr);
         cairo_fill(cr);
       }
@@ -69,14 +75,14 @@ void draw_field(cairo_t* cr, const Replay& r, const TopViewLayout& L) {
   cairo_set_line_width(cr, 3);
   cairo_move_to(cr, L.px(hl), L.py(gw));
   if (c > 0) {
-    cairo_line_to(cr, L.px(hl), L.py(hw - c));
-    cairo_line_to(cr, L.px(hl - c), L.py(hw));
-    cairo_line_to(cr, L.px(-hl + c), L.py(hw));
-    cairo_line_to(cr, L.px(-hl), L.py(hw - c));
-    cairo_line_to(cr, L.px(-hl), L.py(-hw + c));
-    cairo_line_to(cr, L.px(-hl + c), L.py(-hw));
-    cairo_line_to(cr, L.px(hl - c), L.py(-hw));
-    cairo_line_to(cr, L.px(hl), L.py(-hw + c));
+    // Round the field from the goal's upper post: each corner's outline in
+    // the order the walk meets it.
+    const int corners[4][3] = {{1, 1, -1}, {-1, 1, 1}, {-1, -1, -1}, {1, -1, 1}};
+    for (const auto& k : corners) {
+      auto v = outline(k[0], k[1]);
+      if (k[2] < 0) std::reverse(v.begin(), v.end());
+      for (const auto& p : v) cairo_line_to(cr, L.px(p[0]), L.py(p[1]));
+    }
   } else {
     cairo_line_to(cr, L.px(hl), L.py(hw));
     cairo_line_to(cr, L.px(-hl), L.py(hw));

@@ -66,6 +66,7 @@ void read_world(TomlReader& w, WorldSpec& s) {
     rd.number("width", s.field.width);
     rd.number("wall_stall_angle", s.field.wall_stall_angle);
     rd.number("corner_fillet", s.field.corner_fillet);
+    rd.integer("corner_segments", s.field.corner_segments);
     rd.finish();
   }
   if (const toml::table* t = w.table("goal")) {
@@ -204,6 +205,8 @@ void validate_world_spec(const WorldSpec& s, const std::string& src) {
         fmt::format("must be in [0, {:g}] (half the length, and the goal-line wall beside the "
                     "mouth)",
                     max_fillet));
+  if (!(s.field.corner_segments >= 1 && s.field.corner_segments <= 16))
+    bad(src, "field.corner_segments", "must be in [1, 16]");
   positive(src, "goal.height", s.goal.height);
   non_negative(src, "goal.depth", s.goal.depth);
   positive(src, "ball.radius", s.ball.radius);

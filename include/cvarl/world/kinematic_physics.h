@@ -55,7 +55,7 @@ class KinematicPhysics final : public Physics {
   std::vector<double> cos_, sin_;  // cos and sin of each robot's heading
   double stall_cos_ = 2.0;         // cos(wall_stall_angle); > 1: never stalls
   bool filleted_ = false;          // [world.field] corner_fillet > 0
-  std::array<CornerFillet, 4> fillets_;
+  std::vector<CornerFillet> fillets_;
   // [world.variation]
   BallSpec nominal_ball_;
   bool varied_ = false;            // set_varied

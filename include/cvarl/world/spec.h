@@ -20,6 +20,10 @@ struct FieldSpec {
   // > 0: each corner is cut by a wall at 45 degrees with legs this long
   // along the two walls (world/corner_fillets.h); 0: square corners.
   double corner_fillet = 0.0;  // m, in [0, min(length/2, (width - goal.width)/2)]
+  // 1: each fillet is that one 45-degree wall; more: that many chords of the
+  // quarter circle of radius corner_fillet tangent to both walls (since
+  // session 25), whose joints are flatter than the one wall's 135 degrees.
+  int corner_segments = 1;  // in [1, 16]
 };
 
 struct GoalSpec {
