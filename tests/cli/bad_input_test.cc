@@ -471,6 +471,34 @@ TEST_F(BadInput, ReportRunDirectories) {
       path("no_output"));
 }
 
+// ---- run directories: `cvarl summarize` -------------------------------------
+
+TEST_F(BadInput, SummarizeRunDirectories) {
+  auto run_dir = [&](const std::string& name, const std::string& results) {
+    fs::create_directories(path(name));
+    std::ofstream(path(name) / "results.json", std::ios::binary) << results;
+    return path(name).string();
+  };
+  const std::string one = run_dir("one", "{\"seed\": 1, \"table1\": []}");
+  const std::string twin = run_dir("twin", "{\"seed\": 1, \"table1\": []}");
+  const fs::path out = path("summary.md");
+  const std::string to = " --out " + out.string();
+  for (const Case& c : std::vector<Case>{
+           {"no run directory", "summarize" + to, "DIR"},
+           {"a run directory that does not exist", "summarize " + path("nope").string() + to,
+            "nope"},
+           {"truncated results.json", "summarize " + run_dir("trunc", "{\"seed\": 1, ") + to,
+            "trunc"},
+           {"two runs of one seed", "summarize " + one + " " + twin + to, "twin"},
+           {"--against with no seed in common",
+            "summarize " + one + " --against " + run_dir("other", "{\"seed\": 2, \"table1\": []}") +
+                to,
+            "other"},
+       }) {
+    expect_rejected(c, out);
+  }
+}
+
 // ---- `cvarl simulate` and `cvarl bench` ----------------------------------------
 
 TEST_F(BadInput, SimulateAndBench) {
