@@ -2,9 +2,9 @@
 // "Corner fillets"): each corner of the walled rectangle is cut by a short
 // wall at 45 degrees whose legs along the two walls are corner_fillet long
 // (or by corner_segments chords of a quarter circle), so that a ball cannot
-// come to rest wedged into a right angle. Plain
-// functions of the spec, shared by both worlds, the start sampler and the
-// config check.
+// come to rest wedged into a right angle. Plain functions of the spec,
+// shared by both worlds, the start sampler, the top view and the config
+// check.
 #pragma once
 
 #include <algorithm>
