@@ -3,7 +3,7 @@
 # scripts/configure-sanitized.sh) and runs each for a bounded time, two at a
 # time (2 cores).
 #   bash scripts/fuzz.sh [seconds per target, default 30] [target ...]
-# Targets: csv model config qtable agent (default: all). The build is
+# Targets: csv model config qtable agent results (default: all). The build is
 # build-fuzz/ (tests off), or CVARL_FUZZ_BUILD=DIR for one configured by
 # scripts/configure-sanitized.sh already (.ci/run reuses build-asan/). Seeds
 # are read from fuzz/corpus/<target>/ (never written); new inputs go to
@@ -14,7 +14,7 @@ cd "$(dirname "$0")/.."
 secs=${1:-30}
 shift $(( $# > 0 ? 1 : 0 ))
 targets=("$@")
-all=(csv model config qtable agent)
+all=(csv model config qtable agent results)
 [ ${#targets[@]} -gt 0 ] || targets=("${all[@]}")
 case "$secs" in
   '' | *[!0-9]* | 0)

@@ -45,6 +45,13 @@ Metrics parse_metrics(const JsonAccess& a, const json& parent, const std::string
   m.pass_success = count(a, j, p, "pass_success");
   m.collisions = count(a, j, p, "collisions");
   m.avg_steps = a.number(j, p, "avg_steps");
+  // Counts of trials: at most the batch's (since session 25).
+  for (const auto& [k, v] :
+       {std::pair{"shoot_success", m.shoot_success}, std::pair{"pass_success", m.pass_success},
+        std::pair{"collisions", m.collisions}}) {
+    if (v > m.trials) a.fail(JsonAccess::join(p, k), fmt::format("{} trials of {}", v, m.trials));
+  }
+  if (!(m.avg_steps >= 0)) a.fail(JsonAccess::join(p, "avg_steps"), "expected a number >= 0");
   if (j.contains("endings")) {
     const json& e = a.object(j, p, "endings");
     const std::string pe = JsonAccess::join(p, "endings");

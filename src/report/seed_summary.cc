@@ -120,11 +120,13 @@ void write_real(std::string& o, const std::vector<SummaryRun>& runs) {
   auto rate = [&](const Batch& b, double (*f)(const Metrics&)) {
     return 100.0 * over(runs, b, f).mean / b(runs.front())->trials;
   };
-  o += fmt::format(
-      "\nAfter against before, per trial: shooting {:.1f} % against {:.1f} %, passing {:.1f} % "
-      "against {:.1f} %, collisions {:.1f} % against {:.1f} %.\n",
-      rate(kAfter, shots), rate(kBefore, shots), rate(kAfter, passes), rate(kBefore, passes),
-      rate(kAfter, collisions), rate(kBefore, collisions));
+  if (tb > 0 && ta > 0) {
+    o += fmt::format(
+        "\nAfter against before, per trial: shooting {:.1f} % against {:.1f} %, passing {:.1f} % "
+        "against {:.1f} %, collisions {:.1f} % against {:.1f} %.\n",
+        rate(kAfter, shots), rate(kBefore, shots), rate(kAfter, passes), rate(kBefore, passes),
+        rate(kAfter, collisions), rate(kBefore, collisions));
+  }
   for (const auto& [name, batch] : {std::pair{"before", kBefore}, std::pair{"after", kAfter}}) {
     std::vector<long long> sum(kEndingKeys.size(), 0);
     bool all = true;

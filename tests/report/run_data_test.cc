@@ -83,6 +83,16 @@ TEST(RunData, MalformedResultsNameTheFileAndKey) {
   EXPECT_EQ(
       error_of("{\"table1\": [], \"evaluation\": {\"sim\": " + m2 + R"("endings": {"goal": 2}}}})"),
       "run/results.json: key 'evaluation.sim.endings.ball_out': missing");
+  // Counts of trials beyond the batch, and negative steps (since session 25).
+  EXPECT_EQ(error_of(R"({"table1": [], "evaluation": {"sim": {"trials": 2, "shoot_success": 3, )"
+                     R"("pass_success": 0, "collisions": 0, "avg_steps": 1}}})"),
+            "run/results.json: key 'evaluation.sim.shoot_success': 3 trials of 2");
+  EXPECT_EQ(error_of(R"({"table1": [], "evaluation": {"sim": {"trials": 2, "shoot_success": 0, )"
+                     R"("pass_success": 0, "collisions": 5, "avg_steps": 1}}})"),
+            "run/results.json: key 'evaluation.sim.collisions': 5 trials of 2");
+  EXPECT_EQ(error_of(R"({"table1": [], "evaluation": {"sim": {"trials": 2, "shoot_success": 0, )"
+                     R"("pass_success": 0, "collisions": 0, "avg_steps": -1}}})"),
+            "run/results.json: key 'evaluation.sim.avg_steps': expected a number >= 0");
   EXPECT_EQ(
       error_of("{\"table1\": [], \"evaluation\": {\"sim\": " + m2 + R"("shooter_still": 3}}})"),
       "run/results.json: key 'evaluation.sim.shooter_still': 3 trials of 2");

@@ -116,10 +116,10 @@ TEST(SeedSummary, MixedOrRepeatedRunsAreInputErrors) {
   // A batch of another size: a different protocol.
   json r = json::parse(std::ifstream(a / "results.json"));
   r["seed"] = 3;
-  r["table2"]["after"]["trials"] = 20;
+  r["table2"]["after"]["trials"] = 49;
   fs::create_directories(root / "short");
   std::ofstream(root / "short" / "results.json") << r.dump();
-  EXPECT_NE(message({a, root / "short"}).find("after batch has 20 trials"), std::string::npos)
+  EXPECT_NE(message({a, root / "short"}).find("after batch has 49 trials"), std::string::npos)
       << message({a, root / "short"});
 }
 
