@@ -317,9 +317,8 @@ Replay parse_replay(const std::string& text, const std::string& source, const st
         a.fail("field.corner_fillet", "must be in [0, half the field's length and width]");
     }
     if (f.contains("corner_segments")) {
-      const double k = a.number(f, "field", "corner_segments");
-      if (!(k >= 1 && k <= 16 && k == std::floor(k)))
-        a.fail("field.corner_segments", "must be a whole number in [1, 16]");
+      const long long k = a.integer(f, "field", "corner_segments");
+      if (k < 1 || k > 16) a.fail("field.corner_segments", "must be in [1, 16]");
       r.corner_segments = static_cast<int>(k);
     }
   }
@@ -400,16 +399,21 @@ CameraTrial parse_frame_index(const std::string& text, const fs::path& index_fil
   return trial;
 }
 
-RunData load_run(const fs::path& dir) {
+Results load_results(const fs::path& dir) {
   std::error_code ec;
   if (!fs::is_directory(dir, ec))
     throw InputError(dir.string() + ": not a run directory (no such directory)");
-  RunData d;
-  d.dir = dir;
   const fs::path results = dir / "results.json";
   if (!fs::exists(results, ec))
     throw InputError(results.string() + ": no such file (is this a run directory?)");
-  d.results = parse_results(read_text_file(results), results.string());
+  return parse_results(read_text_file(results), results.string());
+}
+
+RunData load_run(const fs::path& dir) {
+  std::error_code ec;
+  RunData d;
+  d.dir = dir;
+  d.results = load_results(dir);
   const fs::path curves = dir / "curves.csv";
   if (fs::exists(curves, ec)) d.curves = parse_curves_csv(read_text_file(curves), curves.string());
   d.replays = read_dir_files<Replay>(dir / "replays", ".json", [](const fs::path& f) {

@@ -4,11 +4,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <functional>
 #include <map>
 #include <set>
 
-#include "cvarl/core/atomic_file.h"
 #include "cvarl/core/error.h"
 #include "cvarl/report/paper.h"
 
@@ -39,18 +37,20 @@ const Metrics* sim_eval(const SummaryRun& r) {
   return it == r.results.evaluation.end() ? nullptr : &it->second;
 }
 
-// One batch of a run: the simulation's evaluation, or Table 2's columns.
-using Batch = std::function<const Metrics*(const SummaryRun&)>;
+// One batch of a run (the simulation's evaluation, or Table 2's columns),
+// and one figure of a batch.
+using Batch = const Metrics* (*)(const SummaryRun&);
+using Value = double (*)(const Metrics&);
 
-const Batch kBefore = [](const SummaryRun& r) {
+const Metrics* before_batch(const SummaryRun& r) {
   return r.results.before ? &*r.results.before : nullptr;
-};
-const Batch kAfter = [](const SummaryRun& r) {
+}
+const Metrics* after_batch(const SummaryRun& r) {
   return r.results.after ? &*r.results.after : nullptr;
-};
-const Batch kSim = sim_eval;
+}
+constexpr Batch kBefore = before_batch, kAfter = after_batch, kSim = sim_eval;
 
-void check_trials(const std::vector<SummaryRun>& runs, const Batch& batch, const char* name) {
+void check_trials(const std::vector<SummaryRun>& runs, Batch batch, const char* name) {
   const Metrics* first = batch(runs.front());
   for (const SummaryRun& r : runs) {
     const Metrics* m = batch(r);
@@ -63,14 +63,11 @@ void check_trials(const std::vector<SummaryRun>& runs, const Batch& batch, const
   }
 }
 
-std::string pm(const MeanSe& m, int digits = 1) {
-  return fmt::format("{:.{}f} ± {:.{}f}", m.mean, digits, m.se, digits);
-}
+std::string pm(const MeanSe& m) { return fmt::format("{:.1f} ± {:.1f}", m.mean, m.se); }
 
 std::string signed_pm(const MeanSe& m) { return fmt::format("{:+.1f} ± {:.1f}", m.mean, m.se); }
 
-MeanSe over(const std::vector<SummaryRun>& runs, const Batch& batch,
-            const std::function<double(const Metrics&)>& value) {
+MeanSe over(const std::vector<SummaryRun>& runs, Batch batch, Value value) {
   std::vector<double> v;
   for (const SummaryRun& r : runs) v.push_back(value(*batch(r)));
   return mean_se(v);
@@ -103,11 +100,10 @@ void write_real(std::string& o, const std::vector<SummaryRun>& runs) {
   const int tb = runs.front().results.before->trials, ta = runs.front().results.after->trials;
   o += fmt::format("## Table 2 (before: {} trials, after: {})\n\n", tb, ta);
   o += "| | before | after | paper before / 100 | paper after / 50 |\n|---|---|---|---|---|\n";
-  const std::pair<const char*, double (*)(const Metrics&)> rows[] = {
-      {"success of shooting", shots},
-      {"success of passing", passes},
-      {"number of collisions", collisions},
-      {"average steps", steps}};
+  const std::pair<const char*, Value> rows[] = {{"success of shooting", shots},
+                                                {"success of passing", passes},
+                                                {"number of collisions", collisions},
+                                                {"average steps", steps}};
   const double paper[4][2] = {{1.0 * pb.shoot_success, 1.0 * pa.shoot_success},
                               {1.0 * pb.pass_success, 1.0 * pa.pass_success},
                               {1.0 * pb.collisions, 1.0 * pa.collisions},
@@ -117,7 +113,7 @@ void write_real(std::string& o, const std::vector<SummaryRun>& runs) {
                      pm(over(runs, kBefore, rows[i].second)),
                      pm(over(runs, kAfter, rows[i].second)), paper[i][0], paper[i][1]);
   }
-  auto rate = [&](const Batch& b, double (*f)(const Metrics&)) {
+  auto rate = [&](Batch b, Value f) {
     return 100.0 * over(runs, b, f).mean / b(runs.front())->trials;
   };
   if (tb > 0 && ta > 0) {
@@ -198,7 +194,7 @@ void write_paired(std::string& o, const std::vector<SummaryRun>& runs,
   o += fmt::format("\n## Paired by seed against {} runs ({} seeds in common: {})\n\n",
                    against.size(), pairs.size(), seeds_text(mine));
   o += "| | these runs | against | difference |\n|---|---|---|---|\n";
-  auto row = [&](const std::string& name, const Batch& batch, double (*f)(const Metrics&)) {
+  auto row = [&](const std::string& name, Batch batch, Value f) {
     std::vector<double> d;
     for (size_t i = 0; i < mine.size(); ++i) d.push_back(f(*batch(mine[i])) - f(*batch(theirs[i])));
     o += fmt::format("| {} | {:.1f} | {:.1f} | {} |\n", name, over(mine, batch, f).mean,
@@ -225,13 +221,7 @@ std::vector<SummaryRun> load_summary_runs(const std::vector<fs::path>& dirs) {
   std::vector<SummaryRun> runs;
   std::set<std::uint64_t> seeds;
   for (const fs::path& dir : dirs) {
-    std::error_code ec;
-    if (!fs::is_directory(dir, ec))
-      throw InputError(dir.string() + ": not a run directory (no such directory)");
-    const fs::path file = dir / "results.json";
-    if (!fs::exists(file, ec))
-      throw InputError(file.string() + ": no such file (is this a run directory?)");
-    SummaryRun r{dir, parse_results(read_text_file(file), file.string())};
+    SummaryRun r{dir, load_results(dir)};
     if (!seeds.insert(r.results.seed).second)
       throw InputError(fmt::format("{}: seed {} appears twice; summarize one run per seed",
                                    dir.string(), r.results.seed));

@@ -154,6 +154,10 @@ Replay parse_replay(const std::string& text, const std::string& source, const st
 CameraTrial parse_frame_index(const std::string& text, const std::filesystem::path& index_file,
                               const std::string& name);
 
+// Reads DIR/results.json alone. Throws InputError when `dir` or
+// results.json is missing or malformed.
+Results load_results(const std::filesystem::path& dir);
+
 // Reads the whole run directory. Throws InputError when `dir` or
 // results.json is missing or any present file is malformed.
 RunData load_run(const std::filesystem::path& dir);

@@ -44,6 +44,8 @@ inline std::vector<CornerFillet> corner_fillets(const FieldSpec& f) {
   const int k = std::max(1, f.corner_segments);
   out.reserve(static_cast<size_t>(4 * k));
   if (k == 1) {
+    // Session 24's expressions, kept so that its runs reproduce bit for bit
+    // (the general chord formula below rounds differently).
     const double r = 1.0 / std::sqrt(2.0);
     const double limit = (hl + hw - c) * r;
     for (int sx : {1, -1}) {
