@@ -1,8 +1,10 @@
 // `cvarl run`: the paper's whole experiment into a run directory.
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <memory>
 #include <string>
+#include <thread>
 
 #include "command.h"
 #include "cvarl/core/error.h"
@@ -30,12 +32,14 @@ cvarl::app::Command kRun(
     "run", "Run the paper's protocol (simulation, then the real world) into a run directory",
     [](CLI::App& sub) {
       auto opt = std::make_shared<cvarl::experiment::RunOptions>();
+      // Every core of the machine by default (results are the same for any count).
+      opt->threads = static_cast<int>(std::clamp(std::thread::hardware_concurrency(), 1u, 64u));
       opt->config = CVARL_SOURCE_DIR "/configs/paper.toml";
-      auto* config =
-          sub.add_option("--config", opt->config, "Experiment config (TOML)")->check(CLI::ExistingFile);
-      auto* seed = sub.add_option("--seed", opt->seed,
-                                  "Run seed; the same seed gives the same results.json")
-                       ->check(cvarl::app::seed_validator());
+      auto* config = sub.add_option("--config", opt->config, "Experiment config (TOML)")
+                         ->check(CLI::ExistingFile);
+      auto* seed =
+          sub.add_option("--seed", opt->seed, "Run seed; the same seed gives the same results.json")
+              ->check(cvarl::app::seed_validator());
       auto* out = sub.add_option("--out", opt->out, "Run directory to write");
       auto* resume = sub.add_option(
           "--resume", opt->out,
@@ -46,20 +50,23 @@ cvarl::app::Command kRun(
                                    "sim: the simulation only; both: then transfer to the real "
                                    "world (default)")
                         ->check(CLI::IsMember({"sim", "both"}));
-      auto* baselines = sub.add_flag("!--no-baselines", opt->baselines, "Skip the baseline comparison");
+      auto* baselines =
+          sub.add_flag("!--no-baselines", opt->baselines, "Skip the baseline comparison");
       sub.add_option("--threads", opt->threads,
-                     "Threads for the simulation: the CVA robots and each baseline learn in "
-                     "parallel; results.json is the same for every count")
+                     "Threads for the simulation (default: every core): the CVA robots and each "
+                     "baseline learn in parallel; results.json is the same for every count")
           ->check(CLI::Range(1, 64))
           ->capture_default_str();
       sub.add_flag("!--no-checkpoint", opt->checkpoints,
                    "Write no checkpoint (the run cannot be resumed)");
-      sub.add_option("--checkpoint-every", opt->checkpoint.every_sim,
-                     "Trials between checkpoints inside a simulation phase (0: only between phases)")
+      sub.add_option(
+             "--checkpoint-every", opt->checkpoint.every_sim,
+             "Trials between checkpoints inside a simulation phase (0: only between phases)")
           ->check(CLI::NonNegativeNumber)
           ->capture_default_str();
-      sub.add_option("--checkpoint-every-real", opt->checkpoint.every_real,
-                     "Trials between checkpoints inside a real-world phase (0: only between phases)")
+      sub.add_option(
+             "--checkpoint-every-real", opt->checkpoint.every_real,
+             "Trials between checkpoints inside a real-world phase (0: only between phases)")
           ->check(CLI::NonNegativeNumber)
           ->capture_default_str();
       auto report = std::make_shared<bool>(true);
@@ -78,7 +85,8 @@ cvarl::app::Command kRun(
         opt->baselines_given = baselines->count() > 0;
         opt->checkpoint.kill_at = kill_at_from_env();
         if (opt->resume && cvarl::experiment::run_is_complete(opt->out)) {
-          std::fprintf(stderr, "cvarl run: %s is already finished (results.json); nothing to resume\n",
+          std::fprintf(stderr,
+                       "cvarl run: %s is already finished (results.json); nothing to resume\n",
                        opt->out.string().c_str());
           return 0;
         }

@@ -8,7 +8,6 @@
 
 #include "cvarl/core/error.h"
 #include "cvarl/experiment/agent.h"
-#include "cvarl/experiment/blocked_source.h"
 #include "cvarl/learn/eligibility_traces.h"
 #include "cvarl/learn/modular_agent.h"
 #include "cvarl/learn/tabular_agent.h"
@@ -45,7 +44,6 @@ bool is_binary(const Eigen::MatrixXd& samples, int col) {
 struct Axis {
   int dim = 0;
   int vis = -1;
-  int bins = 0;  // 0: cfg.bins (2 for 0/1 entries)
 };
 
 bool in_view(const Eigen::MatrixXd& samples, Eigen::Index r, int vis) {
@@ -76,12 +74,11 @@ double lag1_autocorrelation(const Eigen::MatrixXd& samples, int col, int vis) {
 // The entries a module over `targets` reads: per target its leading
 // continuous entries while their lag-1 autocorrelation is at least
 // cfg.min_autocorrelation (at least one; for the goal at most
-// cfg.goal_axes, none and no visibility when that is -1), then (the task
-// module, `motion`) the ball's predicted-motion entry, then its visibility
-// entry.
+// cfg.goal_axes, none and no visibility when that is -1), then its
+// visibility entry.
 std::vector<Axis> module_axes(const std::vector<Segment>& segs,
                               const std::set<std::string>& targets, const Eigen::MatrixXd& samples,
-                              const LearnConfig& cfg, bool motion) {
+                              const LearnConfig& cfg) {
   std::vector<Axis> out;
   for (const auto& s : segs) {
     if (!targets.count(s.target)) continue;
@@ -90,14 +87,11 @@ std::vector<Axis> module_axes(const std::vector<Segment>& segs,
     int kept = 0;
     for (int k = 0; k < s.size && kept < cap; ++k) {
       const int d = s.offset + k;
-      if (d == s.visibility || d == s.motion) continue;
+      if (d == s.visibility) continue;
       if (kept > 0 && lag1_autocorrelation(samples, d, s.visibility) < cfg.min_autocorrelation)
         break;
       out.push_back({d, s.visibility});
       ++kept;
-    }
-    if (motion && s.motion >= 0 && s.target == "ball") {
-      out.push_back({s.motion, s.visibility, cfg.motion_bins});
     }
     if (s.visibility >= 0) out.push_back({s.visibility, -1});
   }
@@ -138,7 +132,7 @@ learn::Quantiser fit_quantiser(const Eigen::MatrixXd& samples, const std::vector
                                const LearnConfig& cfg) {
   std::vector<int> bins;
   for (const auto& a : axes) {
-    bins.push_back(is_binary(samples, a.dim) ? 2 : a.bins > 0 ? a.bins : cfg.bins);
+    bins.push_back(is_binary(samples, a.dim) ? 2 : cfg.bins);
   }
   auto cells = [&] {
     double c = 1;
@@ -165,36 +159,6 @@ learn::Quantiser fit_quantiser(const Eigen::MatrixXd& samples, const std::vector
   return learn::Quantiser::from_edges(static_cast<int>(axes.size()), edges);
 }
 
-// The quantiser `old` over `dims` with each equal-frequency axis refitted on
-// `samples` at its old bin count (in-view rows as fit_quantiser). 0/1 axes,
-// axes seen fewer than 4 x bins times and axes whose new edges would merge
-// keep their old edges.
-learn::Quantiser refit_quantiser(const learn::Quantiser& old, const std::vector<int>& dims,
-                                 const std::vector<Segment>& segs, const Eigen::MatrixXd& samples) {
-  if (old.method() == learn::QuantiserOptions::Method::kKMeans) return old;
-  std::vector<std::vector<double>> edges;
-  for (int j = 0; j < old.num_axes(); ++j) {
-    const int d = dims[static_cast<size_t>(j)];
-    std::vector<double> e = old.edges(j);
-    int vis = -1;
-    for (const auto& s : segs) {
-      if (d >= s.offset && d < s.offset + s.size && d != s.visibility) vis = s.visibility;
-    }
-    const std::vector<double> col = in_view_column(samples, d, vis);
-    const int b = old.bins(j);
-    if (!is_binary(samples, d) && col.size() >= static_cast<size_t>(4 * b)) {
-      std::vector<double> fresh = equal_frequency_edges(col, b);
-      if (fresh.size() == e.size()) e = std::move(fresh);
-    }
-    edges.push_back(std::move(e));
-  }
-  return learn::Quantiser::from_edges(old.input_dim(), edges);
-}
-
-learn::TransferRule transfer_rule(const LearnConfig& cfg) {
-  return cfg.transfer == "mode" ? learn::TransferRule::kMode : learn::TransferRule::kMean;
-}
-
 learn::ExplorerOptions explorer_options(double explore) {
   return explore > 0 ? learn::ExplorerOptions::semi_uniform(explore)
                      : learn::ExplorerOptions::greedy();
@@ -211,48 +175,26 @@ std::vector<int> cells_of(const learn::Quantiser& qz, const std::vector<int>& di
   return out;
 }
 
-// [learn] goal_share: the task module's steps also move the cells that
-// differ from the updated one only in the goal's entries (learn/module.h).
-void share_goal(const std::vector<Segment>& segs, const std::vector<Axis>& axes, double share,
-                learn::Module& m) {
-  m.share = share;
-  m.shared_axes.clear();
-  for (const auto& s : segs) {
-    if (s.target != "goal") continue;
-    for (int j = 0; j < m.quantiser.input_dim(); ++j) {
-      const int d = axes[static_cast<size_t>(j)].dim;
-      if (d >= s.offset && d < s.offset + s.size) m.shared_axes.push_back(j);
-    }
-  }
-  if (m.shared_axes.empty()) m.share = 0.0;  // goal_axes -1: the module does not read the goal
-  m.check_sharing("config: [learn] goal_share");
-}
-
 class ModularAdapter final : public Agent {
  public:
   ModularAdapter(const std::vector<Segment>& segs, world::Role role, const Eigen::MatrixXd& samples,
                  const LearnConfig& cfg) {
-    // The blocked entry (blocked_source.h), when there is one, goes to the
-    // task module: being blocked is what keeps it from its task.
-    std::set<std::string> task_targets = {"ball", kSelfTarget}, others;
+    std::set<std::string> task_targets = {"ball"}, others;
     for (const auto& s : segs) {
-      if (s.target != "ball" && s.target != "goal" && s.target != kSelfTarget)
-        others.insert(s.target);
+      if (s.target != "ball" && s.target != "goal") others.insert(s.target);
     }
     if (role == world::Role::Shooter) {
       task_targets.insert("goal");
     } else {
       task_targets.insert(others.begin(), others.end());
     }
-    std::vector<Axis> task =
-        module_axes(segs, task_targets, samples, cfg, role == world::Role::Shooter);
-    std::vector<Axis> coll = module_axes(segs, others, samples, cfg, false);
+    std::vector<Axis> task = module_axes(segs, task_targets, samples, cfg);
+    std::vector<Axis> coll = module_axes(segs, others, samples, cfg);
     if (coll.empty()) coll = task;
     std::vector<learn::Module> modules;
     auto lo = learner_options(cfg);
     modules.push_back(learn::Module::make(role == world::Role::Shooter ? "shoot" : "pass",
                                           dims_of(task), fit_quantiser(samples, task, cfg), lo));
-    if (cfg.goal_share > 0) share_goal(segs, task, cfg.goal_share, modules.back());
     modules.push_back(
         learn::Module::make("avoid", dims_of(coll), fit_quantiser(samples, coll, cfg), lo));
     learn::CoordinationOptions co;
@@ -261,9 +203,7 @@ class ModularAdapter final : public Agent {
     agent_ = learn::ModularAgent(std::move(modules), co);
     role_ = role;
     margin_relative_ = cfg.margin_relative;
-    spread_mean_ = cfg.margin_spread == "mean";
-    own_holds_ = cfg.module_holds == "own";
-    set_traces(cfg);
+    set_traces(cfg.gamma, cfg.lambda, cfg.relearn_lambda);
   }
   ModularAdapter(learn::ModularAgent agent, world::Role role, bool coordinated)
       : agent_(std::move(agent)), role_(role), coordinated_(coordinated) {}
@@ -291,13 +231,7 @@ class ModularAdapter final : public Agent {
   void learn_modules(const Eigen::VectorXd& s, int a, const StepReward& r,
                      const Eigen::VectorXd& s2, learn::StepEnd end, int steps) {
     const double rewards[2] = {r.task, r.collision};
-    for (int i = 0; i < 2; ++i) {
-      if (own_holds_) {
-        hold_module(i, s, a, rewards[i], s2, end, steps);
-      } else {
-        update_module(i, s, a, rewards[i], s2, end, steps);
-      }
-    }
+    for (int i = 0; i < 2; ++i) update_module(i, s, a, rewards[i], s2, end, steps);
   }
 
   void update_module(int i, const Eigen::VectorXd& s, int a, double reward,
@@ -312,36 +246,6 @@ class ModularAdapter final : public Agent {
           const int c = static_cast<int>(tc);
           m.nudge(c, ta, m.learner.next_alpha(c, ta) * delta * w);
         });
-  }
-
-  // [learn] module_holds = "own": module i's transition goes on through the
-  // robot's decisions while its own cell and the action stay the same; it
-  // is learned when the cell or the action changes, at a terminal step, or
-  // at the trial's end (end_trial, bootstrapping from the last state).
-  void hold_module(int i, const Eigen::VectorXd& s, int a, double reward, const Eigen::VectorXd& s2,
-                   learn::StepEnd end, int steps) {
-    learn::Module& m = agent_.module(i);
-    ModuleHold& h = holds_[static_cast<size_t>(i)];
-    const int cell = m.cell(s.data());
-    if (h.active && (h.action != a || h.cell != cell)) flush_hold(i, s, learn::StepEnd::kContinue);
-    if (!h.active) {
-      h = ModuleHold{};
-      h.active = true;
-      h.start = s;
-      h.action = a;
-      h.cell = cell;
-    }
-    h.reward += h.discount * reward;
-    h.discount *= std::pow(gamma_, steps);
-    h.steps += steps;
-    h.last = s2;
-    if (end == learn::StepEnd::kTerminated || m.cell(s2.data()) != cell) flush_hold(i, s2, end);
-  }
-
-  void flush_hold(int i, const Eigen::VectorXd& next, learn::StepEnd end) {
-    ModuleHold& h = holds_[static_cast<size_t>(i)];
-    h.active = false;
-    update_module(i, h.start, h.action, h.reward, next, end, h.steps);
   }
 
   // The re-learning area's update, and its traces.
@@ -370,9 +274,9 @@ class ModularAdapter final : public Agent {
                                    });
   }
 
-  // [learn] relearn_modules: the modules go on learning, their visit counts
-  // raised to where the schedule reaches its floor (a transferred table's
-  // counts start at 0, and alpha = 1 would overwrite the carried values).
+  // The modules go on learning (the passer's second turn), their visit
+  // counts raised to where the schedule reaches its floor (alpha = 1 would
+  // overwrite what they learned).
   void keep_modules_learning() override {
     modules_learn_ = true;
     for (int i = 0; i < agent_.num_modules(); ++i) {
@@ -396,54 +300,31 @@ class ModularAdapter final : public Agent {
   }
 
   void end_trial() override {
-    for (int i = 0; i < 2; ++i) {
-      ModuleHold& h = holds_[static_cast<size_t>(i)];
-      if (h.active) flush_hold(i, h.last, learn::StepEnd::kContinue);
-    }
     for (auto& t : traces_) t.clear();
     relearn_traces_.clear();
   }
   double gamma() const { return agent_.module(0).learner.options().gamma; }
   void set_modules_learn(bool on) { modules_learn_ = on; }
-  void set_own_holds(bool on) { own_holds_ = on; }
-  void set_margin_relative(bool on, bool spread_mean) {
-    margin_relative_ = on;
-    spread_mean_ = spread_mean;
-  }
+  void set_margin_relative(bool on) { margin_relative_ = on; }
 
-  // Q(lambda) for the module passes and for the re-learning area (the same
-  // kind of traces). Only the lambdas and the kind are saved (traces live
-  // within one trial, and checkpoints fall between trials).
-  void set_traces(const LearnConfig& cfg) {
-    set_traces(cfg.gamma, cfg.lambda, learn::trace_kind(cfg.traces, "config"), cfg.relearn_lambda);
-  }
-  void set_traces(double gamma, double lambda, learn::EligibilityTraces::Kind kind,
-                  double relearn_lambda) {
+  // Watkins' Q(lambda) for the module passes and for the re-learning area.
+  // Only the lambdas are saved (traces live within one trial, and
+  // checkpoints fall between trials).
+  void set_traces(double gamma, double lambda, double relearn_lambda) {
     gamma_ = gamma;
-    traces_.assign(2, learn::EligibilityTraces(lambda, kind));
-    relearn_traces_ = learn::EligibilityTraces(relearn_lambda, kind);
+    traces_.assign(2, learn::EligibilityTraces(lambda));
+    relearn_traces_ = learn::EligibilityTraces(relearn_lambda);
   }
 
   void coordinate() override {
     if (margin_relative_) {
       std::vector<double> m;
       for (int i = 0; i < agent_.num_modules(); ++i) {
-        m.push_back(agent_.options().margin *
-                    (spread_mean_ ? agent_.mean_spread(i) : agent_.median_spread(i)));
+        m.push_back(agent_.options().margin * agent_.mean_spread(i));
       }
       agent_.set_margins(m);
     }
     coordinated_ = true;
-  }
-
-  std::unique_ptr<Agent> requantise(const std::vector<Segment>& segs,
-                                    const Eigen::MatrixXd& states) const override {
-    auto out = std::make_unique<ModularAdapter>(*this);
-    for (int i = 0; i < agent_.num_modules(); ++i) {
-      learn::Module& m = out->agent_.module(i);
-      m.quantiser = refit_quantiser(m.quantiser, m.dims, segs, states);
-    }
-    return out;
   }
 
   std::unique_ptr<Agent> transfer(const std::vector<Segment>& segs,
@@ -456,28 +337,26 @@ class ModularAdapter final : public Agent {
       learn::Module& new_m = out->agent_.module(i);
       new_m.q = learn::transfer_values(old_m.q, cells_of(old_m.quantiser, old_m.dims, old_states),
                                        cells_of(new_m.quantiser, new_m.dims, new_states),
-                                       new_m.quantiser.num_cells(), transfer_rule(cfg));
+                                       new_m.quantiser.num_cells());
     }
     out->coordinated_ = coordinated_;
     if (!agent_.options().module_margins.empty()) {
       out->agent_.set_margins(agent_.options().module_margins);  // relative margins, as fixed
     }
     out->margin_relative_ = margin_relative_;
-    out->spread_mean_ = spread_mean_;
-    transfer_relearn_rows(old_states, new_states, out->agent_, transfer_rule(cfg));
+    transfer_relearn_rows(old_states, new_states, out->agent_);
     return out;
   }
 
   // The re-learned rows carried to `to` through paired samples, as the
   // module tables are: each new combined state that samples map from
-  // re-learned old states gets the sample-weighted mean of those rows (the
-  // row itself when one old state maps to it) and their mean visit counts,
-  // so re-learning continues from the simulation's values at the learning
-  // rate they had reached instead of overwriting them at alpha = 1.
+  // re-learned old states gets the row and visit counts of the old state
+  // most of them come from (the lowest index on a tie), so re-learning
+  // continues from the simulation's values at the learning rate they had
+  // reached instead of overwriting them at alpha = 1.
   void transfer_relearn_rows(const Eigen::MatrixXd& old_states, const Eigen::MatrixXd& new_states,
-                             learn::ModularAgent& to, learn::TransferRule rule) const {
+                             learn::ModularAgent& to) const {
     if (agent_.num_relearn_states() == 0) return;
-    const int na = agent_.num_actions();
     // new combined -> (old combined -> samples)
     std::map<std::uint64_t, std::map<std::uint64_t, int>> sources;
     int c[learn::ModularAgent::kMaxModules];
@@ -491,39 +370,16 @@ class ModularAdapter final : public Agent {
       to.cells(row.data(), c);
       sources[to.combined_index(c)][old_idx] += 1;
     }
-    std::vector<double> v(static_cast<size_t>(na));
-    std::vector<std::uint32_t> n(static_cast<size_t>(na));
     for (const auto& [new_idx, olds] : sources) {
-      if (olds.size() == 1 || rule == learn::TransferRule::kMode) {
-        std::uint64_t o = olds.begin()->first;  // the most samples; the lowest index on a tie
-        int most = 0;
-        for (const auto& [idx, count] : olds) {
-          if (count > most) {
-            most = count;
-            o = idx;
-          }
+      std::uint64_t o = olds.begin()->first;
+      int most = 0;
+      for (const auto& [idx, count] : olds) {
+        if (count > most) {
+          most = count;
+          o = idx;
         }
-        to.set_relearn_row(new_idx, agent_.relearn_row(o), agent_.relearn_visits(o));
-        continue;
       }
-      double weight = 0;
-      std::vector<double> nsum(static_cast<size_t>(na), 0.0);
-      std::fill(v.begin(), v.end(), 0.0);
-      for (const auto& [o, count] : olds) {
-        const double* q = agent_.relearn_row(o);
-        const std::uint32_t* k = agent_.relearn_visits(o);
-        for (int a = 0; a < na; ++a) {
-          v[static_cast<size_t>(a)] += count * q[a];
-          nsum[static_cast<size_t>(a)] += count * static_cast<double>(k[a]);
-        }
-        weight += count;
-      }
-      for (int a = 0; a < na; ++a) {
-        v[static_cast<size_t>(a)] /= weight;
-        n[static_cast<size_t>(a)] =
-            static_cast<std::uint32_t>(nsum[static_cast<size_t>(a)] / weight);
-      }
-      to.set_relearn_row(new_idx, v.data(), n.data());
+      to.set_relearn_row(new_idx, agent_.relearn_row(o), agent_.relearn_visits(o));
     }
   }
 
@@ -531,14 +387,9 @@ class ModularAdapter final : public Agent {
     nlohmann::json j = agent_.to_json();
     j["coordinated"] = coordinated_;
     if (traces_[0].lambda() > 0) j["lambda"] = traces_[0].lambda();
-    if (traces_[0].kind() != learn::EligibilityTraces::Kind::kNaive) {
-      j["traces"] = learn::trace_kind_name(traces_[0].kind());
-    }
     if (margin_relative_) j["margin_relative"] = true;
-    if (spread_mean_) j["margin_spread"] = "mean";
     if (relearn_traces_.lambda() > 0) j["relearn_lambda"] = relearn_traces_.lambda();
-    if (modules_learn_) j["relearn_modules"] = true;
-    if (own_holds_) j["module_holds"] = "own";
+    if (modules_learn_) j["modules_learn"] = true;
     return j;
   }
 
@@ -553,21 +404,7 @@ class ModularAdapter final : public Agent {
   world::Role role_ = world::Role::Shooter;
   bool coordinated_ = false;
   bool margin_relative_ = false;
-  bool spread_mean_ = false;    // relative margins over the mean spread, not the median
   bool modules_learn_ = false;  // keep_modules_learning() was called
-  bool own_holds_ = false;      // [learn] module_holds = "own"
-  // A module's transition in progress ([learn] module_holds = "own"); held
-  // within one trial only, so checkpoints (between trials) never see one.
-  struct ModuleHold {
-    bool active = false;
-    Eigen::VectorXd start, last;  // its first state, and the latest next state
-    int action = 0;
-    int cell = 0;
-    double reward = 0;    // discounted to the start
-    double discount = 1;  // gamma^steps
-    int steps = 0;
-  };
-  std::array<ModuleHold, 2> holds_{};
   double gamma_ = 0.99;
   std::vector<learn::EligibilityTraces> traces_ = std::vector<learn::EligibilityTraces>(2);
   learn::EligibilityTraces relearn_traces_;
@@ -604,12 +441,10 @@ class TabularAdapter final : public Agent {
   }
   void end_trial() override { traces_.clear(); }
   double gamma() const { return agent_.learner().options().gamma; }
-  void set_traces(const LearnConfig& cfg) {
-    set_traces(cfg.gamma, cfg.lambda, learn::trace_kind(cfg.traces, "config"));
-  }
-  void set_traces(double gamma, double lambda, learn::EligibilityTraces::Kind kind) {
+  void set_traces(const LearnConfig& cfg) { set_traces(cfg.gamma, cfg.lambda); }
+  void set_traces(double gamma, double lambda) {
     gamma_ = gamma;
-    traces_ = learn::EligibilityTraces(lambda, kind);
+    traces_ = learn::EligibilityTraces(lambda);
   }
   std::uint64_t key(const Eigen::VectorXd& s) const override {
     return static_cast<std::uint64_t>(agent_.state(s.data()));
@@ -617,9 +452,6 @@ class TabularAdapter final : public Agent {
   nlohmann::json to_json() const override {
     nlohmann::json j = agent_.to_json();
     if (traces_.lambda() > 0) j["lambda"] = traces_.lambda();
-    if (traces_.kind() != learn::EligibilityTraces::Kind::kNaive) {
-      j["traces"] = learn::trace_kind_name(traces_.kind());
-    }
     return j;
   }
   std::string describe() const override {
@@ -636,7 +468,7 @@ class TabularAdapter final : public Agent {
     out->agent_.q() =
         learn::transfer_values(agent_.q(), cells_of(agent_.quantiser(), old_dims, old_states),
                                cells_of(out->agent_.quantiser(), new_dims, new_states),
-                               out->agent_.quantiser().num_cells(), transfer_rule(cfg));
+                               out->agent_.quantiser().num_cells());
     return out;
   }
 
@@ -649,11 +481,6 @@ class TabularAdapter final : public Agent {
 };
 
 }  // namespace
-
-std::unique_ptr<Agent> Agent::requantise(const std::vector<Segment>&,
-                                         const Eigen::MatrixXd&) const {
-  throw InputError("[learn] transfer = \"requantise\": only modular agents can be requantised");
-}
 
 std::unique_ptr<Agent> make_modular_agent(const std::vector<Segment>& segments, world::Role role,
                                           const Eigen::MatrixXd& samples, const LearnConfig& cfg) {
@@ -687,46 +514,22 @@ std::unique_ptr<Agent> load_agent(const nlohmann::json& j, world::Role role) {
     return out;
   };
   const double lambda = take_lambda("lambda");
-  auto kind = learn::EligibilityTraces::Kind::kNaive;
-  if (doc.contains("traces")) {
-    if (!doc["traces"].is_string()) {
-      throw InputError("agent: key 'traces': expected \"naive\" or \"watkins\"");
-    }
-    kind = learn::trace_kind(doc["traces"].get<std::string>(), "agent");
-    doc.erase("traces");
-  }
   if (doc["format"] == "cvarl.modular_agent") {
     if (!doc.contains("coordinated") || !doc["coordinated"].is_boolean()) {
       throw InputError("agent: key 'coordinated': expected true or false");
     }
-    // An optional string, `first` (the default, when absent) or `second`:
-    // whether it is `second`, taken out of `doc`.
-    auto take_second = [&doc](const char* key, const char* first, const char* second) {
-      if (!doc.contains(key)) return false;
-      const nlohmann::json& v = doc[key];
-      if (!v.is_string() || (v != first && v != second)) {
-        throw InputError(
-            fmt::format("agent: key '{}': expected \"{}\" or \"{}\"", key, first, second));
-      }
-      const bool out = v == second;
-      doc.erase(key);
-      return out;
-    };
     const bool relative = take_bool("margin_relative");
-    const bool spread_mean = take_second("margin_spread", "median", "mean");
     const double relearn_lambda = take_lambda("relearn_lambda");
-    const bool modules_learn = take_bool("relearn_modules");
-    const bool own_holds = take_second("module_holds", "combined", "own");
+    const bool modules_learn = take_bool("modules_learn");
     auto a = std::make_unique<ModularAdapter>(learn::ModularAgent::from_json(doc), role,
                                               doc["coordinated"].get<bool>());
-    a->set_margin_relative(relative, spread_mean);
-    a->set_traces(a->gamma(), lambda, kind, relearn_lambda);
+    a->set_margin_relative(relative);
+    a->set_traces(a->gamma(), lambda, relearn_lambda);
     a->set_modules_learn(modules_learn);
-    a->set_own_holds(own_holds);
     return a;
   }
   auto a = std::make_unique<TabularAdapter>(learn::TabularAgent::from_json(doc));
-  a->set_traces(a->gamma(), lambda, kind);
+  a->set_traces(a->gamma(), lambda);
   return a;
 }
 

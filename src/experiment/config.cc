@@ -46,25 +46,13 @@ LearnConfig read_learn(const toml::table* t, const std::string& src) {
   c.axes_per_target = r.integer("axes_per_target", c.axes_per_target, 1, 60);
   c.min_autocorrelation = r.number("min_autocorrelation", c.min_autocorrelation, -1.0, 1.0);
   c.goal_axes = r.integer("goal_axes", c.goal_axes, -1, 60);
-  c.goal_share = r.number("goal_share", c.goal_share, 0.0, 1.0);
-  c.motion_horizon = r.integer("motion_horizon", c.motion_horizon, 0, 1000);
-  c.motion_bins = r.integer("motion_bins", c.motion_bins, 2, 64);
-  c.blocked_entry = r.boolean("blocked_entry", c.blocked_entry);
-  c.real_action_delay = r.boolean("real_action_delay", c.real_action_delay);
   c.real_lookahead = r.boolean("real_lookahead", c.real_lookahead);
   c.max_hold = r.integer("max_hold", c.max_hold, 1, 10000);
-  c.stuck_action = r.string("stuck_action", c.stuck_action, {"greedy", "random"});
-  c.real_stuck_action = r.string("real_stuck_action", c.stuck_action, {"greedy", "random"});
   c.margin = r.number("margin", c.margin, 0.0, 1e6);
   c.margin_relative = r.boolean("margin_relative", c.margin_relative);
-  c.margin_spread = r.string("margin_spread", c.margin_spread, {"median", "mean"});
   c.lambda = r.number("lambda", c.lambda, 0.0, 1.0);
   c.relearn_lambda = r.number("relearn_lambda", c.relearn_lambda, 0.0, 1.0);
-  c.module_holds = r.string("module_holds", c.module_holds, {"combined", "own"});
-  c.relearn_modules = r.boolean("relearn_modules", c.relearn_modules);
-  c.real_replay = r.integer("real_replay", c.real_replay, 0, 100);
-  c.traces = r.string("traces", c.traces, {"naive", "watkins"});
-  c.transfer = r.string("transfer", c.transfer, {"mean", "mode", "keep", "requantise"});
+  c.transfer = r.string("transfer", c.transfer, {"keep", "mode"});
   r.finish();
   return c;
 }
@@ -76,21 +64,14 @@ ScheduleConfig read_schedule(const toml::table* t, const std::string& src) {
   c.shooter_trials = r.integer("shooter_trials", c.shooter_trials, 1, 10000000);
   c.curve_window = r.integer("curve_window", c.curve_window, 1, 100000);
   c.relearn_trials = r.integer("relearn_trials", c.relearn_trials, 0, 10000000);
-  c.passer_after_pass =
-      r.string("passer_after_pass", c.passer_after_pass, {"stop", "play", "back"});
   c.real_passer_after_pass =
-      r.string("real_passer_after_pass", c.passer_after_pass, {"stop", "play", "back"});
+      r.string("real_passer_after_pass", c.real_passer_after_pass, {"play", "back"});
   c.passer_back_steps = r.integer("passer_back_steps", c.passer_back_steps, 1, 1000);
   c.passer_again_trials = r.integer("passer_again_trials", c.passer_again_trials, 0, 10000000);
   c.restarts = r.integer("restarts", c.restarts, 1, 100);
-  c.shooter_restarts = r.integer("shooter_restarts", c.shooter_restarts, 0, 100);
-  c.real_choice = r.integer("real_choice", c.real_choice, 1, 100);
-  c.real_choice_trials = r.integer("real_choice_trials", c.real_choice_trials, 1, 1000000);
   c.restart_trials = r.integer("restart_trials", c.restart_trials, 1, 1000000);
   c.restart_collision_weight =
       r.number("restart_collision_weight", c.restart_collision_weight, 0.0, 1000.0);
-  c.shooter_choice = r.string("shooter_choice", c.shooter_choice, {"first", "final", "pooled"});
-  c.evaluate_learners = r.boolean("evaluate_learners", c.evaluate_learners);
   r.finish();
   return c;
 }
@@ -101,7 +82,6 @@ EvaluationConfig read_evaluation(const toml::table* t, const std::string& src) {
   c.sim_trials = r.integer("sim_trials", c.sim_trials, 1, 1000000);
   c.real_before_trials = r.integer("real_before_trials", c.real_before_trials, 1, 1000000);
   c.real_after_trials = r.integer("real_after_trials", c.real_after_trials, 1, 1000000);
-  c.real_after_explore = r.number("real_after_explore", c.real_after_explore, 0.0, 1.0);
   r.finish();
   return c;
 }

@@ -26,7 +26,6 @@ StepReward split_reward(const world::WorldSpec& spec, int robot, const world::Ev
   if (e.collision) out.collision = spec.rewards.collision;
   if (rs.role == world::Role::Shooter && e.goal) out.task = spec.rewards.goal;
   if (rs.role == world::Role::Passer && e.pass) out.task = spec.rewards.pass;
-  if (e.at_wall & world::robot_bit(robot)) out.task += spec.rewards.wall;
   return out;
 }
 
@@ -113,12 +112,11 @@ TrialOptions base_trial_options(const ExperimentConfig& cfg, std::uint64_t seed,
   TrialOptions o;
   o.run_seed = seed;
   o.max_hold = cfg.learn.max_hold;
-  o.stuck_random = (real ? cfg.learn.real_stuck_action : cfg.learn.stuck_action) == "random";
   o.gamma = cfg.learn.gamma;
-  const std::string& after_pass =
-      real ? cfg.schedule.real_passer_after_pass : cfg.schedule.passer_after_pass;
-  o.passer_stops_after_pass = after_pass == "stop" || after_pass == "back";
-  o.passer_back_steps = after_pass == "back" ? cfg.schedule.passer_back_steps : 0;
+  if (real && cfg.schedule.real_passer_after_pass == "back") {
+    o.passer_stops_after_pass = true;
+    o.passer_back_steps = cfg.schedule.passer_back_steps;
+  }
   return o;
 }
 
@@ -163,13 +161,9 @@ std::vector<TrialOutcome> run_trials(env::Env& env, Team& team,
   for (size_t i = 0; i < nr; ++i) still[i] = behaviour[i] == Behaviour::Still ? 1 : 0;
   struct Guard {
     env::Env& env;
-    ~Guard() {
-      env.set_blind({});
-      env.physics().set_varied(false);
-    }
+    ~Guard() { env.set_blind({}); }
   } guard{env};
   env.set_blind(still);
-  env.physics().set_varied(opt.vary_physics);
   if (first > 0) progress.update(first);
   for (int k = first; k < opt.trials; ++k) {
     std::uint64_t s = trial_seed(opt.run_seed, opt.phase, k);
@@ -210,11 +204,9 @@ std::vector<TrialOutcome> run_trials(env::Env& env, Team& team,
           if (!h.active || key != h.key || h.steps >= opt.max_hold) {
             if (h.active && learns(i))
               agent.learn(h.state, h.action, h.reward, src.state(), false, h.steps);
-            const bool stuck = opt.stuck_random && h.active && key == h.key;
-            double e = stuck ? 1.0
-                       : behaviour[i] == Behaviour::Learn
-                           ? eps
-                           : (behaviour[i] == Behaviour::Explore ? opt.explore_rate : 0.0);
+            const double e = behaviour[i] == Behaviour::Learn     ? eps
+                             : behaviour[i] == Behaviour::Explore ? opt.explore_rate
+                                                                  : 0.0;
             h.action = agent.act(src.state(), rng, e);
             h.key = key;
             h.steps = 0;
@@ -248,7 +240,7 @@ std::vector<TrialOutcome> run_trials(env::Env& env, Team& team,
         h.discount *= opt.gamma;
       }
       bool terminal = r->terminated || (opt.pass_ends_trial && r->events.pass);
-      if (record != nullptr) record_outcome(rec.back(), *r, env.state(), terminal || r->truncated);
+      if (record != nullptr) record_outcome(rec.back(), *r);
       if (terminal || r->truncated) {
         for (size_t i = 0; i < nr; ++i) {
           if (!learns(i)) continue;

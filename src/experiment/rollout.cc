@@ -127,15 +127,10 @@ void RandomHoldPolicy::act(std::mt19937_64& rng, std::vector<world::Action>& out
   }
 }
 
-void record_outcome(StepRecord& step, const env::StepResult& r, const world::WorldState& after,
-                    bool last) {
+void record_outcome(StepRecord& step, const env::StepResult& r) {
   step.events = r.events;
   step.terminated = r.terminated;
   step.truncated = r.truncated;
-  if (last) {
-    step.next_obs = r.obs;
-    step.next_state = after;
-  }
 }
 
 std::vector<TrialRecord> record_random_trials(env::Env& env, int trials, std::uint64_t seed,
@@ -159,7 +154,7 @@ std::vector<TrialRecord> record_random_trials(env::Env& env, int trials, std::ui
       sr.actions = actions;
       r = &env.step(actions);
       const bool last = r->terminated || r->truncated;
-      record_outcome(sr, *r, env.state(), last);
+      record_outcome(sr, *r);
       if (last) break;
     }
     out.push_back(std::move(rec));

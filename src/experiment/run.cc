@@ -248,18 +248,6 @@ int run_experiment(const RunOptions& opt) {
                          {"transfer", cfg.learn.transfer}};
     results["swap"] = real->swap;
     results["transfer"] = real->transfer_check;
-    // [schedule] real_choice > 1: the shooter candidates' real trials.
-    if (!real->choice.empty()) {
-      nlohmann::json c = nlohmann::json::array();
-      for (const auto& k : real->choice) {
-        nlohmann::json e = to_json(k.trials);
-        e["learner"] = k.learner;
-        e["sim_score"] = k.sim_score;
-        e["score"] = k.score;
-        c.push_back(e);
-      }
-      results["real_choice"] = {{"candidates", c}, {"chosen_learner", real->chosen_learner}};
-    }
   }
   nlohmann::json comparison;
   comparison["cva"] = method_json(sim.cva);

@@ -8,7 +8,6 @@
 #include <thread>
 
 #include "cvarl/core/error.h"
-#include "cvarl/experiment/blocked_source.h"
 #include "cvarl/experiment/checkpoint.h"
 #include "cvarl/experiment/protocol.h"
 #include "cvarl/experiment/sim_env.h"
@@ -40,7 +39,6 @@ std::vector<TrialRecord> estimate(env::Env& env, const ExperimentConfig& cfg, st
   opt.hold_min = cfg.sysid.hold_min;
   opt.hold_max = cfg.sysid.hold_max;
   opt.label = "estimating phase";
-  opt.passer_stops_after_pass = false;  // random wandering throughout
   std::vector<TrialRecord> data;
   std::vector<Behaviour> random(static_cast<size_t>(env.num_robots()), Behaviour::Random);
   checkpointed_trials(
@@ -81,8 +79,7 @@ MethodResult learn_and_evaluate(env::Env& env, Team& team, const ExperimentConfi
 
   bool learning = team.agents[passer] != nullptr;
   if (learning) {
-    // A turn's learners and their curves, kept for a later choice
-    // ([schedule] shooter_choice, evaluate_learners).
+    // A turn's learners and their curves, kept for a later choice.
     struct Learners {
       std::vector<std::unique_ptr<Agent>> agents;
       std::vector<std::vector<Curve>> curves;
@@ -104,7 +101,6 @@ MethodResult learn_and_evaluate(env::Env& env, Team& team, const ExperimentConfi
       TrialOptions vopt = base;
       vopt.pass_ends_trial = pass_ends_trial;
       vopt.trials = cfg.schedule.restart_trials;
-      vopt.vary_physics = spec.variation.validation;
       vopt.phase = phase + 500;  // the same validation trials for every learner
       std::string l3 = phase_label(fmt::format("{} validation", who).c_str());
       vopt.label = l3.c_str();
@@ -140,7 +136,6 @@ MethodResult learn_and_evaluate(env::Env& env, Team& team, const ExperimentConfi
         opt.eps_start = cfg.learn.epsilon_start;
         opt.eps_end = cfg.learn.epsilon_end;
         opt.gamma = cfg.learn.gamma;
-        opt.vary_physics = spec.variation.learning;  // [world.variation], when set
         const int modules = n * 2 / 3;
         const std::string who = restarts > 1
                                     ? fmt::format("{} (learner {}/{})", name, k + 1, restarts)
@@ -183,34 +178,16 @@ MethodResult learn_and_evaluate(env::Env& env, Team& team, const ExperimentConfi
     // frozen and the shooter learns.
     turn(passer, std::vector<Behaviour>(nr, Behaviour::Still), cfg.schedule.passer_trials,
          kPhasePasser, true, "passer", cfg.schedule.restarts);
-    const int shooter_restarts = cfg.schedule.shooter_learners();
-    const bool final_choice = cfg.schedule.shooter_choice != "first" && shooter_restarts > 1 &&
-                              cfg.schedule.passer_again_trials > 0;
-    const bool evaluate_learners = cfg.schedule.evaluate_learners && shooter_restarts > 1;
-    const bool real_choice = cfg.schedule.real_choice > 1 && shooter_restarts > 1;
+    // With a second turn for the passer, the shooter's learners are
+    // validated again with the passer as it is after it (the partner of the
+    // evaluation), and the best by the sum of both validation scores goes
+    // on; a tie keeps the turn's own choice.
+    const int shooter_restarts = cfg.schedule.restarts;
+    const bool final_choice = shooter_restarts > 1 && cfg.schedule.passer_again_trials > 0;
     Learners shooters;
-    // [schedule] real_choice: the shooter's learners that the real world
-    // chooses among (transfer.cc): the chosen one first, then the others by
-    // their score (the earlier learner on a tie), real_choice in all.
-    auto keep_candidates = [&](const std::vector<double>& score, size_t chosen) {
-      if (!real_choice) return;
-      std::vector<size_t> order(score.size());
-      for (size_t k = 0; k < order.size(); ++k) order[k] = k;
-      std::stable_sort(order.begin(), order.end(),
-                       [&](size_t a, size_t b) { return score[a] > score[b]; });
-      std::erase(order, chosen);
-      order.insert(order.begin(), chosen);
-      order.resize(std::min(order.size(), static_cast<size_t>(cfg.schedule.real_choice)));
-      for (size_t k : order) {
-        out.shooter_candidates.push_back(
-            {static_cast<int>(k), score[k], shooters.agents[k]->to_json()});
-      }
-    };
     const size_t shooter_curves = out.curves.size();
     turn(shooter, std::vector<Behaviour>(nr, Behaviour::Greedy), cfg.schedule.shooter_trials,
-         kPhaseShooter, false, "shooter", shooter_restarts,
-         final_choice || evaluate_learners || real_choice ? &shooters : nullptr);
-    if (!final_choice) keep_candidates(shooters.scores, best_of(shooters.scores, 0));
+         kPhaseShooter, false, "shooter", shooter_restarts, final_choice ? &shooters : nullptr);
     // [schedule] passer_again_trials: the passer's second turn, the shooter
     // playing, trials running on after a pass; the modules learn too.
     if (cfg.schedule.passer_again_trials > 0) {
@@ -218,12 +195,6 @@ MethodResult learn_and_evaluate(env::Env& env, Team& team, const ExperimentConfi
       turn(passer, std::vector<Behaviour>(nr, Behaviour::Greedy), cfg.schedule.passer_again_trials,
            kPhasePasserAgain, false, "passer_again", cfg.schedule.restarts);
     }
-    // [schedule] shooter_choice = "final" or "pooled": the shooter's
-    // learners are validated again with the passer as it is after its second
-    // turn (the partner of the evaluation), and the best of them goes on by
-    // the same score over this validation ("final") or over both of its
-    // validations ("pooled"); a tie keeps the first choice (docs/learning.md,
-    // "Choosing the shooter after the passer's second turn").
     if (final_choice) {
       const std::vector<Behaviour> b(nr, Behaviour::Greedy);
       const size_t first = out.restarts.size();
@@ -237,15 +208,12 @@ MethodResult learn_and_evaluate(env::Env& env, Team& team, const ExperimentConfi
         out.restarts.push_back(
             {"shooter_final", static_cast<int>(k), v, score_of(world::Role::Shooter, v)});
       }
-      // "pooled": a learner's score is the sum over both its validations.
-      const bool pooled = cfg.schedule.shooter_choice == "pooled";
       std::vector<double> score(shooters.agents.size());
       for (size_t k = 0; k < score.size(); ++k) {
-        score[k] = out.restarts[first + k].score + (pooled ? shooters.scores[k] : 0.0);
+        score[k] = out.restarts[first + k].score + shooters.scores[k];
       }
       const size_t chosen = best_of(shooters.scores, 0);  // the turn's own choice
       const size_t best = best_of(score, chosen);
-      keep_candidates(score, best);
       team.agents[shooter] = std::move(shooters.agents[best]);
       // The shooter's learning curves are the chosen learner's.
       auto it = out.curves.begin() + static_cast<std::ptrdiff_t>(shooter_curves);
@@ -253,23 +221,6 @@ MethodResult learn_and_evaluate(env::Env& env, Team& team, const ExperimentConfi
       out.curves.erase(it, it + static_cast<std::ptrdiff_t>(chosen_curves.size()));
       out.curves.insert(out.curves.begin() + static_cast<std::ptrdiff_t>(shooter_curves),
                         shooters.curves[best].begin(), shooters.curves[best].end());
-    }
-    // [schedule] evaluate_learners: every shooter learner plays the
-    // evaluation's trials with the team as it goes on (an instrument for
-    // the choice: the chosen learner's entry is the evaluation itself).
-    if (evaluate_learners) {
-      std::unique_ptr<Agent> chosen = std::move(team.agents[shooter]);
-      for (size_t k = 0; k < shooters.agents.size(); ++k) {
-        team.agents[shooter] = shooters.agents[k] ? shooters.agents[k]->clone() : chosen->clone();
-        const std::string label = phase_label(
-            fmt::format("shooter learner {}/{} evaluation", k + 1, shooters.agents.size()).c_str());
-        const Evaluation v = summarise(trials(fmt::format("shooter_eval.restart{}.evaluation", k),
-                                              std::vector<Behaviour>(nr, Behaviour::Greedy),
-                                              evaluation_options(label), nullptr, 0));
-        out.restarts.push_back(
-            {"shooter_eval", static_cast<int>(k), v, score_of(world::Role::Shooter, v)});
-      }
-      team.agents[shooter] = std::move(chosen);
     }
   }
 
@@ -293,8 +244,7 @@ Team make_team(const std::string& method, const world::WorldSpec& spec, const Mo
   for (int r = 0; r < static_cast<int>(spec.robots.size()); ++r) {
     std::unique_ptr<StateSource> src;
     if (method == "cva") {
-      src = make_cva_source(spec, r, (*models)[static_cast<size_t>(r)], cfg.learn.axes_per_target,
-                            cfg.learn.motion_horizon);
+      src = make_cva_source(spec, r, (*models)[static_cast<size_t>(r)], cfg.learn.axes_per_target);
     } else if (method == "raw" || method == "random") {
       src = make_raw_source(spec, r);
     } else if (method == "window") {
@@ -304,7 +254,6 @@ Team make_team(const std::string& method, const world::WorldSpec& spec, const Mo
     } else {
       throw InputError("unknown method " + method);
     }
-    if (cfg.learn.blocked_entry) src = with_blocked_entry(std::move(src), r, spec.control_period);
     std::unique_ptr<Agent> agent;
     if (method != "random") {
       Eigen::MatrixXd samples = replay_states(*src, r, data);

@@ -1,6 +1,5 @@
 #include "cvarl/experiment/state_source.h"
 
-#include <Eigen/SVD>
 #include <cmath>
 #include <span>
 
@@ -37,7 +36,7 @@ int total_size(const std::vector<Segment>& segs) {
 class CvaSource final : public StateSource {
  public:
   CvaSource(const world::WorldSpec& spec, int robot, const std::vector<sysid::Model>& models,
-            int axes, int motion_horizon)
+            int axes)
       : targets_(modelled_targets(spec, robot)), models_(models) {
     if (models_.size() != targets_.size()) {
       throw InputError("cva state: expected one model per modelled target");
@@ -46,14 +45,10 @@ class CvaSource final : public StateSource {
     for (const auto& m : models_) {
       estimators_.emplace_back(m);
       axes_.push_back(std::min(axes, m.n));
-      if (motion_horizon > 0) motion_.push_back(motion_direction(m, motion_horizon));
-      sizes.push_back(axes_.back() + 1 + (motion_horizon > 0 ? 1 : 0));
+      sizes.push_back(axes_.back() + 1);
     }
     segments_ = layout(spec, robot, targets_, sizes);
-    for (auto& seg : segments_) {
-      seg.visibility = seg.offset + seg.size - 1;
-      if (motion_horizon > 0) seg.motion = seg.visibility - 1;
-    }
+    for (auto& seg : segments_) seg.visibility = seg.offset + seg.size - 1;
     state_ = Eigen::VectorXd::Zero(total_size(segments_));
     u_ = Eigen::VectorXd::Zero(2);
   }
@@ -96,18 +91,15 @@ class CvaSource final : public StateSource {
   std::unique_ptr<StateSource> clone() const override { return std::make_unique<CvaSource>(*this); }
 
  private:
-  // Target i's leading axes and motion entry from its decision state s.
+  // Target i's leading axes from its decision state s.
   void write_segment(size_t i, const Eigen::VectorXd& s) {
-    const Segment& seg = segments_[i];
-    state_.segment(seg.offset, axes_[i]) = s.head(axes_[i]);
-    if (seg.motion >= 0) state_[seg.motion] = motion_[i].dot(s);
+    state_.segment(segments_[i].offset, axes_[i]) = s.head(axes_[i]);
   }
 
   std::vector<int> targets_;
   std::vector<sysid::Model> models_;
   std::vector<sysid::OnlineEstimator> estimators_;
   std::vector<int> axes_;
-  std::vector<Eigen::RowVectorXd> motion_;  // per target, when a horizon is set
   std::vector<Segment> segments_;
   Eigen::VectorXd state_;
   Eigen::VectorXd u_;
@@ -116,20 +108,6 @@ class CvaSource final : public StateSource {
 };
 
 }  // namespace
-
-Eigen::RowVectorXd motion_direction(const sysid::Model& model, int horizon) {
-  const int n = model.n;
-  if (n == 0 || horizon <= 0 || model.C.rows() == 0) return Eigen::RowVectorXd::Zero(n);
-  Eigen::MatrixXd Ah = Eigen::MatrixXd::Identity(n, n);
-  for (int k = 0; k < horizon; ++k) Ah = model.A * Ah;
-  const Eigen::MatrixXd P = model.C * (Ah - Eigen::MatrixXd::Identity(n, n));  // q x n
-  Eigen::JacobiSVD<Eigen::MatrixXd> svd(P, Eigen::ComputeThinU);
-  Eigen::VectorXd u1 = svd.matrixU().col(0);
-  Eigen::Index big = 0;
-  u1.cwiseAbs().maxCoeff(&big);
-  if (u1[big] < 0) u1 = -u1;
-  return u1.transpose() * P;
-}
 
 namespace {
 
@@ -308,9 +286,8 @@ std::string target_name(const world::WorldSpec& spec, int robot, int target_inde
 }
 
 std::unique_ptr<StateSource> make_cva_source(const world::WorldSpec& spec, int robot,
-                                             const std::vector<sysid::Model>& models, int axes,
-                                             int motion_horizon) {
-  return std::make_unique<CvaSource>(spec, robot, models, axes, motion_horizon);
+                                             const std::vector<sysid::Model>& models, int axes) {
+  return std::make_unique<CvaSource>(spec, robot, models, axes);
 }
 std::unique_ptr<StateSource> make_raw_source(const world::WorldSpec& spec, int robot) {
   return std::make_unique<RawSource>(spec, robot);

@@ -3,10 +3,8 @@
 #include <fmt/format.h>
 
 #include "cvarl/core/error.h"
-#include "cvarl/experiment/blocked_source.h"
 #include "cvarl/experiment/checkpoint.h"
 #include "cvarl/experiment/delayed_action_source.h"
-#include "cvarl/experiment/record_learning.h"
 #include "cvarl/experiment/sim_env.h"
 #include "cvarl/sysid/error_ratio.h"
 #include "cvarl/vision/pinhole_camera.h"
@@ -23,7 +21,6 @@ constexpr int kPhaseRealBefore = 21;
 constexpr int kPhaseRealPasser = 22;
 constexpr int kPhaseRealShooter = 23;
 constexpr int kPhaseRealAfter = 24;
-constexpr int kPhaseRealChoice = 25;
 
 // Index of `target` among the modelled targets of `robot`, or -1.
 int model_slot(const world::WorldSpec& spec, int robot, int target_index) {
@@ -75,54 +72,6 @@ nlohmann::json swap_check(const world::WorldSpec& spec, const Identification& id
   return out;
 }
 
-// [schedule] real_choice: each of the simulation's shooter candidates (its
-// chosen learner first) plays real_choice_trials greedy trials with the
-// simulation's passer, on the same trials (one phase for all); the best by
-// its score (shots - restart_collision_weight x trials with a collision; a
-// tie keeps the earlier candidate) becomes the simulation team's shooter,
-// which the transfer then carries on.
-void choose_real_shooter(const ExperimentConfig& cfg, std::uint64_t seed, SimulationResult& sim,
-                         Checkpoint* ck, const std::function<env::Env&()>& get_env,
-                         RealResult& res) {
-  const std::vector<ShooterCandidate>& cands = sim.cva.shooter_candidates;
-  if (cands.size() < 2) return;
-  const world::WorldSpec& spec = cfg.world;
-  const size_t nr = spec.robots.size();
-  const size_t shooter = static_cast<size_t>(spec.robot_index(world::Role::Shooter));
-  const int every = ck != nullptr ? ck->options().every_real : 0;
-  TrialOptions opt = base_trial_options(cfg, seed, /*real=*/true);
-  opt.trials = cfg.schedule.real_choice_trials;
-  opt.phase = kPhaseRealChoice;
-  size_t best = 0;
-  double best_score = 0;
-  std::vector<std::unique_ptr<Agent>> agents;
-  for (size_t k = 0; k < cands.size(); ++k) {
-    Team team;
-    for (size_t r = 0; r < nr; ++r) {
-      team.sources.push_back(sim.team.sources[r]->clone());
-      team.agents.push_back(r == shooter
-                                ? load_agent(cands[k].agent, world::Role::Shooter)
-                                : (sim.team.agents[r] ? sim.team.agents[r]->clone() : nullptr));
-    }
-    const std::string label =
-        fmt::format("real: shooter choice (learner {}/{})", k + 1, cands.size());
-    opt.label = label.c_str();
-    const Evaluation v = summarise(
-        checkpointed_trials(ck, fmt::format("real.choice{}", k), get_env, spec, team,
-                            std::vector<Behaviour>(nr, Behaviour::Greedy), opt, every, nullptr, 0));
-    const double score =
-        learner_score(world::Role::Shooter, v, cfg.schedule.restart_collision_weight);
-    res.choice.push_back({cands[k].learner, cands[k].sim_score, v, score});
-    if (k == 0 || score > best_score) {
-      best = k;
-      best_score = score;
-    }
-    agents.push_back(std::move(team.agents[shooter]));
-  }
-  res.chosen_learner = cands[best].learner;
-  sim.team.agents[shooter] = std::move(agents[best]);
-}
-
 }  // namespace
 
 std::unique_ptr<env::Env> make_real_env(const ExperimentConfig& cfg, std::uint64_t seed) {
@@ -163,13 +112,13 @@ RealResult run_real(const ExperimentConfig& cfg, std::uint64_t seed, SimulationR
   const int every = ck != nullptr ? ck->options().every_real : 0;
   RealResult res;
 
-  // [learn] real_action_delay: from here on the estimators are fed the
-  // commands as the real robots act on them ("keep" clones these sources);
-  // real_lookahead: and each robot decides on the state its models predict
-  // for the period in which its command will act.
-  if (cfg.learn.real_action_delay || cfg.learn.real_lookahead) {
+  // [learn] real_lookahead: from here on the estimators are fed the
+  // commands as the real robots act on them ("keep" clones these sources),
+  // and each robot decides on the state its models predict for the period
+  // in which its command will act.
+  if (cfg.learn.real_lookahead) {
     for (auto& src : sim.team.sources)
-      src = with_action_delay(std::move(src), cfg.real.latency_steps, cfg.learn.real_lookahead);
+      src = with_action_delay(std::move(src), cfg.real.latency_steps, /*look_ahead=*/true);
   }
   // The simulation's robots as they are, exploring 20 % of the time.
   TrialOptions opt = base_trial_options(cfg, seed, /*real=*/true);
@@ -182,8 +131,6 @@ RealResult run_real(const ExperimentConfig& cfg, std::uint64_t seed, SimulationR
   res.before = summarise(checkpointed_trials(ck, "real.before", get_env, spec, sim.team,
                                              std::vector<Behaviour>(nr, Behaviour::Explore), opt,
                                              every, &data, need_data ? -1 : 0));
-
-  if (cfg.schedule.real_choice > 1) choose_real_shooter(cfg, seed, sim, ck, get_env, res);
 
   // Re-identify every model on the real data, and the swap check.
   if (ck != nullptr && ck->finished("real.identify")) {
@@ -206,21 +153,15 @@ RealResult run_real(const ExperimentConfig& cfg, std::uint64_t seed, SimulationR
   // [learn] transfer = "keep": the simulation's models keep making the state
   // and its agents re-learn as they are (the new models serve Table 1 and
   // the swap check).
-  // "requantise": the same, with the agents' quantiser edges fitted again on
-  // the real data's states (Agent::requantise).
-  const bool requantise = cfg.learn.transfer == "requantise";
-  const bool keep = cfg.learn.transfer == "keep" || requantise;
+  const bool keep = cfg.learn.transfer == "keep";
   Team team;
   for (size_t r = 0; r < nr; ++r) {
     if (keep) {
       team.sources.push_back(sim.team.sources[r]->clone());
       continue;
     }
-    auto src = make_cva_source(spec, static_cast<int>(r), res.identification.models[r],
-                               cfg.learn.axes_per_target, cfg.learn.motion_horizon);
-    if (cfg.learn.blocked_entry)
-      src = with_blocked_entry(std::move(src), static_cast<int>(r), spec.control_period);
-    team.sources.push_back(std::move(src));
+    team.sources.push_back(make_cva_source(spec, static_cast<int>(r), res.identification.models[r],
+                                           cfg.learn.axes_per_target));
   }
   if (!need_data) {
     team.agents.resize(nr);
@@ -240,16 +181,12 @@ RealResult run_real(const ExperimentConfig& cfg, std::uint64_t seed, SimulationR
       auto old_src = sim.team.sources[r]->clone();
       Eigen::MatrixXd old_states = replay_states(*old_src, static_cast<int>(r), data);
       Eigen::MatrixXd new_states = replay_states(*team.sources[r], static_cast<int>(r), data);
-      if (requantise) {
-        team.agents.push_back(
-            sim.team.agents[r]->requantise(team.sources[r]->segments(), new_states));
-      } else if (keep) {
+      if (keep) {
         team.agents.push_back(load_agent(sim.team.agents[r]->to_json(), spec.robots[r].role));
       } else {
         team.agents.push_back(sim.team.agents[r]->transfer(team.sources[r]->segments(), old_states,
                                                            new_states, cfg.learn));
       }
-      if (cfg.learn.relearn_modules) team.agents.back()->keep_modules_learning();
       std::mt19937_64 rng_old(1), rng_new(1);  // unused by greedy choices
       long same = 0;
       for (Eigen::Index t = 0; t < old_states.rows(); ++t) {
@@ -262,24 +199,6 @@ RealResult run_real(const ExperimentConfig& cfg, std::uint64_t seed, SimulationR
           {"greedy_agreement", old_states.rows() > 0 ? static_cast<double>(same) /
                                                            static_cast<double>(old_states.rows())
                                                      : 0.0}};
-    }
-    // [learn] real_replay: each robot's agent learns from the before
-    // trials' records, the passer's decisions up to its pass (as in its
-    // re-learning phase), the shooter's to the trial's end.
-    if (cfg.learn.real_replay > 0) {
-      RecordLearningOptions ro;
-      ro.gamma = cfg.learn.gamma;
-      ro.max_hold = cfg.learn.max_hold;
-      for (size_t r = 0; r < nr; ++r) {
-        if (!team.agents[r]) continue;
-        ro.pass_ends_trial = spec.robots[r].role == world::Role::Passer;
-        auto src = team.sources[r]->clone();
-        RecordLearningStats st;
-        for (int p = 0; p < cfg.learn.real_replay; ++p)
-          st = learn_from_records(*team.agents[r], *src, static_cast<int>(r), spec, data, ro);
-        res.transfer_check[spec.robots[r].name]["replay"] = {
-            {"passes", cfg.learn.real_replay}, {"transitions_per_pass", st.transitions}};
-      }
     }
     if (ck != nullptr) {
       std::vector<size_t> all(nr);
@@ -318,12 +237,9 @@ RealResult run_real(const ExperimentConfig& cfg, std::uint64_t seed, SimulationR
   opt.phase = kPhaseRealAfter;
   opt.label = "real: after learning";
   std::vector<TrialRecord> after;
-  const bool explore_after = cfg.evaluation.real_after_explore > 0;
-  opt.explore_rate = cfg.evaluation.real_after_explore;
-  res.after = summarise(checkpointed_trials(
-      ck, "real.after", get_env, spec, team,
-      std::vector<Behaviour>(nr, explore_after ? Behaviour::Explore : Behaviour::Greedy), opt,
-      every, &after, 2));
+  res.after = summarise(checkpointed_trials(ck, "real.after", get_env, spec, team,
+                                            std::vector<Behaviour>(nr, Behaviour::Greedy), opt,
+                                            every, &after, 2));
   for (size_t k = 0; k < after.size() && k < 2; ++k) res.samples.push_back(std::move(after[k]));
   for (const auto& a : team.agents) res.agents.push_back(a->to_json());
   return res;

@@ -7,7 +7,7 @@
 
 namespace cvarl::learn {
 
-EligibilityTraces::EligibilityTraces(double lambda, Kind kind) : lambda_(lambda), kind_(kind) {
+EligibilityTraces::EligibilityTraces(double lambda) : lambda_(lambda) {
   if (!(lambda >= 0.0 && lambda <= 1.0)) {
     throw InputError("eligibility traces: key 'lambda': must be in [0, 1]");
   }
@@ -26,16 +26,6 @@ void EligibilityTraces::decay_and_drop(double decay) {
   traces_.erase(
       std::remove_if(traces_.begin(), traces_.end(), [](const Trace& t) { return t.w < kCutoff; }),
       traces_.end());
-}
-
-EligibilityTraces::Kind trace_kind(const std::string& name, const std::string& where) {
-  if (name == "naive") return EligibilityTraces::Kind::kNaive;
-  if (name == "watkins") return EligibilityTraces::Kind::kWatkins;
-  throw InputError(where + ": key 'traces': expected \"naive\" or \"watkins\"");
-}
-
-const char* trace_kind_name(EligibilityTraces::Kind kind) {
-  return kind == EligibilityTraces::Kind::kWatkins ? "watkins" : "naive";
 }
 
 }  // namespace cvarl::learn

@@ -69,7 +69,6 @@ ModularAgent::ModularAgent(std::vector<Module> modules, CoordinationOptions opti
       throw InputError(where + ": module '" + printable(m.name) +
                        "': Q table and quantiser sizes differ");
     }
-    m.check_sharing(where + ": module '" + printable(m.name) + "'");
     min_state_dim_ = std::max(min_state_dim_, m.max_dim() + 1);
   }
   if (!options_.module_margins.empty() && options_.module_margins.size() != modules_.size()) {
@@ -120,15 +119,6 @@ std::vector<double> ModularAgent::learned_spreads(int i) const {
   return spreads;
 }
 
-double ModularAgent::median_spread(int i) const {
-  std::vector<double> spreads = learned_spreads(i);
-  if (spreads.empty()) return 0.0;
-  const size_t mid = spreads.size() / 2;
-  std::nth_element(spreads.begin(), spreads.begin() + static_cast<std::ptrdiff_t>(mid),
-                   spreads.end());
-  return spreads[mid];
-}
-
 double ModularAgent::mean_spread(int i) const {
   const std::vector<double> spreads = learned_spreads(i);
   double sum = 0;
@@ -148,14 +138,7 @@ double ModularAgent::update_module(int i, const double* x, int a, double r, cons
   Module& m = module(i);
   int s = m.cell(x);
   int s2 = end == StepEnd::kTerminated ? s : m.cell(x_next);
-  const double alpha = m.learner.next_alpha(s, a);
-  const double delta = m.learner.update(m.q, s, a, r, s2, end, steps);
-  if (m.share > 0.0) {  // the learner moved (s, a) by alpha x delta; its siblings follow
-    m.for_each_sibling(s, [&](int c) {
-      if (c != s) m.q.value(c, a) += m.share * alpha * delta;
-    });
-  }
-  return delta;
+  return m.learner.update(m.q, s, a, r, s2, end, steps);
 }
 
 int ModularAgent::act_module(int i, const double* x, const Explorer& explorer,

@@ -39,58 +39,17 @@ Module Module::make(std::string name, std::vector<int> dims, Quantiser quantiser
   return m;
 }
 
-void Module::nudge(int cell, int a, double amount) {
-  if (share == 0.0 || shared_axes.empty()) {
-    q.value(cell, a) += amount;
-    return;
-  }
-  for_each_sibling(cell, [&](int c) { q.value(c, a) += c == cell ? amount : share * amount; });
-}
-
-std::vector<int> Module::siblings(int cell) const {
-  std::vector<int> out;
-  for_each_sibling(cell, [&](int c) { out.push_back(c); });
-  return out;
-}
-
-void Module::check_sharing(const std::string& where) const {
-  if (!(share >= 0.0 && share <= 1.0)) {
-    throw InputError(where + ": key 'share': expected a number in [0, 1]");
-  }
-  if (shared_axes.empty()) return;
-  if (quantiser.method() == QuantiserOptions::Method::kKMeans) {
-    throw InputError(where + ": key 'shared_axes': a k-means quantiser has no axes to share over");
-  }
-  if (shared_axes.size() > 16) throw InputError(where + ": key 'shared_axes': more than 16 axes");
-  std::vector<int> seen;
-  for (int ax : shared_axes) {
-    if (ax < 0 || ax >= quantiser.input_dim()) {
-      throw InputError(where + ": key 'shared_axes': axis " + std::to_string(ax) + " outside [0, " +
-                       std::to_string(quantiser.input_dim()) + ")");
-    }
-    if (std::find(seen.begin(), seen.end(), ax) != seen.end()) {
-      throw InputError(where + ": key 'shared_axes': axis " + std::to_string(ax) + " twice");
-    }
-    seen.push_back(ax);
-  }
-}
-
 int Module::max_dim() const {
   return dims.empty() ? -1 : *std::max_element(dims.begin(), dims.end());
 }
 
 nlohmann::json Module::to_json(const std::string& where) const {
   const std::string w = where + ": module '" + printable(name) + "'";
-  nlohmann::json j = {{"name", name},
-                      {"dims", dims},
-                      {"quantiser", quantiser.to_json(w + ": quantiser")},
-                      {"q_table", q.to_json(w + ": q_table")},
-                      {"learner", learner.to_json()}};
-  if (share > 0.0) {
-    j["share"] = share;
-    j["shared_axes"] = shared_axes;
-  }
-  return j;
+  return {{"name", name},
+          {"dims", dims},
+          {"quantiser", quantiser.to_json(w + ": quantiser")},
+          {"q_table", q.to_json(w + ": q_table")},
+          {"learner", learner.to_json()}};
 }
 
 Module Module::from_json(const nlohmann::json& j, const std::string& where) {
@@ -111,12 +70,6 @@ Module Module::from_json(const nlohmann::json& j, const std::string& where) {
   }
   m.q = std::move(q);
   m.learner = std::move(l);
-  if (j.contains("share")) {
-    m.share = finite_number(member(j, w, "share"), w, "share");
-    m.shared_axes = int_vector(member(j, w, "shared_axes"), w, "shared_axes", 0,
-                               std::numeric_limits<int>::max());
-    m.check_sharing(w);
-  }
   return m;
 }
 

@@ -7,16 +7,17 @@
 namespace cvarl::learn {
 
 QTable transfer_values(const QTable& old_q, const std::vector<int>& old_cells,
-                       const std::vector<int>& new_cells, int new_num_states, TransferRule rule) {
+                       const std::vector<int>& new_cells, int new_num_states) {
   if (old_cells.empty() || old_cells.size() != new_cells.size()) {
     throw InputError("transfer_values: need the same non-zero number of old and new cells (got " +
                      std::to_string(old_cells.size()) + " and " + std::to_string(new_cells.size()) +
                      ")");
   }
   const int na = old_q.num_actions();
-  QTable sum(new_num_states, na);
-  std::vector<long long> count(static_cast<size_t>(new_num_states), 0);
+  QTable out(new_num_states, na);
   std::vector<double> overall(static_cast<size_t>(na), 0.0);
+  // new cell -> (old cell -> samples)
+  std::vector<std::map<int, long long>> from(static_cast<size_t>(new_num_states));
   for (size_t t = 0; t < old_cells.size(); ++t) {
     const int o = old_cells[t], c = new_cells[t];
     if (o < 0 || o >= old_q.num_states() || c < 0 || c >= new_num_states) {
@@ -24,43 +25,27 @@ QTable transfer_values(const QTable& old_q, const std::vector<int>& old_cells,
                        " has a cell index out of range");
     }
     const double* row = old_q.row(o);
-    for (int a = 0; a < na; ++a) {
-      sum.value(c, a) += row[a];
-      overall[static_cast<size_t>(a)] += row[a];
-    }
-    ++count[static_cast<size_t>(c)];
+    for (int a = 0; a < na; ++a) overall[static_cast<size_t>(a)] += row[a];
+    ++from[static_cast<size_t>(c)][o];
   }
   const double n = static_cast<double>(old_cells.size());
-  if (rule == TransferRule::kMode) {
-    std::vector<std::map<int, long long>> from(static_cast<size_t>(new_num_states));
-    for (size_t t = 0; t < old_cells.size(); ++t)
-      ++from[static_cast<size_t>(new_cells[t])][old_cells[t]];
-    for (int c = 0; c < new_num_states; ++c) {
-      const auto& m = from[static_cast<size_t>(c)];
-      if (m.empty()) {
-        for (int a = 0; a < na; ++a) sum.value(c, a) = overall[static_cast<size_t>(a)] / n;
-        continue;
-      }
-      int best = m.begin()->first;
-      long long most = 0;
-      for (const auto& [o, k] : m) {  // increasing o: the lowest index wins a tie
-        if (k > most) {
-          most = k;
-          best = o;
-        }
-      }
-      for (int a = 0; a < na; ++a) sum.value(c, a) = old_q.value(best, a);
-    }
-    return sum;
-  }
   for (int c = 0; c < new_num_states; ++c) {
-    const long long k = count[static_cast<size_t>(c)];
-    for (int a = 0; a < na; ++a) {
-      sum.value(c, a) =
-          k > 0 ? sum.value(c, a) / static_cast<double>(k) : overall[static_cast<size_t>(a)] / n;
+    const auto& m = from[static_cast<size_t>(c)];
+    if (m.empty()) {
+      for (int a = 0; a < na; ++a) out.value(c, a) = overall[static_cast<size_t>(a)] / n;
+      continue;
     }
+    int best = m.begin()->first;
+    long long most = 0;
+    for (const auto& [o, k] : m) {  // increasing o: the lowest index wins a tie
+      if (k > most) {
+        most = k;
+        best = o;
+      }
+    }
+    for (int a = 0; a < na; ++a) out.value(c, a) = old_q.value(best, a);
   }
-  return sum;
+  return out;
 }
 
 }  // namespace cvarl::learn

@@ -185,8 +185,8 @@ std::vector<T> read_dir_files(const fs::path& dir, const std::string& ext, F&& p
   return out;
 }
 
-// One learner's entry at `at` (results.json restarts.cva[i] or
-// real_choice.candidates[i]): its index and score, in the column `turn`.
+// One learner's entry at `at` (results.json restarts.cva[i]): its index and
+// score, in the column `turn`.
 LearnerScore learner_score(const JsonAccess& a, const json& entry, const std::string& at,
                            std::string turn) {
   LearnerScore s;
@@ -239,16 +239,6 @@ Results parse_results(const std::string& text, const std::string& source) {
     for (size_t i = 0; i < l.size(); ++i) {
       const std::string at = JsonAccess::index("restarts.cva", i);
       r.learners.push_back(learner_score(a, l[i], at, a.string(l[i], at, "robot")));
-    }
-  }
-  // [schedule] real_choice: the shooter candidates' scores in the real
-  // world, a column of their own ("real_choice"), in the order they played.
-  if (root.contains("real_choice")) {
-    const json& rc = a.object(root, "", "real_choice");
-    const json& l = a.array(rc, "real_choice", "candidates");
-    for (size_t i = 0; i < l.size(); ++i) {
-      const std::string at = JsonAccess::index("real_choice.candidates", i);
-      r.learners.push_back(learner_score(a, l[i], at, "real_choice"));
     }
   }
   return r;

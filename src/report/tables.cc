@@ -193,11 +193,7 @@ TextTable learners_table(const std::vector<LearnerScore>& learners) {
       "learner's successes in its greedy validation minus the collision weight per trial with a "
       "collision. * marks each column's best: the learner that went on, except that "
       "shooter_final (the shooter's learners validated again after the passer's second turn) "
-      "chooses by the sum of both shooter columns with shooter_choice = \"pooled\"; "
-      "shooter_eval is each shooter learner's play of the evaluation's trials "
-      "(evaluate_learners); real_choice is the real world's choice among the shooter's best "
-      "learners (schedule.real_choice), its shots minus the collision weight per trial with a "
-      "collision in its greedy real trials.";
+      "chooses by the sum of both shooter columns.";
   t.header = {"learner"};
   t.header.insert(t.header.end(), turns.begin(), turns.end());
   for (int k = 0; k < rows; ++k) {

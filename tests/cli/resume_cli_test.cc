@@ -23,8 +23,6 @@
 #include <thread>
 #include <vector>
 
-#include "real_choice_config.h"
-
 namespace {
 
 namespace fs = std::filesystem;
@@ -264,41 +262,6 @@ TEST_F(ResumeCli, TransferRunKilledInTheRealWorldResumesToTheSameBytes) {
   const std::string last = m2.at("partial").is_null() ? m2["finished"].back().get<std::string>()
                                                       : m2["partial"]["step"].get<std::string>();
   EXPECT_EQ(last, "real.relearn_passer") << m2.dump().substr(0, 400);
-  const Outcome r = run(resume(out));
-  ASSERT_EQ(r.rc, 0) << r.err;
-  EXPECT_TRUE(outputs(out) == expected);
-}
-
-// [schedule] real_choice: a run killed while the second shooter candidate
-// plays its real trials (the first one's are in the checkpoint, and the
-// candidates come back from the simulation's) resumes to the same bytes.
-TEST_F(ResumeCli, TheRealChoiceKilledBetweenItsCandidatesResumesToTheSameBytes) {
-  toml::table t = tiny_config();
-  t.insert_or_assign(
-      "evaluation",
-      toml::table{{"sim_trials", 10}, {"real_before_trials", 6}, {"real_after_trials", 2}});
-  toml::table& sch = *t["schedule"].as_table();
-  cvarl::testing::set_real_choice(sch, 2, 4);
-  sch.insert_or_assign("relearn_trials", 2);
-  t["sysid"].as_table()->insert_or_assign("max_lag", 2);
-  t.insert_or_assign("baselines", toml::table{{"methods", toml::array{}}});
-  {
-    std::ostringstream ss;
-    ss << t << "\n";
-    std::ofstream(config_, std::ios::trunc) << ss.str();
-  }
-  int sim_total = 0, total = 0;
-  const auto expected = reference("both", &total);
-  reference("sim", &sim_total);
-  const json results = json::parse(expected.at("results.json"));
-  ASSERT_EQ(results.at("real_choice").at("candidates").size(), 2u) << results.dump();
-  // Checkpoints every 2 real trials: 3 for the "before" phase's 6 trials,
-  // 2 for the first candidate's 4; the next is half of the second's.
-  const fs::path out = dir_ / "choice";
-  EXPECT_EQ(run(fresh(out, "both"), sim_total + 6).signal, SIGKILL);
-  const json m = json::parse(slurp(out / "checkpoint" / "state.json"));
-  ASSERT_FALSE(m.at("partial").is_null()) << m.dump().substr(0, 400);
-  ASSERT_EQ(m["partial"]["step"], "real.choice1") << m["finished"].dump();
   const Outcome r = run(resume(out));
   ASSERT_EQ(r.rc, 0) << r.err;
   EXPECT_TRUE(outputs(out) == expected);

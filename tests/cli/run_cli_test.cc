@@ -19,7 +19,6 @@
 
 #include "cvarl/experiment/config.h"
 #include "cvarl/sysid/model.h"
-#include "real_choice_config.h"
 
 namespace {
 
@@ -206,67 +205,6 @@ TEST_F(RunCli, KeepTransferReLearnsTheSimulationsOwnAgents) {
       EXPECT_EQ(real["modules"][m].at("dims"), sim["modules"][m].at("dims")) << robot;
     }
   }
-}
-
-// [schedule] real_choice: the simulation's best shooter learners play
-// greedy trials in the real world after the "before" trials, and the best
-// by its score there goes on: the simulation's choice first, the others by
-// their simulation score, each scored shots - weight x collisions, the
-// chosen one the agent that the real world re-learns from.
-TEST_F(RunCli, TheRealChoicePlaysTheBestLearnersAndKeepsTheBestThere) {
-  toml::table root = tiny_config();
-  root["learn"].as_table()->insert_or_assign("transfer", "keep");
-  toml::table& sch = *root["schedule"].as_table();
-  cvarl::testing::set_real_choice(sch, 3, 4);
-  sch.insert_or_assign("restart_collision_weight", 2.0);
-  sch.insert_or_assign("relearn_trials", 0);
-  const fs::path cfg = write("choice.toml", root);
-  const fs::path out = dir_ / "run";
-  const Outcome r = run("-q run --world both --seed 5 --no-report --config " + cfg.string() +
-                        " --out " + out.string());
-  ASSERT_EQ(r.rc, 0) << r.err;
-  const json res = json::parse(slurp(out / "results.json"));
-  // The simulation's pooled scores of the three shooter learners.
-  std::vector<double> pooled(3, 0.0);
-  for (const auto& e : res.at("restarts").at("cva")) {
-    const std::string robot = e.at("robot");
-    if (robot == "shooter" || robot == "shooter_final")
-      pooled.at(e.at("learner").get<size_t>()) += e.at("score").get<double>();
-  }
-  const json& cands = res.at("real_choice").at("candidates");
-  ASSERT_EQ(cands.size(), 3u) << cands.dump();
-  std::set<int> learners;
-  int best = -1;
-  double best_score = 0;
-  for (size_t k = 0; k < cands.size(); ++k) {
-    const json& c = cands[k];
-    const int learner = c.at("learner").get<int>();
-    learners.insert(learner);
-    EXPECT_DOUBLE_EQ(c.at("sim_score").get<double>(), pooled.at(static_cast<size_t>(learner)));
-    if (k > 1) {
-      EXPECT_GE(cands[k - 1].at("sim_score").get<double>(), c.at("sim_score").get<double>())
-          << cands.dump();
-    }
-    expect_evaluation(c, 4, "real_choice.candidates");
-    EXPECT_DOUBLE_EQ(c.at("score").get<double>(),
-                     c.at("shoot_success").get<int>() - 2.0 * c.at("collisions").get<int>());
-    if (best < 0 || c.at("score").get<double>() > best_score) {
-      best = learner;
-      best_score = c.at("score").get<double>();
-    }
-  }
-  EXPECT_EQ(learners.size(), 3u);
-  // The simulation's choice comes first: the best pooled score.
-  EXPECT_EQ(cands[0].at("sim_score").get<double>(),
-            *std::max_element(pooled.begin(), pooled.end()));
-  EXPECT_EQ(res.at("real_choice").at("chosen_learner").get<int>(), best);
-  // With no re-learning the real shooter is the chosen learner as it was:
-  // the simulation's own agent exactly when the choice kept it.
-  const json sim = json::parse(slurp(out / "agents" / "cva_shooter.json"));
-  const json real = json::parse(slurp(out / "agents" / "real_shooter.json"));
-  EXPECT_EQ(sim == real, best == cands[0].at("learner").get<int>()) << "chosen " << best;
-  EXPECT_NE(best, cands[0].at("learner").get<int>())
-      << "choose a seed where the real world changes the choice";
 }
 
 // Issue 5: "a transfer run with a few trials completes and writes both

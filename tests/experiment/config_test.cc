@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <sstream>
 #include <string>
 
@@ -117,53 +118,92 @@ TEST(ExperimentConfig, OutOfRangeValueNamesDottedKey) {
   expect_key_error("sysid", "max_order", 1000);
   expect_key_error("baselines", "methods", toml::array{"raw", "q_magic"}, "q_magic");
   expect_key_error("learn", "lambda", 1.5);
-  expect_key_error("learn", "transfer", "median");  // mean, mode or keep
-  expect_key_error("evaluation", "real_after_explore", 1.5);
+  expect_key_error("learn", "transfer", "mean");  // keep or mode
   expect_key_error("learn", "margin", -0.1);
-  expect_key_error("learn", "traces", "peng");  // naive or watkins
-  expect_key_error("learn", "motion_horizon", -1);
   expect_key_error("learn", "relearn_lambda", 1.5);
-  expect_key_error("learn", "margin_spread", "mode");     // median or mean
-  expect_key_error("learn", "module_holds", "sideways");  // combined or own
-  expect_key_error("learn", "stuck_action", "stop");      // greedy or random
-  expect_key_error("learn", "real_stuck_action", "wiggle");
-  expect_key_error("learn", "relearn_modules", 3);
-  expect_key_error("learn", "blocked_entry", "yes");
-  expect_key_error("learn", "real_action_delay", 1);
   expect_key_error("learn", "real_lookahead", 1);
-  expect_key_error("learn", "real_replay", -1);
-  expect_key_error("learn", "real_replay", 1.5, "integer");
-  expect_key_error("learn", "motion_bins", 1);
-  expect_key_error("learn", "goal_share", 1.5);
   expect_key_error("schedule", "restarts", 0);
-  expect_key_error("schedule", "shooter_restarts", -1);
-  expect_key_error("schedule", "real_choice", 0);
-  expect_key_error("schedule", "real_choice_trials", 0);
-  expect_key_error("schedule", "shooter_choice", "best");  // first, final or pooled
-  expect_key_error("schedule", "evaluate_learners", 3);
   expect_key_error("schedule", "restart_trials", 0);
   expect_key_error("schedule", "restart_collision_weight", -0.1);
-  expect_key_error("schedule", "passer_after_pass", "walk");  // stop, play or back
   expect_key_error("schedule", "passer_again_trials", -1);
-  expect_key_error("schedule", "real_passer_after_pass", "run");
+  expect_key_error("schedule", "real_passer_after_pass", "stop");  // play or back
   expect_key_error("schedule", "passer_back_steps", 0);
 }
 
-// [learn] real_stuck_action follows stuck_action unless it is set, and
-// decides the real world's trials only.
-TEST(ExperimentConfig, RealStuckActionFollowsStuckActionUnlessSet) {
+// Options measured and not adopted are not options (docs/experiments.md):
+// a config that still sets one is refused by name.
+TEST(ExperimentConfig, OptionsThatAreNotTheMethodAreUnknownKeys) {
+  expect_key_error("learn", "traces", "naive", "unknown");
+  expect_key_error("learn", "margin_spread", "median", "unknown");
+  expect_key_error("learn", "stuck_action", "random", "unknown");
+  expect_key_error("learn", "goal_share", 0.5, "unknown");
+  expect_key_error("schedule", "real_choice", 4, "unknown");
+  expect_key_error("schedule", "shooter_choice", "first", "unknown");
+  expect_key_error("evaluation", "real_after_explore", 0.1, "unknown");
+}
+
+// The defaults are the method: configs/paper.toml's protocol tables say
+// exactly what the structs' defaults say, so a config without them runs the
+// paper's experiment as paper.toml does.
+TEST(ExperimentConfig, PaperTomlsProtocolTablesAreTheDefaults) {
+  const ExperimentConfig c =
+      load_experiment_config(std::filesystem::path(CVARL_SOURCE_DIR) / "configs/paper.toml");
+  const SysidConfig sy;
+  EXPECT_EQ(c.sysid.estimate_trials, sy.estimate_trials);
+  EXPECT_EQ(c.sysid.hold_min, sy.hold_min);
+  EXPECT_EQ(c.sysid.hold_max, sy.hold_max);
+  EXPECT_EQ(c.sysid.max_lag, sy.max_lag);
+  EXPECT_EQ(c.sysid.max_order, sy.max_order);
+  const LearnConfig l;
+  EXPECT_EQ(c.learn.gamma, l.gamma);
+  EXPECT_EQ(c.learn.alpha_min, l.alpha_min);
+  EXPECT_EQ(c.learn.alpha_power, l.alpha_power);
+  EXPECT_EQ(c.learn.epsilon_start, l.epsilon_start);
+  EXPECT_EQ(c.learn.epsilon_end, l.epsilon_end);
+  EXPECT_EQ(c.learn.explore_real, l.explore_real);
+  EXPECT_EQ(c.learn.bins, l.bins);
+  EXPECT_EQ(c.learn.axes_per_target, l.axes_per_target);
+  EXPECT_EQ(c.learn.min_autocorrelation, l.min_autocorrelation);
+  EXPECT_EQ(c.learn.goal_axes, l.goal_axes);
+  EXPECT_EQ(c.learn.max_hold, l.max_hold);
+  EXPECT_EQ(c.learn.margin, l.margin);
+  EXPECT_EQ(c.learn.margin_relative, l.margin_relative);
+  EXPECT_EQ(c.learn.lambda, l.lambda);
+  EXPECT_EQ(c.learn.relearn_lambda, l.relearn_lambda);
+  EXPECT_EQ(c.learn.real_lookahead, l.real_lookahead);
+  EXPECT_EQ(c.learn.transfer, l.transfer);
+  const ScheduleConfig sc;
+  EXPECT_EQ(c.schedule.passer_trials, sc.passer_trials);
+  EXPECT_EQ(c.schedule.shooter_trials, sc.shooter_trials);
+  EXPECT_EQ(c.schedule.curve_window, sc.curve_window);
+  EXPECT_EQ(c.schedule.relearn_trials, sc.relearn_trials);
+  EXPECT_EQ(c.schedule.restarts, sc.restarts);
+  EXPECT_EQ(c.schedule.restart_trials, sc.restart_trials);
+  EXPECT_EQ(c.schedule.restart_collision_weight, sc.restart_collision_weight);
+  EXPECT_EQ(c.schedule.passer_again_trials, sc.passer_again_trials);
+  EXPECT_EQ(c.schedule.real_passer_after_pass, sc.real_passer_after_pass);
+  EXPECT_EQ(c.schedule.passer_back_steps, sc.passer_back_steps);
+  const EvaluationConfig ev;
+  EXPECT_EQ(c.evaluation.sim_trials, ev.sim_trials);
+  EXPECT_EQ(c.evaluation.real_before_trials, ev.real_before_trials);
+  EXPECT_EQ(c.evaluation.real_after_trials, ev.real_after_trials);
+  const BaselinesConfig bl;
+  EXPECT_EQ(c.baselines.methods, bl.methods);
+  EXPECT_EQ(c.baselines.window, bl.window);
+}
+
+// The real world's passer backs off after its pass with "back" only; the
+// simulation's plays on.
+TEST(ExperimentConfig, OnlyTheRealPasserBacksOff) {
   toml::table root = tiny_table();
-  toml::table& learn = *root["learn"].as_table();
-  learn.insert_or_assign("stuck_action", "random");
-  learn.erase("real_stuck_action");
   ExperimentConfig c = experiment_config_from_toml(root, "x.toml");
-  EXPECT_EQ(c.learn.real_stuck_action, "random");
-  EXPECT_TRUE(base_trial_options(c, 1, /*real=*/true).stuck_random);
-  learn.insert_or_assign("stuck_action", "greedy");
-  learn.insert_or_assign("real_stuck_action", "random");
-  c = experiment_config_from_toml(root, "x.toml");
-  EXPECT_FALSE(base_trial_options(c, 1, /*real=*/false).stuck_random);
-  EXPECT_TRUE(base_trial_options(c, 1, /*real=*/true).stuck_random);
+  ASSERT_EQ(c.schedule.real_passer_after_pass, "back");
+  EXPECT_FALSE(base_trial_options(c, 1, /*real=*/false).passer_stops_after_pass);
+  EXPECT_TRUE(base_trial_options(c, 1, /*real=*/true).passer_stops_after_pass);
+  EXPECT_EQ(base_trial_options(c, 1, /*real=*/true).passer_back_steps,
+            c.schedule.passer_back_steps);
+  c.schedule.real_passer_after_pass = "play";
+  EXPECT_FALSE(base_trial_options(c, 1, /*real=*/true).passer_stops_after_pass);
 }
 
 TEST(ExperimentConfig, HoldMaxBelowHoldMinIsAnError) {

@@ -30,7 +30,8 @@ inline void set_table(toml::table& root, const std::string& name, toml::table t)
   root.insert_or_assign(name, std::move(t));
 }
 
-// paper.toml with every learning budget cut to a few trials.
+// paper.toml with every learning budget cut to a few trials: one learner
+// per turn, no second turn for the passer.
 inline toml::table tiny_table() {
   toml::table root = paper_table();
   set_table(root, "sysid", toml::table{{"estimate_trials", 8}, {"max_lag", 3}, {"max_order", 4}});
@@ -38,7 +39,9 @@ inline toml::table tiny_table() {
             toml::table{{"passer_trials", 12},
                         {"shooter_trials", 12},
                         {"curve_window", 4},
-                        {"relearn_trials", 2}});
+                        {"relearn_trials", 2},
+                        {"restarts", 1},
+                        {"passer_again_trials", 0}});
   set_table(root, "evaluation",
             toml::table{{"sim_trials", 6}, {"real_before_trials", 3}, {"real_after_trials", 2}});
   set_table(root, "baselines", toml::table{{"methods", toml::array{"random"}}});
@@ -47,8 +50,8 @@ inline toml::table tiny_table() {
 
 // Square corners (no [world.field] corner_fillet). The tests that need a
 // seed with some property (a choice kept or changed, a re-learned row
-// reached) found their seeds on square corners, before paper.toml's corner
-// fillets (session 24); the field makes no difference to what they test.
+// reached) found their seeds on square corners; the field makes no
+// difference to what they test.
 inline void square_corners(toml::table& root) {
   toml::table* world = root["world"].as_table();
   if (!world->contains("field")) world->insert_or_assign("field", toml::table{});

@@ -105,24 +105,5 @@ TEST(ModuleState, GoalAxesLimitsWhatTheShootModuleReadsOfTheGoal) {
   EXPECT_EQ(module(*passer, 0).dims, (std::vector<int>{0, 1, 2, 3, 8, 9, 10, 11}));
 }
 
-// The blocked entry (experiment/blocked_source.h): a 0/1 segment "self"
-// after the camera state, read by the task module of either role and not
-// by the collision module, with the one edge between 0 and 1.
-TEST(ModuleState, TheBlockedEntryGoesToTheTaskModuleAlone) {
-  const Eigen::MatrixXd cam = samples();
-  Eigen::MatrixXd s(cam.rows(), 13);
-  s.leftCols(12) = cam;
-  for (Eigen::Index r = 0; r < s.rows(); ++r) s(r, 12) = (r / 7) % 9 == 0 ? 1.0 : 0.0;
-  std::vector<Segment> segs = segments();
-  segs.push_back({"self", 12, 1, -1});
-  auto shooter = make_modular_agent(segs, world::Role::Shooter, s, config(-1.0, -1));
-  EXPECT_EQ(module(*shooter, 0).dims, (std::vector<int>{0, 1, 2, 3, 12}));
-  EXPECT_EQ(module(*shooter, 0).edges.back(), (std::vector<double>{0.5}));
-  EXPECT_EQ(module(*shooter, 1).dims, (std::vector<int>{8, 9, 10, 11}));
-  auto passer = make_modular_agent(segs, world::Role::Passer, s, config(-1.0, 60));
-  EXPECT_EQ(module(*passer, 0).dims, (std::vector<int>{0, 1, 2, 3, 8, 9, 10, 11, 12}));
-  EXPECT_EQ(module(*passer, 1).dims, (std::vector<int>{8, 9, 10, 11}));
-}
-
 }  // namespace
 }  // namespace cvarl::experiment

@@ -1,9 +1,7 @@
 // Q(lambda) in the re-learning area ([learn] relearn_lambda), the mean
-// spread of relative margins ([learn] margin_spread), modules that keep
-// learning after coordination ([learn] relearn_modules), the shoot
-// module's sharing across the goal's entries ([learn] goal_share) and
-// Agent::clone, through the modular agent the protocol builds
-// (experiment/agents.cc).
+// spread of relative margins, modules that keep learning after coordination
+// (the passer's second turn) and Agent::clone, through the modular agent the
+// protocol builds (experiment/agents.cc).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -21,9 +19,9 @@ LearnConfig config(double relearn_lambda) {
   LearnConfig c;
   c.bins = 2;  // cells: below / above 0 on each axis
   c.goal_axes = -1;
-  c.margin = 0.05;  // absolute
+  c.margin = 0.05;
+  c.margin_relative = false;
   c.lambda = 0.0;
-  c.traces = "watkins";
   c.relearn_lambda = relearn_lambda;
   c.alpha_min = 0.5;
   c.alpha_power = 1.0;
@@ -110,34 +108,32 @@ TEST(RelearnTraces, AnExploratoryActionCutsWatkinsTraces) {
   EXPECT_DOUBLE_EQ(relearned(*agent, x1, 1), after_first);
 }
 
-TEST(RelearnTraces, LambdaAndMarginSpreadSurviveTheAgentFile) {
+TEST(RelearnTraces, LambdaAndRelativeMarginsSurviveTheAgentFile) {
   LearnConfig c = config(0.7);
   c.margin_relative = true;
-  c.margin_spread = "mean";
   auto agent = make_modular_agent(testing::three_targets(), world::Role::Shooter,
                                   testing::uniform_samples(3), c);
   const nlohmann::json j = agent->to_json();
   EXPECT_DOUBLE_EQ(j["relearn_lambda"].get<double>(), 0.7);
-  EXPECT_EQ(j["margin_spread"], "mean");
+  EXPECT_TRUE(j["margin_relative"].get<bool>());
   EXPECT_EQ(load_agent(j, world::Role::Shooter)->to_json(), j);
   nlohmann::json bad = j;
   bad["relearn_lambda"] = 1.5;
   EXPECT_THROW(load_agent(bad, world::Role::Shooter), InputError);
   bad = j;
-  bad["margin_spread"] = "mode";
+  bad["margin_relative"] = "mean";
   EXPECT_THROW(load_agent(bad, world::Role::Shooter), InputError);
 }
 
 // The avoid module's values: 0 in two of its three cells, a spread of 0.3
-// in the third. A median margin is then 0 (the module objects to any value
-// noise), a mean margin 0.5 x 0.3 / 3.
+// in the third. Its relative margin is the mean spread's share, 0.5 x 0.3 /
+// 3 (a median would be 0, and the module would object to any value noise).
 TEST(MarginSpread, MeanSeesTheRareCellsWhereAModuleCares) {
-  for (const char* spread : {"median", "mean"}) {
+  {
     LearnConfig c = config(0.0);
     c.bins = 3;  // terciles, near -1/3 and 1/3
     c.margin_relative = true;
     c.margin = 0.5;
-    c.margin_spread = spread;
     auto agent = make_modular_agent(testing::three_targets(), world::Role::Shooter,
                                     testing::uniform_samples(3), c);
     for (double ball : {-0.7, 0.7}) {
@@ -153,8 +149,7 @@ TEST(MarginSpread, MeanSeesTheRareCellsWhereAModuleCares) {
     const std::vector<double> m =
         agent->to_json()["options"]["module_margins"].get<std::vector<double>>();
     ASSERT_EQ(m.size(), 2u);
-    const double expected = std::string(spread) == "mean" ? 0.5 * 0.3 / 3 : 0.0;
-    EXPECT_NEAR(m[1], expected, 1e-9) << spread;
+    EXPECT_NEAR(m[1], 0.5 * 0.3 / 3, 1e-9);
   }
 }
 
@@ -182,7 +177,7 @@ TEST(RelearnModules, CoordinatedModulesStayFrozenUnlessTheyKeepLearning) {
     // At the schedule's floor (alpha_min 0.5 here), not at alpha = 1, even
     // though a transferred table starts with no visits.
     EXPECT_NEAR(after, before + 0.5 * (1.0 - before), 1e-12);
-    EXPECT_TRUE(agent->to_json()["relearn_modules"].get<bool>());
+    EXPECT_TRUE(agent->to_json()["modules_learn"].get<bool>());
     EXPECT_EQ(load_agent(agent->to_json(), world::Role::Shooter)->to_json(), agent->to_json());
   }
 }
@@ -198,30 +193,6 @@ TEST(RelearnModules, AFreshTransferStartsAtTheFloorLearningRate) {
   const Eigen::VectorXd x = state(0.5, 0.5);
   agent->learn(x, 3, {1.0, 0.0}, x, true, 1);
   EXPECT_NEAR(module_value(*agent, 0, x, 3), 0.05, 1e-12);  // 0 + 0.05 x (1 - 0)
-}
-
-TEST(GoalShare, TheShootModuleSharesItsStepsAcrossTheGoalsEntries) {
-  LearnConfig c = config(0.0);
-  c.goal_axes = 1;
-  c.goal_share = 0.5;
-  auto agent = make_modular_agent(testing::three_targets(), world::Role::Shooter,
-                                  testing::uniform_samples(3), c);
-  // The shoot module reads ball, ball visibility, goal, goal visibility (2
-  // bins each): cell = ball bin + 2 + 4 goal bin + 8.
-  const nlohmann::json before = agent->to_json()["modules"][0];
-  EXPECT_EQ(before["shared_axes"], nlohmann::json({2, 3}));
-  EXPECT_EQ(before["share"].get<double>(), 0.5);
-  Eigen::VectorXd x(6);
-  x << -0.5, 1.0, -0.5, 1.0, -0.5, 1.0;
-  agent->learn(x, 1, {1.0, 0.0}, x, true, 1);  // first visit: alpha 1
-  const nlohmann::json v = agent->to_json()["modules"][0]["q_table"]["values"];
-  EXPECT_DOUBLE_EQ(v[10][1].get<double>(), 1.0);  // the cell itself
-  EXPECT_DOUBLE_EQ(v[14][1].get<double>(), 0.5);  // the goal on the other side
-  EXPECT_DOUBLE_EQ(v[11][1].get<double>(), 0.0);  // the ball on the other side
-  // The passer's task module does not read the goal: nothing to share.
-  auto passer = make_modular_agent({{"ball", 0, 2, 1}, {"shooter", 2, 2, 3}}, world::Role::Passer,
-                                   testing::uniform_samples(3).leftCols(4), c);
-  EXPECT_FALSE(passer->to_json()["modules"][0].contains("share"));
 }
 
 // Agent::clone (each restart of a turn starts from one): the copy is what

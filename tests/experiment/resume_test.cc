@@ -601,7 +601,7 @@ TEST_F(Resume, TracesAndRelativeMarginsResumeToTheSameBytes) {
   toml::table root = resume_table();
   toml::table learn = *root["learn"].as_table();
   learn.insert_or_assign("lambda", 0.0);
-  learn.insert_or_assign("traces", "naive");
+  learn.insert_or_assign("relearn_lambda", 0.0);
   learn.insert_or_assign("margin", 0.05);
   learn.insert_or_assign("margin_relative", false);
   testing::set_table(root, "learn", learn);
@@ -609,12 +609,10 @@ TEST_F(Resume, TracesAndRelativeMarginsResumeToTheSameBytes) {
   const fs::path plain = tmp_.path() / "plain";
   ASSERT_EQ(run_experiment(options(plain)), 0);
   EXPECT_EQ(json::parse(outputs(plain).at("agents/cva_shooter.json")).count("lambda"), 0u);
-  EXPECT_EQ(json::parse(outputs(plain).at("agents/cva_shooter.json")).count("traces"), 0u);
+  EXPECT_EQ(json::parse(outputs(plain).at("agents/cva_shooter.json")).count("relearn_lambda"), 0u);
   learn.insert_or_assign("lambda", 0.7);
-  learn.insert_or_assign("traces", "watkins");
   learn.insert_or_assign("margin", 0.5);
   learn.insert_or_assign("margin_relative", true);
-  learn.insert_or_assign("margin_spread", "mean");
   learn.insert_or_assign("relearn_lambda", 0.8);
   testing::set_table(root, "learn", learn);
   config_ = tmp_.write("traces.toml", root);
@@ -625,10 +623,8 @@ TEST_F(Resume, TracesAndRelativeMarginsResumeToTheSameBytes) {
   EXPECT_NE(expected.at("results.json"), outputs(plain).at("results.json"));
   const json shooter = json::parse(expected.at("agents/cva_shooter.json"));
   EXPECT_EQ(shooter.at("lambda").get<double>(), 0.7);
-  EXPECT_EQ(shooter.at("traces").get<std::string>(), "watkins");
-  EXPECT_EQ(json::parse(expected.at("agents/raw_shooter.json")).at("traces"), "watkins");
+  EXPECT_EQ(json::parse(expected.at("agents/raw_shooter.json")).at("lambda").get<double>(), 0.7);
   EXPECT_TRUE(shooter.at("margin_relative").get<bool>());
-  EXPECT_EQ(shooter.at("margin_spread"), "mean");
   EXPECT_EQ(shooter.at("relearn_lambda").get<double>(), 0.8);
   EXPECT_TRUE(shooter.at("coordinated").get<bool>());
   // Coordination fixed one margin per module: 0.5 x its mean spread.
@@ -676,7 +672,7 @@ TEST_F(Resume, RestartsResumeToTheSameBytes) {
   }
 }
 
-// [schedule] shooter_choice = "pooled": stopped inside a shooter learner's
+// The shooter's choice over both validations: stopped inside a shooter learner's
 // second validation (after the passer's second turn), resumed, the run ends
 // with the uninterrupted bytes: the kept learners come back from the
 // checkpoint of the shooter's turn.
@@ -684,9 +680,7 @@ TEST_F(Resume, TheFinalShooterChoiceResumesToTheSameBytes) {
   toml::table root = resume_table();
   root["schedule"].as_table()->insert_or_assign("restarts", 2);
   root["schedule"].as_table()->insert_or_assign("restart_trials", 4);
-  root["schedule"].as_table()->insert_or_assign("passer_after_pass", "play");
   root["schedule"].as_table()->insert_or_assign("passer_again_trials", 6);
-  root["schedule"].as_table()->insert_or_assign("shooter_choice", "pooled");
   config_ = tmp_.write("pooled.toml", root);
   const fs::path ref = tmp_.path() / "ref";
   ASSERT_EQ(run_experiment(options(ref)), 0);
@@ -704,18 +698,17 @@ TEST_F(Resume, TheFinalShooterChoiceResumesToTheSameBytes) {
   }
 }
 
-// [schedule] passer_after_pass = "play" and passer_again_trials: stopped
+// [schedule] passer_again_trials: stopped
 // inside the passer's second turn (both stages), resumed, the run ends with
 // the uninterrupted bytes.
 TEST_F(Resume, ThePassersSecondTurnResumesToTheSameBytes) {
   toml::table root = resume_table();
-  root["schedule"].as_table()->insert_or_assign("passer_after_pass", "play");
   root["schedule"].as_table()->insert_or_assign("passer_again_trials", 15);
   config_ = tmp_.write("again.toml", root);
   const fs::path ref = tmp_.path() / "ref";
   ASSERT_EQ(run_experiment(options(ref)), 0);
   const auto expected = outputs(ref);
-  EXPECT_TRUE(json::parse(expected.at("agents/cva_passer.json")).at("relearn_modules"));
+  EXPECT_TRUE(json::parse(expected.at("agents/cva_passer.json")).at("modules_learn"));
   std::map<std::string, int> partial_at =
       partial_checkpoints_until("cva.passer_again.coordination");
   for (const char* step : {"cva.passer_again.modules", "cva.passer_again.coordination"}) {

@@ -248,37 +248,6 @@ TEST_F(RunTrials, MaxHoldForcesADecisionForEveryDecidingBehaviour) {
   }
 }
 
-// [learn] stuck_action = "random": a decision re-taken in an unchanged
-// discrete state (here every step, max_hold = 1) is a random action, also
-// for a greedy robot; without it the greedy robot keeps its choice.
-TEST_F(RunTrials, StuckRandomReplacesTheGreedyChoiceInAnUnchangedState) {
-  HoldCount counts[2];
-  for (int random : {0, 1}) {
-    Team team = make_team(/*modular=*/true);
-    // Every cell the random trials visit prefers action 3 (the task module
-    // decides alone before coordination): greedy choices there are not ties.
-    for (size_t r : {passer_, shooter_}) {
-      auto src = team.sources[r]->clone();
-      const Eigen::MatrixXd states = replay_states(*src, static_cast<int>(r), data_);
-      for (Eigen::Index k = 0; k < states.rows(); ++k) {
-        const Eigen::VectorXd x = states.row(k).transpose();
-        team.agents[r]->learn(x, 3, {1.0, 0.0}, x, true, 1);
-      }
-    }
-    TrialOptions opt = options(4, 8);
-    opt.max_hold = 1;
-    opt.stuck_random = random == 1;
-    opt.passer_stops_after_pass = false;
-    std::vector<TrialRecord> rec;
-    run_trials(*env_, team, behaviour(Behaviour::Greedy, Behaviour::Greedy), opt, &rec);
-    auto src = team.sources[shooter_]->clone();
-    counts[random] = count_holds(rec, *src, *team.agents[shooter_], static_cast<int>(shooter_));
-    ASSERT_GT(counts[random].same_key, 50) << "too few steps in an unchanged state to check";
-  }
-  EXPECT_LT(counts[0].changed, counts[0].same_key / 10) << "greedy: the choice stays";
-  EXPECT_GT(counts[1].changed, counts[1].same_key / 2) << "random: 6 in 7 differ";
-}
-
 // The step whose transition passed the ball in a recorded trial, found by
 // replaying its actions from the trial's seed (the replay must reproduce the
 // recorded states), or -1.
@@ -350,7 +319,7 @@ TEST_F(RunTrials, PasserThatDoesNotLearnStopsAfterItsPass) {
   EXPECT_EQ(moved, 0) << "the passer moved after its pass";
 }
 
-// passer_after_pass = "back": the passer drives straight backwards for the
+// real_passer_after_pass = "back": the passer drives straight backwards for the
 // first passer_back_steps steps after the pass's step, then stands still.
 TEST_F(RunTrials, APasserBacksOutOfTheWayThenStops) {
   Team team = make_team(/*modular=*/true);
@@ -405,31 +374,6 @@ TEST(TrialSeed, NoCollisionsAcrossThePhasesOfARun) {
     }
   }
   EXPECT_EQ(seen.size(), 2u * 10u * 2000u);
-}
-
-// [world.variation]: only trials run with vary_physics see a varied
-// physics, and run_trials leaves the physics unvaried afterwards, so the
-// evaluation that follows learning runs on the spec's physics.
-TEST_F(RunTrials, VaryPhysicsVariesOnlyItsOwnTrials) {
-  ExperimentConfig varied_cfg = cfg_;
-  varied_cfg.world.variation.kick_speed = 0.5;
-  varied_cfg.world.variation.motor_gain = 0.2;
-  varied_cfg.world.variation.latency_steps = 1;
-  auto varied_env = make_sim_env(varied_cfg.world);
-  auto run = [&](env::Env& env, bool vary) {
-    Team team = make_team(/*modular=*/false);
-    std::vector<TrialRecord> rec;
-    TrialOptions opt = options(3, 1);
-    opt.vary_physics = vary;
-    run_trials(env, team, behaviour(Behaviour::Random, Behaviour::Random), opt, &rec);
-    return trajectory_text(rec);
-  };
-  const std::string nominal = run(*env_, false);
-  EXPECT_EQ(run(*varied_env, false), nominal);  // the key alone changes nothing
-  EXPECT_EQ(run(*env_, true), nominal);         // nor the flag without the key
-  EXPECT_NE(run(*varied_env, true), nominal);
-  EXPECT_EQ(run(*varied_env, true), run(*varied_env, true));
-  EXPECT_EQ(run(*varied_env, false), nominal);  // varied trials leave no trace
 }
 
 }  // namespace

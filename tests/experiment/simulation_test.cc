@@ -29,7 +29,7 @@ toml::table tiny_root() {
 ExperimentConfig tiny_config() { return experiment_config_from_toml(tiny_root(), "tiny.toml"); }
 
 // A seed on which the tiny config's last passer changes the shooter's choice.
-constexpr std::uint64_t kFinalChoiceSeed = 4;
+constexpr std::uint64_t kFinalChoiceSeed = 1;
 
 std::string agents_text(const SimulationResult& r) {
   std::string s;
@@ -119,7 +119,7 @@ TEST(Simulation, RestartsKeepTheLearnerWithTheBestValidation) {
   root["schedule"].as_table()->insert_or_assign("restart_trials", 5);
   root["schedule"].as_table()->insert_or_assign("restart_collision_weight", 2.5);
   const ExperimentConfig three = experiment_config_from_toml(root, "tiny.toml");
-  EXPECT_EQ(one.schedule.restart_collision_weight, 0.3);  // the learning reward's
+  EXPECT_EQ(one.schedule.restart_collision_weight, 2.0);  // the default
   const SimulationResult a = run_simulation(one, 4);
   const SimulationResult b = run_simulation(three, 4);
   EXPECT_TRUE(a.cva.restarts.empty());
@@ -159,188 +159,64 @@ TEST(Simulation, RestartsKeepTheLearnerWithTheBestValidation) {
   EXPECT_EQ(agents_text(b), agents_text(c));
 }
 
-// [schedule] shooter_restarts: the shooter's turn has its own number of
-// learners, the passer's keep `restarts`; the shooter's learners are the
-// first ones of the same turn with more learners (the same trial seeds),
-// and 0 means `restarts`.
-TEST(Simulation, TheShootersTurnCanHaveItsOwnNumberOfLearners) {
-  testing::QuietProgress quiet;
-  auto config = [](int shooter_restarts) {
-    toml::table root = tiny_root();
-    root["schedule"].as_table()->insert_or_assign("restarts", 3);
-    root["schedule"].as_table()->insert_or_assign("restart_trials", 5);
-    root["schedule"].as_table()->insert_or_assign("shooter_restarts", shooter_restarts);
-    return experiment_config_from_toml(root, "tiny.toml");
-  };
-  EXPECT_EQ(config(0).schedule.shooter_learners(), 3);
-  const SimulationResult three = run_simulation(config(0), 4);
-  const SimulationResult two = run_simulation(config(2), 4);
-  ASSERT_EQ(three.cva.restarts.size(), 6u);
-  ASSERT_EQ(two.cva.restarts.size(), 5u);
-  const int passer = config(2).world.robot_index(world::Role::Passer);
-  for (size_t k = 0; k < 5; ++k) {
-    const RestartResult& r = two.cva.restarts[k];
-    EXPECT_EQ(r.robot, k < 3 ? "passer" : "shooter") << k;
-    EXPECT_EQ(r.learner, static_cast<int>(k < 3 ? k : k - 3));
-    EXPECT_EQ(to_json(r.validation), to_json(three.cva.restarts[k].validation)) << k;
-  }
-  const size_t p = static_cast<size_t>(passer);
-  EXPECT_EQ(three.cva.agents[p], two.cva.agents[p]);
-}
-
-// [world.variation] learning = false with validation = true: the learners
-// learn on the spec's physics, exactly as without the table, and only the
-// validations that choose among them vary; with learning = true the
-// learning varies too.
-TEST(Simulation, VariedValidationsAloneLeaveTheLearningAsItWas) {
-  testing::QuietProgress quiet;
-  auto config = [](bool vary, bool learning) {
-    toml::table root = tiny_root();
-    testing::square_corners(root);
-    root["schedule"].as_table()->insert_or_assign("restarts", 2);
-    root["schedule"].as_table()->insert_or_assign("restart_trials", 5);
-    if (vary) {
-      toml::table v;
-      v.insert_or_assign("deceleration", 0.5);
-      v.insert_or_assign("kick_speed", 0.3);
-      v.insert_or_assign("latency_steps", 1);
-      v.insert_or_assign("validation", true);
-      v.insert_or_assign("learning", learning);
-      root["world"].as_table()->insert_or_assign("variation", v);
-    }
-    return experiment_config_from_toml(root, "tiny.toml");
-  };
-  const SimulationResult a = run_simulation(config(false, true), 4);
-  const SimulationResult b = run_simulation(config(true, false), 4);
-  const SimulationResult c = run_simulation(config(true, true), 4);
-  const int passer = config(false, true).world.robot_index(world::Role::Passer);
-  ASSERT_EQ(a.cva.restarts.size(), 4u);
-  ASSERT_EQ(b.cva.restarts.size(), 4u);
-  // The passer's turn comes first; its restarts are entries 0 and 1.
-  auto choice = [](const SimulationResult& r) {
-    return r.cva.restarts[1].score > r.cva.restarts[0].score ? 1 : 0;
-  };
-  bool validation_varied = false;
-  for (size_t k = 0; k < 2; ++k) {
-    validation_varied |=
-        to_json(a.cva.restarts[k].validation) != to_json(b.cva.restarts[k].validation);
-  }
-  EXPECT_TRUE(validation_varied);
-  ASSERT_EQ(choice(a), choice(b)) << "choose a seed where the varied validations keep the passer";
-  const size_t p = static_cast<size_t>(passer);
-  EXPECT_EQ(a.cva.agents[p], b.cva.agents[p]);  // learnt on the spec's physics
-  EXPECT_NE(a.cva.agents[p], c.cva.agents[p]);  // learnt on varied physics
-}
-
-// [schedule] shooter_choice = "final": after the passer's second turn every
-// shooter learner is validated again with that passer, and the best of them
-// by the same score goes on (a tie keeps the first choice); nothing before
-// it changes.
-TEST(Simulation, TheFinalShooterChoiceValidatesEveryLearnerWithTheLastPasser) {
+// With restarts and a second turn for the passer, every shooter learner is
+// validated again with the last passer, and the best by the sum of both of
+// its validation scores goes on (a tie keeps the turn's own choice); nothing
+// before it changes. Without a second turn the turn's own choice goes on.
+TEST(Simulation, TheShooterIsChosenOverBothValidationsAfterThePassersSecondTurn) {
   testing::QuietProgress quiet;
   toml::table root = tiny_root();
   testing::square_corners(root);
   root["schedule"].as_table()->insert_or_assign("restarts", 3);
   root["schedule"].as_table()->insert_or_assign("restart_trials", 6);
-  root["schedule"].as_table()->insert_or_assign("restart_collision_weight", 2.0);
+  const ExperimentConfig once = experiment_config_from_toml(root, "tiny.toml");
   root["schedule"].as_table()->insert_or_assign("passer_again_trials", 8);
-  root["schedule"].as_table()->insert_or_assign("passer_after_pass", "play");
-  const ExperimentConfig first = experiment_config_from_toml(root, "tiny.toml");
-  EXPECT_EQ(first.schedule.shooter_choice, "first");
-  root["schedule"].as_table()->insert_or_assign("shooter_choice", "final");
-  const ExperimentConfig final_choice = experiment_config_from_toml(root, "tiny.toml");
+  const ExperimentConfig again = experiment_config_from_toml(root, "tiny.toml");
   const std::uint64_t seed = kFinalChoiceSeed;
-  const SimulationResult a = run_simulation(first, seed);
-  const SimulationResult b = run_simulation(final_choice, seed);
-  const size_t passer = static_cast<size_t>(first.world.robot_index(world::Role::Passer));
-  const size_t shooter = static_cast<size_t>(first.world.robot_index(world::Role::Shooter));
+  const SimulationResult a = run_simulation(once, seed);
+  const SimulationResult b = run_simulation(again, seed);
+  const size_t shooter = static_cast<size_t>(once.world.robot_index(world::Role::Shooter));
 
-  // passer x3, shooter x3, passer_again x3, then shooter_final x3.
-  ASSERT_EQ(a.cva.restarts.size(), 9u);
+  // passer x3, shooter x3; then passer_again x3 and shooter_final x3.
+  ASSERT_EQ(a.cva.restarts.size(), 6u);
   ASSERT_EQ(b.cva.restarts.size(), 12u);
-  for (size_t k = 0; k < 9; ++k) {
+  for (size_t k = 0; k < 6; ++k) {
     EXPECT_EQ(a.cva.restarts[k].robot, b.cva.restarts[k].robot);
     EXPECT_EQ(a.cva.restarts[k].score, b.cva.restarts[k].score) << k;
   }
-  EXPECT_EQ(a.cva.agents[passer], b.cva.agents[passer]);
-  int chosen = -1;  // the first choice, as in run_simulation
+  int chosen = -1;  // the turn's own choice, as in run_simulation
   for (int k = 0; k < 3; ++k) {
     if (chosen < 0 || a.cva.restarts[3 + k].score > a.cva.restarts[3 + chosen].score) chosen = k;
   }
-  int best = chosen;
+  int pooled = chosen;
+  auto both = [&](int k) {
+    return b.cva.restarts[3 + static_cast<size_t>(k)].score +
+           b.cva.restarts[9 + static_cast<size_t>(k)].score;
+  };
   for (int k = 0; k < 3; ++k) {
     const RestartResult& r = b.cva.restarts[9 + static_cast<size_t>(k)];
     EXPECT_EQ(r.robot, "shooter_final");
     EXPECT_EQ(r.learner, k);
     EXPECT_EQ(r.validation.trials, 6);
     EXPECT_DOUBLE_EQ(r.score, r.validation.shoot_success - 2.0 * r.validation.collisions);
-    if (r.score > b.cva.restarts[9 + static_cast<size_t>(best)].score) best = k;
+    if (both(k) > both(pooled)) pooled = k;
   }
-  // The seed is one where the last passer changes the choice, so that the
-  // swap of agents is what is tested.
-  ASSERT_NE(best, chosen) << "seed " << seed << " does not change the choice";
+  // The shooter does not learn in the passer's second turn: the run without
+  // it has learner `chosen`, and this one has learner `pooled`.
+  ASSERT_NE(pooled, chosen) << "seed " << seed << " does not change the choice";
   EXPECT_NE(a.cva.agents[shooter], b.cva.agents[shooter]);
-  // The other learner's curves replace the first choice's.
-  bool curves_differ = false;
+  bool curves_differ = false;  // the chosen learner's curves
   for (size_t k = 0; k < a.cva.curves.size() && k < b.cva.curves.size(); ++k) {
     if (a.cva.curves[k].phase == "shooter")
       curves_differ |= a.cva.curves[k].values != b.cva.curves[k].values;
   }
-  EXPECT_EQ(a.cva.curves.size(), b.cva.curves.size());
   EXPECT_TRUE(curves_differ);
-  // And it is reproducible.
-  const SimulationResult c = run_simulation(final_choice, seed);
+  const SimulationResult c = run_simulation(again, seed);
   EXPECT_EQ(agents_text(b), agents_text(c));
-
-  // "pooled": the same validations, each learner scored over both of its.
-  root["schedule"].as_table()->insert_or_assign("shooter_choice", "pooled");
-  const SimulationResult p = run_simulation(experiment_config_from_toml(root, "tiny.toml"), seed);
-  ASSERT_EQ(p.cva.restarts.size(), 12u);
-  int pooled = chosen;
-  auto both = [&](int k) {
-    EXPECT_EQ(p.cva.restarts[9 + static_cast<size_t>(k)].score,
-              b.cva.restarts[9 + static_cast<size_t>(k)].score);
-    return b.cva.restarts[3 + static_cast<size_t>(k)].score +
-           b.cva.restarts[9 + static_cast<size_t>(k)].score;
-  };
-  for (int k = 0; k < 3; ++k) {
-    if (both(k) > both(pooled)) pooled = k;
-  }
-  EXPECT_EQ(p.cva.agents[shooter] == a.cva.agents[shooter], pooled == chosen) << pooled;
-  EXPECT_EQ(p.cva.agents[shooter] == b.cva.agents[shooter], pooled == best) << pooled;
-
-  // [schedule] evaluate_learners: every shooter learner plays the
-  // evaluation's trials too; the chosen one's are the evaluation, and
-  // nothing else changes. Both ways of choosing ("first" keeps copies of
-  // every learner, "final" moves the chosen one on).
-  root["schedule"].as_table()->insert_or_assign("evaluate_learners", true);
-  for (const char* choice : {"first", "final"}) {
-    root["schedule"].as_table()->insert_or_assign("shooter_choice", choice);
-    const SimulationResult e = run_simulation(experiment_config_from_toml(root, "tiny.toml"), seed);
-    const SimulationResult& without = std::string(choice) == "first" ? a : b;
-    const int picked = std::string(choice) == "first" ? chosen : best;
-    ASSERT_EQ(e.cva.restarts.size(), without.cva.restarts.size() + 3) << choice;
-    for (size_t k = 0; k < without.cva.restarts.size(); ++k) {
-      EXPECT_EQ(e.cva.restarts[k].score, without.cva.restarts[k].score) << choice << " " << k;
-    }
-    EXPECT_EQ(agents_text(e), agents_text(without)) << choice;
-    EXPECT_EQ(to_json(e.cva.evaluation), to_json(without.cva.evaluation)) << choice;
-    const size_t at = without.cva.restarts.size();
-    for (int k = 0; k < 3; ++k) {
-      const RestartResult& r = e.cva.restarts[at + static_cast<size_t>(k)];
-      EXPECT_EQ(r.robot, "shooter_eval");
-      EXPECT_EQ(r.learner, k);
-      EXPECT_EQ(r.validation.trials, final_choice.evaluation.sim_trials);
-    }
-    EXPECT_EQ(to_json(e.cva.restarts[at + static_cast<size_t>(picked)].validation),
-              to_json(without.cva.evaluation))
-        << choice << ": the chosen learner's entry is the evaluation";
-  }
 }
 
 // [schedule] passer_again_trials: after the shooter's turn the passer
-// learns again (its modules too), the shooter as it was; passer_after_pass
-// reaches every trial through base_trial_options.
+// learns again (its modules too), the shooter as it was.
 TEST(Simulation, ThePassersSecondTurnComesAfterTheShootersAndLeavesTheShooterAlone) {
   testing::QuietProgress quiet;
   const ExperimentConfig one = tiny_config();
@@ -352,8 +228,8 @@ TEST(Simulation, ThePassersSecondTurnComesAfterTheShootersAndLeavesTheShooterAlo
   const size_t shooter = static_cast<size_t>(one.world.robot_index(world::Role::Shooter));
   EXPECT_EQ(a.cva.agents[shooter], b.cva.agents[shooter]);
   EXPECT_NE(a.cva.agents[passer], b.cva.agents[passer]);
-  EXPECT_FALSE(a.cva.agents[passer].contains("relearn_modules"));
-  EXPECT_EQ(b.cva.agents[passer].value("relearn_modules", false), true);
+  EXPECT_FALSE(a.cva.agents[passer].contains("modules_learn"));
+  EXPECT_EQ(b.cva.agents[passer].value("modules_learn", false), true);
   int points = 0;
   for (const auto& c : b.cva.curves) {
     if (c.phase == "passer_again" && c.metric == "pass_success") {
@@ -362,20 +238,11 @@ TEST(Simulation, ThePassersSecondTurnComesAfterTheShootersAndLeavesTheShooterAlo
   }
   EXPECT_EQ(points, 8 / one.schedule.curve_window);
 
-  EXPECT_TRUE(base_trial_options(one, 7).passer_stops_after_pass);
-  root["schedule"].as_table()->insert_or_assign("passer_after_pass", "play");
-  const ExperimentConfig play = experiment_config_from_toml(root, "tiny.toml");
-  const TrialOptions o = base_trial_options(play, 7);
-  EXPECT_FALSE(o.passer_stops_after_pass);
+  const TrialOptions o = base_trial_options(again, 7);
+  EXPECT_FALSE(o.passer_stops_after_pass);  // the simulation's passer plays on
   EXPECT_EQ(o.run_seed, 7u);
-  EXPECT_EQ(o.max_hold, play.learn.max_hold);
-  EXPECT_EQ(o.gamma, play.learn.gamma);
-  // The real environment follows the simulation unless told otherwise.
-  EXPECT_FALSE(base_trial_options(play, 7, true).passer_stops_after_pass);
-  root["schedule"].as_table()->insert_or_assign("real_passer_after_pass", "stop");
-  const ExperimentConfig play_sim = experiment_config_from_toml(root, "tiny.toml");
-  EXPECT_FALSE(base_trial_options(play_sim, 7).passer_stops_after_pass);
-  EXPECT_TRUE(base_trial_options(play_sim, 7, true).passer_stops_after_pass);
+  EXPECT_EQ(o.max_hold, again.learn.max_hold);
+  EXPECT_EQ(o.gamma, again.learn.gamma);
 }
 
 // Data too short for max_lag (a short real-world run, a target rarely in

@@ -195,13 +195,13 @@ TEST_F(StateSources, CvaSourceReplaysIdenticallyAfterResetAndClone) {
 }
 
 // look_ahead puts each target's leading axes of its estimator's ahead()
-// in place of the decision state (the motion entry too), and leaves the
+// in place of the decision state, and leaves the
 // visibility entries; the next observe() starts from the estimator again.
 TEST_F(StateSources, CvaLookAheadIsEachModelsPredictionOfItsDecisionState) {
   auto env = make_sim_env(spec_);
   auto data = record_random_trials(*env, 1, 23, 1, 8, "random");
   const auto models = models_for(shooter_, {3, 2, 3});
-  auto src = make_cva_source(spec_, shooter_, models, 2, 4);
+  auto src = make_cva_source(spec_, shooter_, models, 2);
   std::vector<sysid::OnlineEstimator> est(models.begin(), models.end());
   const std::vector<world::Action> pending = {{1, 1}, {-1, 0}};
   std::vector<Eigen::VectorXd> u;
@@ -225,7 +225,6 @@ TEST_F(StateSources, CvaLookAheadIsEachModelsPredictionOfItsDecisionState) {
       const Segment& seg = src->segments()[i];
       const int axes = std::min(2, models[i].n);
       for (int k = 0; k < axes; ++k) EXPECT_NEAR(ahead[seg.offset + k], want[k], 1e-12);
-      EXPECT_NEAR(ahead[seg.motion], motion_direction(models[i], 4).dot(want), 1e-12);
       EXPECT_EQ(ahead[seg.visibility], now[seg.visibility]);
       moved = std::max(moved, std::abs(ahead[seg.offset] - now[seg.offset]));
     }
@@ -234,70 +233,6 @@ TEST_F(StateSources, CvaLookAheadIsEachModelsPredictionOfItsDecisionState) {
     for (auto& e : est) e.commit((Eigen::VectorXd(2) << a.v, a.phi).finished());
   }
   EXPECT_GT(moved, 1e-6);
-}
-
-// A constant-velocity model (position, velocity; the position observed):
-// C (A^h - I) = [0 h], so the predicted-motion entry is h x the velocity.
-TEST(MotionDirection, IsThePredictedChangeOverTheHorizon) {
-  sysid::Model m;
-  m.n = 2;
-  m.A = (Eigen::MatrixXd(2, 2) << 1, 1, 0, 1).finished();
-  m.C = (Eigen::MatrixXd(1, 2) << 1, 0).finished();
-  const Eigen::RowVectorXd w = motion_direction(m, 3);
-  ASSERT_EQ(w.size(), 2);
-  EXPECT_NEAR(w[0], 0.0, 1e-12);
-  EXPECT_NEAR(w[1], 3.0, 1e-12);
-  // Two outputs, the second the position reversed: the principal direction
-  // is (1, -1)/sqrt(2) with its largest component positive whichever sign
-  // the SVD returns, so w = sqrt(2) h [0 1].
-  m.C = (Eigen::MatrixXd(2, 2) << 1, 0, -1, 0).finished();
-  const Eigen::RowVectorXd w2 = motion_direction(m, 2);
-  EXPECT_NEAR(w2[0], 0.0, 1e-12);
-  EXPECT_NEAR(std::abs(w2[1]), 2.0 * std::sqrt(2.0), 1e-12);
-  // A static model (A = I) predicts no motion; no horizon, no entry.
-  m.A = Eigen::MatrixXd::Identity(2, 2);
-  EXPECT_NEAR(motion_direction(m, 5).cwiseAbs().maxCoeff(), 0.0, 1e-12);
-  EXPECT_EQ(motion_direction(m, 0).cwiseAbs().maxCoeff(), 0.0);
-}
-
-TEST_F(StateSources, MotionEntrySitsBeforeVisibilityAndIsTheProjectedState) {
-  auto env = make_sim_env(spec_);
-  auto data = record_random_trials(*env, 2, 21, 1, 8, "random");
-  const auto models = models_for(shooter_, {3, 3, 3});
-  auto plain = make_cva_source(spec_, shooter_, models, 2);
-  auto moving = make_cva_source(spec_, shooter_, models, 2, 4);
-  ASSERT_EQ(plain->segments().size(), moving->segments().size());
-  for (size_t i = 0; i < plain->segments().size(); ++i) {
-    const Segment& a = plain->segments()[i];
-    const Segment& b = moving->segments()[i];
-    EXPECT_EQ(a.motion, -1);
-    EXPECT_EQ(b.size, a.size + 1);
-    EXPECT_EQ(b.motion, b.offset + 2);
-    EXPECT_EQ(b.visibility, b.offset + 3);
-  }
-  // The leading axes and visibility are the plain source's; the motion
-  // entry is w s over the full decision state, which a source with every
-  // axis shows.
-  auto full = make_cva_source(spec_, shooter_, models, 3);
-  const Eigen::MatrixXd P = replay_states(*plain, shooter_, data);
-  const Eigen::MatrixXd M = replay_states(*moving, shooter_, data);
-  const Eigen::MatrixXd F = replay_states(*full, shooter_, data);
-  double biggest = 0;
-  for (size_t i = 0; i < plain->segments().size(); ++i) {
-    const Segment& a = plain->segments()[i];
-    const Segment& b = moving->segments()[i];
-    const Segment& f = full->segments()[i];
-    const Eigen::RowVectorXd w = motion_direction(models[i], 4);
-    for (Eigen::Index r = 0; r < P.rows(); ++r) {
-      EXPECT_EQ(M(r, b.offset), P(r, a.offset));
-      EXPECT_EQ(M(r, b.offset + 1), P(r, a.offset + 1));
-      EXPECT_EQ(M(r, b.visibility), P(r, a.visibility));
-      const double expect = w.dot(F.row(r).segment(f.offset, 3));
-      EXPECT_NEAR(M(r, b.motion), expect, 1e-12);
-      biggest = std::max(biggest, std::abs(expect));
-    }
-  }
-  EXPECT_GT(biggest, 0.0);
 }
 
 }  // namespace

@@ -99,58 +99,38 @@ TEST(EligibilityTraces, LambdaOutsideTheUnitIntervalIsAnInputError) {
   EXPECT_THROW(EligibilityTraces(std::nan("")), InputError);
 }
 
-
 // Watkins: the same chain with action 1 greedy everywhere (Q(s, 1) seeded
 // above the rest), but decision 1 takes action 2. The goal's TD error then
 // reaches decisions 1 and 2 only: the traces of decision 0 were cut when the
-// exploratory action was taken, so Q(0, 1) is what one-step Q gives it.
-// Naive traces credit decision 0 as well, and a greedy run under Watkins is
-// the naive run exactly.
+// exploratory action was taken, so Q(0, 1) is what one-step Q gives it. A
+// greedy run credits decision 0 as well.
 TEST(EligibilityTraces, WatkinsCutsTheTracesAtANonGreedyAction) {
   const double alpha = 0.5, gamma = 0.9;
-  auto run = [&](EligibilityTraces::Kind kind, int action1, double lambda) {
+  auto run = [&](int action1, double lambda) {
     QTable q(3, kNumActions);
     for (int s = 0; s < 3; ++s) q.value(s, 1) = 0.01;
     QLearner learner(3, kNumActions, constant_alpha(alpha, gamma));
-    EligibilityTraces tr(lambda, kind);
+    EligibilityTraces tr(lambda);
     const int actions[3] = {1, action1, 1};
     for (int s = 0; s < 3; ++s) {
       const bool last = s == 2;
       const bool greedy = q.best_action(s) == actions[s];
-      const double delta =
-          learner.update(q, s, actions[s], last ? 1.0 : 0.0, last ? s : s + 1,
-                         last ? StepEnd::kTerminated : StepEnd::kContinue, 1);
+      const double delta = learner.update(q, s, actions[s], last ? 1.0 : 0.0, last ? s : s + 1,
+                                          last ? StepEnd::kTerminated : StepEnd::kContinue, 1);
       tr.propagate(q, learner, s, actions[s], delta, gamma * lambda, greedy);
     }
     return q;
   };
-  using K = EligibilityTraces::Kind;
-  const QTable one_step = run(K::kNaive, 2, 0.0);
-  const QTable naive = run(K::kNaive, 2, 0.8);
-  const QTable cut = run(K::kWatkins, 2, 0.8);
-  EXPECT_GT(naive.value(0, 1), one_step.value(0, 1) + 0.01);
+  const QTable one_step = run(2, 0.0);
+  const QTable cut = run(2, 0.8);
   EXPECT_DOUBLE_EQ(cut.value(0, 1), one_step.value(0, 1));  // cut at decision 1
   EXPECT_GT(cut.value(1, 2), one_step.value(1, 2) + 0.01);  // the exploratory pair is credited
-  EXPECT_DOUBLE_EQ(cut.value(1, 2), naive.value(1, 2));
-  EXPECT_DOUBLE_EQ(cut.value(2, 1), naive.value(2, 1));
-  const QTable greedy_naive = run(K::kNaive, 1, 0.8);
-  const QTable greedy_cut = run(K::kWatkins, 1, 0.8);
-  for (int s = 0; s < 3; ++s) {
-    for (int a = 0; a < kNumActions; ++a) EXPECT_EQ(greedy_cut.value(s, a), greedy_naive.value(s, a));
-  }
-  EXPECT_GT(greedy_cut.value(0, 1), run(K::kNaive, 1, 0.0).value(0, 1) + 0.01);
-}
-
-TEST(EligibilityTraces, KindNamesRoundTripAndAnUnknownOneIsAnInputError) {
-  for (auto k : {EligibilityTraces::Kind::kNaive, EligibilityTraces::Kind::kWatkins}) {
-    EXPECT_EQ(trace_kind(trace_kind_name(k), "agent.json"), k);
-  }
-  try {
-    trace_kind("peng", "agent.json");
-    FAIL() << "accepted an unknown kind";
-  } catch (const InputError& e) {
-    EXPECT_EQ(std::string(e.what()).rfind("agent.json: key 'traces'", 0), 0u) << e.what();
-  }
+  EXPECT_GT(cut.value(2, 1), 0.0);
+  // All greedy: nothing is cut, and the goal reaches decision 0 by
+  // alpha x delta x (gamma lambda)^2 on top of one-step Q.
+  const QTable greedy = run(1, 0.8);
+  const QTable greedy_one_step = run(1, 0.0);
+  EXPECT_GT(greedy.value(0, 1), greedy_one_step.value(0, 1) + 0.01);
 }
 
 }  // namespace

@@ -243,22 +243,20 @@ TEST(ModularAgent, FileRoundTripIsIdenticalAndRefusesNonFiniteValues) {
 namespace cvarl::learn {
 namespace {
 
-// Relative margins: each module's margin as a fraction of the median spread
-// of its learned rows. The task module's spreads are 0.8, 0.7 and 0 (median
-// 0.7) once every row has visits; with margin 0.1 x 0.7 = 0.07, the task
-// module no longer accepts avoid's action 2 in task cell 1 (it costs 0.7).
-TEST(ModularAgentMargins, MedianSpreadCountsOnlyLearnedRowsAndSetMarginsReclassifies) {
+// Relative margins: each module's margin as a fraction of the mean spread
+// of its learned rows. The task module's spreads are 0.8, 0.7 and 0 once
+// every row has visits.
+TEST(ModularAgentMargins, MeanSpreadCountsOnlyLearnedRowsAndSetMarginsReclassifies) {
   ModularAgent agent = make_agent();
-  EXPECT_EQ(agent.median_spread(0), 0.0);  // nothing learned yet
+  EXPECT_EQ(agent.mean_spread(0), 0.0);  // nothing learned yet
   Module& task = agent.module(0);
   task.learner = QLearner(3, kNumActions, task.learner.options());
   QTable scratch(3, kNumActions);
   task.learner.update(scratch, 0, 0, 0.0, 0, StepEnd::kTerminated);  // rows 0 and 1 learned
   task.learner.update(scratch, 1, 0, 0.0, 1, StepEnd::kTerminated);
-  const double m0 = agent.median_spread(0);  // spreads {0.8, 0.7}: median = upper middle
-  EXPECT_DOUBLE_EQ(m0, 0.8);
+  EXPECT_DOUBLE_EQ(agent.mean_spread(0), 0.75);  // spreads {0.8, 0.7}
   task.learner.update(scratch, 2, 0, 0.0, 2, StepEnd::kTerminated);
-  EXPECT_DOUBLE_EQ(agent.median_spread(0), 0.7);  // {0, 0.7, 0.8}
+  EXPECT_DOUBLE_EQ(agent.mean_spread(0), 0.5);  // {0.8, 0.7, 0}
 
   agent.set_margins({0.01, 0.01});
   EXPECT_EQ(agent.options().module_margins, (std::vector<double>{0.01, 0.01}));

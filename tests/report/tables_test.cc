@@ -145,32 +145,6 @@ TEST(Table2, ShowsTheLearnersOfEveryTurn) {
   }
 }
 
-// [schedule] real_choice: the candidates' real scores are a column of the
-// learners' table, the first best marked (the one that went on), the
-// learners that did not play left blank.
-TEST(Table2, ShowsTheRealChoiceAmongTheShootersLearners) {
-  const std::string json = R"({"table1": [], "restarts": {
-    "cva": [{"robot": "shooter", "learner": 0, "score": 31},
-            {"robot": "shooter", "learner": 1, "score": 40},
-            {"robot": "shooter", "learner": 2, "score": 12}]},
-    "real_choice": {"chosen_learner": 0, "candidates": [
-      {"learner": 1, "score": 14, "sim_score": 40},
-      {"learner": 0, "score": 18, "sim_score": 31}]}})";
-  const std::string md = to_markdown(table2_doc(parse_results(json, "results.json")));
-  EXPECT_NE(md.find("| learner | shooter | real_choice |"), std::string::npos) << md;
-  EXPECT_NE(md.find("| 0 | 31.0 | 18.0 * |"), std::string::npos) << md;
-  EXPECT_NE(md.find("| 1 | 40.0 * | 14.0 |"), std::string::npos) << md;
-  EXPECT_NE(md.find("| 2 | 12.0 | - |"), std::string::npos) << md;
-  try {
-    parse_results(R"({"table1": [], "real_choice": {"candidates": [{"learner": -1, "score": 1}]}})",
-                  "r.json");
-    FAIL() << "no error for a negative learner";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("real_choice.candidates[0].learner"), std::string::npos)
-        << e.what();
-  }
-}
-
 TEST(TablesHtml, EscapesAndMarksThePaperColumns) {
   TableDoc d;
   d.heading = "a<b";

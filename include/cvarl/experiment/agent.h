@@ -40,9 +40,8 @@ class Agent {
   // Called between the module-learning and the coordination stages.
   virtual void coordinate() {}
   // A coordinated modular agent's modules go on learning from their own
-  // rewards besides the re-learning area ([learn] relearn_modules, the real
-  // environment's re-learning), at no more than the schedule's floor
-  // learning rate. Other agents ignore it.
+  // rewards besides the re-learning area (the passer's second turn), at no
+  // more than the schedule's floor learning rate. Other agents ignore it.
   virtual void keep_modules_learning() {}
   virtual nlohmann::json to_json() const = 0;
   // An independent copy in the same state (what load_agent(to_json()) gives,
@@ -57,16 +56,6 @@ class Agent {
                                           const Eigen::MatrixXd& old_states,
                                           const Eigen::MatrixXd& new_states,
                                           const LearnConfig& cfg) const = 0;
-  // [learn] transfer = "requantise" (beyond the paper): the same agent, its
-  // state made by the same models, with every equal-frequency edge fitted
-  // again on `states` (the real data's states) at the same bin counts, so a
-  // cell keeps its meaning by rank ("the ball in the left quarter of where
-  // it is usually seen") when a camera mounted differently shifts the
-  // features; the values and re-learned rows stay as they are. An axis whose
-  // refitted edges would merge keeps its old edges. The default throws
-  // InputError (only the modular agents implement it).
-  virtual std::unique_ptr<Agent> requantise(const std::vector<Segment>& segments,
-                                            const Eigen::MatrixXd& states) const;
 };
 
 // The paper's agent: a task module over the task's targets and a collision

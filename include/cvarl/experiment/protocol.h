@@ -60,22 +60,14 @@ struct TrialOptions {
   double eps_end = 0.0;
   double explore_rate = 0.0;       // semi-uniform random rate of Explore robots
   int hold_min = 1, hold_max = 8;  // Random robots' action holds
-  double gamma = 0.95;             // discount of the rewards collected while an action is held
-  int max_hold = 10;               // a decision is re-taken at least this often
-  // [learn] stuck_action = "random": a decision re-taken after max_hold
-  // steps in the same discrete state is a uniformly random action.
-  bool stuck_random = false;
-  // Once the ball has been passed, passers that do not learn stop: their
-  // task (and their learned policy, whose trials ended at the pass) is over.
-  bool passer_stops_after_pass = true;
-  // With passer_stops_after_pass: such a passer first drives straight
-  // backwards (kActions[4]) for this many steps after the pass's step,
-  // clearing the shooter's way, and then stops ([schedule] passer_after_pass
-  // = "back").
+  double gamma = 0.99;             // discount of the rewards collected while an action is held
+  int max_hold = 60;               // a decision is re-taken at least this often
+  // Once the ball has been passed, passers that do not learn stop: they
+  // first drive straight backwards (kActions[4]) for passer_back_steps
+  // steps after the pass's step, clearing the shooter's way ([schedule]
+  // real_passer_after_pass = "back"). false: they play on with their policy.
+  bool passer_stops_after_pass = false;
   int passer_back_steps = 0;
-  // [world.variation]: the physics varies from trial to trial
-  // (world::Physics::set_varied; only the simulation's kinematic physics does).
-  bool vary_physics = false;
   const char* label = "trials";
   // Resuming a phase (checkpoint.h): the outcomes of its trials
   // 0 .. size-1, already run; the run continues with the next trial.
@@ -99,12 +91,11 @@ std::vector<TrialOutcome> run_trials(env::Env& env, Team& team,
 
 // What every trial of a run shares, from the config: the run's seed, the
 // action hold of the semi-Markov decisions, the discount of held rewards and
-// ([schedule] passer_after_pass) whether a passer that does not learn stops
-// once it has passed (real_passer_after_pass in the real environment).
+// (in the real environment, [schedule] real_passer_after_pass) whether a
+// passer that does not learn backs off and stops once it has passed.
 TrialOptions base_trial_options(const ExperimentConfig& cfg, std::uint64_t seed, bool real = false);
 
-// A learner's score in a choice among learners (the simulation's
-// validations, the real world's [schedule] real_choice): its task successes
+// A learner's score in the choice among a turn's learners: its task successes
 // (shots for a shooter, passes for a passer) - collision_weight per trial
 // with a collision.
 double learner_score(world::Role role, const Evaluation& v, double collision_weight);
@@ -119,15 +110,6 @@ struct RestartResult {
   double score = 0;
 };
 
-// A shooter learner carried to the real world for its choice there
-// ([schedule] real_choice): its index among the turn's learners, its score
-// in the simulation's choice, and the agent.
-struct ShooterCandidate {
-  int learner = 0;
-  double sim_score = 0;
-  nlohmann::json agent;
-};
-
 struct MethodResult {
   std::string method;
   std::vector<RestartResult> restarts;  // empty when restarts = 1
@@ -136,9 +118,6 @@ struct MethodResult {
   std::vector<nlohmann::json> agents;  // per robot (null when it had none)
   std::vector<std::string> agent_notes;
   std::vector<TrialRecord> samples;  // the first evaluation trials, for replays
-  // [schedule] real_choice > 1: the simulation's chosen shooter first, then
-  // its next best learners (empty otherwise).
-  std::vector<ShooterCandidate> shooter_candidates;
 };
 
 struct SimulationResult {

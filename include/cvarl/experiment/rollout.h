@@ -90,22 +90,14 @@ struct StepRecord {
   std::vector<world::Observation> obs;  // what each robot saw at t
   world::WorldState state;              // the true state at t
   std::vector<world::Action> actions;   // u(t) of each robot
-  // The step's outcome (t -> t+1): its events and whether it ended the
-  // trial. What each robot saw after it is kept on a trial's last step only
-  // (to bootstrap a truncated trial when an agent learns from the record:
-  // record_learning.h).
+  // The step's outcome (t -> t+1): its events and whether it ended the trial.
   world::Events events;
   bool terminated = false;
   bool truncated = false;
-  std::vector<world::Observation> next_obs;
-  world::WorldState next_state;
 };
 using TrialRecord = std::vector<StepRecord>;
-// Fills the outcome of `step` from the step's result `r` and the world
-// after it; `last`: the trial ends with this step, whose next observation
-// and state are then kept.
-void record_outcome(StepRecord& step, const env::StepResult& r, const world::WorldState& after,
-                    bool last);
+// Fills the outcome of `step` from the step's result `r`.
+void record_outcome(StepRecord& step, const env::StepResult& r);
 
 // The estimating phase's behaviour: each robot holds a uniformly drawn
 // action for a uniformly drawn hold_min..hold_max steps.

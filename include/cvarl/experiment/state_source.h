@@ -9,11 +9,10 @@
 // robot), so that modules can pick the targets they need.
 #pragma once
 
+#include <Eigen/Core>
 #include <memory>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "cvarl/sysid/estimator.h"
 #include "cvarl/sysid/model.h"
@@ -29,9 +28,6 @@ struct Segment {
   // Index in the state vector of the target's visibility entry (1 in view,
   // 0 not; the segment's last entry), or -1 for sources without one.
   int visibility = -1;
-  // Index of the target's predicted-motion entry (make_cva_source with a
-  // motion horizon; just before the visibility entry), or -1 for none.
-  int motion = -1;
 };
 
 class StateSource {
@@ -65,23 +61,8 @@ std::string target_name(const world::WorldSpec& spec, int robot, int target_inde
 // decision state (sysid/estimator.h) and a visibility entry (1 visible, 0 not).
 // While a target is out of view its estimator runs on its own prediction
 // (innovation zero) instead of the out-of-view zeros.
-//
-// motion_horizon h > 0 adds, per target, one predicted-motion entry before
-// the visibility entry: the model's predicted change of the target's
-// features over the next h steps at the mean action, C (A^h - I) s, from
-// the decision state s (all n axes, not only the leading ones), projected
-// on its principal direction (the leading left singular vector of
-// C (A^h - I); sign fixed so that its largest component is positive). The
-// leading canonical axes are the target's most predictable, slow
-// coordinates; how the target is moving lives in the later ones
-// (docs/learning.md, "The ball's motion").
 std::unique_ptr<StateSource> make_cva_source(const world::WorldSpec& spec, int robot,
-                                             const std::vector<sysid::Model>& models, int axes,
-                                             int motion_horizon = 0);
-
-// The 1 x n row w with w s = the predicted-motion entry above (zero for
-// n = 0 or h <= 0).
-Eigen::RowVectorXd motion_direction(const sysid::Model& model, int horizon);
+                                             const std::vector<sysid::Model>& models, int axes);
 
 // Raw image features: per target a few leading features (ball cx, cy, h;
 // goal centroid x, area; robot cx, w) and the visibility entry.

@@ -14,15 +14,6 @@
 
 namespace cvarl::experiment {
 
-// One shooter candidate's play in the real world's choice ([schedule]
-// real_choice).
-struct RealChoice {
-  int learner = 0;       // its index among the simulation's learners
-  double sim_score = 0;  // its score in the simulation's choice
-  Evaluation trials;     // its greedy real trials
-  double score = 0;      // shots - restart_collision_weight x collisions
-};
-
 struct RealResult {
   Identification identification;
   Evaluation before, after;
@@ -34,10 +25,6 @@ struct RealResult {
   nlohmann::json transfer_check = nlohmann::json::object();
   std::vector<nlohmann::json> agents;
   std::vector<TrialRecord> samples;  // a few "after" trials, for replays
-  // [schedule] real_choice > 1: every candidate's real trials, and the
-  // learner that went on (-1: no choice was made).
-  std::vector<RealChoice> choice;
-  int chosen_learner = -1;
 };
 
 // The real environment: MuJoCo physics with the [real] gap, rendered cameras.

@@ -10,25 +10,23 @@
 // (gamma lambda)^k). A reward then reaches the decisions that led to it in
 // one trial instead of one step back per trial, and a state that hides part
 // of the world (aliasing) is valued by what actually followed it rather than
-// only by the values of its neighbours (Loch and Singh 1998). Two forms:
-// "naive" (Peng-style, the default) never cuts the traces; "watkins" cuts
-// them whenever the action taken is not the learner's greedy one, so a
-// return that follows an exploratory action (or, for a module whose table
-// does not choose the robot's actions, any other module's choice) is not
-// credited to the decisions before it: the off-policy-correct Q(lambda).
-// Replacing traces: a pair taken again has its trace set back to 1.
+// only by the values of its neighbours (Loch and Singh 1998). Watkins' form:
+// the traces are cut whenever the action taken is not the learner's greedy
+// one, so a return that follows an exploratory action (or, for a module
+// whose table does not choose the robot's actions, any other module's
+// choice) is not credited to the decisions before it: the off-policy-correct
+// Q(lambda). Replacing traces: a pair taken again has its trace set back to 1.
 //
 //   EligibilityTraces tr(lambda);
 //   double delta = learner.update(q, s, a, r, s2, end, k);  // equation (3) on (s, a)
 //   tr.propagate(q, learner, s, a, delta, std::pow(gamma * lambda, k), greedy);
-//   (greedy: a was argmax Q(s, .) before the update; ignored by "naive")
+//   (greedy: a was argmax Q(s, .) before the update)
 //   ... at the end of a trial: tr.clear();
 //
 // lambda = 0 leaves equation (3) exactly as it is (propagate() only records).
 #pragma once
 
 #include <cstdint>
-#include <string>
 #include <vector>
 
 #include "cvarl/learn/q_learner.h"
@@ -41,18 +39,15 @@ class EligibilityTraces {
   // Traces below this weight are dropped.
   static constexpr double kCutoff = 1e-3;
 
-  enum class Kind { kNaive, kWatkins };
-
-  explicit EligibilityTraces(double lambda = 0.0, Kind kind = Kind::kNaive);
+  explicit EligibilityTraces(double lambda = 0.0);
 
   double lambda() const { return lambda_; }
-  Kind kind() const { return kind_; }
   // After `learner` updated (s, a) with TD error `delta`: moves every other
   // traced pair by alpha * delta * weight (alpha as the learner's schedule
   // gives it for that pair; its visit count is not changed), then records
   // (s, a) with weight 1 and multiplies every weight by `decay`
-  // ((gamma lambda)^k for a decision held k steps). Watkins: when `greedy`
-  // is false every earlier trace is dropped first, so only (s, a) remains.
+  // ((gamma lambda)^k for a decision held k steps). When `greedy` is false
+  // every earlier trace is dropped first, so only (s, a) remains.
   void propagate(QTable& q, const QLearner& learner, int s, int a, double delta, double decay,
                  bool greedy = true);
   // The same over any table: `nudge(s, a, w)` moves the value of the traced
@@ -61,7 +56,7 @@ class EligibilityTraces {
   template <class Nudge>
   void propagate_with(std::int64_t s, int a, double decay, bool greedy, Nudge&& nudge) {
     if (lambda_ == 0.0) return;
-    if (kind_ == Kind::kWatkins && !greedy) traces_.clear();
+    if (!greedy) traces_.clear();
     bool found = false;
     for (Trace& t : traces_) {
       if (t.s == s && t.a == a) {
@@ -87,12 +82,7 @@ class EligibilityTraces {
     double w = 0;
   };
   double lambda_ = 0;
-  Kind kind_ = Kind::kNaive;
   std::vector<Trace> traces_;
 };
-
-// "naive" / "watkins"; an unknown name is an InputError naming `where`.
-EligibilityTraces::Kind trace_kind(const std::string& name, const std::string& where);
-const char* trace_kind_name(EligibilityTraces::Kind kind);
 
 }  // namespace cvarl::learn

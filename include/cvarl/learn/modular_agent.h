@@ -122,10 +122,8 @@ class ModularAgent {
   // in options().module_margins, so they are saved with the agent). Throws
   // InputError otherwise.
   void set_margins(const std::vector<double>& margins);
-  // The median of max_u Q_i - min_u Q_i over module i's cells that were
-  // learned (state_visits > 0); 0 when none was.
-  double median_spread(int i) const;
-  // The mean of the same spreads; 0 when no cell was learned.
+  // The mean of max_u Q_i - min_u Q_i over module i's cells that were
+  // visited at least once; 0 when no cell was learned.
   double mean_spread(int i) const;
 
   // One past the largest full-state index any module reads.
@@ -133,8 +131,7 @@ class ModularAgent {
 
   // ---- (1) separate learning passes -------------------------------------
   // Equation (3) on module i's own table from full states x -> x_next with
-  // that module's reward. Returns the TD error. A module with share > 0
-  // (module.h) moves the siblings of the updated cell by share x the step.
+  // that module's reward. Returns the TD error.
   double update_module(int i, const double* x, int a, double r, const double* x_next, StepEnd end,
                        int steps = 1);
   // An action from module i alone (for its learning pass).

@@ -62,8 +62,7 @@ struct Table1Entry {
 
 // One learner of one turn of the CVA robots (results.json "restarts", with
 // [schedule] restarts > 1): `turn` is the entry's robot ("passer",
-// "shooter", "passer_again", "shooter_final", "shooter_eval"), or
-// "real_choice" for results.json's real_choice.candidates.
+// "shooter", "passer_again", "shooter_final").
 struct LearnerScore {
   std::string turn;
   int learner = 0;
