@@ -9,7 +9,7 @@
     <quality offsamples="0" shadowsize="0" numslices="20" numstacks="10" numquads="1"/>
     <global offwidth="160" offheight="120"/>
     <!-- nominal light sums to at most 1 so that colours do not clip -->
-    <headlight ambient="0.2 0.2 0.2" diffuse="0.3 0.3 0.3" specular="0 0 0" active="1"/>
+    <headlight ambient="0.22 0.22 0.22" diffuse="0.24 0.24 0.24" specular="0 0 0" active="1"/>
   </visual>
   <asset>
     <material name="floor" rgba="0.3 0.42 0.32 1" specular="0.05" shininess="0.1" reflectance="0"/>
@@ -26,7 +26,7 @@
     <material name="r1_back" rgba="0.9 0.1 0.8 1" specular="0.05" shininess="0.1" reflectance="0"/>
   </asset>
   <worldbody>
-    <light name="top" directional="true" castshadow="false" pos="0 0 6" dir="0.2 0.1 -1" diffuse="0.4 0.4 0.4" ambient="0.1 0.1 0.1" specular="0 0 0"/>
+    <light name="top" directional="true" castshadow="false" pos="0 0 6" dir="0.2 0.1 -1" diffuse="0.36 0.36 0.36" ambient="0.11 0.11 0.11" specular="0 0 0"/>
     <!-- the carpet: one large plane; the field is the walled part -->
     <geom name="floor" type="plane" size="8 7.5 5" material="floor" contype="1" conaffinity="1"/>
     <!-- walls outside the field rectangle; the goal wall has the mouth -->
@@ -35,6 +35,11 @@
     <geom name="wall_right" type="box" pos="0 -1.525 0.075" size="2 0.025 0.075" material="wall" contype="2" conaffinity="2" priority="1" friction="0.1 0.005 0.0001"/>
     <geom name="wall_goal_left" type="box" pos="2.025 1.075 0.075" size="0.025 0.475 0.075" material="wall" contype="2" conaffinity="2" priority="1" friction="0.1 0.005 0.0001"/>
     <geom name="wall_goal_right" type="box" pos="2.025 -1.075 0.075" size="0.025 0.475 0.075" material="wall" contype="2" conaffinity="2" priority="1" friction="0.1 0.005 0.0001"/>
+    <!-- corner fillets: 45-degree walls with legs of 0.5 m -->
+    <geom name="wall_fillet_pxpy" type="box" pos="1.76768 1.26768 0.075" size="0.025 0.353553 0.075" material="wall" contype="2" conaffinity="2" priority="1" friction="0.1 0.005 0.0001" euler="0 0 0.785398"/>
+    <geom name="wall_fillet_pxny" type="box" pos="1.76768 -1.26768 0.075" size="0.025 0.353553 0.075" material="wall" contype="2" conaffinity="2" priority="1" friction="0.1 0.005 0.0001" euler="0 0 -0.785398"/>
+    <geom name="wall_fillet_nxpy" type="box" pos="-1.76768 1.26768 0.075" size="0.025 0.353553 0.075" material="wall" contype="2" conaffinity="2" priority="1" friction="0.1 0.005 0.0001" euler="0 0 2.35619"/>
+    <geom name="wall_fillet_nxny" type="box" pos="-1.76768 -1.26768 0.075" size="0.025 0.353553 0.075" material="wall" contype="2" conaffinity="2" priority="1" friction="0.1 0.005 0.0001" euler="0 0 -2.35619"/>
     <!-- the goal: a flat yellow rectangle whose front face lies in the wall
          plane x = +length/2 (what the cameras see; visual only, so the ball
          passes it) and a grey net box of depth goal.depth behind it -->
@@ -46,7 +51,7 @@
          rolling ball decelerates at real.ball_deceleration -->
     <body name="ball" pos="0 0 0.11">
       <freejoint name="ball"/>
-      <geom name="ball" type="sphere" size="0.11" mass="0.25" material="ball" condim="6" friction="0.8 0.002 0.00549439" solref="0.01 0.3" contype="3" conaffinity="3"/>
+      <geom name="ball" type="sphere" size="0.11" mass="0.25" material="ball" condim="6" friction="0.8 0.002 0.00784913" solref="0.01 0.3" contype="3" conaffinity="3"/>
     </body>
     <!-- robot 0 (passer): chassis on planar slide joints plus a
          vertical slide (it rests on its wheels but never tips), 4-wheel

@@ -58,24 +58,13 @@ Judgement Referee::judge(const world::WorldState& state, std::span<double> rewar
   if (j.events.collision)
     for (int i = 0; i < n; ++i) rewards[i] += s.rewards.collision;
 
-  // Pressed against a wall: every step of it, to that robot (beyond the paper).
-  j.events.at_wall = c.robots_at_wall;
-  if (s.rewards.wall != 0.0) {
-    for (int i = 0; i < n; ++i)
-      if (c.robots_at_wall & world::robot_bit(i)) rewards[i] += s.rewards.wall;
-  }
-
-  // Goal and ball out.
+  // Goal.
   j.events.goal = c.ball_in_goal || world::ball_in_goal(s, state.ball);
   if (j.events.goal) {
     for (int i = 0; i < n; ++i)
       if (s.robots[i].role == Role::Shooter) rewards[i] += s.rewards.goal;
-  } else if (s.referee.goal_line_out) {
-    const bool at_line = state.ball.x >= world::goal_line_x(s) - s.ball.radius - 1e-3 &&
-                         std::abs(state.ball.y) >= 0.5 * s.goal.width;
-    j.events.ball_out = c.ball_hit_goal_line || at_line;
   }
-  j.terminated = j.events.goal || j.events.ball_out;
+  j.terminated = j.events.goal;
   j.truncated = !j.terminated && state.step >= s.step_limit;
   return j;
 }

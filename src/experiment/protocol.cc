@@ -26,7 +26,6 @@ StepReward split_reward(const world::WorldSpec& spec, int robot, const world::Ev
   if (e.collision) out.collision = spec.rewards.collision;
   if (rs.role == world::Role::Shooter && e.goal) out.task = spec.rewards.goal;
   if (rs.role == world::Role::Passer && e.pass) out.task = spec.rewards.pass;
-  if (e.at_wall & world::robot_bit(robot)) out.task += spec.rewards.wall;
   return out;
 }
 
@@ -163,13 +162,9 @@ std::vector<TrialOutcome> run_trials(env::Env& env, Team& team,
   for (size_t i = 0; i < nr; ++i) still[i] = behaviour[i] == Behaviour::Still ? 1 : 0;
   struct Guard {
     env::Env& env;
-    ~Guard() {
-      env.set_blind({});
-      env.physics().set_varied(false);
-    }
+    ~Guard() { env.set_blind({}); }
   } guard{env};
   env.set_blind(still);
-  env.physics().set_varied(opt.vary_physics);
   if (first > 0) progress.update(first);
   for (int k = first; k < opt.trials; ++k) {
     std::uint64_t s = trial_seed(opt.run_seed, opt.phase, k);

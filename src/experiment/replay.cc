@@ -12,8 +12,6 @@ void write_replay(const std::filesystem::path& path, const world::WorldSpec& spe
   j["world"] = world_name;
   j["field"] = {{"length", spec.field.length}, {"width", spec.field.width}};
   if (spec.field.corner_fillet > 0) j["field"]["corner_fillet"] = spec.field.corner_fillet;
-  if (spec.field.corner_fillet > 0 && spec.field.corner_segments > 1)
-    j["field"]["corner_segments"] = spec.field.corner_segments;
   j["goal"] = {{"width", spec.goal.width}};
   j["ball_radius"] = spec.ball.radius;
   nlohmann::json robots = nlohmann::json::array();

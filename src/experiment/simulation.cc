@@ -104,7 +104,6 @@ MethodResult learn_and_evaluate(env::Env& env, Team& team, const ExperimentConfi
       TrialOptions vopt = base;
       vopt.pass_ends_trial = pass_ends_trial;
       vopt.trials = cfg.schedule.restart_trials;
-      vopt.vary_physics = spec.variation.validation;
       vopt.phase = phase + 500;  // the same validation trials for every learner
       std::string l3 = phase_label(fmt::format("{} validation", who).c_str());
       vopt.label = l3.c_str();
@@ -140,7 +139,6 @@ MethodResult learn_and_evaluate(env::Env& env, Team& team, const ExperimentConfi
         opt.eps_start = cfg.learn.epsilon_start;
         opt.eps_end = cfg.learn.epsilon_end;
         opt.gamma = cfg.learn.gamma;
-        opt.vary_physics = spec.variation.learning;  // [world.variation], when set
         const int modules = n * 2 / 3;
         const std::string who = restarts > 1
                                     ? fmt::format("{} (learner {}/{})", name, k + 1, restarts)

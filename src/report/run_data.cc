@@ -316,11 +316,6 @@ Replay parse_replay(const std::string& text, const std::string& source, const st
             r.corner_fillet <= 0.5 * std::min(r.field_length, r.field_width)))
         a.fail("field.corner_fillet", "must be in [0, half the field's length and width]");
     }
-    if (f.contains("corner_segments")) {
-      const long long k = a.integer(f, "field", "corner_segments");
-      if (k < 1 || k > 16) a.fail("field.corner_segments", "must be in [1, 16]");
-      r.corner_segments = static_cast<int>(k);
-    }
   }
   if (root.contains("goal")) r.goal_width = a.number(a.object(root, "", "goal"), "goal", "width");
   if (root.contains("ball_radius")) r.ball_radius = a.number(root, "", "ball_radius");

@@ -53,14 +53,13 @@ void draw_field(cairo_t* cr, const Replay& r, const TopViewLayout& L) {
   cairo_stroke(cr);
   cairo_arc(cr, L.px(0), L.py(0), 0.3 * L.scale, 0, 2 * M_PI);
   cairo_stroke(cr);
-  // Walls, open at the goal mouth; corner fillets (since session 24) cut
-  // the corners at 45 degrees, or along corner_segments chords of a
-  // quarter circle (session 25).
+  // Walls, open at the goal mouth; corner fillets cut the corners at 45
+  // degrees.
   set_colour(cr, kWall);
   const double c = r.corner_fillet;
   // Corner (sx, sy)'s outline from the side wall to the end wall.
   auto outline = [&](int sx, int sy) {
-    return world::fillet_outline(r.field_length, r.field_width, c, r.corner_segments, sx, sy);
+    return world::fillet_outline(r.field_length, r.field_width, c, sx, sy);
   };
   if (c > 0) {
     for (int sx : {1, -1}) {

@@ -94,7 +94,7 @@ void PinholeCamera::observe_with_boxes(const world::WorldState& state, int robot
     else
       observe_robot(robot, f.robot, f);
   }
-  if (spec_.camera.noise_std > 0 || spec_.camera.dropout > 0) {
+  if (spec_.camera.noise_std > 0) {
     for (Features& f : out.targets) add_noise(f);
   }
 }
@@ -226,22 +226,17 @@ void PinholeCamera::observe_robot(int robot, int target, Features& f) const {
   f.v[4] = std::clamp((frame_.u(front) - frame_.u(back)) / box.w(), -1.0, 1.0);
 }
 
-// Dropout first (one uniform draw per visible target), then Gaussian
-// draws in pairs, one pair per two entries (an odd count's last entry takes
-// the first of a pair and the second is dropped, so each target's noise is
-// drawn on its own); invisible targets draw nothing.
+// Gaussian draws in pairs, one pair per two entries (an odd count's last
+// entry takes the first of a pair and the second is dropped, so each
+// target's noise is drawn on its own); invisible targets draw nothing.
 void PinholeCamera::add_noise(Features& f) {
   if (!f.visible) return;
-  if (spec_.camera.dropout > 0 && world::uniform01(rng_) < spec_.camera.dropout)
-    return set_invisible(f);
   const double sd = spec_.camera.noise_std;
-  if (sd > 0) {
-    const int n = f.size();
-    for (int i = 0; i < n; i += 2) {
-      const world::NormalPair z = world::normal_pair(rng_);
-      f.v[i] += sd * z.a;
-      if (i + 1 < n) f.v[i + 1] += sd * z.b;
-    }
+  const int n = f.size();
+  for (int i = 0; i < n; i += 2) {
+    const world::NormalPair z = world::normal_pair(rng_);
+    f.v[i] += sd * z.a;
+    if (i + 1 < n) f.v[i + 1] += sd * z.b;
   }
 }
 

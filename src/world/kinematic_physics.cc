@@ -3,11 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
-#include <random>
 
 #include "cvarl/world/corner_fillets.h"
 #include "cvarl/world/goal_geometry.h"
-#include "cvarl/world/random.h"
 #include "cvarl/world/robot_body.h"
 
 namespace cvarl::world {
@@ -66,49 +64,15 @@ KinematicPhysics::KinematicPhysics(WorldSpec spec) : spec_(std::move(spec)) {
   }
   cos_.assign(n, 1.0);
   sin_.assign(n, 0.0);
-  if (spec_.field.wall_stall_angle > 0) stall_cos_ = std::cos(spec_.field.wall_stall_angle);
   filleted_ = spec_.field.corner_fillet > 0;
   fillets_ = corner_fillets(spec_.field);
-  nominal_ball_ = spec_.ball;
-  gain_.assign(n, 1.0);
-  steer_off_.assign(n, 0.0);
-  applied_.resize(n);
-  touching_.assign(n, 0);
-  touched_.assign(n, 0);
 }
 
-void KinematicPhysics::vary(std::uint64_t seed) {
-  spec_.ball = nominal_ball_;
-  std::fill(gain_.begin(), gain_.end(), 1.0);
-  std::fill(steer_off_.begin(), steer_off_.end(), 0.0);
-  latency_ = spec_.latency_steps;
-  trial_varied_ = varied_;
-  if (!varied_) return;
-  const VariationSpec& v = spec_.variation;
-  // A stream of its own: mix_seed of the trial's seed offset by a tag.
-  std::mt19937_64 rng(mix_seed(seed + 0x9e3779b97f4a7c15ULL * 0x7661727900000000ULL));
-  std::uniform_real_distribution<double> unit(-1.0, 1.0);
-  spec_.ball.deceleration = nominal_ball_.deceleration * (1.0 + v.deceleration * unit(rng));
-  spec_.ball.kick_speed = nominal_ball_.kick_speed * (1.0 + v.kick_speed * unit(rng));
-  spec_.ball.restitution =
-      std::clamp(nominal_ball_.restitution * (1.0 + v.restitution * unit(rng)), 0.0, 1.0);
-  for (size_t i = 0; i < gain_.size(); ++i) {
-    gain_[i] = 1.0 + v.motor_gain * unit(rng);
-    steer_off_[i] = v.steer_offset * unit(rng);
-  }
-  latency_ = spec_.latency_steps + std::uniform_int_distribution<int>(0, v.latency_steps)(rng);
-}
-
-void KinematicPhysics::reset(const WorldState& initial, std::uint64_t seed) {
-  vary(seed);
-  lag_ring_.assign(static_cast<size_t>(latency_) * spec_.robots.size(), Action{});
-  lag_head_ = 0;
+void KinematicPhysics::reset(const WorldState& initial, std::uint64_t /*seed*/) {
   state_ = initial;
   state_.robots.resize(spec_.robots.size());
   state_.contacts = Contacts{};
   state_.step = 0;
-  std::fill(touching_.begin(), touching_.end(), 0);
-  std::fill(touched_.begin(), touched_.end(), 0);
   for (size_t i = 0; i < state_.robots.size(); ++i) {
     cached_steer_[i] = state_.robots[i].steer;
     tan_steer_[i] = std::tan(cached_steer_[i]);
@@ -119,36 +83,16 @@ void KinematicPhysics::reset(const WorldState& initial, std::uint64_t seed) {
 
 void KinematicPhysics::step(std::span<const Action> actions) {
   state_.contacts = Contacts{};
-  if (latency_ > 0) {
-    // The commands of latency_ steps ago act now (stop before the first).
-    const size_t nr = spec_.robots.size();
-    Action* slot = lag_ring_.data() + lag_head_ * nr;
-    for (size_t i = 0; i < nr; ++i) {
-      applied_[i] = slot[i];
-      slot[i] = i < actions.size() ? actions[i] : Action{};
-    }
-    lag_head_ = (lag_head_ + 1) % static_cast<size_t>(latency_);
-    actions = applied_;
-  }
   const int n = std::max(1, spec_.substeps);
   const double dt = spec_.control_period / n;
   for (int k = 0; k < n; ++k) substep(actions, dt);
-  if (spec_.ball.solid) {
-    // The kicker re-arms once a robot has spent a whole step off the ball.
-    touching_.swap(touched_);
-    std::fill(touched_.begin(), touched_.end(), 0);
-  }
   ++state_.step;
 }
 
 void KinematicPhysics::substep(std::span<const Action> actions, double dt) {
   const int n = static_cast<int>(state_.robots.size());
-  for (int i = 0; i < n; ++i) {
-    const Pose before = state_.robots[i].pose;
-    const double c0 = cos_[i], s0 = sin_[i];
+  for (int i = 0; i < n; ++i)
     drive_robot(i, i < static_cast<int>(actions.size()) ? actions[i] : Action{}, dt);
-    if (stall_cos_ <= 1.0) stall_at_walls(i, before, c0, s0);
-  }
   // Walls first (driving or turning may have pushed a body into one), then
   // robot pairs (which respect the walls); repeat while any pair touched,
   // since separating one pair may push a robot into a third.
@@ -159,9 +103,6 @@ void KinematicPhysics::substep(std::span<const Action> actions, double dt) {
   roll_ball(dt);
   for (int i = 0; i < n; ++i) ball_robot_contact(i);
   ball_walls();
-  if (spec_.ball.solid) {
-    for (int i = 0; i < n; ++i) hold_robot_off_ball(i);
-  }
 }
 
 // 4-wheel opposite-phase steering: front wheels at +delta, rear at -delta,
@@ -172,12 +113,8 @@ void KinematicPhysics::substep(std::span<const Action> actions, double dt) {
 void KinematicPhysics::drive_robot(int i, const Action& a, double dt) {
   const RobotSpec& rs = spec_.robots[i];
   RobotState& r = state_.robots[i];
-  double target_speed = std::clamp(a.v, -1, 1) * rs.top_speed;
-  double target_steer = std::clamp(a.phi, -1, 1) * rs.steer_limit;
-  if (trial_varied_) {  // [world.variation]; skipped otherwise, so the nominal is bit-identical
-    target_speed *= gain_[i];
-    target_steer += steer_off_[i];
-  }
+  const double target_speed = std::clamp(a.v, -1, 1) * rs.top_speed;
+  const double target_steer = std::clamp(a.phi, -1, 1) * rs.steer_limit;
   r.speed = approach(r.speed, target_speed, rs.accel * dt);
   r.steer = approach(r.steer, target_steer, rs.steer_rate * dt);
   if (r.steer != cached_steer_[i]) {
@@ -273,51 +210,6 @@ void KinematicPhysics::keep_robot_in_field(int i) {
   }
 }
 
-// [world.field] wall_stall_angle: a robot whose own motion took its body
-// into a wall, within the angle of that wall's normal, goes back along its
-// motion until it touches the wall and stops (speed 0): wheels that do not
-// slip sideways cannot slide the body along the wall. Nor can they turn it
-// there: the heading goes back to where the substep began (`before`, with
-// its cached cos c0 and sin s0), as the MuJoCo robots of a scratch run
-// stayed at their angle once stalled (docs/world.md, session 18). Nearer parallel it
-// is left to keep_robot_in_field, which slides it along.
-void KinematicPhysics::stall_at_walls(int i, const Pose& before, double c0, double s0) {
-  RobotState& r = state_.robots[i];
-  if (r.speed == 0.0) return;
-  const BodyBox b = box(i);
-  const double ex = extent_x(b), ey = extent_y(b);
-  const double hx = 0.5 * spec_.field.length, hy = 0.5 * spec_.field.width;
-  const double sign = r.speed > 0 ? 1.0 : -1.0;
-  const double mx = sign * cos_[i], my = sign * sin_[i];  // direction of motion
-  // Per wall: how deep the box is in it and the motion's component along
-  // its outward normal.
-  const double depth[4] = {r.pose.x + ex - hx, -hx + ex - r.pose.x, r.pose.y + ey - hy,
-                           -hy + ey - r.pose.y};
-  const double into[4] = {mx, -mx, my, -my};
-  double back = 0.0;
-  for (int w = 0; w < 4; ++w) {
-    if (depth[w] > 0 && into[w] >= stall_cos_) back = std::max(back, depth[w] / into[w]);
-  }
-  if (filleted_) {  // the corner fillets are walls too
-    for (const CornerFillet& f : fillets_) {
-      const double d = fillet_depth(f, b), in = mx * f.ux + my * f.uy;
-      if (d > 0 && in >= stall_cos_) back = std::max(back, d / in);
-    }
-  }
-  if (back <= 0.0) return;
-  state_.contacts.robots_at_wall |= robot_bit(i);
-  r.pose.x -= mx * back;
-  r.pose.y -= my * back;
-  r.speed = 0.0;
-  if (r.pose.theta == before.theta) return;
-  // Undo the substep's turn about the body centre; a corner that the turn
-  // back takes into the wall moves the body out along the wall's normal.
-  r.pose.theta = before.theta;
-  cos_[i] = c0;
-  sin_[i] = s0;
-  keep_robot_in_field(i);
-}
-
 // Constant rolling deceleration; the last partial substep stops the ball
 // exactly at v^2 / (2 decel) from where its speed was v.
 void KinematicPhysics::roll_ball(double dt) {
@@ -391,7 +283,6 @@ void KinematicPhysics::ball_robot_contact(int i) {
     front = q.local_x >= box.half_length - 1e-9;
   }
   state_.contacts.ball_touched_by = i;
-  if (spec_.ball.solid) touched_[i] = 1;
   // Velocity of the body's surface point at the contact.
   const double rx = ball.x - nx * rad - r.pose.x;
   const double ry = ball.y - ny * rad - r.pose.y;
@@ -403,58 +294,17 @@ void KinematicPhysics::ball_robot_contact(int i) {
   const double rel = ball_n - surface_n;
   if (rel >= 0) return;  // already separating
   double out_n = surface_n - spec_.ball.restitution * rel;
-  if (!spec_.ball.solid) {
-    if (front && r.speed > 0) out_n += spec_.ball.kick_speed;
-  } else {
-    if (front && r.speed > kKickMinSpeed && !touching_[i]) {
-      out_n += spec_.ball.kick_speed;
-      touching_[i] = 1;  // one kick per touch
-    }
-  }
+  if (front && r.speed > 0) out_n += spec_.ball.kick_speed;
   ball.vx += (out_n - ball_n) * nx;
   ball.vy += (out_n - ball_n) * ny;
-}
-
-// [world.ball] solid: the ball's contacts and the walls have placed the
-// ball; if it still overlaps robot i, something holds it there (a wall, the
-// net, another robot), and the robot cannot push it through: the body moves
-// back out of it along the contact normal. A robot whose motion went into
-// the ball within the stall angle of that normal (wall_stall_angle, pi/4
-// when 0) stops there (speed 0), as MuJoCo's robots stall against a pinned
-// ball; at shallower angles it keeps its speed and pushes the ball along
-// what holds it.
-void KinematicPhysics::hold_robot_off_ball(int i) {
-  RobotState& r = state_.robots[i];
-  const BallState& ball = state_.ball;
-  const double rad = spec_.ball.radius;
-  if (beyond(ball.x - r.pose.x, ball.y - r.pose.y, reach_[i] + rad)) return;
-  const BodyBox box = this->box(i);
-  const ClosestPoint q = closest_point(box, ball.x, ball.y);
-  // A wall's clamp can leave the centre inside a body hugging that wall;
-  // the next substep's ball_robot_contact moves it out through a face.
-  if (q.inside) return;
-  const double dx = ball.x - q.x, dy = ball.y - q.y;
-  const double d2 = dx * dx + dy * dy;
-  if (d2 >= rad * rad || d2 <= 0) return;
-  const double d = std::sqrt(d2);
-  const double nx = dx / d, ny = dy / d;  // from the body towards the ball
-  const double depth = rad - d;
-  r.pose.x -= nx * depth;
-  r.pose.y -= ny * depth;
-  keep_robot_in_field(i);
-  touched_[i] = 1;
-  const double sign = r.speed > 0 ? 1.0 : -1.0;
-  const double into = sign * (cos_[i] * nx + sin_[i] * ny);
-  const double stall_cos = stall_cos_ <= 1.0 ? stall_cos_ : std::cos(0.25 * std::numbers::pi);
-  if (r.speed != 0.0 && into >= stall_cos) r.speed = 0.0;
 }
 
 // Walls bounce the ball with restitution, and so do the corner fillets
 // ([world.field] corner_fillet). The goal-line wall is open over the mouth
 // (|y| < goal.width / 2): there the ball enters the net box, which also
 // bounces it. Touching the goal-line wall outside the mouth is reported as
-// contacts.ball_hit_goal_line (the referee calls it out); a goal-line
-// corner's fillet is not the goal line.
+// contacts.ball_hit_goal_line; a goal-line corner's fillet is not the goal
+// line.
 void KinematicPhysics::ball_walls() {
   BallState& b = state_.ball;
   const double rad = spec_.ball.radius;

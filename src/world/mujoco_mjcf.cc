@@ -92,22 +92,15 @@ void write_assets(Writer& w, const WorldSpec& spec) {
   o << "  </asset>\n";
 }
 
-// [world.field] corner_fillet: a wall plate across each corner (one per
-// face with corner_segments > 1), its inner face on the fillet's line
-// (world/corner_fillets.h) and wall_thickness thick behind it; its ends
-// reach into the two walls, and a segment's plate reaches wall_thickness/2
-// past its face's ends into its neighbours. Named "wall_fillet_*", so
-// MujocoPhysics treats it as a wall (bounce, robots at a wall).
+// [world.field] corner_fillet: a wall plate across each corner, its inner
+// face on the fillet's line (world/corner_fillets.h) and wall_thickness
+// thick behind it; its ends reach into the two walls. Named
+// "wall_fillet_*", so MujocoPhysics treats it as a wall (bounce, robots at
+// a wall).
 void write_fillets(Writer& w, const WorldSpec& spec, const std::string& wb, double wh) {
   const double c = spec.field.corner_fillet;
   if (c <= 0) return;
-  const int k = spec.field.corner_segments;
-  if (k > 1) {
-    w.out() << "    <!-- corner fillets: " << k << " chords of quarter circles of radius " << c
-            << " m -->\n";
-  } else {
-    w.out() << "    <!-- corner fillets: 45-degree walls with legs of " << c << " m -->\n";
-  }
+  w.out() << "    <!-- corner fillets: 45-degree walls with legs of " << c << " m -->\n";
   const double t = kWallThickness / 2;
   for (const CornerFillet& f : corner_fillets(spec.field)) {
     // The plate's centre: t behind the middle of the fillet's face.
@@ -116,10 +109,9 @@ void write_fillets(Writer& w, const WorldSpec& spec, const std::string& wb, doub
     std::ostringstream e;
     e.precision(6);
     e << " euler=\"0 0 " << std::atan2(f.uy, f.ux) << "\"";
-    std::string name =
+    const std::string name =
         std::string("wall_fillet_") + (f.sx > 0 ? "px" : "nx") + (f.sy > 0 ? "py" : "ny");
-    if (k > 1) name += "_" + std::to_string(f.segment);
-    w.box(name, cx, cy, wh, t, f.half_length + (k > 1 ? t : 0.0), wh, "wall", wb, e.str());
+    w.box(name, cx, cy, wh, t, f.half_length, wh, "wall", wb, e.str());
   }
 }
 

@@ -50,9 +50,10 @@ class RealTableReader {
     return static_cast<int>(v);
   }
 
-  std::vector<double> numbers(const std::string& key, double lo, double hi) {
+  std::vector<double> numbers(const std::string& key, const std::vector<double>& def, double lo,
+                              double hi) {
     const toml::node* n = get(key);
-    if (!n) return {};
+    if (!n) return def;
     const toml::array* arr = n->as_array();
     if (!arr) fail(key, "expected an array of numbers (one per robot)");
     std::vector<double> out;
@@ -186,15 +187,15 @@ RealSpec real_spec_from_toml(const toml::table& root, const std::string& source)
   if (node && !table) throw InputError(source + ": real: expected a table [real]");
   RealTableReader r(table, source);
   RealSpec s;
-  s.motor_gain = r.numbers("motor_gain", 0.1, 3.0);
-  s.steer_offset = r.numbers("steer_offset", -0.5, 0.5);
+  s.motor_gain = r.numbers("motor_gain", s.motor_gain, 0.1, 3.0);
+  s.steer_offset = r.numbers("steer_offset", s.steer_offset, -0.5, 0.5);
   // Camera mounts: ranges of what a camera can be, not of what is plausible
   // (docs/real.md gives manufacturing tolerances).
-  s.camera_tilt = r.numbers("camera_tilt", -1.5, 1.5);
-  s.camera_height = r.numbers("camera_height", 0.01, 5.0);
-  s.camera_hfov = r.numbers("camera_hfov", 0.1, 3.0);
-  s.camera_roll = r.numbers("camera_roll", -0.5, 0.5);
-  s.camera_lens_offset = r.numbers("camera_lens_offset", -0.25, 0.25);
+  s.camera_tilt = r.numbers("camera_tilt", s.camera_tilt, -1.5, 1.5);
+  s.camera_height = r.numbers("camera_height", s.camera_height, 0.01, 5.0);
+  s.camera_hfov = r.numbers("camera_hfov", s.camera_hfov, 0.1, 3.0);
+  s.camera_roll = r.numbers("camera_roll", s.camera_roll, -0.5, 0.5);
+  s.camera_lens_offset = r.numbers("camera_lens_offset", s.camera_lens_offset, -0.25, 0.25);
   s.latency_steps = r.integer("latency_steps", s.latency_steps, 0, 10);
   s.motor_noise = r.number("motor_noise", s.motor_noise, 0.0, 1.0);
   s.stall_steps = r.integer("stall_steps", s.stall_steps, 0, 1000);
@@ -225,7 +226,7 @@ RealSpec real_spec_from_toml(const toml::table& root, const std::string& source)
   s.render_threads = r.integer("render_threads", s.render_threads, 1, 16);
   s.physics_kind = r.choice("physics", s.physics_kind, "mujoco", "kinematic");
   s.camera_kind = r.choice("camera", s.camera_kind, "rendered", "analytic");
-  const std::string gl = r.string("gl", "auto");
+  const std::string gl = r.string("gl", gl_backend_name(s.gl));
   try {
     s.gl = parse_gl_backend(gl, source + ": real.gl");
   } catch (const InputError&) {

@@ -64,9 +64,7 @@ void read_world(TomlReader& w, WorldSpec& s) {
     TomlReader rd(*t, w.key_path("field"), w.source());
     rd.number("length", s.field.length);
     rd.number("width", s.field.width);
-    rd.number("wall_stall_angle", s.field.wall_stall_angle);
     rd.number("corner_fillet", s.field.corner_fillet);
-    rd.integer("corner_segments", s.field.corner_segments);
     rd.finish();
   }
   if (const toml::table* t = w.table("goal")) {
@@ -83,7 +81,6 @@ void read_world(TomlReader& w, WorldSpec& s) {
     rd.number("deceleration", s.ball.deceleration);
     rd.number("restitution", s.ball.restitution);
     rd.number("kick_speed", s.ball.kick_speed);
-    rd.boolean("solid", s.ball.solid);
     rd.colour("colour", s.ball.colour);
     rd.finish();
   }
@@ -97,7 +94,6 @@ void read_world(TomlReader& w, WorldSpec& s) {
     rd.number("tilt", c.tilt);
     rd.number("forward", c.forward);
     rd.number("noise_std", c.noise_std);
-    rd.number("dropout", c.dropout);
     rd.number("min_pixels", c.min_pixels);
     rd.finish();
   }
@@ -106,25 +102,11 @@ void read_world(TomlReader& w, WorldSpec& s) {
     rd.number("goal", s.rewards.goal);
     rd.number("pass", s.rewards.pass);
     rd.number("collision", s.rewards.collision);
-    rd.number("wall", s.rewards.wall);
     rd.finish();
   }
   if (const toml::table* t = w.table("referee")) {
     TomlReader rd(*t, w.key_path("referee"), w.source());
     rd.number("pass_reach", s.referee.pass_reach);
-    rd.boolean("goal_line_out", s.referee.goal_line_out);
-    rd.finish();
-  }
-  if (const toml::table* t = w.table("variation")) {
-    TomlReader rd(*t, w.key_path("variation"), w.source());
-    rd.number("deceleration", s.variation.deceleration);
-    rd.number("kick_speed", s.variation.kick_speed);
-    rd.number("restitution", s.variation.restitution);
-    rd.number("motor_gain", s.variation.motor_gain);
-    rd.number("steer_offset", s.variation.steer_offset);
-    rd.integer("latency_steps", s.variation.latency_steps);
-    rd.boolean("validation", s.variation.validation);
-    rd.boolean("learning", s.variation.learning);
     rd.finish();
   }
   if (const toml::array* a = w.array("robots")) {
@@ -141,7 +123,6 @@ void read_world(TomlReader& w, WorldSpec& s) {
   w.number("control_period", s.control_period);
   w.integer("substeps", s.substeps);
   w.integer("step_limit", s.step_limit);
-  w.integer("latency_steps", s.latency_steps);
   if (w.has("ball_start")) read_region(w, "ball_start", s.ball_start);
   w.finish();
 }
@@ -178,24 +159,19 @@ WorldSpec default_world_spec() {
   RobotSpec passer;
   passer.name = "passer";
   passer.role = Role::Passer;
-  passer.start = {-1.5, -0.7, -0.9, 0.9, -0.8, 0.8};
-  passer.colour = {0.1, 0.3, 0.9};
+  passer.start = {1.15, 1.4, 0.75, 1.0, -2.9, -2.4};
   RobotSpec shooter;
   shooter.name = "shooter";
   shooter.role = Role::Shooter;
-  shooter.start = {0.2, 1.0, -0.8, 0.8, -1.0, 1.0};
   shooter.colour = {0.2, 0.2, 0.2};
+  shooter.start = {-0.5, -0.1, -0.3, 0.3, -0.3, 0.3};
   s.robots = {passer, shooter};
-  s.ball_start = {-0.6, -0.1, -0.7, 0.7, 0, 0};
-  s.step_limit = 1000;
   return s;
 }
 
 void validate_world_spec(const WorldSpec& s, const std::string& src) {
   positive(src, "field.length", s.field.length);
   positive(src, "field.width", s.field.width);
-  if (!(s.field.wall_stall_angle >= 0 && s.field.wall_stall_angle < 0.5 * std::numbers::pi))
-    bad(src, "field.wall_stall_angle", "must be in [0, pi/2)");
   positive(src, "goal.width", s.goal.width);
   if (s.goal.width >= s.field.width) bad(src, "goal.width", "must be smaller than field.width");
   // The goal-line fillets end at the goal posts at most.
@@ -205,8 +181,6 @@ void validate_world_spec(const WorldSpec& s, const std::string& src) {
         fmt::format("must be in [0, {:g}] (half the length, and the goal-line wall beside the "
                     "mouth)",
                     max_fillet));
-  if (!(s.field.corner_segments >= 1 && s.field.corner_segments <= 16))
-    bad(src, "field.corner_segments", "must be in [1, 16]");
   positive(src, "goal.height", s.goal.height);
   non_negative(src, "goal.depth", s.goal.depth);
   positive(src, "ball.radius", s.ball.radius);
@@ -227,28 +201,13 @@ void validate_world_spec(const WorldSpec& s, const std::string& src) {
   if (!(std::abs(c.tilt) < 0.5 * std::numbers::pi))
     bad(src, "camera.tilt", "must be in (-pi/2, pi/2)");
   non_negative(src, "camera.noise_std", c.noise_std);
-  if (!(c.dropout >= 0 && c.dropout <= 1)) bad(src, "camera.dropout", "must be in [0, 1]");
   non_negative(src, "camera.min_pixels", c.min_pixels);
   bounded(src, "camera.forward", c.forward);
   non_negative(src, "referee.pass_reach", s.referee.pass_reach);
-  const VariationSpec& v = s.variation;
-  for (const auto& [key, value] : {std::pair{"variation.deceleration", v.deceleration},
-                                   {"variation.kick_speed", v.kick_speed},
-                                   {"variation.restitution", v.restitution},
-                                   {"variation.motor_gain", v.motor_gain}}) {
-    if (!(value >= 0 && value < 1)) bad(src, key, "must be in [0, 1)");
-  }
-  if (!(v.steer_offset >= 0 && v.steer_offset <= 0.5))
-    bad(src, "variation.steer_offset", "must be in [0, 0.5]");
-  if (v.latency_steps < 0 || v.latency_steps > 5)
-    bad(src, "variation.latency_steps", "must be in [0, 5]");
-  if (!v.learning && !v.validation)
-    bad(src, "variation.learning", "false varies nothing unless variation.validation is true");
   // Rewards feed the Q tables: a reward of 1e300 would overflow them.
   bounded(src, "rewards.goal", s.rewards.goal);
   bounded(src, "rewards.pass", s.rewards.pass);
   bounded(src, "rewards.collision", s.rewards.collision);
-  bounded(src, "rewards.wall", s.rewards.wall);
   positive(src, "control_period", s.control_period);
   // Upper bounds keep a typo from turning a run into a hang or an
   // allocation of gigabytes: far beyond any useful value, far below trouble.
@@ -256,7 +215,6 @@ void validate_world_spec(const WorldSpec& s, const std::string& src) {
     bad(src, "substeps", "must be in [1, " + std::to_string(kMaxSubsteps) + "]");
   if (s.step_limit <= 0 || s.step_limit > kMaxStepLimit)
     bad(src, "step_limit", "must be in [1, " + std::to_string(kMaxStepLimit) + "]");
-  if (s.latency_steps < 0 || s.latency_steps > 5) bad(src, "latency_steps", "must be in [0, 5]");
   if (s.robots.empty()) bad(src, "robots", "needs at least one passer and one shooter");
   if (s.robot_index(Role::Passer) < 0) bad(src, "robots", "needs a robot with role \"passer\"");
   if (s.robot_index(Role::Shooter) < 0) bad(src, "robots", "needs a robot with role \"shooter\"");

@@ -1,4 +1,5 @@
-// The referee on the kinematic world: collisions, goals, balls out, passes.
+// The referee on the kinematic world: collisions, goals, balls bouncing
+// back into play, passes.
 #include "cvarl/env/referee.h"
 
 #include <gtest/gtest.h>
@@ -105,20 +106,10 @@ TEST(Referee, BallRolledIntoTheMouthScores) {
   EXPECT_DOUBLE_EQ(t.rewards[0], 0.0);
 }
 
-TEST(Referee, BallRolledPastThePostIsOutNotAGoal) {
+// The field has walls all round: a ball rolled past the post bounces off
+// the goal-line wall, and play goes on.
+TEST(Referee, BallRolledPastThePostBouncesBackIntoPlay) {
   const WorldSpec spec = world::default_world_spec();
-  WorldState s = start(spec);
-  s.ball = {1.0, 0.5 * spec.goal.width + 0.02, 1.5, 0.0};
-  const Tally t = play(spec, s, {{0, 0}, {0, 0}}, 50);
-  EXPECT_EQ(t.goals, 0);
-  EXPECT_EQ(t.outs, 1);
-  EXPECT_TRUE(t.terminated);
-  EXPECT_DOUBLE_EQ(t.rewards[0] + t.rewards[1], 0.0);
-}
-
-TEST(Referee, WithoutGoalLineOutTheBallBouncesBackIntoPlay) {
-  WorldSpec spec = world::default_world_spec();
-  spec.referee.goal_line_out = false;
   WorldState s = start(spec);
   s.ball = {1.0, 0.5 * spec.goal.width + 0.02, 1.5, 0.0};
   world::KinematicPhysics physics(spec);
@@ -168,37 +159,6 @@ TEST(Referee, BallRollingToTheShooterWithoutAPasserTouchIsNoPass) {
   s.ball = {-0.5, 0.0, 1.5, 0.0};
   const Tally t = play(spec, s, {{0, 0}, {0, 0}}, 40);
   EXPECT_EQ(t.passes, 0);
-}
-
-// [world.rewards] wall: every step a robot is pressed against a wall costs
-// it `wall`, in the steps the physics reports, and nothing to the others;
-// 0 (the paper's rewards) costs nothing.
-TEST(Referee, AWallRewardIsPaidForEveryStepAtTheWall) {
-  WorldSpec spec = world::default_world_spec();
-  spec.rewards.wall = -0.01;
-  WorldState s = start(spec);
-  s.robots[0].pose = {0.0, 1.0, M_PI / 2};  // 0.275 m from the wall y = +1.5, facing it
-  world::KinematicPhysics physics(spec);
-  physics.reset(s, 0);
-  Referee ref(spec);
-  ref.reset(physics.state());
-  double paid[2] = {0, 0};
-  int pressed = 0;
-  for (int k = 0; k < 40; ++k) {
-    physics.step(std::vector<Action>{{1, 0}, {0, 0}});
-    std::vector<double> r(2, 0.0);
-    const Judgement j = ref.judge(physics.state(), r);
-    EXPECT_EQ(j.events.at_wall, physics.state().contacts.robots_at_wall);
-    pressed += (j.events.at_wall & 1u) ? 1 : 0;
-    paid[0] += r[0];
-    paid[1] += r[1];
-  }
-  EXPECT_GT(pressed, 25);  // it reaches the wall in under 10 steps and pushes on
-  EXPECT_NEAR(paid[0], -0.01 * pressed, 1e-12);
-  EXPECT_EQ(paid[1], 0.0);
-  spec.rewards.wall = 0.0;
-  const Tally t = play(spec, s, {{1, 0}, {0, 0}}, 40);
-  EXPECT_EQ(t.rewards[0], 0.0);
 }
 
 }  // namespace

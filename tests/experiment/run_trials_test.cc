@@ -407,30 +407,5 @@ TEST(TrialSeed, NoCollisionsAcrossThePhasesOfARun) {
   EXPECT_EQ(seen.size(), 2u * 10u * 2000u);
 }
 
-// [world.variation]: only trials run with vary_physics see a varied
-// physics, and run_trials leaves the physics unvaried afterwards, so the
-// evaluation that follows learning runs on the spec's physics.
-TEST_F(RunTrials, VaryPhysicsVariesOnlyItsOwnTrials) {
-  ExperimentConfig varied_cfg = cfg_;
-  varied_cfg.world.variation.kick_speed = 0.5;
-  varied_cfg.world.variation.motor_gain = 0.2;
-  varied_cfg.world.variation.latency_steps = 1;
-  auto varied_env = make_sim_env(varied_cfg.world);
-  auto run = [&](env::Env& env, bool vary) {
-    Team team = make_team(/*modular=*/false);
-    std::vector<TrialRecord> rec;
-    TrialOptions opt = options(3, 1);
-    opt.vary_physics = vary;
-    run_trials(env, team, behaviour(Behaviour::Random, Behaviour::Random), opt, &rec);
-    return trajectory_text(rec);
-  };
-  const std::string nominal = run(*env_, false);
-  EXPECT_EQ(run(*varied_env, false), nominal);  // the key alone changes nothing
-  EXPECT_EQ(run(*env_, true), nominal);         // nor the flag without the key
-  EXPECT_NE(run(*varied_env, true), nominal);
-  EXPECT_EQ(run(*varied_env, true), run(*varied_env, true));
-  EXPECT_EQ(run(*varied_env, false), nominal);  // varied trials leave no trace
-}
-
 }  // namespace
 }  // namespace cvarl::experiment

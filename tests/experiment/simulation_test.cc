@@ -188,50 +188,6 @@ TEST(Simulation, TheShootersTurnCanHaveItsOwnNumberOfLearners) {
   EXPECT_EQ(three.cva.agents[p], two.cva.agents[p]);
 }
 
-// [world.variation] learning = false with validation = true: the learners
-// learn on the spec's physics, exactly as without the table, and only the
-// validations that choose among them vary; with learning = true the
-// learning varies too.
-TEST(Simulation, VariedValidationsAloneLeaveTheLearningAsItWas) {
-  testing::QuietProgress quiet;
-  auto config = [](bool vary, bool learning) {
-    toml::table root = tiny_root();
-    testing::square_corners(root);
-    root["schedule"].as_table()->insert_or_assign("restarts", 2);
-    root["schedule"].as_table()->insert_or_assign("restart_trials", 5);
-    if (vary) {
-      toml::table v;
-      v.insert_or_assign("deceleration", 0.5);
-      v.insert_or_assign("kick_speed", 0.3);
-      v.insert_or_assign("latency_steps", 1);
-      v.insert_or_assign("validation", true);
-      v.insert_or_assign("learning", learning);
-      root["world"].as_table()->insert_or_assign("variation", v);
-    }
-    return experiment_config_from_toml(root, "tiny.toml");
-  };
-  const SimulationResult a = run_simulation(config(false, true), 4);
-  const SimulationResult b = run_simulation(config(true, false), 4);
-  const SimulationResult c = run_simulation(config(true, true), 4);
-  const int passer = config(false, true).world.robot_index(world::Role::Passer);
-  ASSERT_EQ(a.cva.restarts.size(), 4u);
-  ASSERT_EQ(b.cva.restarts.size(), 4u);
-  // The passer's turn comes first; its restarts are entries 0 and 1.
-  auto choice = [](const SimulationResult& r) {
-    return r.cva.restarts[1].score > r.cva.restarts[0].score ? 1 : 0;
-  };
-  bool validation_varied = false;
-  for (size_t k = 0; k < 2; ++k) {
-    validation_varied |=
-        to_json(a.cva.restarts[k].validation) != to_json(b.cva.restarts[k].validation);
-  }
-  EXPECT_TRUE(validation_varied);
-  ASSERT_EQ(choice(a), choice(b)) << "choose a seed where the varied validations keep the passer";
-  const size_t p = static_cast<size_t>(passer);
-  EXPECT_EQ(a.cva.agents[p], b.cva.agents[p]);  // learnt on the spec's physics
-  EXPECT_NE(a.cva.agents[p], c.cva.agents[p]);  // learnt on varied physics
-}
-
 // [schedule] shooter_choice = "final": after the passer's second turn every
 // shooter learner is validated again with that passer, and the best of them
 // by the same score goes on (a tie keeps the first choice); nothing before

@@ -186,7 +186,6 @@ TEST(TrialEnding, FollowsItsOrderOfPrecedence) {
 }
 
 TEST_F(TrialEndings, SummariseCountsEveryTrialOnceAndAgreesWithTheGoals) {
-  cfg_.world.referee.goal_line_out = true;  // paper.toml's is false: no ball out
   auto env = make_sim_env(cfg_.world);
   Team team;
   std::vector<Behaviour> b(cfg_.world.robots.size(), Behaviour::Random);
@@ -219,8 +218,10 @@ TEST_F(TrialEndings, SummariseCountsEveryTrialOnceAndAgreesWithTheGoals) {
                 e.endings[static_cast<size_t>(Ending::TouchedNoGoal)],
             passed_no_goal);
   EXPECT_EQ(e.endings[static_cast<size_t>(Ending::BallOut)], out);
-  // Random robots in 40 trials end in several ways, the ball out among them.
-  EXPECT_GT(out, 0);
+  // The field has walls all round: no ball out. Random robots in 40 trials
+  // end in the four other ways the simulation has (the ball escapes only
+  // MuJoCo's walls).
+  EXPECT_EQ(out, 0);
   int kinds = 0;
   for (int n : e.endings) kinds += n > 0;
   EXPECT_GE(kinds, 4);

@@ -77,42 +77,18 @@ TEST(TopView, CornerFilletsAreDrawnInTheCorners) {
       << filleted.r << "," << filleted.g << "," << filleted.b;
 }
 
-// Three segments round the fillet towards the corner: 0.28 m from the -x-y
-// corner along the diagonal is inside the 45-degree wall's triangle (which
-// reaches 0.354 m out) but on the field's side of the middle chord (0.224 m).
-TEST(TopView, RoundedFilletsAreDrawnAlongTheirChords) {
-  Replay r = testing::fixture_sim_replay(40);
-  r.corner_fillet = 0.5;
-  auto at = [](const Replay& rp) {
-    const Figure f = topview_figure(rp);
-    const auto png = testing::read_png(render_png(f.width, f.height, f.draw));
-    const TopViewLayout L = topview_layout(rp, 10, 40, 620, 420);
-    const double d = 0.28 / std::sqrt(2.0);
-    return colour_at(png, static_cast<int>(std::lround(L.px(-2.0 + d))),
-                     static_cast<int>(std::lround(L.py(-1.5 + d))));
-  };
-  const Colour chord = at(r);
-  EXPECT_TRUE(near(chord, {0.30, 0.30, 0.30}, 3)) << chord.r << "," << chord.g << "," << chord.b;
-  r.corner_segments = 3;
-  const Colour arc = at(r);
-  EXPECT_TRUE(near(arc, {0.80, 0.90, 0.76}, 3)) << arc.r << "," << arc.g << "," << arc.b;
-}
-
-// The replay writer names the segments (only when there are more than one),
-// and the report reads them back.
-TEST(TopView, AWrittenReplayKeepsItsRoundedFillet) {
-  const auto dir = testing::make_fixture("rounded_replay");
+// The replay writer names the corner fillet (only when there is one), and
+// the report reads it back.
+TEST(TopView, AWrittenReplayKeepsItsCornerFillet) {
+  const auto dir = testing::make_fixture("filleted_replay");
   world::WorldSpec spec = world::default_world_spec();
-  spec.field.corner_fillet = 0.5;
-  for (int k : {1, 3}) {
-    spec.field.corner_segments = k;
-    const auto path = dir / ("r" + std::to_string(k) + ".json");
+  for (double c : {0.5, 0.0}) {
+    spec.field.corner_fillet = c;
+    const auto path = dir / (c > 0 ? "filleted.json" : "square.json");
     experiment::write_replay(path, spec, "sim", {});
     const std::string text = read_text_file(path);
-    EXPECT_EQ(text.find("corner_segments") != std::string::npos, k > 1) << text;
-    const Replay r = parse_replay(text, path.string(), "r");
-    EXPECT_EQ(r.corner_segments, k);
-    EXPECT_DOUBLE_EQ(r.corner_fillet, 0.5);
+    EXPECT_EQ(text.find("corner_fillet") != std::string::npos, c > 0) << text;
+    EXPECT_DOUBLE_EQ(parse_replay(text, path.string(), "r").corner_fillet, c);
   }
 }
 
@@ -131,17 +107,6 @@ TEST(TopView, AReplayReadsItsCornerFillet) {
     ADD_FAILURE() << "a 2 m fillet accepted";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("corner_fillet"), std::string::npos) << e.what();
-  }
-  EXPECT_EQ(parse_replay(base + R"({"length": 4, "width": 3, "corner_fillet": 0.5,
-                                    "corner_segments": 3}})",
-                         "r.json", "r")
-                .corner_segments,
-            3);
-  try {
-    parse_replay(base + R"({"length": 4, "width": 3, "corner_segments": 0.5}})", "r.json", "r");
-    ADD_FAILURE() << "half a segment accepted";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("corner_segments"), std::string::npos) << e.what();
   }
 }
 

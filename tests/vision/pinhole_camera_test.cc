@@ -24,6 +24,7 @@ world::WorldSpec simple_spec() {
   s.camera.tilt = 0.0;
   s.camera.mount_height = 0.35;
   s.camera.forward = 0.15;
+  s.camera.noise_std = 0.0;  // exact projections: the geometry checks compare to 1e-9
   return s;
 }
 
@@ -156,27 +157,38 @@ TEST(PinholeCamera, HeadingCueSignFollowsTheOtherRobotsHeading) {
   EXPECT_NEAR(o.targets[2].v[2], 0.35 / 1.125 * 80 / 160, 1e-9);
 }
 
-TEST(PinholeCamera, NoiseAndDropoutAreSeeded) {
+// The same seed gives the same noise, another seed other noise; noise
+// moves the entries of visible targets and hides none of them.
+TEST(PinholeCamera, NoiseIsSeeded) {
   world::WorldSpec s = simple_spec();
+  const auto st = state_with(s, {-1, 0, 0}, {0.5, 0.6, 0}, 0.5, -0.3);
+  world::Observation exact;
+  PinholeCamera(s).observe(st, 0, exact);
   s.camera.noise_std = 0.01;
-  s.camera.dropout = 0.3;
-  PinholeCamera a(s), b(s);
+  PinholeCamera a(s), b(s), c(s);
   a.reset(5);
   b.reset(5);
-  const auto st = state_with(s, {-1, 0, 0}, {0.5, 0.6, 0}, 0.5, -0.3);
-  world::Observation oa, ob;
-  int dropped = 0;
+  c.reset(6);
+  world::Observation oa, ob, oc;
+  int visible = 0, differs = 0;
   for (int k = 0; k < 200; ++k) {
     a.observe(st, 0, oa);
     b.observe(st, 0, ob);
+    c.observe(st, 0, oc);
     for (size_t t = 0; t < oa.targets.size(); ++t) {
-      ASSERT_EQ(oa.targets[t].visible, ob.targets[t].visible);
+      ASSERT_EQ(oa.targets[t].visible, exact.targets[t].visible);
+      ASSERT_EQ(oc.targets[t].visible, exact.targets[t].visible);
       ASSERT_EQ(oa.targets[t].v, ob.targets[t].v);
-      dropped += oa.targets[t].visible ? 0 : 1;
+      if (!exact.targets[t].visible) continue;
+      ++visible;
+      differs += oa.targets[t].v != oc.targets[t].v;
+      ASSERT_NE(oa.targets[t].v, exact.targets[t].v);
+      for (int i = 0; i < exact.targets[t].size(); ++i)
+        ASSERT_NEAR(oa.targets[t].v[i], exact.targets[t].v[i], 0.06);  // 6 sigma
     }
   }
-  EXPECT_GT(dropped, 100);  // 600 visible targets x 0.3
-  EXPECT_LT(dropped, 260);
+  EXPECT_EQ(visible, 600);  // ball, goal and the other robot in every frame
+  EXPECT_EQ(differs, visible);
 }
 
 TEST(PinholeCamera, SkippedTargetIsOutOfViewAndTheOthersUnchanged) {

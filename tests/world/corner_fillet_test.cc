@@ -67,6 +67,11 @@ WorldSpec filleted(WorldSpec spec) {
   return spec;
 }
 
+WorldSpec squared(WorldSpec spec) {
+  spec.field.corner_fillet = 0.0;
+  return spec;
+}
+
 TEST(CornerFillet, AKinematicBallRollingIntoACornerComesBackOffTheFillet) {
   const WorldSpec spec = filleted(default_world_spec());
   KinematicPhysics p(spec);
@@ -77,7 +82,7 @@ TEST(CornerFillet, AKinematicBallRollingIntoACornerComesBackOffTheFillet) {
   EXPECT_GT(run.speed_in, 1.2);
   EXPECT_NEAR(run.speed_out / run.speed_in, spec.ball.restitution, 0.05);
   // With square corners the ball reaches past where the fillet would be.
-  const WorldSpec square = default_world_spec();
+  const WorldSpec square = squared(default_world_spec());
   KinematicPhysics q(square);
   EXPECT_GT(roll_into_corner(q, square).deepest, 0.05);
 }
@@ -92,7 +97,7 @@ TEST(CornerFillet, AMujocoBallRollingIntoACornerComesBackOffTheFillet) {
   // restitution within 0.15 over a control period.
   EXPECT_GT(run.speed_in, 1.0);
   EXPECT_NEAR(run.speed_out / run.speed_in, spec.ball.restitution, 0.15);
-  const WorldSpec square = two_robot_spec();
+  const WorldSpec square = squared(two_robot_spec());
   MujocoPhysics q(square, RealSpec{});
   EXPECT_GT(roll_into_corner(q, square).deepest, 0.05);
 }
@@ -116,16 +121,13 @@ std::pair<double, bool> drive_into_corner(Physics& p, const WorldSpec& spec) {
 }
 
 TEST(CornerFillet, AKinematicRobotDrivingIntoACornerStopsAtTheFillet) {
-  for (double stall : {0.0, M_PI / 4}) {  // clamped, and stalled at the wall
-    WorldSpec spec = filleted(default_world_spec());
-    spec.field.wall_stall_angle = stall;
-    KinematicPhysics p(spec);
-    const auto [deepest, at_wall] = drive_into_corner(p, spec);
-    EXPECT_LE(deepest, 1e-9) << "stall angle " << stall;
-    EXPECT_GT(deepest, -0.01) << "it never reached the fillet, stall angle " << stall;
-    EXPECT_TRUE(at_wall) << "stall angle " << stall;
-  }
-  const WorldSpec square = default_world_spec();
+  const WorldSpec spec = filleted(default_world_spec());
+  KinematicPhysics p(spec);
+  const auto [deepest, at_wall] = drive_into_corner(p, spec);
+  EXPECT_LE(deepest, 1e-9);
+  EXPECT_GT(deepest, -0.01) << "it never reached the fillet";
+  EXPECT_TRUE(at_wall);
+  const WorldSpec square = squared(default_world_spec());
   KinematicPhysics q(square);
   EXPECT_GT(drive_into_corner(q, square).first, 0.05);
 }
@@ -137,7 +139,7 @@ TEST(CornerFillet, AMujocoRobotDrivingIntoACornerStopsAtTheFillet) {
   EXPECT_LE(deepest, 0.01);
   EXPECT_GT(deepest, -0.02) << "it never reached the fillet";
   EXPECT_TRUE(at_wall);
-  const WorldSpec square = two_robot_spec();
+  const WorldSpec square = squared(two_robot_spec());
   MujocoPhysics q(square, RealSpec{});
   EXPECT_GT(drive_into_corner(q, square).first, 0.05);
 }
@@ -151,7 +153,7 @@ TEST(CornerFillet, TheMjcfHasFourFilletWallsOnlyWhenAsked) {
     return n;
   };
   EXPECT_EQ(count(field_mjcf(filleted(two_robot_spec()), RealSpec{})), 4);
-  EXPECT_EQ(count(field_mjcf(two_robot_spec(), RealSpec{})), 0);
+  EXPECT_EQ(count(field_mjcf(squared(two_robot_spec()), RealSpec{})), 0);
 }
 
 WorldSpec from_text(const std::string& text) {
@@ -162,7 +164,7 @@ WorldSpec from_text(const std::string& text) {
 TEST(CornerFillet, AConfigFilletBeyondTheGoalPostsIsRejected) {
   // Default field: width 3, goal 1.2, so at most 0.9 m.
   EXPECT_DOUBLE_EQ(from_text("[world.field]\ncorner_fillet = 0.9\n").field.corner_fillet, 0.9);
-  EXPECT_DOUBLE_EQ(from_text("[world.field]\nlength = 4\n").field.corner_fillet, 0.0);
+  EXPECT_DOUBLE_EQ(from_text("[world.field]\ncorner_fillet = 0\n").field.corner_fillet, 0.0);
   for (const char* v : {"0.95", "-0.1"}) {
     try {
       from_text(std::string("[world.field]\ncorner_fillet = ") + v + "\n");

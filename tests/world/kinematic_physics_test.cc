@@ -1,6 +1,6 @@
 // Kinematics of the computer-simulation world: 4-wheel-steering turning
 // radius, ball rolling and bouncing, robots kept apart and inside, robots
-// stalling at walls.
+// sliding along walls.
 #include "cvarl/world/kinematic_physics.h"
 
 #include <gtest/gtest.h>
@@ -206,11 +206,10 @@ TEST(KinematicPhysics, RobotsNeverOverlapOrLeaveTheField) {
 }
 
 // Robot 0 drives straight at heading theta from (0, 1.0) for 30 steps
-// (1.4 m at up to 0.5 m/s; the wall y = +1.5 is 0.24-0.5 m ahead of it,
-// the wall x = +2 out of reach).
-RobotState drive_at_wall(double theta, double stall_angle) {
+// (1.4 m at up to 0.5 m/s; the wall y = +1.5 is 0.24-0.5 m ahead of it).
+RobotState drive_at_wall(double theta) {
   WorldSpec spec = default_world_spec();
-  spec.field.wall_stall_angle = stall_angle;
+  spec.field.corner_fillet = 0.0;  // square corners: the slide ends at x = +2, not on a fillet
   KinematicPhysics physics(spec);
   WorldState s = parked_state(spec);
   s.robots[0].pose = {0.0, 1.0, theta};
@@ -220,104 +219,17 @@ RobotState drive_at_wall(double theta, double stall_angle) {
   return physics.state().robots[0];
 }
 
-TEST(KinematicPhysics, ARobotDrivingSteeplyIntoAWallStallsThere) {
-  const double stall = M_PI / 4;  // the angle measured against MuJoCo (paper.toml: 0, off)
-  // 1.2 rad from the wall (0.37 rad from its normal): stalled against it,
-  // where it met the wall, heading unchanged.
-  const RobotState steep = drive_at_wall(1.2, stall);
-  EXPECT_EQ(steep.speed, 0.0);
-  EXPECT_NEAR(steep.pose.theta, 1.2, 1e-12);
-  const BodyBox b = body_box(default_world_spec().robots[0], steep.pose);
-  EXPECT_NEAR(b.cy + extent_y(b), 1.5, 0.01);  // touching the wall
-  // It went straight from (0, 1.0) along its heading: no sliding.
-  EXPECT_NEAR(steep.pose.x / (steep.pose.y - 1.0), std::cos(1.2) / std::sin(1.2), 1e-6);
-  // 0.5 rad from the wall (1.07 from its normal): it slides along it at
-  // full speed, as every robot did with wall_stall_angle 0.
-  const RobotState shallow = drive_at_wall(0.5, stall);
-  EXPECT_NEAR(shallow.speed, 0.5, 1e-12);
-  EXPECT_GT(shallow.pose.x, 1.1);  // 1.4 m x cos(0.5)
-  // wall_stall_angle 0: the steep robot slides too.
-  const RobotState slides = drive_at_wall(1.2, 0.0);
-  EXPECT_NEAR(slides.speed, 0.5, 1e-12);
-  EXPECT_GT(slides.pose.x, steep.pose.x + 0.3);  // 0.51 against 0.09 m
-}
-
-// A robot stalled at a wall does not turn there, whatever its steering (a
-// MuJoCo robot pressed against a wall stays at its angle); without the
-// stall it turns along the wall.
-TEST(KinematicPhysics, ARobotStalledAtAWallDoesNotTurnThere) {
-  WorldSpec spec = default_world_spec();
-  spec.field.wall_stall_angle = M_PI / 4;
-  KinematicPhysics physics(spec);
-  WorldState s = parked_state(spec);
-  s.robots[0].pose = {0.0, 1.2, M_PI / 2};  // facing the wall y = +1.5, 0.075 m from it
-  physics.reset(s, 0);
-  const std::vector<Action> left = {{1, 1}, {0, 0}};
-  for (int k = 0; k < 3; ++k) physics.step(left);  // it turns left until its front meets the wall
-  const double met = physics.state().robots[0].pose.theta;
-  EXPECT_GT(met, M_PI / 2);
-  EXPECT_LT(met, M_PI / 2 + M_PI / 4);  // still within the stall angle of the normal
-  for (int k = 0; k < 27; ++k) physics.step(left);
-  const RobotState r = physics.state().robots[0];
-  EXPECT_EQ(r.speed, 0.0);
-  EXPECT_NEAR(r.pose.theta, met, 0.01);
-  const BodyBox b = body_box(spec.robots[0], r.pose);
-  EXPECT_NEAR(b.cy + extent_y(b), 1.5, 0.01);  // against the wall
-  // Reversing frees it.
-  const std::vector<Action> back = {{-1, 0}, {0, 0}};
-  for (int k = 0; k < 10; ++k) physics.step(back);
-  EXPECT_LT(physics.state().robots[0].pose.y, r.pose.y - 0.2);
-  // With walls that never stall, the same commands turn it along the wall.
-  spec.field.wall_stall_angle = 0.0;
-  KinematicPhysics slides(spec);
-  slides.reset(s, 0);
-  for (int k = 0; k < 30; ++k) slides.step(left);
-  const double turned = slides.state().robots[0].pose.theta - met;
-  EXPECT_GT(std::abs(std::remainder(turned, 2 * M_PI)), 1.0);
-}
-
-// [world] latency_steps: the robot acts on each command that many control
-// periods late, standing still before the first; the motion is the
-// undelayed one shifted by the latency.
-TEST(KinematicPhysics, LatencyDelaysEveryCommandByWholePeriods) {
-  WorldSpec spec = default_world_spec();
-  WorldState s = parked_state(spec);
-  s.robots[0].pose = {0.0, 0.0, 0.3};
-  const std::vector<std::vector<Action>> commands = {
-      {{1, 0}, {0, 0}}, {{1, 1}, {0, 0}}, {{-1, -1}, {0, 0}}, {{1, 0}, {0, 0}}};
-  std::vector<RobotState> prompt, late;
-  for (int lat : {0, 2}) {
-    spec.latency_steps = lat;
-    KinematicPhysics physics(spec);
-    physics.reset(s, 0);
-    for (int k = 0; k < 6; ++k) {
-      physics.step(commands[static_cast<size_t>(k) % commands.size()]);
-      (lat == 0 ? prompt : late).push_back(physics.state().robots[0]);
-    }
+// A robot driving into a wall keeps its speed and slides along it, at any
+// angle: the wall takes only the motion along its normal.
+TEST(KinematicPhysics, ARobotDrivingIntoAWallSlidesAlongIt) {
+  for (const double theta : {1.2, 0.5}) {  // 0.37 and 1.07 rad from the wall's normal
+    const RobotState r = drive_at_wall(theta);
+    EXPECT_NEAR(r.speed, 0.5, 1e-12) << theta;
+    const BodyBox b = body_box(default_world_spec().robots[0], r.pose);
+    EXPECT_NEAR(b.cy + extent_y(b), 1.5, 1e-9) << theta;  // against the wall
   }
-  EXPECT_EQ(late[0].speed, 0.0);
-  EXPECT_EQ(late[1].speed, 0.0);
-  EXPECT_EQ(late[1].pose.x, 0.0);
-  for (size_t k = 2; k < late.size(); ++k) {
-    EXPECT_EQ(late[k].pose.x, prompt[k - 2].pose.x) << k;
-    EXPECT_EQ(late[k].pose.theta, prompt[k - 2].pose.theta) << k;
-    EXPECT_EQ(late[k].speed, prompt[k - 2].speed) << k;
-  }
-  EXPECT_GT(prompt[0].speed, 0.0);
-}
-
-// Reversing into a wall stalls as driving forward does.
-TEST(KinematicPhysics, ReversingIntoAWallStallsToo) {
-  WorldSpec spec = default_world_spec();
-  spec.field.wall_stall_angle = M_PI / 4;
-  KinematicPhysics physics(spec);
-  WorldState s = parked_state(spec);
-  s.robots[0].pose = {0.0, 1.0, -M_PI / 2};  // its back to the wall y = +1.5
-  physics.reset(s, 0);
-  const std::vector<Action> act = {{-1, 0}, {0, 0}};
-  for (int k = 0; k < 30; ++k) physics.step(act);
-  EXPECT_EQ(physics.state().robots[0].speed, 0.0);
-  EXPECT_NEAR(physics.state().robots[0].pose.x, 0.0, 1e-9);
+  EXPECT_GT(drive_at_wall(1.2).pose.x, 0.45);  // 0.51 m, where it met the wall at 0.09 m
+  EXPECT_GT(drive_at_wall(0.5).pose.x, 1.1);   // 1.4 m x cos(0.5)
 }
 
 }  // namespace

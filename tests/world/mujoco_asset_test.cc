@@ -50,7 +50,8 @@ TEST(MujocoAsset, ExampleModelIsTheGeneratorsOutput) {
 
 TEST(MujocoAsset, ModelCompilesWithTheSpecsDimensions) {
   const WorldSpec spec = testing::two_robot_spec();
-  const MjModelPtr m = compile_mjcf(field_mjcf(spec, RealSpec{}));
+  // No [real] camera entries (paper.toml's, the defaults, have them).
+  const MjModelPtr m = compile_mjcf(field_mjcf(spec, testing::neutral_real()));
   const FieldIndex idx = index_field_model(m.get(), 2);
   EXPECT_EQ(m->vis.quality.offsamples, 0);
   EXPECT_EQ(m->vis.quality.shadowsize, 0);
@@ -89,7 +90,7 @@ TEST(MujocoAsset, WallsHaveTheConfiguredHeight) {
       EXPECT_NEAR(2 * m->geom_size[3 * g + 2], h, 1e-9) << name;
       EXPECT_NEAR(m->geom_pos[3 * g + 2], h / 2, 1e-9) << name;
     }
-    EXPECT_EQ(walls, 5);  // back, left, right and the two beside the goal
+    EXPECT_EQ(walls, 9);  // back, left, right, the two beside the goal and the 4 corner fillets
     const int net = mj_name2id(m.get(), mjOBJ_GEOM, "goal_back");
     ASSERT_GE(net, 0);
     EXPECT_NEAR(2 * m->geom_size[3 * net + 2], spec.goal.height, 1e-9);
@@ -118,7 +119,7 @@ TEST(MujocoAsset, WallsAndBodiesHaveTheConfiguredFriction) {
       EXPECT_DOUBLE_EQ(m->geom_friction[3 * g], mu) << name;
       EXPECT_EQ(m->geom_condim[g], mu == 0.0 ? 1 : 3) << name;
     }
-    EXPECT_EQ(hard, 5 + 3 + 2 * 3);  // walls, nets, two robots' body and markers
+    EXPECT_EQ(hard, 9 + 3 + 2 * 3);  // walls with fillets, nets, two robots' body and markers
     const int ball = mj_name2id(m.get(), mjOBJ_GEOM, "ball");
     ASSERT_GE(ball, 0);
     EXPECT_EQ(m->geom_condim[ball], 6);

@@ -15,6 +15,9 @@
 namespace cvarl::world {
 namespace {
 
+// Each test starts from the real world without its configured gap and sets
+// the part it checks.
+using testing::neutral_real;
 using testing::state_with;
 using testing::two_robot_spec;
 
@@ -38,7 +41,7 @@ std::uint64_t run(const RealSpec& real, std::uint64_t seed, int action_offset) {
 }
 
 TEST(MujocoPhysics, StepsReproduciblyForASeed) {
-  RealSpec real;
+  RealSpec real = neutral_real();
   real.motor_noise = 0.1;
   const std::uint64_t h = run(real, 11, 0);
   EXPECT_EQ(h, run(real, 11, 0));
@@ -47,13 +50,13 @@ TEST(MujocoPhysics, StepsReproduciblyForASeed) {
 }
 
 TEST(MujocoPhysics, ControlPeriodIsAWholeNumberOfSteps) {
-  MujocoPhysics p(two_robot_spec(), RealSpec{});
+  MujocoPhysics p(two_robot_spec(), neutral_real());
   EXPECT_EQ(p.substeps(), 20);  // 0.1 s / 0.005 s
   EXPECT_NEAR(p.model()->opt.timestep * p.substeps(), 0.1, 1e-12);
 }
 
 // Drives robot 0 for `steps` control periods with action `a` from the origin.
-Pose drive(const Action& a, int steps, const RealSpec& real = RealSpec{}) {
+Pose drive(const Action& a, int steps, const RealSpec& real = neutral_real()) {
   MujocoPhysics p(two_robot_spec(), real);
   p.reset(state_with({0, 0, 0}, {-1.5, 1.2, 0}, -1.5, -1.2), 1);
   const Action acts[2] = {a, Action{}};
@@ -83,7 +86,7 @@ TEST(MujocoPhysics, FourWheelSteeringTurnsTheCommandedWay) {
 
 TEST(MujocoPhysics, BallDeceleratesAtTheConfiguredRollingFriction) {
   for (double decel : {0.2, 0.5}) {
-    RealSpec real;
+    RealSpec real = neutral_real();
     real.ball_deceleration = decel;
     MujocoPhysics p(two_robot_spec(), real);
     WorldState s = state_with({-1.5, 1.2, 0}, {-1.5, -1.2, 0}, -1.0, 0.0);
@@ -105,7 +108,7 @@ TEST(MujocoPhysics, BallDeceleratesAtTheConfiguredRollingFriction) {
 // elliptic cones (the model's <option cone>) hold it within 0.1 degree.
 TEST(MujocoPhysics, ABallRollingAtAnAngleKeepsItsCourseAndDeceleration) {
   for (double angle : {0.6, 2.3}) {
-    RealSpec real;
+    RealSpec real = neutral_real();
     real.ball_deceleration = 0.5;
     MujocoPhysics p(two_robot_spec(), real);
     WorldState s = state_with({-1.5, -1.0, 0}, {-1.5, -0.3, 0}, -0.5, 0.0);
@@ -161,7 +164,7 @@ Bounce bounce_off(const RealSpec& real, bool robot) {
 // as the simulation's walls and robots do.
 TEST(MujocoPhysics, WallsAndRobotsBounceTheBallWithTheConfiguredRestitution) {
   for (double e : {0.2, 0.6}) {
-    RealSpec real;
+    RealSpec real = neutral_real();
     real.restitution = e;
     for (bool robot : {false, true}) {
       const Bounce b = bounce_off(real, robot);
@@ -174,7 +177,7 @@ TEST(MujocoPhysics, WallsAndRobotsBounceTheBallWithTheConfiguredRestitution) {
       }
     }
   }
-  const Bounce nominal = bounce_off(RealSpec{}, false);  // -1: the simulation's 0.6
+  const Bounce nominal = bounce_off(neutral_real(), false);  // -1: the simulation's 0.6
   EXPECT_NEAR(nominal.normal, two_robot_spec().ball.restitution, 0.15);
 }
 
@@ -185,8 +188,10 @@ TEST(MujocoPhysics, WallsAndRobotsBounceTheBallWithTheConfiguredRestitution) {
 // slipped on the floor, and this bounce kept 0.75 of the speed along the
 // wall.
 TEST(MujocoPhysics, ABallThatHasRolledFarBouncesAsConfigured) {
-  const WorldSpec spec = two_robot_spec();
-  MujocoPhysics p(spec, RealSpec{});
+  WorldSpec spec = two_robot_spec();
+  spec.field.corner_fillet = 0.0;  // square corners: it meets the side wall at x = 1.5, where
+                                   // the corner's fillet would begin
+  MujocoPhysics p(spec, neutral_real());
   WorldState s = state_with({-1.5, -1.0, 0}, {-1.5, -0.3, 0}, -0.5, 0.0);
   s.ball.vx = 2.0 * std::cos(0.6);
   s.ball.vy = 2.0 * std::sin(0.6);
@@ -206,7 +211,7 @@ TEST(MujocoPhysics, ABallThatHasRolledFarBouncesAsConfigured) {
 }
 
 TEST(MujocoPhysics, ReportsRobotAndBallContacts) {
-  MujocoPhysics p(two_robot_spec(), RealSpec{});
+  MujocoPhysics p(two_robot_spec(), neutral_real());
   p.reset(state_with({-0.6, 0, 0}, {0.6, 0, M_PI}, 0.0, 1.0), 5);
   bool collided = false;
   const Action both[2] = {{1, 0}, {1, 0}};
@@ -230,7 +235,7 @@ TEST(MujocoPhysics, ReportsRobotAndBallContacts) {
 
 TEST(MujocoPhysics, FrontBumperKicksTheBall) {
   for (double kick : {0.0, 1.2}) {
-    RealSpec real;
+    RealSpec real = neutral_real();
     real.kick_speed = kick;
     MujocoPhysics p(two_robot_spec(), real);
     p.reset(state_with({-1.2, 0, 0}, {-1.5, 1.2, 0}, 0.0, 0.0), 5);
@@ -250,7 +255,7 @@ TEST(MujocoPhysics, FrontBumperKicksTheBall) {
 }
 
 TEST(MujocoPhysics, LatencyDelaysAndGainScalesTheMotion) {
-  RealSpec late;
+  RealSpec late = neutral_real();
   late.latency_steps = 3;
   MujocoPhysics p(two_robot_spec(), late);
   p.reset(state_with({0, 0, 0}, {-1.5, 1.2, 0}, -1.5, -1.2), 1);
@@ -260,7 +265,7 @@ TEST(MujocoPhysics, LatencyDelaysAndGainScalesTheMotion) {
   p.step(go);
   EXPECT_GT(p.state().robots[0].pose.x, 0.002);  // moving from the 4th step on
 
-  RealSpec slow;
+  RealSpec slow = neutral_real();
   slow.motor_gain = {0.5, 1.0};
   const double full = drive({1, 0}, 20).x;
   const double half = drive({1, 0}, 20, slow).x;
@@ -268,17 +273,18 @@ TEST(MujocoPhysics, LatencyDelaysAndGainScalesTheMotion) {
 }
 
 TEST(MujocoPhysics, SteeringOffsetMakesStraightDrivingCurve) {
-  RealSpec bent;
+  RealSpec bent = neutral_real();
   bent.steer_offset = {0.05};
   EXPECT_GT(drive({1, 0}, 20, bent).theta, 0.1);
 }
 
-// What [world.field] wall_stall_angle models in the simulation: a MuJoCo
-// robot driving into a wall steeply stops against it (its wheels do not
-// slip sideways); at a shallow angle it turns along the wall and drives on.
+// A MuJoCo robot driving into a wall steeply stops against it (its wheels
+// do not slip sideways), where the kinematic robot slides along it
+// (KinematicPhysics.ARobotDrivingIntoAWallSlidesAlongIt); at a shallow
+// angle it turns along the wall and drives on.
 // Robot 0 from (0, 1.0) at heading theta, 30 control periods at full speed.
 RobotState drive_at_wall(double theta) {
-  MujocoPhysics p(two_robot_spec(), RealSpec{});
+  MujocoPhysics p(two_robot_spec(), neutral_real());
   p.reset(state_with({0, 1.0, theta}, {-1.5, -1.2, 0}, -1.5, 0.0), 1);
   const Action go[2] = {{1, 0}, {0, 0}};
   for (int t = 0; t < 30; ++t) p.step(go);
@@ -288,7 +294,7 @@ RobotState drive_at_wall(double theta) {
 TEST(MujocoPhysics, ARobotDrivingSteeplyIntoAWallStalls) {
   const RobotState steep = drive_at_wall(1.2);  // 0.37 rad from the wall's normal
   EXPECT_LT(std::abs(steep.speed), 0.05);
-  EXPECT_LT(steep.pose.x, 0.3);                   // the kinematic stall: 0.09 m; sliding: 0.51 m
+  EXPECT_LT(steep.pose.x, 0.3);                   // where it met the wall: 0.09 m; sliding: 0.51 m
   const RobotState shallow = drive_at_wall(0.5);  // 1.07 rad from it
   EXPECT_GT(shallow.speed, 0.4);
   EXPECT_GT(shallow.pose.x, 1.0);  // the kinematic slide: 1.24 m
@@ -311,10 +317,11 @@ std::vector<RobotState> drive_into_wall(const RealSpec& real, double theta, int 
 }
 
 TEST(MujocoPhysics, AStalledRobotBacksOffWithTheReflexAndStaysWithout) {
-  RealSpec off;
-  RealSpec on;
+  RealSpec off = neutral_real();
+  RealSpec on = neutral_real();
   on.stall_steps = 5;
   on.backoff_steps = 6;
+  on.backoff_turn = false;  // straight back: how far it gets from the wall measures the reflex
   const double head_on = M_PI / 2;  // facing the wall
   const auto pressed = drive_into_wall(off, head_on, 0);
   const auto reflex = drive_into_wall(on, head_on, 0);
@@ -340,7 +347,7 @@ TEST(MujocoPhysics, AStalledRobotBacksOffWithTheReflexAndStaysWithout) {
 // heading pi/2 at x = 0.5, towards -x, heading up to pi), where the
 // mirrored steering of a head-on push backs it off straight.
 std::vector<RobotState> turn_off_wall(bool turn) {
-  RealSpec real;
+  RealSpec real = neutral_real();
   real.stall_steps = 5;
   real.backoff_steps = 10;
   real.backoff_turn = turn;
@@ -361,9 +368,9 @@ TEST(MujocoPhysics, TheTurningReflexTurnsTowardsTheFieldsCentre) {
 }
 
 TEST(MujocoPhysics, TheStallReflexLeavesAMovingRobotAlone) {
-  RealSpec on;
+  RealSpec on = neutral_real();
   on.stall_steps = 3;
-  MujocoPhysics a(two_robot_spec(), RealSpec{}), b(two_robot_spec(), on);
+  MujocoPhysics a(two_robot_spec(), neutral_real()), b(two_robot_spec(), on);
   const WorldState s = state_with({-1.0, 0.0, 0.3}, {1.0, 1.0, 0}, 0.5, 0.5);
   a.reset(s, 4);
   b.reset(s, 4);

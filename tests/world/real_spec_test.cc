@@ -9,6 +9,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "cvarl/core/error.h"
 
@@ -29,6 +30,7 @@ std::string error_of(const std::string& text) {
   return "";
 }
 
+// Every value differs from its default, so a key the reader skipped shows.
 TEST(RealSpec, ReadsEveryKey) {
   const RealSpec s = parse(R"(
 [world]
@@ -37,11 +39,11 @@ anything = 1
 motor_gain = [0.9, 1.1]
 steer_offset = [0.02, -0.03]
 latency_steps = 2
-motor_noise = 0.05
+motor_noise = 0.07
 stall_steps = 12
 backoff_steps = 3
-backoff_turn = true
-ball_deceleration = 0.5
+backoff_turn = false
+ball_deceleration = 0.6
 ball_mass = 0.3
 kick_speed = 1.1
 timestep = 0.004
@@ -50,7 +52,7 @@ wall_friction = 0
 headlight = 0.7
 ambient = 1.2
 top_light = 0.8
-pixel_noise = 4
+pixel_noise = 3
 render_width = 320
 render_height = 240
 gl = "osmesa"
@@ -67,11 +69,11 @@ camera_lens_offset = [-0.01, 0.03]
   EXPECT_DOUBLE_EQ(s.offset(1), -0.03);
   EXPECT_DOUBLE_EQ(s.gain(5), 1.0);  // missing entries are neutral
   EXPECT_EQ(s.latency_steps, 2);
-  EXPECT_DOUBLE_EQ(s.motor_noise, 0.05);
+  EXPECT_DOUBLE_EQ(s.motor_noise, 0.07);
   EXPECT_EQ(s.stall_steps, 12);
   EXPECT_EQ(s.backoff_steps, 3);
-  EXPECT_TRUE(s.backoff_turn);
-  EXPECT_DOUBLE_EQ(s.ball_deceleration, 0.5);
+  EXPECT_FALSE(s.backoff_turn);
+  EXPECT_DOUBLE_EQ(s.ball_deceleration, 0.6);
   EXPECT_DOUBLE_EQ(s.ball_mass, 0.3);
   EXPECT_DOUBLE_EQ(s.kick_speed, 1.1);
   EXPECT_DOUBLE_EQ(s.timestep, 0.004);
@@ -80,7 +82,7 @@ camera_lens_offset = [-0.01, 0.03]
   EXPECT_DOUBLE_EQ(s.headlight, 0.7);
   EXPECT_DOUBLE_EQ(s.ambient, 1.2);
   EXPECT_DOUBLE_EQ(s.top_light, 0.8);
-  EXPECT_DOUBLE_EQ(s.pixel_noise, 4.0);
+  EXPECT_DOUBLE_EQ(s.pixel_noise, 3.0);
   EXPECT_EQ(s.render_width, 320);
   EXPECT_EQ(s.render_height, 240);
   EXPECT_EQ(s.gl, GlBackend::OsMesa);
@@ -99,7 +101,10 @@ TEST(RealSpec, RealBallTakesItsSetKeysElseTheNominal) {
   nominal.deceleration = 0.3;
   nominal.kick_speed = 1.4;
   nominal.restitution = 0.6;
-  RealSpec s;  // every key -1: the nominal ball
+  RealSpec s;
+  s.ball_deceleration = -1.0;  // every key -1: the nominal ball
+  s.kick_speed = -1.0;
+  s.restitution = -1.0;
   EXPECT_DOUBLE_EQ(s.ball(nominal).deceleration, 0.3);
   EXPECT_DOUBLE_EQ(s.ball(nominal).kick_speed, 1.4);
   EXPECT_DOUBLE_EQ(s.ball(nominal).restitution, 0.6);
@@ -119,7 +124,13 @@ TEST(RealSpec, MountedCameraTakesEachRobotsEntriesElseTheNominal) {
   nominal.tilt = 0.3;
   nominal.mount_height = 0.4;
   nominal.forward = 0.12;
-  RealSpec s;
+  RealSpec none;  // no camera entries (the defaults, paper.toml's, have two of each)
+  none.camera_tilt.clear();
+  none.camera_height.clear();
+  none.camera_hfov.clear();
+  none.camera_roll.clear();
+  none.camera_lens_offset.clear();
+  RealSpec s = none;
   s.camera_tilt = {0.35, 0.45};
   s.camera_hfov = {1.1};
   s.camera_roll = {0.0, -0.04};
@@ -135,7 +146,7 @@ TEST(RealSpec, MountedCameraTakesEachRobotsEntriesElseTheNominal) {
   EXPECT_DOUBLE_EQ(c1.roll, -0.04);
   EXPECT_DOUBLE_EQ(c0.lens_offset, 0.02);
   EXPECT_DOUBLE_EQ(c1.lens_offset, 0.0);  // missing entry: none
-  const MountedCamera neutral = RealSpec{}.camera(nominal, 1);
+  const MountedCamera neutral = none.camera(nominal, 1);
   EXPECT_DOUBLE_EQ(neutral.tilt, 0.3);
   EXPECT_DOUBLE_EQ(neutral.roll, 0.0);
 }
@@ -169,18 +180,22 @@ TEST(RealSpec, BadCameraKeysNameTheKey) {
   }
 }
 
+// The defaults are paper.toml's [real] (DefaultWorld.PaperTomlsRealIsTheDefaultReal).
 TEST(RealSpec, AbsentTableGivesDefaults) {
   const RealSpec s = parse("[world]\nx = 1\n");
+  EXPECT_TRUE(s == RealSpec{});
   EXPECT_EQ(s.render_width, 160);
   EXPECT_EQ(s.render_height, 120);
-  EXPECT_EQ(s.latency_steps, 0);
-  EXPECT_EQ(s.stall_steps, 0);  // no stall reflex
-  EXPECT_EQ(s.backoff_steps, 5);
-  EXPECT_FALSE(s.backoff_turn);
+  EXPECT_EQ(s.latency_steps, 1);
+  EXPECT_EQ(s.stall_steps, 10);  // the stall reflex
+  EXPECT_EQ(s.backoff_steps, 15);
+  EXPECT_TRUE(s.backoff_turn);
+  EXPECT_EQ(s.motor_gain, (std::vector<double>{0.92, 1.06}));
   EXPECT_EQ(s.gl, GlBackend::Auto);
   EXPECT_EQ(s.physics_kind, "mujoco");
   EXPECT_EQ(s.camera_kind, "rendered");
-  EXPECT_LT(s.ball_deceleration, 0);  // the simulation's
+  EXPECT_EQ(s.ball_deceleration, 0.5);
+  EXPECT_EQ(s.restitution, -1.0);  // the simulation's
 }
 
 TEST(RealSpec, BadKeysAndValuesNameTheKey) {

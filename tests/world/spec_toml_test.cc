@@ -46,38 +46,32 @@ TEST(SpecToml, BadValuesAreNamed) {
   EXPECT_NE(error_of("[world.ball]\nradius = -0.1\n").find("world.ball.radius"), std::string::npos);
   EXPECT_NE(error_of("[world.camera]\nhfov = 3.5\n").find("world.camera.hfov"), std::string::npos);
   EXPECT_NE(error_of("[world]\nstep_limit = 0\n").find("world.step_limit"), std::string::npos);
-  EXPECT_NE(error_of("[world]\nlatency_steps = 6\n").find("world.latency_steps: must be in [0, 5]"),
-            std::string::npos);
-  EXPECT_NE(error_of("[world.field]\nwall_stall_angle = 1.6\n")
-                .find("world.field.wall_stall_angle: must be in [0, pi/2)"),
-            std::string::npos);
-  EXPECT_NE(error_of("[world.field]\nwall_stall_angle = -0.1\n").find("wall_stall_angle"),
-            std::string::npos);
   EXPECT_NE(
       error_of("[world.field]\nlength = \"long\"\n").find("world.field.length: must be a number"),
       std::string::npos);
   EXPECT_NE(error_of("[world.camera]\nwidth = 160.5\n").find("world.camera.width"),
             std::string::npos);
-  EXPECT_NE(error_of("[world.referee]\ngoal_line_out = 1\n")
-                .find("world.referee.goal_line_out: must be true or false"),
-            std::string::npos);
+  EXPECT_NE(
+      error_of("[world.rewards]\ncollision = -1e7\n").find("world.rewards.collision: must be in"),
+      std::string::npos);
 }
 
-TEST(SpecToml, GoalLineOutIsReadAndDefaultsToTrue) {
-  const WorldSpec on = world_spec_from_toml(toml::parse("[world.ball]\nradius = 0.1\n"), "x");
-  EXPECT_TRUE(on.referee.goal_line_out);
-  const WorldSpec off =
-      world_spec_from_toml(toml::parse("[world.referee]\ngoal_line_out = false\n"), "x");
-  EXPECT_FALSE(off.referee.goal_line_out);
-}
-
-TEST(SpecToml, TheWallRewardIsReadDefaultsToNoneAndIsBounded) {
-  EXPECT_EQ(world_spec_from_toml(toml::parse("[world.ball]\nradius = 0.1\n"), "x").rewards.wall,
-            0.0);
-  EXPECT_EQ(world_spec_from_toml(toml::parse("[world.rewards]\nwall = -0.01\n"), "x").rewards.wall,
-            -0.01);
-  EXPECT_NE(error_of("[world.rewards]\nwall = -1e7\n").find("world.rewards.wall: must be in"),
-            std::string::npos);
+// configs/paper.toml is the method: the experiments measured and not
+// adopted have no keys.
+TEST(SpecToml, OptionsThatAreNotTheMethodAreUnknownKeys) {
+  for (const auto& [text, key] : {
+           std::pair{"[world]\nlatency_steps = 1\n", "world.latency_steps"},
+           {"[world.variation]\nkick_speed = 0.3\n", "world.variation"},
+           {"[world.field]\nwall_stall_angle = 0.785\n", "world.field.wall_stall_angle"},
+           {"[world.field]\ncorner_segments = 3\n", "world.field.corner_segments"},
+           {"[world.ball]\nsolid = true\n", "world.ball.solid"},
+           {"[world.rewards]\nwall = -0.01\n", "world.rewards.wall"},
+           {"[world.referee]\ngoal_line_out = true\n", "world.referee.goal_line_out"},
+           {"[world.camera]\ndropout = 0.1\n", "world.camera.dropout"},
+       }) {
+    const std::string e = error_of(text);
+    EXPECT_NE(e.find(std::string("unknown key ") + key), std::string::npos) << text << " -> " << e;
+  }
 }
 
 TEST(SpecToml, RobotsNeedAPasserAndAShooter) {
@@ -104,40 +98,6 @@ TEST(SpecToml, SyntaxErrorNamesFileAndLine) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("broken.toml:3"), std::string::npos) << e.what();
   }
-}
-
-// [world.variation] (docs/world.md, "Varied physics").
-TEST(SpecToml, VariationKeysAreReadAndBoundsAreNamed) {
-  auto parse = [](const std::string& text) {
-    return world_spec_from_toml(toml::parse(std::string_view(text), std::string_view("v.toml")),
-                                "v.toml");
-  };
-  const WorldSpec s = parse(
-      "[world.variation]\ndeceleration = 0.5\nkick_speed = 0.3\nrestitution = 0.2\n"
-      "motor_gain = 0.1\nsteer_offset = 0.04\nlatency_steps = 1\nvalidation = true\n");
-  EXPECT_DOUBLE_EQ(s.variation.deceleration, 0.5);
-  EXPECT_DOUBLE_EQ(s.variation.kick_speed, 0.3);
-  EXPECT_DOUBLE_EQ(s.variation.restitution, 0.2);
-  EXPECT_DOUBLE_EQ(s.variation.motor_gain, 0.1);
-  EXPECT_DOUBLE_EQ(s.variation.steer_offset, 0.04);
-  EXPECT_EQ(s.variation.latency_steps, 1);
-  EXPECT_TRUE(s.variation.validation);
-  EXPECT_TRUE(s.variation.learning);
-  EXPECT_FALSE(parse("[world]\n").variation.any());
-  EXPECT_FALSE(
-      parse("[world.variation]\nvalidation = true\nlearning = false\n").variation.learning);
-  EXPECT_NE(error_of("[world.variation]\nlatency_steps = 1\nlearning = false\n")
-                .find("world.variation.learning: false varies nothing unless"),
-            std::string::npos);
-  EXPECT_NE(error_of("[world.variation]\nmotor_gain = 1.0\n")
-                .find("world.variation.motor_gain: must be in [0, 1)"),
-            std::string::npos);
-  EXPECT_NE(error_of("[world.variation]\nlatency_steps = 6\n").find("variation.latency_steps"),
-            std::string::npos);
-  EXPECT_NE(error_of("[world.variation]\nsteer_offset = -0.1\n").find("variation.steer_offset"),
-            std::string::npos);
-  EXPECT_NE(error_of("[world.variation]\nkick = 0.1\n").find("world.variation.kick"),
-            std::string::npos);
 }
 
 }  // namespace

@@ -51,16 +51,9 @@ TEST(WallContact, AKinematicRobotPushingAWallIsReportedThereOnly) {
   expect_pressed_then_free(at_wall(p, 30, 12), 30);
 }
 
-TEST(WallContact, AStalledKinematicRobotIsReportedToo) {
-  WorldSpec spec = default_world_spec();
-  spec.field.wall_stall_angle = M_PI / 4;  // it stops at the wall instead of clamping
-  KinematicPhysics p(spec);
-  p.reset(state_with({0, 1.0, M_PI / 2}, {-1.0, -0.5, 0}, -1.5, -1.0), 0);
-  expect_pressed_then_free(at_wall(p, 30, 12), 30);
-}
-
 TEST(WallContact, AMujocoRobotPushingAWallIsReportedThereOnly) {
-  MujocoPhysics p(two_robot_spec(), RealSpec{});
+  // No stall reflex: the robot keeps pushing for all 30 periods.
+  MujocoPhysics p(two_robot_spec(), testing::neutral_real());
   p.reset(state_with({0, 1.0, M_PI / 2}, {-1.0, -0.5, 0}, -1.5, -1.0), 1);
   expect_pressed_then_free(at_wall(p, 30, 12), 30);
 }

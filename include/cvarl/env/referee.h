@@ -4,9 +4,6 @@
 //   goal      the ball's centre reached x >= length/2 - radius inside the
 //             mouth (or the world reported contacts.ball_in_goal);
 //             reward rewards.goal to every shooter.
-//   ball out  the ball touched the goal-line wall outside the mouth
-//             (contacts.ball_hit_goal_line, or its end-of-step centre within
-//             1 mm of that wall); the other walls just bounce it.
 //   pass      the ball was last touched by a passer and then touches a
 //             shooter or its centre comes within radius + referee.pass_reach
 //             of a shooter's body; once per passer touch; reward
@@ -14,7 +11,8 @@
 //   collision two robots are in contact in this step and were not in the
 //             previous one (one event per contact episode); reward
 //             rewards.collision to every robot.
-// terminated = goal or ball out; truncated = step limit reached without.
+// The field has walls all round: they bounce the ball and play goes on, so
+// terminated = goal; truncated = step limit reached without one.
 #pragma once
 
 #include <span>

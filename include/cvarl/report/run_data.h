@@ -111,8 +111,7 @@ struct Replay {
   std::string name;   // file stem, e.g. "sim_eval_0"
   std::string world;  // "sim" or "real"
   double field_length = 4, field_width = 3, goal_width = 1.2, ball_radius = 0.11;
-  double corner_fillet = 0;  // field.corner_fillet, m (since session 24; absent: 0)
-  int corner_segments = 1;   // field.corner_segments (since session 25; absent: 1)
+  double corner_fillet = 0;  // field.corner_fillet, m (absent: 0)
   std::vector<ReplayRobot> robots;
   std::vector<ReplayStep> steps;
 };

@@ -22,7 +22,7 @@ class Camera {
   virtual void observe_all(const world::WorldState& state, std::span<world::Observation> out) {
     for (size_t i = 0; i < out.size(); ++i) observe(state, static_cast<int>(i), out[i]);
   }
-  // Reseeds the camera's own noise/dropout engine (Env::reset calls it with a
+  // Reseeds the camera's own noise engine (Env::reset calls it with a
   // seed derived from the episode seed). Cameras without randomness ignore it.
   virtual void reset(std::uint64_t /*seed*/) {}
 };

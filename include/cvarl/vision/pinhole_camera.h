@@ -14,8 +14,7 @@
 // behind the camera or outside the image, its clipped image covers fewer
 // than camera.min_pixels px^2, or the ray to its centre (ball, goal
 // centroid, robot centre) passes through another robot's body. Optional
-// seeded Gaussian noise (camera.noise_std) on visible entries and dropout
-// (camera.dropout) of visible targets.
+// seeded Gaussian noise (camera.noise_std) on visible entries.
 #pragma once
 
 #include <vector>

@@ -19,10 +19,6 @@ class Physics {
   // per robot; fills state().contacts for this step.
   virtual void step(std::span<const Action> actions) = 0;
   virtual const WorldState& state() const = 0;
-  // [world.variation]: from the next reset on, vary the physics from trial
-  // to trial (true) or run it as specified (false, the default). Only the
-  // kinematic physics varies; the others ignore it.
-  virtual void set_varied(bool /*on*/) {}
 };
 
 }  // namespace cvarl::world

@@ -33,49 +33,52 @@ struct RealSpec {
   // --- actuation (per robot, indexed like WorldSpec::robots; a missing
   // entry means the neutral value) ---
   // Multiplies the commanded wheel speed: the robots' motors differ.
-  std::vector<double> motor_gain;
+  std::vector<double> motor_gain = {0.92, 1.06};
   // Added to the commanded front steering angle (rear gets its negative), rad.
-  std::vector<double> steer_offset;
+  std::vector<double> steer_offset = {0.03, -0.02};
   // Whole control periods between a command and its effect (0 = none).
-  int latency_steps = 0;
+  int latency_steps = 1;
   // Relative Gaussian jitter of the wheel speed, redrawn every control
   // period from the episode's seed (0 = none).
-  double motor_noise = 0.0;
+  double motor_noise = 0.05;
   // The stall reflex (beyond the paper; the robots' firmware, below the
   // learned policy): a robot commanded to drive that has moved slower than
   // kStallSpeed for `stall_steps` control periods in a row drives the other
   // way, steering the other way, at half its top speed for `backoff_steps`
   // periods; then its commands act again. 0 = no reflex (MuJoCo's robots
-  // stay pressed against a wall; docs/real.md, session 15).
-  int stall_steps = 0;
-  int backoff_steps = 5;
-  // true: the reflex turns while it backs off (session 20): full steering
-  // lock, to the side that turns the robot's heading towards the field's
-  // centre, so that it does not drive straight back into the wall; false:
-  // the mirrored steering (a robot that drove head-on backs off straight).
-  bool backoff_turn = false;
+  // stay pressed against a wall; docs/real.md).
+  int stall_steps = 10;
+  int backoff_steps = 15;
+  // true: the reflex turns while it backs off: full steering lock, to the
+  // side that turns the robot's heading towards the field's centre, so that
+  // it does not drive straight back into the wall; false: the mirrored
+  // steering (a robot that drove head-on backs off straight).
+  bool backoff_turn = true;
 
   // --- cameras (per robot like the actuation; a missing entry means the
   // [world.camera] value, or 0 for roll and lens offset): manufacturing
   // and mounting tolerances of each robot's camera ---
-  std::vector<double> camera_tilt;    // pitched down, rad (absolute)
-  std::vector<double> camera_height;  // optical centre above the floor, m (absolute)
-  std::vector<double> camera_hfov;    // horizontal field of view, rad (absolute)
-  std::vector<double> camera_roll;    // about the optical axis, rad; + = right side up
-  std::vector<double>
-      camera_lens_offset;  // principal point shift, fraction of the width; + = right
+  // Pitched down, rad; the optical centre above the floor, m; the
+  // horizontal field of view, rad (all three absolute); the roll about the
+  // optical axis, rad, + = right side up; the principal point's shift,
+  // fraction of the width, + = right.
+  std::vector<double> camera_tilt = {0.34, 0.40};
+  std::vector<double> camera_height = {0.345, 0.365};
+  std::vector<double> camera_hfov = {1.21, 1.15};
+  std::vector<double> camera_roll = {-0.01, 0.02};
+  std::vector<double> camera_lens_offset = {-0.005, 0.015};
 
   // --- ball ---
   // Rolling deceleration of the ball on the carpet, m/s^2; negative means
   // "the simulation's ball.deceleration". Realised as MuJoCo rolling friction.
-  double ball_deceleration = -1.0;
+  double ball_deceleration = 0.5;
   // Mass of the ball, kg.
   double ball_mass = 0.25;
   // The front bumper's kicker: when a robot driving forward first touches
   // the ball with its front face, the ball's speed along the robot's heading
   // becomes at least the robot's speed plus this, m/s (0 = pushing only).
   // Negative means "the simulation's ball.kick_speed".
-  double kick_speed = -1.0;
+  double kick_speed = 1.2;
   // The ball's bounce off walls and robots (the normal velocity's
   // restitution; MujocoPhysics::bounce applies it on MuJoCo's soft
   // contacts). Negative: the simulation's ball.restitution.
@@ -95,12 +98,12 @@ struct RealSpec {
   double timestep = 0.005;  // s; the control period is rounded to a whole number of these
 
   // --- lighting (multipliers of the nominal scene lights, 1 = nominal) ---
-  double headlight = 1.0;  // the camera-attached light's diffuse intensity
-  double ambient = 1.0;    // the ambient term of every light
-  double top_light = 1.0;  // the overhead directional light's diffuse intensity
+  double headlight = 0.8;  // the camera-attached light's diffuse intensity
+  double ambient = 1.1;    // the ambient term of every light
+  double top_light = 0.9;  // the overhead directional light's diffuse intensity
 
   // --- vision ---
-  double pixel_noise = 0.0;  // Gaussian noise on rendered RGB values, in 0..255 units
+  double pixel_noise = 4.0;  // Gaussian noise on rendered RGB values, in 0..255 units
   int render_width = 160;    // px; the camera's hfov is kept, fovy follows the aspect
   int render_height = 120;
   GlBackend gl = GlBackend::Auto;  // the CVARL_GL environment variable overrides it
@@ -114,6 +117,8 @@ struct RealSpec {
   // Threads that render the robots' cameras of one step (each with its own GL
   // context; 1 = all on the calling thread). Frames are byte-identical either way.
   int render_threads = 1;
+
+  friend bool operator==(const RealSpec&, const RealSpec&) = default;
 
   double gain(int robot) const {
     return robot >= 0 && robot < static_cast<int>(motor_gain.size()) ? motor_gain[robot] : 1.0;

@@ -16,7 +16,7 @@
 namespace cvarl::world {
 
 // `source` names the file in error messages. A missing [world] table gives
-// the defaults of spec.h plus the two default robots (passer, shooter).
+// default_world_spec(), and so does every key a [world] table leaves out.
 WorldSpec world_spec_from_toml(const toml::table& root, const std::string& source);
 
 // Reads and parses a config file: InputError "file:line: ..." for a syntax
@@ -28,7 +28,9 @@ toml::table parse_config_file(const std::filesystem::path& path);
 // parse_config_file + world_spec_from_toml.
 WorldSpec load_world_spec(const std::filesystem::path& path);
 
-// The spec used when no config is given: the paper's two robots.
+// configs/paper.toml's world: the struct defaults with its two robots, the
+// passer and the shooter (tests/world/default_world_test.cc checks that the
+// two agree field by field). A config without a [world] table gives this.
 WorldSpec default_world_spec();
 
 // Throws InputError ("<source>: world.<key>: <reason>") for a spec that

@@ -55,8 +55,7 @@ struct Contacts {
   bool robot_robot = false;  // any two robots touched during the step
   int ball_touched_by = -1;  // index of the robot that last touched the ball in the step, or -1
   // The ball touched the goal-line wall (x = +length/2) outside the goal
-  // mouth during the step: the referee calls it out even if it bounced back
-  // before the end of the step (docs/world.md, "Referee").
+  // mouth during the step, even if it bounced back before the end of it.
   bool ball_hit_goal_line = false;
   // The ball's centre crossed into the goal mouth during the step
   // (x >= length/2 - radius with |y| < goal.width/2). The referee also checks
@@ -130,11 +129,10 @@ inline void lay_out_observation(int robot, int robots, Observation& o) {
 }
 
 struct Events {
-  bool goal = false;          // ball entered the goal mouth
-  bool pass = false;          // a ball last kicked by a passer reached a shooter
-  bool collision = false;     // two robots touched
-  bool ball_out = false;      // ball left the field (not through the goal)
-  std::uint32_t at_wall = 0;  // bit i: robot i pressed against a wall (Contacts::robots_at_wall)
+  bool goal = false;       // ball entered the goal mouth
+  bool pass = false;       // a ball last kicked by a passer reached a shooter
+  bool collision = false;  // two robots touched
+  bool ball_out = false;   // ball left the field (not through the goal)
 };
 
 }  // namespace cvarl::world
