@@ -98,7 +98,8 @@ TEST(Env, AStartRegionInsideAFilletIsAnInputError) {
 }
 
 TEST(Env, ObservationsFollowTheDocumentedLayoutAndEncoding) {
-  const world::WorldSpec spec = world::default_world_spec();
+  world::WorldSpec spec = world::default_world_spec();
+  spec.camera.noise_std = 0.0;  // the encoding's ranges are those of the noiseless features
   Env env = make_simulation_env(spec);
   RandomHoldPolicy policy(env.num_robots(), 3);
   std::vector<world::Action> act(env.num_robots());

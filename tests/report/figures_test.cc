@@ -56,7 +56,7 @@ TEST(TopView, PathsAreDrawnWhereTheRobotsWent) {
   EXPECT_TRUE(near(goal, {0.98, 0.86, 0.25}, 3)) << goal.r << "," << goal.g << "," << goal.b;
 }
 
-// Corner fillets (since session 24): the corners are filled with the wall's
+// Corner fillets: the corners are filled with the wall's
 // grey; without them the corner is the field's green.
 TEST(TopView, CornerFilletsAreDrawnInTheCorners) {
   Replay r = testing::fixture_sim_replay(40);

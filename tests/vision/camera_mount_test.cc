@@ -18,8 +18,9 @@ using testing::two_robot_spec;
 
 constexpr double kW = 160, kH = 120;
 
+// The mounts alone: no pixel noise or lighting change blurs the ball.
 world::RealSpec mounted_real() {
-  world::RealSpec real;
+  world::RealSpec real = testing::neutral_real();
   real.camera_tilt = {0.35, 0.45};
   real.camera_height = {0.35, 0.38};
   real.camera_hfov = {1.2, 1.1};
@@ -88,19 +89,20 @@ TEST(CameraMount, EachValueMovesTheBallItsOwnWay) {
     EXPECT_TRUE(out.targets[0].visible);
     return Px{(out.targets[0].v[0] + 1) * kW / 2, (out.targets[0].v[1] + 1) * kH / 2};
   };
-  const Px nominal = ball_px(world::RealSpec{});
-  world::RealSpec r;
+  // Each camera value alone, against the camera as [world.camera] says.
+  const Px nominal = ball_px(testing::neutral_real());
+  world::RealSpec r = testing::neutral_real();
   r.camera_tilt = {0.45};
   EXPECT_LT(ball_px(r).v, nominal.v - 5);
-  r = {};
+  r = testing::neutral_real();
   r.camera_lens_offset = {0.03};
   const Px shifted = ball_px(r);
   EXPECT_NEAR(shifted.u - nominal.u, 0.03 * kW, 0.5);
   EXPECT_NEAR(shifted.v, nominal.v, 0.5);
-  r = {};
+  r = testing::neutral_real();
   r.camera_hfov = {1.0};
   EXPECT_GT(std::abs(ball_px(r).u - kW / 2), std::abs(nominal.u - kW / 2) + 2);
-  r = {};
+  r = testing::neutral_real();
   r.camera_height = {0.42};
   EXPECT_GT(ball_px(r).v, nominal.v + 1);
 }

@@ -29,7 +29,11 @@ bool inside(double x) { return std::abs(x) < 0.97; }
 TEST(FeatureError, RenderedFeaturesTrackTheAnalyticCamera) {
   world::WorldSpec spec = testing::two_robot_spec();
   spec.robots[1].colour = {0.2, 0.2, 0.2};  // as configs/paper.toml
-  RenderedCamera rendered(spec, world::RealSpec{});
+  // The segmentation's own error: the analytic camera without feature
+  // noise, the rendered one as [world.camera] says, without the mounts,
+  // lights and pixel noise of paper.toml's [real].
+  spec.camera.noise_std = 0.0;
+  RenderedCamera rendered(spec, testing::neutral_real());
   PinholeCamera pinhole(spec);
   std::mt19937_64 rng(2024);
   std::uniform_real_distribution<double> ux(-1.7, 1.7), uy(-1.2, 1.2), ut(-M_PI, M_PI);

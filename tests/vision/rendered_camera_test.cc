@@ -21,10 +21,22 @@ using world::Pose;
 
 constexpr double kHalfW = 80.0, kHalfH = 60.0;  // 160 x 120
 
+// The analytic camera's exact projection is the reference the rendered
+// features are compared with: no feature noise.
+world::WorldSpec exact_spec() {
+  world::WorldSpec spec = two_robot_spec();
+  spec.camera.noise_std = 0.0;
+  return spec;
+}
+
+// Rendered as [world.camera] says, without the mounts, lights and pixel
+// noise of paper.toml's [real], so that it renders what the analytic camera
+// projects.
+using testing::neutral_real;
+
 class RenderedCameraTest : public ::testing::Test {
  protected:
-  RenderedCameraTest()
-      : spec_(two_robot_spec()), rendered_(spec_, world::RealSpec{}), pinhole_(spec_) {}
+  RenderedCameraTest() : spec_(exact_spec()), rendered_(spec_, neutral_real()), pinhole_(spec_) {}
 
   void observe_both(const world::WorldState& s, int robot) {
     rendered_.observe(s, robot, seen_);
@@ -117,9 +129,9 @@ TEST_F(RenderedCameraTest, ObserverDoesNotSeeItself) {
 }
 
 TEST(RenderedCameraGrey, DarkGreyRobotBodyIsFound) {
-  world::WorldSpec spec = two_robot_spec();
+  world::WorldSpec spec = exact_spec();
   spec.robots[1].colour = {0.2, 0.2, 0.2};  // configs/paper.toml's shooter
-  RenderedCamera rendered(spec, world::RealSpec{});
+  RenderedCamera rendered(spec, neutral_real());
   PinholeCamera pinhole(spec);
   world::Observation got, want;
   const world::WorldState s = state_with({-0.5, 0, 0}, {1.0, 0.1, M_PI / 2 - 0.3}, -1.5, -1.2);
@@ -137,12 +149,12 @@ TEST(RenderedCameraGrey, DarkGreyRobotBodyIsFound) {
 TEST(RenderedCameraLighting, DimAndBrightScenesGiveTheSameFeatures) {
   const world::WorldSpec spec = two_robot_spec();
   const world::WorldState s = state_with({-0.5, 0, 0}, {1.0, 0.5, 2.0}, 0.6, -0.2);
-  world::RealSpec nominal;
+  const world::RealSpec nominal = neutral_real();  // nominal lights, no pixel noise
   RenderedCamera reference(spec, nominal);
   world::Observation want;
   reference.observe(s, 0, want);
   for (const auto& [head, amb, top] : {std::tuple{0.5, 0.6, 0.5}, std::tuple{1.3, 1.4, 1.3}}) {
-    world::RealSpec lit;
+    world::RealSpec lit = nominal;
     lit.headlight = head;
     lit.ambient = amb;
     lit.top_light = top;
@@ -159,8 +171,8 @@ TEST(RenderedCameraLighting, DimAndBrightScenesGiveTheSameFeatures) {
 }
 
 TEST(RenderedCameraNoise, PixelNoiseIsSeededAndBounded) {
-  world::WorldSpec spec = two_robot_spec();
-  world::RealSpec real;
+  world::WorldSpec spec = exact_spec();
+  world::RealSpec real = neutral_real();
   real.pixel_noise = 12.0;
   RenderedCamera a(spec, real, 7), b(spec, real, 7);
   const world::WorldState s = state_with({0, 0, 0}, {-1.5, 1.0, 0}, 1.0, 0.2);
