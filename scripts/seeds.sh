@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Runs the simulation protocol for seeds 1..N (default 3) and prints each
-# method's mean and spread over the seeds: the comparison of issue 4.
+# method's mean and spread over the seeds: the comparison of the baselines.
 #   bash scripts/seeds.sh [N] [config] [extra cvarl run flags...]
 set -euo pipefail
 cd "$(dirname "$0")/.."

@@ -3,8 +3,7 @@
 # clang, build-asan/ (scripts/configure-sanitized.sh; the libFuzzer targets
 # are built there too). docs/reliability.md has what it checks and its time.
 #   bash scripts/test-sanitize.sh            # the whole suite
-#   bash scripts/test-sanitize.sh --ci       # the same, for .ci/run (session 4: was
-#                                            # the module tests only)
+#   bash scripts/test-sanitize.sh --ci       # the same, for .ci/run
 #   bash scripts/test-sanitize.sh --modules  # the module tests only (no cli, report)
 #   bash scripts/test-sanitize.sh -R Csv     # extra arguments go to ctest
 set -euo pipefail

@@ -277,9 +277,9 @@ void MujocoPhysics::bounce(int other, const mjContact& contact) {
 // (vx, vy): (-vy / r, vx / r) about the world's x and y axes; the spin
 // about the vertical is kept. A free joint's rotational velocities are in
 // the body's own frame (MuJoCo), so the world spin is rotated into it by
-// the ball's orientation. (Before session 14 the world values were written
-// there directly: right only while the ball had not turned, so a rolled
-// ball slipped after every kick and bounce and curved.)
+// the ball's orientation (world values written there directly are right
+// only while the ball has not turned: a rolled ball would slip after every
+// kick and bounce, and curve).
 void MujocoPhysics::roll_ball_without_slipping() {
   mjData* d = data_.get();
   double* v = d->qvel + index_.ball_dof;

@@ -1,5 +1,5 @@
 // Every input the program reads, spoiled every way a user's file can be
-// spoiled (issue 7, part 1): empty, truncated, wrong types, NaN and inf,
+// spoiled: empty, truncated, wrong types, NaN and inf,
 // unknown keys, negative and huge sizes, missing columns, invalid UTF-8, a
 // directory where a file belongs, a path that does not exist, bad flags.
 // Each must exit 2 within the time limit with exactly one line on stderr,
@@ -99,10 +99,12 @@ toml::table tiny_config() {
   toml::table root = toml::parse_file(std::string(CVARL_SOURCE_DIR) + "/configs/paper.toml");
   root.insert_or_assign("sysid",
                         toml::table{{"estimate_trials", 6}, {"max_lag", 2}, {"max_order", 2}});
-  root.insert_or_assign(
-      "schedule",
-      toml::table{
-          {"passer_trials", 4}, {"shooter_trials", 4}, {"curve_window", 2}, {"relearn_trials", 0}});
+  root.insert_or_assign("schedule", toml::table{{"passer_trials", 4},
+                                                {"shooter_trials", 4},
+                                                {"curve_window", 2},
+                                                {"relearn_trials", 0},
+                                                {"restarts", 1},
+                                                {"passer_again_trials", 0}});
   root.insert_or_assign(
       "evaluation",
       toml::table{{"sim_trials", 2}, {"real_before_trials", 1}, {"real_after_trials", 1}});
@@ -547,7 +549,7 @@ TEST_F(BadInput, SimulateAndBench) {
 
 // ---- a newline in a flag's value or a path ----------------------------------
 
-// Found in the audit of issue 7: CLI11 quotes a flag's value as given and
+// CLI11 quotes a flag's value as given and
 // the readers quote a path as given, so a value holding a newline made the
 // error two lines (`--world 'mo<newline>on'`, a --data path with one).
 TEST_F(BadInput, NewlinesInFlagsAndPathsStayOnOneLine) {

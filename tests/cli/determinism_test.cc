@@ -1,4 +1,4 @@
-// Issue 7, part 5: the same seed gives byte-identical outputs across
+// The same seed gives byte-identical outputs across
 // repeated runs and across thread counts. `cvarl run --world sim` on a config
 // cut to a few trials, with every baseline, run again and again with
 // --threads 1, 2 and 5 (one method per thread): results.json, curves.csv,
@@ -70,7 +70,9 @@ toml::table tiny_config() {
   root.insert_or_assign("schedule", toml::table{{"passer_trials", 30},
                                                 {"shooter_trials", 30},
                                                 {"curve_window", 10},
-                                                {"relearn_trials", 4}});
+                                                {"relearn_trials", 4},
+                                                {"restarts", 1},
+                                                {"passer_again_trials", 0}});
   root.insert_or_assign(
       "evaluation",
       toml::table{{"sim_trials", 10}, {"real_before_trials", 4}, {"real_after_trials", 3}});

@@ -60,7 +60,9 @@ toml::table tiny_config() {
   root.insert_or_assign("schedule", toml::table{{"passer_trials", 30},
                                                 {"shooter_trials", 30},
                                                 {"curve_window", 10},
-                                                {"relearn_trials", 4}});
+                                                {"relearn_trials", 4},
+                                                {"restarts", 1},
+                                                {"passer_again_trials", 0}});
   root.insert_or_assign(
       "evaluation",
       toml::table{{"sim_trials", 10}, {"real_before_trials", 4}, {"real_after_trials", 3}});

@@ -53,7 +53,7 @@ TEST(CsvText, ABadFieldIsQuotedPrintably) {
             "d.csv:2: column 'b': '2\\x01' is not a number");
 }
 
-// Found in the audit of issue 7: a column name (valid UTF-8 may still hold
+// A column name (valid UTF-8 may still hold
 // a carriage return or another control byte) and a name asked for (a flag,
 // a model's channel) were quoted raw.
 TEST(CsvText, ColumnNamesAreQuotedPrintably) {

@@ -21,7 +21,9 @@ TEST(AgentTransfer, ToTheSameLayoutKeepsEveryGreedyActionAndTheReLearnedRows) {
                      toml::table{{"passer_trials", 30},
                                  {"shooter_trials", 30},
                                  {"curve_window", 5},
-                                 {"relearn_trials", 2}});
+                                 {"relearn_trials", 2},
+                                 {"restarts", 1},
+                                 {"passer_again_trials", 0}});
   const ExperimentConfig cfg = experiment_config_from_toml(root, "tiny.toml");
   SimulationResult sim = run_simulation(cfg, 3);
   int relearned_rows = 0;

@@ -2,7 +2,7 @@
 // and every baseline learn and are evaluated in parallel, and the learned
 // agents, evaluations and curves are the same as on one thread; with
 // checkpoints written from several threads at once, a run stopped after a
-// checkpoint and resumed gives the same again (issue 7, part 5).
+// checkpoint and resumed gives the same again.
 #include <gtest/gtest.h>
 
 #include <string>

@@ -98,10 +98,10 @@ TEST(AgentFuzzRegression, CoordinationChecksNameTheFile) {
   EXPECT_NE(err.find("'module_margins'"), std::string::npos) << err;
 }
 
-// Found in the audit of issue 7 (huge sizes): a learner's sizes were
-// allocated before its rows were read, so "num_states": 2^31 - 1 with no
-// rows asked for 2^49 bytes of visit counts (std::bad_alloc, not an
-// InputError; through `cvarl run --resume` an internal error, exit 1).
+// Huge sizes: a learner whose sizes were allocated before its rows were
+// read would ask, with "num_states": 2^31 - 1 and no rows, for 2^49 bytes
+// of visit counts (std::bad_alloc, not an InputError; through `cvarl run
+// --resume` an internal error, exit 1).
 TEST(AgentFuzzRegression, HugeLearnerSizesWithoutRowsAreAnInputError) {
   nlohmann::json agent = corpus_agent();
   nlohmann::json& learner = agent["modules"][0]["learner"];

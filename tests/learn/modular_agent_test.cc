@@ -164,7 +164,7 @@ TEST(ModularAgent, RelearningStartsFromTheSumAndBootstrapsFromNoMoreLearningValu
   EXPECT_EQ(agent.num_relearn_updates(), 2);
 }
 
-// Issue 7, part 4: the re-learning rows are a Q table too; a target that
+// The re-learning rows are a Q table too; a target that
 // is not finite is refused before a value changes.
 TEST(ModularAgent, ANonFiniteRelearningTargetNeverReachesTheRows) {
   ModularAgent agent = make_agent();

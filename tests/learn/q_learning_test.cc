@@ -47,7 +47,7 @@ TEST(QLearning, SingleUpdateIsEquationThreeExactly) {
   EXPECT_EQ(learner.num_updates(), 1);
 }
 
-// Issue 7, part 4: no NaN or infinity ever reaches a Q table. An update
+// No NaN or infinity ever reaches a Q table. An update
 // whose target is not finite (a NaN reward, an infinite bootstrap, a sum
 // that overflows) is refused before anything changes.
 TEST(QLearning, ANonFiniteTargetNeverReachesTheTable) {

@@ -1,4 +1,4 @@
-// Numerical edge cases of identification (issue 7, part 4; docs/sysid.md,
+// Numerical edge cases of identification (docs/sysid.md,
 // "Edge cases"): rank-deficient inputs, constant or collinear outputs, very
 // short data, huge and tiny values. Each ends in a clear InputError or in a
 // documented regularised result, and never in a model holding NaN or inf.

@@ -1,4 +1,4 @@
-// Issue 7, part 5: OpenCV's thread count (cv::setNumThreads; by default one
+// OpenCV's thread count (cv::setNumThreads; by default one
 // per core of the machine) does not change what the segmentation extracts.
 // OpenCV runs colour conversion, thresholds and the connected components in
 // parallel stripes; the component labels, their order (which breaks ties

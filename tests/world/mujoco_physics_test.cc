@@ -102,8 +102,8 @@ TEST(MujocoPhysics, BallDeceleratesAtTheConfiguredRollingFriction) {
 }
 
 // Rolling at an angle to the world's axes, the ball keeps its course and
-// decelerates as configured. MuJoCo's pyramidal friction cones (before
-// session 14) are not isotropic: a ball rolling at 34 degrees curved by 3.4
+// decelerates as configured. MuJoCo's pyramidal friction cones are not
+// isotropic: a ball rolling at 34 degrees curved by 3.4
 // degrees in 1.2 s and decelerated at 0.36 instead of 0.5 m/s^2; the
 // elliptic cones (the model's <option cone>) hold it within 0.1 degree.
 TEST(MujocoPhysics, ABallRollingAtAnAngleKeepsItsCourseAndDeceleration) {
@@ -184,9 +184,9 @@ TEST(MujocoPhysics, WallsAndRobotsBounceTheBallWithTheConfiguredRestitution) {
 // A ball that has rolled a long way has turned many times; its bounce must
 // still give the configured restitution and keep its speed along the wall.
 // MuJoCo keeps a free joint's spin in the body's own frame: written as world
-// values (before session 14) the spin was wrong after any turn, the ball
-// slipped on the floor, and this bounce kept 0.75 of the speed along the
-// wall.
+// values the spin would be wrong after any turn, the ball
+// would slip on the floor, and this bounce would keep 0.75 of the speed
+// along the wall.
 TEST(MujocoPhysics, ABallThatHasRolledFarBouncesAsConfigured) {
   WorldSpec spec = two_robot_spec();
   spec.field.corner_fillet = 0.0;  // square corners: it meets the side wall at x = 1.5, where

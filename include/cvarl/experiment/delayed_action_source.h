@@ -4,10 +4,10 @@
 // periods late (the simulation's act at once). The simulation's models,
 // which "keep" uses in the real world, predict each target's features from
 // the action that acts in the period; fed the command just chosen, they
-// are a period off in the real world. `[learn] real_action_delay = true`
-// feeds every robot's estimator the command that acts now instead: the one
+// are a period off in the real world. With `[learn] real_lookahead` every
+// robot's estimator is fed the command that acts now instead: the one
 // chosen `steps` periods ago, and stop before the first, as MuJoCo's
-// robots do (docs/real.md, session 19).
+// robots do (docs/learning.md).
 #pragma once
 
 #include <memory>
