@@ -12,6 +12,7 @@ using world::Role;
 void Referee::reset(const world::WorldState& initial) {
   last_touch_ = -1;
   pass_pending_ = false;
+  wall_since_touch_ = false;
   in_contact_ = initial.contacts.robot_robot;
 }
 
@@ -23,6 +24,16 @@ bool Referee::within_reach(const world::WorldState& state, int robot) const {
   return std::hypot(state.ball.x - q.x, state.ball.y - q.y) <= reach;
 }
 
+bool Referee::in_front_of(const world::WorldState& state, int robot) const {
+  const world::Pose& p = state.robots[robot].pose;
+  const double c = std::cos(p.theta), s = std::sin(p.theta);
+  const double cam_x = p.x + spec_->camera.forward * c;
+  const double cam_y = p.y + spec_->camera.forward * s;
+  const double dx = state.ball.x - cam_x, dy = state.ball.y - cam_y;
+  const double ahead = dx * c + dy * s, left = -dx * s + dy * c;
+  return std::abs(std::atan2(left, ahead)) <= 0.5 * spec_->camera.hfov;
+}
+
 Judgement Referee::judge(const world::WorldState& state, std::span<double> rewards) {
   Judgement j;
   const world::WorldSpec& s = *spec_;
@@ -31,17 +42,31 @@ Judgement Referee::judge(const world::WorldState& state, std::span<double> rewar
 
   // Pass: a shooter touches the ball, or the ball comes within reach of a
   // shooter, while the last touch was a passer's not yet credited.
+  // Clean: the ball's centre in front of that shooter's camera, and no wall
+  // touched since the passer's touch.
   const int toucher = c.ball_touched_by;
-  int credited = -1;
+  int credited = -1, receiver = -1;
+  bool off_wall = false;
   if (toucher >= 0) {
-    if (s.robots[toucher].role == Role::Shooter && pass_pending_) credited = last_touch_;
+    if (s.robots[toucher].role == Role::Shooter && pass_pending_) {
+      credited = last_touch_;
+      receiver = toucher;
+      // The shooter's touch ends the step's wall record after a touch; any
+      // wall in this step came after the passer's touch.
+      off_wall = wall_since_touch_ || c.ball_hit_wall;
+    }
     last_touch_ = toucher;
     pass_pending_ = s.robots[toucher].role == Role::Passer;
+    wall_since_touch_ = c.ball_wall_after_touch;
+  } else if (c.ball_wall_after_touch) {
+    wall_since_touch_ = true;
   }
   if (credited < 0 && pass_pending_) {
     for (int i = 0; i < n; ++i) {
       if (s.robots[i].role == Role::Shooter && within_reach(state, i)) {
         credited = last_touch_;
+        receiver = i;
+        off_wall = wall_since_touch_;
         pass_pending_ = false;
         break;
       }
@@ -49,6 +74,7 @@ Judgement Referee::judge(const world::WorldState& state, std::span<double> rewar
   }
   if (credited >= 0) {
     j.events.pass = true;
+    j.events.clean_pass = !off_wall && in_front_of(state, receiver);
     rewards[credited] += s.rewards.pass;
   }
 

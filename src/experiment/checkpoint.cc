@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
 #include <bit>
 #include <cmath>
 #include <csignal>
@@ -27,11 +28,7 @@ namespace {
 
 constexpr const char* kFormat = "cvarl.checkpoint";
 constexpr const char* kStepFormat = "cvarl.checkpoint_step";
-constexpr int kVersion = 1;
 constexpr char kTrialsMagic[8] = {'C', 'V', 'T', 'R', 'I', 'A', 'L', 'S'};
-// Version 2 (session 20) adds Contacts::robots_at_wall; version 1 files
-// still load, with no robot at a wall.
-constexpr std::uint32_t kTrialsVersion = 2;
 
 // The binary trial format writes every field of these structs; a new field
 // must be added to encode_trials/decode_trials (and this check updated).
@@ -39,7 +36,7 @@ static_assert(sizeof(world::RobotState) == 5 * sizeof(double));
 static_assert(sizeof(world::BallState) == 4 * sizeof(double));
 static_assert(sizeof(world::Features) == 2 * sizeof(int) + 8 + 11 * sizeof(double));
 static_assert(sizeof(world::Action) == 2 * sizeof(int));
-static_assert(sizeof(world::Contacts) == 4 * sizeof(int));
+static_assert(sizeof(world::Contacts) == 4 * sizeof(int));  // 6 fields, 2 of them 4 bytes
 
 [[noreturn]] void damaged(const std::string& where, const std::string& what) {
   throw InputError(where + ": " + what);
@@ -200,6 +197,8 @@ std::string encode_trials(const std::vector<TrialRecord>& trials, size_t from, s
       w.i32(ws.contacts.ball_touched_by);
       w.u8(ws.contacts.ball_hit_goal_line ? 1 : 0);
       w.u8(ws.contacts.ball_in_goal ? 1 : 0);
+      w.u8(ws.contacts.ball_hit_wall ? 1 : 0);
+      w.u8(ws.contacts.ball_wall_after_touch ? 1 : 0);
       w.u32(ws.contacts.robots_at_wall);
       w.u64(static_cast<std::uint64_t>(ws.step));
       w.u32(static_cast<std::uint32_t>(s.actions.size()));
@@ -220,7 +219,10 @@ void decode_trials(std::string_view bytes, const std::string& where,
     damaged(where, "not a cvarl trials file");
   }
   const std::uint32_t version = r.u32();
-  if (version < 1 || version > kTrialsVersion) damaged(where, "unsupported trials file version");
+  if (version != kTrialsVersion) {
+    damaged(where, fmt::format("unsupported trials file version {} (expected {})", version,
+                               kTrialsVersion));
+  }
   auto flag = [&](const char* what) {
     std::uint8_t b = r.u8();
     if (b > 1) damaged(where, fmt::format("{}: expected 0 or 1, got {}", what, b));
@@ -228,7 +230,7 @@ void decode_trials(std::string_view bytes, const std::string& where,
   };
   const std::uint32_t trials = r.count(4, "trial");
   for (std::uint32_t t = 0; t < trials; ++t) {
-    TrialRecord trial(r.count(4 + 4 + 8 * 4 + 7 + 8 + 4, "step"));
+    TrialRecord trial(r.count(4 + 4 + 8 * 4 + 9 + 8 + 4, "step"));
     for (StepRecord& s : trial) {
       s.obs.resize(r.count(4, "observation"));
       for (world::Observation& o : s.obs) {
@@ -261,7 +263,9 @@ void decode_trials(std::string_view bytes, const std::string& where,
       ws.contacts.ball_touched_by = r.i32();
       ws.contacts.ball_hit_goal_line = flag("ball_hit_goal_line");
       ws.contacts.ball_in_goal = flag("ball_in_goal");
-      if (version >= 2) ws.contacts.robots_at_wall = r.u32();
+      ws.contacts.ball_hit_wall = flag("ball_hit_wall");
+      ws.contacts.ball_wall_after_touch = flag("ball_wall_after_touch");
+      ws.contacts.robots_at_wall = r.u32();
       ws.step = static_cast<std::int64_t>(r.u64());
       s.actions.resize(r.count(8, "action"));
       for (world::Action& a : s.actions) {
@@ -276,14 +280,85 @@ void decode_trials(std::string_view bytes, const std::string& where,
 
 // ---- outcomes and identification -----------------------------------------
 
+namespace {
+
+// The members of TrialOutcome a checkpoint holds (all but accumulate's
+// bookkeeping `still`), by name.
+constexpr std::array<const char*, 8> kOutcomeFlags = {
+    "goal",     "pass",         "clean_pass",         "collision",
+    "ball_out", "ball_escaped", "touched_after_pass", "shooter_still"};
+constexpr std::array<const char*, 4> kOutcomeCounts = {"steps", "shooter_wall_steps",
+                                                       "ball_wall_steps", "ball_corner_steps"};
+constexpr const char* kCollisionAfterPass = "collision_after_pass";
+
+json outcome_to_json(const TrialOutcome& o) {
+  return {{"goal", o.goal},
+          {"pass", o.pass},
+          {"clean_pass", o.clean_pass},
+          {"collision", o.collision},
+          {"steps", o.steps},
+          {"ball_out", o.ball_out},
+          {"ball_escaped", o.ball_escaped},
+          {"touched_after_pass", o.touched_after_pass},
+          {"shooter_still", o.shooter_still},
+          {"shooter_wall_steps", o.shooter_wall_steps},
+          {kCollisionAfterPass, o.collision_after_pass},
+          {"ball_wall_steps", o.ball_wall_steps},
+          {"ball_corner_steps", o.ball_corner_steps}};
+}
+
+TrialOutcome outcome_from_json(const json& j, const std::string& where, const std::string& key) {
+  if (!j.is_object()) damaged(where, "key '" + key + "': expected an object");
+  const std::string at = where + ": " + key;
+  auto flag = [&](const char* name) {
+    const json& v = learn::member(j, at, name);
+    if (!v.is_boolean())
+      damaged(where, fmt::format("key '{}.{}': expected true or false", key, name));
+    return v.get<bool>();
+  };
+  auto count = [&](const char* name) {
+    return static_cast<int>(learn::integer_in(learn::member(j, at, name), at, name, 0,
+                                              std::numeric_limits<int>::max()));
+  };
+  for (const auto& [name, value] : j.items()) {
+    const bool known =
+        name == kCollisionAfterPass ||
+        std::find(kOutcomeFlags.begin(), kOutcomeFlags.end(), name) != kOutcomeFlags.end() ||
+        std::find(kOutcomeCounts.begin(), kOutcomeCounts.end(), name) != kOutcomeCounts.end();
+    if (!known) damaged(where, fmt::format("key '{}.{}': unknown", key, printable(name)));
+  }
+  TrialOutcome o;
+  o.goal = flag("goal");
+  o.pass = flag("pass");
+  o.clean_pass = flag("clean_pass");
+  o.collision = flag("collision");
+  o.steps = count("steps");
+  o.ball_out = flag("ball_out");
+  o.ball_escaped = flag("ball_escaped");
+  o.touched_after_pass = flag("touched_after_pass");
+  o.shooter_still = flag("shooter_still");
+  o.shooter_wall_steps = count("shooter_wall_steps");
+  o.collision_after_pass = flag(kCollisionAfterPass);
+  o.ball_wall_steps = count("ball_wall_steps");
+  o.ball_corner_steps = count("ball_corner_steps");
+  // What one trial can hold: a clean pass is a pass, a collision after the
+  // pass one of its collisions, and the step counts within its steps.
+  auto require = [&](bool ok, const char* what) {
+    if (!ok) damaged(where, fmt::format("key '{}': {}", key, what));
+  };
+  require(!o.clean_pass || o.pass, "clean_pass without a pass");
+  require(!o.collision_after_pass || o.collision, "collision_after_pass without a collision");
+  require(o.shooter_wall_steps <= o.steps, "shooter_wall_steps more than its steps");
+  require(o.ball_wall_steps <= o.steps, "ball_wall_steps more than its steps");
+  require(o.ball_corner_steps <= o.ball_wall_steps, "ball_corner_steps more than ball_wall_steps");
+  return o;
+}
+
+}  // namespace
+
 json outcomes_to_json(const std::vector<TrialOutcome>& outcomes) {
   json out = json::array();
-  for (const auto& o : outcomes) {
-    out.push_back({o.goal ? 1 : 0, o.pass ? 1 : 0, o.collision ? 1 : 0, o.steps, o.ball_out ? 1 : 0,
-                   o.ball_escaped ? 1 : 0, o.touched_after_pass ? 1 : 0, o.shooter_still ? 1 : 0,
-                   o.shooter_wall_steps, o.collision_after_pass ? 1 : 0, o.ball_wall_steps,
-                   o.ball_corner_steps});
-  }
+  for (const auto& o : outcomes) out.push_back(outcome_to_json(o));
   return out;
 }
 
@@ -292,45 +367,7 @@ std::vector<TrialOutcome> outcomes_from_json(const json& j, const std::string& w
   std::vector<TrialOutcome> out;
   out.reserve(j.size());
   for (size_t k = 0; k < j.size(); ++k) {
-    const std::string key = fmt::format("outcomes[{}]", k);
-    std::vector<int> v = learn::int_vector(j[k], where, key, 0, std::numeric_limits<int>::max());
-    // Checkpoints written before session 12 hold the first four only; their
-    // trials then count as ended without the ball out, escaped or touched.
-    // Those before session 15 hold seven: no shooter stood still. Those
-    // before session 20 hold eight: no steps at a wall counted. Those
-    // before session 23 hold nine: no collision after the pass, and no
-    // steps with the ball at a wall or in a corner.
-    const size_t flags_end = std::min<size_t>(v.size(), 8);
-    const bool flags_ok =
-        v.size() == 4 ||
-        (((v.size() >= 7 && v.size() <= 9) || v.size() == 12) &&
-         std::all_of(v.begin() + 4, v.begin() + static_cast<std::ptrdiff_t>(flags_end),
-                     [](int f) { return f <= 1; }) &&
-         (v.size() < 12 || (v[9] <= v[2] && v[11] <= v[10] && v[10] <= v[3])));
-    if (!flags_ok || v[0] > 1 || v[1] > 1 || v[2] > 1) {
-      damaged(where, "key '" + key +
-                         "': expected [goal, pass, collision, steps, ball_out, ball_escaped, "
-                         "touched_after_pass, shooter_still, shooter_wall_steps, "
-                         "collision_after_pass, ball_wall_steps, ball_corner_steps]");
-    }
-    TrialOutcome o;
-    o.goal = v[0] == 1;
-    o.pass = v[1] == 1;
-    o.collision = v[2] == 1;
-    o.steps = v[3];
-    if (v.size() >= 7) {
-      o.ball_out = v[4] == 1;
-      o.ball_escaped = v[5] == 1;
-      o.touched_after_pass = v[6] == 1;
-    }
-    if (v.size() >= 8) o.shooter_still = v[7] == 1;
-    if (v.size() >= 9) o.shooter_wall_steps = v[8];
-    if (v.size() == 12) {
-      o.collision_after_pass = v[9] == 1;
-      o.ball_wall_steps = v[10];
-      o.ball_corner_steps = v[11];
-    }
-    out.push_back(o);
+    out.push_back(outcome_from_json(j[k], where, fmt::format("outcomes[{}]", k)));
   }
   return out;
 }
@@ -340,8 +377,12 @@ json identification_to_json(const Identification& id) {
   for (const Table1Row& r : id.rows) {
     json cands = json::array();
     for (const sysid::Candidate& c : r.candidates) {
-      cands.push_back({c.l, c.n, number(c.log_det_R), number(c.aic), number(c.spectral_radius),
-                       number(c.predictor_radius)});
+      cands.push_back({{"l", c.l},
+                       {"n", c.n},
+                       {"log_det_R", number(c.log_det_R)},
+                       {"aic", number(c.aic)},
+                       {"spectral_radius", number(c.spectral_radius)},
+                       {"predictor_radius", number(c.predictor_radius)}});
     }
     rows.push_back({{"phase", r.phase},
                     {"observer", r.observer},
@@ -379,13 +420,16 @@ Identification identification_from_json(const json& j, const std::string& where)
     const json& cands = learn::member(r, w, "candidates");
     if (!cands.is_array()) damaged(w, "key 'candidates': expected an array");
     for (size_t c = 0; c < cands.size(); ++c) {
-      const std::string key = fmt::format("candidates[{}]", c);
+      const std::string wc = fmt::format("{}: candidates[{}]", w, c);
       const json& v = cands[c];
-      if (!v.is_array() || v.size() != 6) damaged(w, "key '" + key + "': expected 6 entries");
-      sysid::Candidate cand{int_from(v[0], w, key), int_from(v[1], w, key),
-                            number_from(v[2], w, key), number_from(v[3], w, key)};
-      cand.spectral_radius = number_from(v[4], w, key);
-      cand.predictor_radius = number_from(v[5], w, key);
+      auto value = [&](const char* name) {
+        return number_from(learn::member(v, wc, name), wc, name);
+      };
+      sysid::Candidate cand{int_from(learn::member(v, wc, "l"), wc, "l"),
+                            int_from(learn::member(v, wc, "n"), wc, "n"), value("log_det_R"),
+                            value("aic")};
+      cand.spectral_radius = value("spectral_radius");
+      cand.predictor_radius = value("predictor_radius");
       row.candidates.push_back(cand);
     }
     id.rows.push_back(std::move(row));
@@ -468,7 +512,7 @@ std::unique_ptr<Checkpoint> Checkpoint::open(const fs::path& dir, CheckpointOpti
   const std::string where = file.string();
   if (!exists(dir)) throw InputError(where + ": no checkpoint to resume");
   json m = learn::parse_json(read_text_file(file), where);
-  learn::expect_format(m, where, kFormat, kVersion);
+  learn::expect_format(m, where, kFormat, kManifestVersion);
   std::unique_ptr<Checkpoint> ck(new Checkpoint());
   std::error_code ec;
   ck->dir_ = dir;
@@ -532,7 +576,7 @@ json Checkpoint::load(const std::string& step) const {
   const fs::path file = dir_ / "steps" / step_file_name(step);
   const std::string where = file.string();
   json j = learn::parse_json(read_text_file(file), where);
-  learn::expect_format(j, where, kStepFormat, kVersion);
+  learn::expect_format(j, where, kStepFormat, kStepVersion);
   if (learn::string_in(learn::member(j, where, "step"), where, "step") != step) {
     damaged(where, "key 'step': expected \"" + step + "\"");
   }
@@ -541,7 +585,7 @@ json Checkpoint::load(const std::string& step) const {
 
 void Checkpoint::finish(const std::string& step, const json& payload) {
   const json j = {
-      {"format", kStepFormat}, {"version", kVersion}, {"step", step}, {"payload", payload}};
+      {"format", kStepFormat}, {"version", kStepVersion}, {"step", step}, {"payload", payload}};
   write_file_atomic(dir_ / "steps" / step_file_name(step), j.dump() + "\n");
   std::lock_guard<std::mutex> lock(mutex_);
   if (std::find(finished_.begin(), finished_.end(), step) == finished_.end()) {
@@ -594,7 +638,7 @@ void Checkpoint::commit() {
     for (const auto& r : Progress::history()) add(r);
   }
   const json m = {{"format", kFormat},
-                  {"version", kVersion},
+                  {"version", kManifestVersion},
                   {"identity", identity_},
                   {"complete", complete_},
                   {"checkpoints", complete_ ? total_written_ : total_written_ + 1},

@@ -12,6 +12,7 @@ nlohmann::json to_json(const Evaluation& e) {
   return {{"trials", e.trials},
           {"shoot_success", e.shoot_success},
           {"pass_success", e.pass_success},
+          {"clean_pass", e.clean_pass},
           {"collisions", e.collisions},
           {"avg_steps", e.avg_steps},
           {"endings", std::move(endings)},

@@ -29,6 +29,7 @@ void accumulate(TrialOutcome& o, const env::StepResult& r, const world::WorldSpe
   if (o.pass && r.events.collision) o.collision_after_pass = true;
   o.goal = o.goal || r.events.goal;
   o.pass = o.pass || r.events.pass;
+  o.clean_pass = o.clean_pass || r.events.clean_pass;
   o.collision = o.collision || r.events.collision;
   o.ball_out = o.ball_out || r.events.ball_out;
   o.ball_escaped = std::abs(state.ball.x) > 0.5 * spec.field.length ||
@@ -92,6 +93,7 @@ Evaluation summarise(const std::vector<TrialOutcome>& outcomes) {
   for (const auto& o : outcomes) {
     e.shoot_success += o.goal ? 1 : 0;
     e.pass_success += o.pass ? 1 : 0;
+    e.clean_pass += o.clean_pass ? 1 : 0;
     e.collisions += o.collision ? 1 : 0;
     e.endings[static_cast<size_t>(ending(o))] += 1;
     e.shooter_still += o.shooter_still ? 1 : 0;

@@ -232,7 +232,7 @@ int run_experiment(const RunOptions& opt) {
 
   nlohmann::json results;
   results["format"] = "cvarl.results";
-  results["version"] = 1;
+  results["schema_version"] = kResultsSchemaVersion;
   results["seed"] = plan.seed;
   nlohmann::json table1 = nlohmann::json::array();
   for (const auto& row : sim.identification.rows) table1.push_back(to_json(row, true));

@@ -18,7 +18,19 @@ const std::vector<PaperTable1Row>& paper_table1() {
   return rows;
 }
 
-Metrics paper_table2_before() { return {100, 57, 30, 25, 563, {}}; }
-Metrics paper_table2_after() { return {50, 32, 22, 6, 483, {}}; }
+namespace {
+Metrics paper_table2(int trials, int shots, int passes, int collisions, double steps) {
+  Metrics m;
+  m.trials = trials;
+  m.shoot_success = shots;
+  m.pass_success = passes;
+  m.collisions = collisions;
+  m.avg_steps = steps;
+  return m;
+}
+}  // namespace
+
+Metrics paper_table2_before() { return paper_table2(100, 57, 30, 25, 563); }
+Metrics paper_table2_after() { return paper_table2(50, 32, 22, 6, 483); }
 
 }  // namespace cvarl::report

@@ -9,6 +9,8 @@
 
 #include "cvarl/core/atomic_file.h"
 #include "cvarl/core/error.h"
+#include "cvarl/core/printable.h"
+#include "cvarl/experiment/results.h"
 #include "cvarl/experiment/rollout.h"
 #include "report/json_access.h"
 
@@ -43,34 +45,28 @@ Metrics parse_metrics(const JsonAccess& a, const json& parent, const std::string
   m.trials = count(a, j, p, "trials");
   m.shoot_success = count(a, j, p, "shoot_success");
   m.pass_success = count(a, j, p, "pass_success");
+  m.clean_pass = count(a, j, p, "clean_pass");
   m.collisions = count(a, j, p, "collisions");
   m.avg_steps = a.number(j, p, "avg_steps");
-  // Counts of trials: at most the batch's (since session 25).
-  for (const auto& [k, v] :
-       {std::pair{"shoot_success", m.shoot_success}, std::pair{"pass_success", m.pass_success},
-        std::pair{"collisions", m.collisions}}) {
-    if (v > m.trials) a.fail(JsonAccess::join(p, k), fmt::format("{} trials of {}", v, m.trials));
-  }
+  m.shooter_still = count(a, j, p, "shooter_still");
+  m.collisions_after_pass = count(a, j, p, "collisions_after_pass");
+  m.shooter_wall_steps = count(a, j, p, "shooter_wall_steps");
+  m.ball_wall_steps = count(a, j, p, "ball_wall_steps");
+  m.ball_corner_steps = count(a, j, p, "ball_corner_steps");
+  // Counts of trials: at most the batch's, or the batch's of a larger count.
+  auto at_most = [&](const char* k, long long v, long long limit, const std::string& of) {
+    if (v > limit) a.fail(JsonAccess::join(p, k), fmt::format("{} trials of {}", v, of));
+  };
+  const std::string trials = fmt::format("{}", m.trials);
+  at_most("shoot_success", m.shoot_success, m.trials, trials);
+  at_most("pass_success", m.pass_success, m.trials, trials);
+  at_most("collisions", m.collisions, m.trials, trials);
+  at_most("shooter_still", m.shooter_still, m.trials, trials);
+  at_most("clean_pass", m.clean_pass, m.pass_success,
+          fmt::format("{} with a pass", m.pass_success));
+  at_most("collisions_after_pass", m.collisions_after_pass, m.collisions,
+          fmt::format("{} with a collision", m.collisions));
   if (!(m.avg_steps >= 0)) a.fail(JsonAccess::join(p, "avg_steps"), "expected a number >= 0");
-  if (j.contains("endings")) {
-    const json& e = a.object(j, p, "endings");
-    const std::string pe = JsonAccess::join(p, "endings");
-    long long sum = 0;
-    for (const std::string& k : kEndingKeys) {
-      m.endings.push_back(count(a, e, pe, k));
-      sum += m.endings.back();
-    }
-    if (sum != m.trials) {
-      a.fail(pe, fmt::format("the endings sum to {}, not to the {} trials", sum, m.trials));
-    }
-  }
-  if (j.contains("shooter_still")) {
-    m.shooter_still = count(a, j, p, "shooter_still");
-    if (m.shooter_still > m.trials) {
-      a.fail(JsonAccess::join(p, "shooter_still"),
-             fmt::format("{} trials of {}", m.shooter_still, m.trials));
-    }
-  }
   // A count of steps: at most the batch's steps (trials x avg_steps).
   auto within_the_steps = [&](const char* k, long long steps) {
     if (static_cast<double>(steps) > m.avg_steps * m.trials + 0.5) {
@@ -78,27 +74,22 @@ Metrics parse_metrics(const JsonAccess& a, const json& parent, const std::string
                                                  std::llround(m.avg_steps * m.trials)));
     }
   };
-  if (j.contains("shooter_wall_steps")) {
-    m.shooter_wall_steps = count(a, j, p, "shooter_wall_steps");
-    within_the_steps("shooter_wall_steps", m.shooter_wall_steps);
+  within_the_steps("shooter_wall_steps", m.shooter_wall_steps);
+  within_the_steps("ball_wall_steps", m.ball_wall_steps);
+  if (m.ball_corner_steps > m.ball_wall_steps) {
+    a.fail(JsonAccess::join(p, "ball_corner_steps"),
+           fmt::format("{} steps, more than the {} at a wall", m.ball_corner_steps,
+                       m.ball_wall_steps));
   }
-  if (j.contains("collisions_after_pass")) {
-    m.collisions_after_pass = count(a, j, p, "collisions_after_pass");
-    if (m.collisions_after_pass > m.collisions) {
-      a.fail(JsonAccess::join(p, "collisions_after_pass"),
-             fmt::format("{} trials, more than the {} with a collision", m.collisions_after_pass,
-                         m.collisions));
-    }
+  const json& e = a.object(j, p, "endings");
+  const std::string pe = JsonAccess::join(p, "endings");
+  long long sum = 0;
+  for (const std::string& k : kEndingKeys) {
+    m.endings.push_back(count(a, e, pe, k));
+    sum += m.endings.back();
   }
-  if (j.contains("ball_wall_steps") || j.contains("ball_corner_steps")) {
-    m.ball_wall_steps = count(a, j, p, "ball_wall_steps");
-    m.ball_corner_steps = count(a, j, p, "ball_corner_steps");
-    within_the_steps("ball_wall_steps", m.ball_wall_steps);
-    if (m.ball_corner_steps > m.ball_wall_steps) {
-      a.fail(JsonAccess::join(p, "ball_corner_steps"),
-             fmt::format("{} steps, more than the {} at a wall", m.ball_corner_steps,
-                         m.ball_wall_steps));
-    }
+  if (sum != m.trials) {
+    a.fail(pe, fmt::format("the endings sum to {}, not to the {} trials", sum, m.trials));
   }
   return m;
 }
@@ -116,17 +107,15 @@ Table1Entry parse_table1_row(const JsonAccess& a, const json& row, const std::st
   e.n = static_cast<int>(a.integer(row, p, "n"));
   e.log_det_R = a.number(row, p, "log_det_R");
   e.aic = a.number(row, p, "aic");
-  if (row.contains("candidates")) {
-    const json& cs = a.array(row, p, "candidates");
-    for (size_t i = 0; i < cs.size(); ++i) {
-      const std::string cp = JsonAccess::index(JsonAccess::join(p, "candidates"), i);
-      OrderCandidate c;
-      c.l = static_cast<int>(a.integer(cs[i], cp, "l"));
-      c.n = static_cast<int>(a.integer(cs[i], cp, "n"));
-      c.log_det_R = a.number(cs[i], cp, "log_det_R");
-      c.aic = a.number(cs[i], cp, "aic");
-      e.candidates.push_back(c);
-    }
+  const json& cs = a.array(row, p, "candidates");
+  for (size_t i = 0; i < cs.size(); ++i) {
+    const std::string cp = JsonAccess::index(JsonAccess::join(p, "candidates"), i);
+    OrderCandidate c;
+    c.l = static_cast<int>(a.integer(cs[i], cp, "l"));
+    c.n = static_cast<int>(a.integer(cs[i], cp, "n"));
+    c.log_det_R = a.number(cs[i], cp, "log_det_R");
+    c.aic = a.number(cs[i], cp, "aic");
+    e.candidates.push_back(c);
   }
   return e;
 }
@@ -203,35 +192,42 @@ Results parse_results(const std::string& text, const std::string& source) {
   JsonAccess a(source);
   const json root = a.parse(text);
   if (!root.is_object()) a.fail("(top level)", "expected an object");
-  if (root.contains("format") && a.string(root, "", "format") != "cvarl.results") {
-    a.fail("format", "expected \"cvarl.results\"");
+  const std::string format = a.string(root, "", "format");
+  if (format != "cvarl.results") {
+    a.fail("format", "expected \"cvarl.results\", got \"" + printable(format) + "\"");
   }
-  if (root.contains("version") && a.integer(root, "", "version") != 1) {
-    a.fail("version", "this cvarl reads version 1");
+  if (!root.contains("schema_version") && root.contains("version")) {
+    const json& v = root["version"];
+    a.fail("schema_version",
+           fmt::format("missing (the file has 'version' {}, an older schema); this cvarl reads "
+                       "schema version {}",
+                       v.is_number_integer() ? std::to_string(v.get<long long>()) : v.type_name(),
+                       experiment::kResultsSchemaVersion));
+  }
+  const long long version = a.integer(root, "", "schema_version");
+  if (version != experiment::kResultsSchemaVersion) {
+    a.fail("schema_version", fmt::format("unsupported schema version {} (this cvarl reads {})",
+                                         version, experiment::kResultsSchemaVersion));
   }
   Results r;
-  if (root.contains("seed")) r.seed = static_cast<std::uint64_t>(a.integer(root, "", "seed"));
+  r.seed = static_cast<std::uint64_t>(a.integer(root, "", "seed"));
   const json& t1 = a.array(root, "", "table1");
   for (size_t i = 0; i < t1.size(); ++i) {
     r.table1.push_back(parse_table1_row(a, t1[i], JsonAccess::index("table1", i)));
   }
-  if (root.contains("evaluation")) {
-    const json& ev = a.object(root, "", "evaluation");
-    for (const auto& [k, v] : ev.items()) r.evaluation[k] = parse_metrics(a, ev, "evaluation", k);
-  }
+  const json& ev = a.object(root, "", "evaluation");
+  a.object(ev, "evaluation", "sim");
+  for (const auto& [k, v] : ev.items()) r.evaluation[k] = parse_metrics(a, ev, "evaluation", k);
   if (root.contains("table2") && !root["table2"].is_null()) {
     const json& t2 = a.object(root, "", "table2");
     r.before = parse_metrics(a, t2, "table2", "before");
     r.after = parse_metrics(a, t2, "table2", "after");
-    if (t2.contains("transfer")) r.transfer = a.string(t2, "table2", "transfer");
+    r.transfer = a.string(t2, "table2", "transfer");
   }
-  if (root.contains("comparison")) {
-    const json& c = a.object(root, "", "comparison");
-    if (c.contains("cva"))
-      r.comparison.emplace_back("cva", parse_metrics(a, c, "comparison", "cva"));
-    for (const auto& [k, v] : c.items()) {  // nlohmann objects iterate sorted by key
-      if (k != "cva") r.comparison.emplace_back(k, parse_metrics(a, c, "comparison", k));
-    }
+  const json& c = a.object(root, "", "comparison");
+  r.comparison.emplace_back("cva", parse_metrics(a, c, "comparison", "cva"));
+  for (const auto& [k, v] : c.items()) {  // nlohmann objects iterate sorted by key
+    if (k != "cva") r.comparison.emplace_back(k, parse_metrics(a, c, "comparison", k));
   }
   if (root.contains("swap") && !root["swap"].is_null()) r.swap = a.object(root, "", "swap");
   if (root.contains("restarts") && root["restarts"].contains("cva")) {

@@ -75,6 +75,7 @@ MeanSe over(const std::vector<SummaryRun>& runs, Batch batch, Value value) {
 
 double shots(const Metrics& m) { return m.shoot_success; }
 double passes(const Metrics& m) { return m.pass_success; }
+double clean_passes(const Metrics& m) { return m.clean_pass; }
 double collisions(const Metrics& m) { return m.collisions; }
 double steps(const Metrics& m) { return m.avg_steps; }
 
@@ -100,18 +101,21 @@ void write_real(std::string& o, const std::vector<SummaryRun>& runs) {
   const int tb = runs.front().results.before->trials, ta = runs.front().results.after->trials;
   o += fmt::format("## Table 2 (before: {} trials, after: {})\n\n", tb, ta);
   o += "| | before | after | paper before / 100 | paper after / 50 |\n|---|---|---|---|---|\n";
-  const std::pair<const char*, Value> rows[] = {{"success of shooting", shots},
-                                                {"success of passing", passes},
-                                                {"number of collisions", collisions},
-                                                {"average steps", steps}};
-  const double paper[4][2] = {{1.0 * pb.shoot_success, 1.0 * pa.shoot_success},
-                              {1.0 * pb.pass_success, 1.0 * pa.pass_success},
-                              {1.0 * pb.collisions, 1.0 * pa.collisions},
-                              {pb.avg_steps, pa.avg_steps}};
-  for (int i = 0; i < 4; ++i) {
-    o += fmt::format("| {} | {} | {} | {:g} | {:g} |\n", rows[i].first,
-                     pm(over(runs, kBefore, rows[i].second)),
-                     pm(over(runs, kAfter, rows[i].second)), paper[i][0], paper[i][1]);
+  // The paper's columns: its value, or "-" where it counts nothing (clean passes).
+  const struct {
+    const char* label;
+    Value value;
+    bool in_paper;
+  } rows[] = {{"success of shooting", shots, true},
+              {"success of passing", passes, true},
+              {"clean passes", clean_passes, false},
+              {"number of collisions", collisions, true},
+              {"average steps", steps, true}};
+  for (const auto& row : rows) {
+    const std::string paper_before = row.in_paper ? fmt::format("{:g}", row.value(pb)) : "-";
+    const std::string paper_after = row.in_paper ? fmt::format("{:g}", row.value(pa)) : "-";
+    o += fmt::format("| {} | {} | {} | {} | {} |\n", row.label, pm(over(runs, kBefore, row.value)),
+                     pm(over(runs, kAfter, row.value)), paper_before, paper_after);
   }
   auto rate = [&](Batch b, Value f) {
     return 100.0 * over(runs, b, f).mean / b(runs.front())->trials;
@@ -119,22 +123,18 @@ void write_real(std::string& o, const std::vector<SummaryRun>& runs) {
   if (tb > 0 && ta > 0) {
     o += fmt::format(
         "\nAfter against before, per trial: shooting {:.1f} % against {:.1f} %, passing {:.1f} % "
-        "against {:.1f} %, collisions {:.1f} % against {:.1f} %.\n",
+        "against {:.1f} %, clean passes {:.1f} % against {:.1f} %, collisions {:.1f} % against "
+        "{:.1f} %.\n",
         rate(kAfter, shots), rate(kBefore, shots), rate(kAfter, passes), rate(kBefore, passes),
-        rate(kAfter, collisions), rate(kBefore, collisions));
+        rate(kAfter, clean_passes), rate(kBefore, clean_passes), rate(kAfter, collisions),
+        rate(kBefore, collisions));
   }
   for (const auto& [name, batch] : {std::pair{"before", kBefore}, std::pair{"after", kAfter}}) {
     std::vector<long long> sum(kEndingKeys.size(), 0);
-    bool all = true;
     for (const SummaryRun& r : runs) {
       const Metrics& m = *batch(r);
-      if (m.endings.size() != kEndingKeys.size()) {
-        all = false;
-        break;
-      }
-      for (size_t k = 0; k < sum.size(); ++k) sum[k] += m.endings[k];
+      for (size_t k = 0; k < sum.size() && k < m.endings.size(); ++k) sum[k] += m.endings[k];
     }
-    if (!all) continue;
     std::string parts;
     for (size_t k = 0; k < sum.size(); ++k)
       parts += fmt::format("{}{} {}", k ? ", " : "", kEndingKeys[k], sum[k]);
@@ -144,10 +144,11 @@ void write_real(std::string& o, const std::vector<SummaryRun>& runs) {
 
 void write_per_run(std::string& o, const std::vector<SummaryRun>& runs, bool real) {
   o += "\n## Per run\n\n";
-  o += real
-           ? "| seed | run | before: shots, passes, collisions | after: shots, passes, collisions, "
-             "steps | simulation: shots, collisions |\n|---|---|---|---|---|\n"
-           : "| seed | run | simulation: shots, passes, collisions, steps |\n|---|---|---|\n";
+  o += real ? "| seed | run | before: shots, passes, clean passes, collisions | after: shots, "
+              "passes, clean passes, collisions, steps | simulation: shots, collisions "
+              "|\n|---|---|---|---|---|\n"
+            : "| seed | run | simulation: shots, passes, clean passes, collisions, steps "
+              "|\n|---|---|---|\n";
   std::vector<const SummaryRun*> sorted;
   for (const SummaryRun& r : runs) sorted.push_back(&r);
   std::sort(sorted.begin(), sorted.end(), [](const SummaryRun* a, const SummaryRun* b) {
@@ -158,13 +159,14 @@ void write_per_run(std::string& o, const std::vector<SummaryRun>& runs, bool rea
     const std::string sim = s ? fmt::format("{}, {}", s->shoot_success, s->collisions) : "-";
     if (real) {
       const Metrics &b = *r->results.before, &a = *r->results.after;
-      o += fmt::format("| {} | {} | {}, {}, {} | {}, {}, {}, {:.0f} | {} |\n", r->results.seed,
-                       r->dir.filename().string(), b.shoot_success, b.pass_success, b.collisions,
-                       a.shoot_success, a.pass_success, a.collisions, a.avg_steps, sim);
+      o += fmt::format("| {} | {} | {}, {}, {}, {} | {}, {}, {}, {}, {:.0f} | {} |\n",
+                       r->results.seed, r->dir.filename().string(), b.shoot_success, b.pass_success,
+                       b.clean_pass, b.collisions, a.shoot_success, a.pass_success, a.clean_pass,
+                       a.collisions, a.avg_steps, sim);
     } else {
       o += fmt::format("| {} | {} | {} |\n", r->results.seed, r->dir.filename().string(),
-                       s ? fmt::format("{}, {}, {}, {:.0f}", s->shoot_success, s->pass_success,
-                                       s->collisions, s->avg_steps)
+                       s ? fmt::format("{}, {}, {}, {}, {:.0f}", s->shoot_success, s->pass_success,
+                                       s->clean_pass, s->collisions, s->avg_steps)
                          : "-");
     }
   }
@@ -203,10 +205,12 @@ void write_paired(std::string& o, const std::vector<SummaryRun>& runs,
   if (real) {
     row("after: shots", kAfter, shots);
     row("after: passes", kAfter, passes);
+    row("after: clean passes", kAfter, clean_passes);
     row("after: collisions", kAfter, collisions);
     row("after: steps", kAfter, steps);
     row("before: shots", kBefore, shots);
     row("before: passes", kBefore, passes);
+    row("before: clean passes", kBefore, clean_passes);
     row("before: collisions", kBefore, collisions);
   }
   if (sim_eval(mine.front()) && sim_eval(theirs.front())) {
@@ -252,10 +256,11 @@ std::string summary_markdown(const std::vector<SummaryRun>& runs,
   if (real) write_real(o, runs);
   if (const Metrics* s = sim_eval(runs.front())) {
     o += fmt::format(
-        "\nThe simulation's evaluation ({} trials): shooting {}, passing {}, collisions {}, "
-        "steps {}.\n",
+        "\nThe simulation's evaluation ({} trials): shooting {}, passing {}, clean passes {}, "
+        "collisions {}, steps {}.\n",
         s->trials, pm(over(runs, kSim, shots)), pm(over(runs, kSim, passes)),
-        pm(over(runs, kSim, collisions)), pm(over(runs, kSim, steps)));
+        pm(over(runs, kSim, clean_passes)), pm(over(runs, kSim, collisions)),
+        pm(over(runs, kSim, steps)));
   }
   write_per_run(o, runs, real);
   if (!against.empty()) write_paired(o, runs, against, real);

@@ -107,11 +107,15 @@ std::vector<std::string> metrics_cells(const Metrics& m) {
                       m.trials ? num(100.0 * m.shoot_success / m.trials, 0) : "-"),
           fmt::format("{} ({}%)", fraction(m.pass_success, m.trials),
                       m.trials ? num(100.0 * m.pass_success / m.trials, 0) : "-"),
-          fraction(m.collisions, m.trials), num(m.avg_steps, 1)};
+          fmt::format("{} ({}%)", fraction(m.clean_pass, m.trials),
+                      m.trials ? num(100.0 * m.clean_pass / m.trials, 0) : "-"),
+          fraction(m.collisions, m.trials),
+          num(m.avg_steps, 1)};
 }
 
 const std::vector<std::string> kMetricsHeader = {
-    "trials", "success of shooting", "success of passing", "number of collisions", "average steps"};
+    "trials",       "success of shooting",  "success of passing",
+    "clean passes", "number of collisions", "average steps"};
 
 // Flattens nested objects into "a.b" -> number-or-text cells.
 void flatten(const nlohmann::json& j, const std::string& prefix,
@@ -254,7 +258,11 @@ TableDoc table2_doc(const Results& r) {
   d.intro =
       "Counts over the trials of each batch: before learning = the simulation's policy "
       "transferred with 20 % random actions; after learning = " +
-      after_learning_meaning(r.transfer) + ".";
+      after_learning_meaning(r.transfer) +
+      ". Success of passing counts the trials in which a ball last touched by the passer came "
+      "within reach of the shooter, as the paper's; clean passes counts those in which such a "
+      "ball reached the shooter inside its camera's field of view without touching a wall on "
+      "the way (docs/protocol.md, \"Passes\"); the paper has no such row.";
   TextTable t;
   t.title = "real experiments";
   t.header = {"", "before learning", "before (paper)", "after learning", "after (paper)"};
@@ -264,14 +272,24 @@ TableDoc table2_doc(const Results& r) {
     return m ? f(*m) : std::string(kDash);
   };
   using F = std::function<std::string(const Metrics&)>;
-  const std::vector<std::pair<std::string, F>> lines = {
-      {"success of shooting", [](const Metrics& m) { return fraction(m.shoot_success, m.trials); }},
-      {"success of passing", [](const Metrics& m) { return fraction(m.pass_success, m.trials); }},
-      {"number of collisions", [](const Metrics& m) { return fraction(m.collisions, m.trials); }},
-      {"average steps", [](const Metrics& m) { return num(m.avg_steps, 0); }},
+  struct Line {
+    std::string label;
+    F value;
+    bool in_paper;  // the paper counts it
   };
-  for (const auto& [label, f] : lines) {
-    t.rows.push_back({label, cell(r.before, f), f(pb), cell(r.after, f), f(pa)});
+  const std::vector<Line> lines = {
+      {"success of shooting", [](const Metrics& m) { return fraction(m.shoot_success, m.trials); },
+       true},
+      {"success of passing", [](const Metrics& m) { return fraction(m.pass_success, m.trials); },
+       true},
+      {"clean passes", [](const Metrics& m) { return fraction(m.clean_pass, m.trials); }, false},
+      {"number of collisions", [](const Metrics& m) { return fraction(m.collisions, m.trials); },
+       true},
+      {"average steps", [](const Metrics& m) { return num(m.avg_steps, 0); }, true},
+  };
+  for (const auto& [label, f, in_paper] : lines) {
+    t.rows.push_back({label, cell(r.before, f), in_paper ? f(pb) : std::string(kDash),
+                      cell(r.after, f), in_paper ? f(pa) : std::string(kDash)});
   }
   if (!r.before) {
     t.note =
@@ -296,14 +314,13 @@ TableDoc table2_doc(const Results& r) {
     }
     d.tables.push_back(std::move(e));
   }
-  // How the trials ended, where results.json says (since session 12).
+  // How the trials ended.
   std::vector<std::pair<std::string, const Metrics*>> batches;
   if (auto it = r.evaluation.find("sim"); it != r.evaluation.end()) {
     batches.emplace_back("simulation", &it->second);
   }
   if (r.before) batches.emplace_back("real, before learning", &*r.before);
   if (r.after) batches.emplace_back("real, after learning", &*r.after);
-  std::erase_if(batches, [](const auto& b) { return b.second->endings.empty(); });
   if (!batches.empty()) {
     TextTable e;
     e.title = "How the trials ended";
@@ -314,12 +331,11 @@ TableDoc table2_doc(const Results& r) {
         "column counts the trials, whatever their ending, in which a shooter stood still (within "
         "3 cm) for 100 steps after the pass: in the real world, pressed against a wall. "
         "\"Shooter at a wall\" is the share of all the batch's steps in which a shooter was "
-        "pressed against a wall (since session 20). \"Collisions after the pass\" counts the "
-        "trials with a collision between robots after the pass, of all those with a collision "
-        "(since session 23). " +
+        "pressed against a wall. \"Collisions after the pass\" counts the trials with a "
+        "collision between robots after the pass, of all those with a collision. " +
         fmt::format(
             "\"Ball at a wall / in a corner\" is the share of the steps with the ball's centre "
-            "within {:g} m of a wall, and of two walls (since session 23).",
+            "within {:g} m of a wall, and of two walls.",
             experiment::kBallWallMargin);
     e.header = {"batch",
                 "trials",
@@ -336,20 +352,18 @@ TableDoc table2_doc(const Results& r) {
     for (const auto& [label, m] : batches) {
       std::vector<std::string> row = {label, std::to_string(m->trials)};
       for (int n : m->endings) row.push_back(std::to_string(n));
-      row.push_back(m->shooter_still >= 0 ? std::to_string(m->shooter_still) : "-");
+      row.push_back(std::to_string(m->shooter_still));
       const double steps = m->avg_steps * m->trials;
       row.push_back(
-          m->shooter_wall_steps >= 0 && steps > 0
+          steps > 0
               ? fmt::format("{:.0f} %", 100.0 * static_cast<double>(m->shooter_wall_steps) / steps)
-              : "-");
-      row.push_back(m->collisions_after_pass >= 0
-                        ? fmt::format("{} of {}", m->collisions_after_pass, m->collisions)
-                        : "-");
-      row.push_back(m->ball_wall_steps >= 0 && steps > 0
+              : kDash);
+      row.push_back(fmt::format("{} of {}", m->collisions_after_pass, m->collisions));
+      row.push_back(steps > 0
                         ? fmt::format("{:.0f} % / {:.0f} %",
                                       100.0 * static_cast<double>(m->ball_wall_steps) / steps,
                                       100.0 * static_cast<double>(m->ball_corner_steps) / steps)
-                        : "-");
+                        : kDash);
       e.rows.push_back(std::move(row));
     }
     d.tables.push_back(std::move(e));

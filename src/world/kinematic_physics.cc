@@ -391,6 +391,7 @@ void KinematicPhysics::ball_robot_contact(int i) {
     front = q.local_x >= box.half_length - 1e-9;
   }
   state_.contacts.ball_touched_by = i;
+  state_.contacts.ball_wall_after_touch = false;  // ball_walls follows in this substep
   if (spec_.ball.solid) touched_[i] = 1;
   // Velocity of the body's surface point at the contact.
   const double rx = ball.x - nx * rad - r.pose.x;
@@ -454,7 +455,9 @@ void KinematicPhysics::hold_robot_off_ball(int i) {
 // (|y| < goal.width / 2): there the ball enters the net box, which also
 // bounces it. Touching the goal-line wall outside the mouth is reported as
 // contacts.ball_hit_goal_line (the referee calls it out); a goal-line
-// corner's fillet is not the goal line.
+// corner's fillet is not the goal line. Any of these touches is reported as
+// contacts.ball_hit_wall and ball_wall_after_touch (this runs after the
+// substep's ball-robot contacts).
 void KinematicPhysics::ball_walls() {
   BallState& b = state_.ball;
   const double rad = spec_.ball.radius;
@@ -462,16 +465,19 @@ void KinematicPhysics::ball_walls() {
   const double hx = 0.5 * spec_.field.length;
   const double hy = 0.5 * spec_.field.width;
   const double mouth = 0.5 * spec_.goal.width;
-  auto bounce_max = [e](double& p, double& v, double limit) {
+  bool hit = false;  // the ball touched a wall, a fillet or the net box
+  auto bounce_max = [e, &hit](double& p, double& v, double limit) {
     if (p > limit) {
       p = limit;
       if (v > 0) v = -e * v;
+      hit = true;
     }
   };
-  auto bounce_min = [e](double& p, double& v, double limit) {
+  auto bounce_min = [e, &hit](double& p, double& v, double limit) {
     if (p < limit) {
       p = limit;
       if (v < 0) v = -e * v;
+      hit = true;
     }
   };
   // The corner fillets first: pushing the ball out of one moves it away
@@ -480,6 +486,7 @@ void KinematicPhysics::ball_walls() {
     for (const CornerFillet& f : fillets_) {
       const double d = fillet_depth(f, b.x, b.y, rad);
       if (d <= 0) continue;
+      hit = true;
       b.x -= f.ux * d;
       b.y -= f.uy * d;
       const double vn = b.vx * f.ux + b.vy * f.uy;
@@ -504,6 +511,10 @@ void KinematicPhysics::ball_walls() {
   }
   bounce_max(b.y, b.vy, hy - rad);
   bounce_min(b.y, b.vy, -hy + rad);
+  if (hit) {
+    state_.contacts.ball_hit_wall = true;
+    state_.contacts.ball_wall_after_touch = true;
+  }
 }
 
 }  // namespace cvarl::world

@@ -180,6 +180,7 @@ void MujocoPhysics::apply_commands(double dt) {
 
 void MujocoPhysics::scan_contacts() {
   const mjData* d = data_.get();
+  bool ball_robot = false, ball_wall = false;  // in this substep
   for (int c = 0; c < d->ncon; ++c) {
     const int g1 = d->contact[c].geom1, g2 = d->contact[c].geom2;
     const int r1 = index_.geom_robot[g1], r2 = index_.geom_robot[g2];
@@ -191,6 +192,7 @@ void MujocoPhysics::scan_contacts() {
     const int other = g1 == index_.ball_geom ? g2 : (g2 == index_.ball_geom ? g1 : -1);
     bool kicked = false;
     if (toucher >= 0) {
+      ball_robot = true;
       state_.contacts.ball_touched_by = toucher;
       if (!touching_[toucher]) kicked = kick(toucher, d->contact[c]);
       touched_this_step_[toucher] = 1;
@@ -198,11 +200,16 @@ void MujocoPhysics::scan_contacts() {
     if (other >= 0 && other != index_.floor_geom) {
       if (!kicked && !ball_touch_prev_[static_cast<size_t>(other)]) bounce(other, d->contact[c]);
       ball_touch_now_[static_cast<size_t>(other)] = 1;
+      if (index_.geom_wall[static_cast<size_t>(other)]) ball_wall = true;
     }
     if (other >= 0 && (other == index_.goal_line_walls[0] || other == index_.goal_line_walls[1])) {
       state_.contacts.ball_hit_goal_line = true;
     }
   }
+  // A substep's contacts are simultaneous: a wall touched in the substep of
+  // a robot's touch counts as after it.
+  if (ball_wall) state_.contacts.ball_hit_wall = true;
+  if (ball_robot || ball_wall) state_.contacts.ball_wall_after_touch = ball_wall;
   ball_touch_prev_.swap(ball_touch_now_);
   std::fill(ball_touch_now_.begin(), ball_touch_now_.end(), 0);
   const double* b = d->qpos + index_.ball_qpos;
@@ -277,9 +284,8 @@ void MujocoPhysics::bounce(int other, const mjContact& contact) {
 // (vx, vy): (-vy / r, vx / r) about the world's x and y axes; the spin
 // about the vertical is kept. A free joint's rotational velocities are in
 // the body's own frame (MuJoCo), so the world spin is rotated into it by
-// the ball's orientation. (Before session 14 the world values were written
-// there directly: right only while the ball had not turned, so a rolled
-// ball slipped after every kick and bounce and curved.)
+// the ball's orientation (written there directly, the world values would
+// be right only while the ball had not turned).
 void MujocoPhysics::roll_ball_without_slipping() {
   mjData* d = data_.get();
   double* v = d->qvel + index_.ball_dof;

@@ -11,6 +11,16 @@
 //             shooter or its centre comes within radius + referee.pass_reach
 //             of a shooter's body; once per passer touch; reward
 //             rewards.pass to that passer.
+//   clean pass a pass whose ball reached the shooter from in front, off no
+//             wall: at the step the pass is credited the ball's centre is
+//             inside the shooter's horizontal field of view (camera.hfov
+//             about its heading, from the camera's mount point
+//             camera.forward ahead of the body centre; the spec's nominal
+//             camera in both worlds), and between the passer's last touch
+//             and that step the ball touched no wall, corner fillet or the
+//             goal's net box (contacts.ball_wall_after_touch, and in the
+//             crediting step contacts.ball_hit_wall). Counted beside the
+//             pass; it changes no reward.
 //   collision two robots are in contact in this step and were not in the
 //             previous one (one event per contact episode); reward
 //             rewards.collision to every robot.
@@ -42,11 +52,14 @@ class Referee {
 
  private:
   bool within_reach(const world::WorldState& state, int robot) const;
+  // The ball's centre lies inside robot `robot`'s camera's horizontal field of view.
+  bool in_front_of(const world::WorldState& state, int robot) const;
 
   const world::WorldSpec* spec_;
   int last_touch_ = -1;
-  bool pass_pending_ = false;  // last touch by a passer, not yet credited
-  bool in_contact_ = false;    // robots touching at the previous step
+  bool pass_pending_ = false;      // last touch by a passer, not yet credited
+  bool wall_since_touch_ = false;  // the ball touched a wall since that touch
+  bool in_contact_ = false;        // robots touching at the previous step
 };
 
 }  // namespace cvarl::env

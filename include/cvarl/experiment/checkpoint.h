@@ -37,6 +37,15 @@
 
 namespace cvarl::experiment {
 
+// The schema versions of the checkpoint's records (docs/formats.md,
+// "Checkpoint directory"). Each rises whenever that record's keys (or, for
+// the binary trials file, its fields) change, and a reader refuses every
+// version but its own with one line naming the file, the version found and
+// the one expected: `cvarl run --resume` then exits 2.
+inline constexpr int kManifestVersion = 2;          // state.json ("cvarl.checkpoint")
+inline constexpr int kStepVersion = 2;              // steps/<step>.json ("cvarl.checkpoint_step")
+inline constexpr std::uint32_t kTrialsVersion = 3;  // records/*.bin ("CVTRIALS")
+
 // Thrown by Checkpoint after its `stop_after`-th checkpoint: the in-process
 // stand-in for a kill (tests).
 struct CheckpointStop : std::exception {
@@ -151,6 +160,9 @@ void complete_checkpoint(const std::filesystem::path& dir);
 std::string encode_trials(const std::vector<TrialRecord>& trials, size_t from, size_t to);
 void decode_trials(std::string_view bytes, const std::string& where, std::vector<TrialRecord>& out);
 
+// Trial outcomes as a list of objects, one key per TrialOutcome member
+// (docs/formats.md); the reader refuses a missing, unknown or ill-typed key
+// and a trial that cannot be (a clean pass without a pass, ...).
 nlohmann::json outcomes_to_json(const std::vector<TrialOutcome>& outcomes);
 std::vector<TrialOutcome> outcomes_from_json(const nlohmann::json& j, const std::string& where);
 

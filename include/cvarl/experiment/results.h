@@ -1,18 +1,22 @@
-// The results of a run and their JSON form (docs/formats.md): `table1` rows
+// The results of a run and their JSON form (docs/formats.md): `format`,
+// `schema_version`, `seed`, `table1` rows
 // (phase, observer, target, l, n, log_det_R, aic), `evaluation`, `table2`
 // (before, after), `comparison` (baselines), `swap` (model swap check).
 #pragma once
 
 #include <map>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "cvarl/experiment/rollout.h"
 #include "cvarl/sysid/cva.h"
 
 namespace cvarl::experiment {
+
+// results.json's "schema_version": rises whenever its keys change; readers
+// refuse every other (docs/formats.md, "Versions").
+inline constexpr int kResultsSchemaVersion = 2;
 
 struct Table1Row {
   std::string phase;  // "simulation" or "real"
@@ -24,8 +28,8 @@ struct Table1Row {
 
 // A learning curve: success rate per window of trials.
 struct Curve {
-  std::string phase;  // "passer" or "shooter" (and "relearn_...")
-  std::string metric; // "pass_success", "shoot_success", "collision"
+  std::string phase;   // "passer" or "shooter" (and "relearn_...")
+  std::string metric;  // "pass_success", "shoot_success", "collision"
   int window = 0;
   std::vector<double> values;
 };

@@ -18,6 +18,9 @@ namespace cvarl::experiment {
 struct TrialOutcome {
   bool goal = false;
   bool pass = false;
+  // At least one of the trial's passes was clean (world::Events::clean_pass:
+  // from in front of the shooter's camera, off no wall; docs/protocol.md, "Passes").
+  bool clean_pass = false;
   bool collision = false;  // at least one robot-robot collision
   int steps = 0;
   // For telling where the shooting is lost (Ending below):
@@ -70,6 +73,7 @@ struct Evaluation {
   int trials = 0;
   int shoot_success = 0;
   int pass_success = 0;
+  int clean_pass = 0;  // trials with TrialOutcome::clean_pass, of the pass_success
   int collisions = 0;
   double avg_steps = 0;
   std::array<int, kNumEndings> endings{};  // trials per Ending, summing to `trials`

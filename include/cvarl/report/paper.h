@@ -19,7 +19,9 @@ struct PaperTable1Row {
 // Table 1 of the paper, in its row order.
 const std::vector<PaperTable1Row>& paper_table1();
 
-// Table 2 of the paper: 100 trials before re-learning, 50 after.
+// Table 2 of the paper: 100 trials before re-learning, 50 after. Only
+// trials, shoot_success, pass_success, collisions and avg_steps are the
+// paper's; it counts nothing else (the other members are 0 or empty).
 Metrics paper_table2_before();
 Metrics paper_table2_after();
 

@@ -15,30 +15,29 @@
 
 namespace cvarl::report {
 
-// Counts of a batch of trials (results.json "evaluation", "table2", ...).
+// Counts of a batch of trials (results.json "evaluation", "table2", ...;
+// docs/formats.md, "results.json"). Every key is required.
 struct Metrics {
   int trials = 0;
   int shoot_success = 0;
   int pass_success = 0;
+  // Trials with a clean pass (docs/protocol.md, "Passes"), of the pass_success.
+  int clean_pass = 0;
   int collisions = 0;
   double avg_steps = 0;
-  // How the trials ended ("endings", since session 12; empty for older
-  // runs): one count per kEndingKeys entry, in that order, summing to trials.
+  // How the trials ended: one count per kEndingKeys entry, in that order,
+  // summing to trials.
   std::vector<int> endings;
-  // Trials in which a shooter stood still for 10 s after the pass
-  // ("shooter_still", since session 15; -1 for older runs).
-  int shooter_still = -1;
-  // Steps in which a shooter was pressed against a wall, summed over the
-  // trials ("shooter_wall_steps", since session 20; -1 for older runs).
-  long long shooter_wall_steps = -1;
-  // Trials with a robot-robot collision in a step after the pass, of the
-  // `collisions` ("collisions_after_pass", since session 23; -1 for older runs).
-  int collisions_after_pass = -1;
-  // Steps with the ball within experiment::kBallWallMargin of a wall, and of two walls (a corner),
-  // summed over the trials ("ball_wall_steps", "ball_corner_steps", since
-  // session 23; -1 for older runs).
-  long long ball_wall_steps = -1;
-  long long ball_corner_steps = -1;
+  // Trials in which a shooter stood still for 10 s after the pass.
+  int shooter_still = 0;
+  // Steps in which a shooter was pressed against a wall, summed over the trials.
+  long long shooter_wall_steps = 0;
+  // Trials with a robot-robot collision in a step after the pass, of the `collisions`.
+  int collisions_after_pass = 0;
+  // Steps with the ball within experiment::kBallWallMargin of a wall, and of
+  // two walls (a corner), summed over the trials.
+  long long ball_wall_steps = 0;
+  long long ball_corner_steps = 0;
 };
 
 // The keys of results.json's "endings" (docs/protocol.md, "How the trials

@@ -62,6 +62,13 @@ struct Contacts {
   // (x >= length/2 - radius with |y| < goal.width/2). The referee also checks
   // the end-of-step state, so a world may leave this false.
   bool ball_in_goal = false;
+  // The ball touched a wall, a corner fillet or the goal's net box during
+  // the step (the goal-line wall outside the mouth included).
+  bool ball_hit_wall = false;
+  // The ball touched one of them after the step's last robot touch (in the
+  // substep of that touch or later), or at any time in the step when no
+  // robot touched the ball: the referee's clean pass (referee.h).
+  bool ball_wall_after_touch = false;
   // Bit i: robot i's body pressed against a wall (or the goal's net) during
   // the step: the kinematic physics clamped or stalled it there, MuJoCo
   // reported a contact. Robots beyond 32 are not reported.
@@ -130,10 +137,11 @@ inline void lay_out_observation(int robot, int robots, Observation& o) {
 }
 
 struct Events {
-  bool goal = false;          // ball entered the goal mouth
-  bool pass = false;          // a ball last kicked by a passer reached a shooter
-  bool collision = false;     // two robots touched
-  bool ball_out = false;      // ball left the field (not through the goal)
+  bool goal = false;        // ball entered the goal mouth
+  bool pass = false;        // a ball last kicked by a passer reached a shooter
+  bool clean_pass = false;  // that pass reached the shooter from in front, off no wall (referee.h)
+  bool collision = false;   // two robots touched
+  bool ball_out = false;    // ball left the field (not through the goal)
   std::uint32_t at_wall = 0;  // bit i: robot i pressed against a wall (Contacts::robots_at_wall)
 };
 
