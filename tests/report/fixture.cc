@@ -22,12 +22,52 @@ void write(const fs::path& p, const std::string& s) {
   std::ofstream(p, std::ios::binary) << s;
 }
 
-json metrics(int trials, int shoot, int pass, int coll, double steps) {
+json endings(int goal, int out, int escaped, int no_pass, int untouched, int touched) {
+  return {{"goal", goal},
+          {"ball_out", out},
+          {"ball_escaped", escaped},
+          {"no_pass", no_pass},
+          {"untouched_after_pass", untouched},
+          {"touched_no_goal", touched}};
+}
+
+}  // namespace
+
+json batch_json(int trials, int shoot, int pass, int clean, int coll, double steps) {
   return {{"trials", trials},
           {"shoot_success", shoot},
           {"pass_success", pass},
+          {"clean_pass", clean},
           {"collisions", coll},
-          {"avg_steps", steps}};
+          {"avg_steps", steps},
+          {"endings", endings(shoot, 0, 0, trials - shoot, 0, 0)},
+          {"shooter_still", 0},
+          {"shooter_wall_steps", 0},
+          {"collisions_after_pass", 0},
+          {"ball_wall_steps", 0},
+          {"ball_corner_steps", 0}};
+}
+
+json minimal_results_json() {
+  return {{"format", "cvarl.results"},
+          {"schema_version", 2},
+          {"seed", 1},
+          {"table1", json::array()},
+          {"evaluation", {{"sim", batch_json(2, 1, 1, 0, 0, 10)}}},
+          {"comparison", {{"cva", batch_json(2, 1, 1, 0, 0, 10)}}}};
+}
+
+std::string results_with(const std::string& extra) {
+  json r = minimal_results_json();
+  const json add = json::parse(extra);
+  for (const auto& [k, v] : add.items()) r[k] = v;
+  return r.dump();
+}
+
+namespace {
+
+json metrics(int trials, int shoot, int pass, int coll, double steps) {
+  return batch_json(trials, shoot, pass, pass / 2, coll, steps);
 }
 
 // A Table 1 row with a scan over l = 1..3, n = 1..6 whose AIC is least at (l, n).
@@ -128,7 +168,7 @@ fs::path make_fixture(const std::string& name, const FixtureOptions& o, const st
   fs::remove_all(dir);
   fs::create_directories(dir);
 
-  json results = {{"format", "cvarl.results"}, {"version", 1}, {"seed", 7}};
+  json results = {{"format", "cvarl.results"}, {"schema_version", 2}, {"seed", 7}};
   json t1 = json::array({table1_row("simulation", "shooter", "ball", 2, 4, 0.31, 140),
                          table1_row("simulation", "shooter", "goal", 1, 2, -0.05, 118),
                          table1_row("simulation", "shooter", "passer", 3, 5, 1.10, 205),
@@ -147,25 +187,19 @@ fs::path make_fixture(const std::string& name, const FixtureOptions& o, const st
                          {"after", metrics(50, 30, 21, 7, 470.0)},
                          {"transfer", "keep"}};
   }
-  // How the trials ended (since session 12; the comparison's entries are
-  // left without, as in older runs).
-  auto endings = [](int goal, int out, int escaped, int no_pass, int untouched, int touched) {
-    return json{{"goal", goal},
-                {"ball_out", out},
-                {"ball_escaped", escaped},
-                {"no_pass", no_pass},
-                {"untouched_after_pass", untouched},
-                {"touched_no_goal", touched}};
-  };
+  // How the trials ended, and where; clean passes: half the passes (rounded
+  // down) unless set here.
   results["evaluation"]["sim"]["endings"] = endings(61, 9, 0, 20, 4, 6);
   if (o.real) {
     results["table2"]["before"]["endings"] = endings(40, 11, 3, 30, 9, 7);
+    results["table2"]["before"]["clean_pass"] = 12;
     results["table2"]["after"]["endings"] = endings(30, 4, 2, 7, 5, 2);
-    results["table2"]["after"]["shooter_still"] = 6;          // since session 15 (before: older)
-    results["table2"]["after"]["shooter_wall_steps"] = 1000;  // since session 20
-    results["table2"]["after"]["collisions_after_pass"] = 3;  // since session 23
-    results["table2"]["after"]["ball_wall_steps"] = 11750;    // 50 % of 50 x 470
-    results["table2"]["after"]["ball_corner_steps"] = 2350;   // 10 %
+    results["table2"]["after"]["clean_pass"] = 9;
+    results["table2"]["after"]["shooter_still"] = 6;
+    results["table2"]["after"]["shooter_wall_steps"] = 1000;  // 4 % of 50 x 470
+    results["table2"]["after"]["collisions_after_pass"] = 3;
+    results["table2"]["after"]["ball_wall_steps"] = 11750;   // 50 %
+    results["table2"]["after"]["ball_corner_steps"] = 2350;  // 10 %
   }
   results["comparison"] = {{"cva", metrics(100, 61, 44, 12, 402.5)},
                            {"raw", metrics(100, 35, 30, 20, 520.0)},

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <string>
 
 #include "cvarl/report/run_data.h"
@@ -14,6 +15,16 @@ struct FixtureOptions {
   bool frames = true;  // frames/real_after_0 (needs real)
   int sim_steps = 40;  // steps of replays/sim_eval_0.json
 };
+
+// One batch of results.json with every key: the counts given, the rest 0,
+// the endings `shoot` goals and the other trials without a pass.
+nlohmann::json batch_json(int trials, int shoot, int pass, int clean, int coll, double steps);
+// The smallest results.json that parse_results reads: format,
+// schema_version, seed 1, no Table 1 rows, evaluation.sim and comparison.cva.
+nlohmann::json minimal_results_json();
+// minimal_results_json() with the top-level keys of the JSON object `extra`
+// added (or replaced), as text.
+std::string results_with(const std::string& extra);
 
 // <tmp>/cvarl_report_tests_<pid>: every test's own folder lives below it, so
 // concurrent test processes (other build trees) never share files.

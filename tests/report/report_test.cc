@@ -48,6 +48,9 @@ TEST_F(ReportTest, WritesEveryPartOfAFullRun) {
   EXPECT_EQ(count_of(html, "http://") + count_of(html, "https://"), 0);
   EXPECT_EQ(count_of(html, "<link"), 0);
   EXPECT_NE(html.find("<td>40/100</td><td class=\"paper\">57/100</td>"), std::string::npos);
+  EXPECT_NE(html.find("<tr><td class=\"l\">clean passes</td><td>12/100</td><td "
+                      "class=\"paper\">-</td><td>9/50</td><td class=\"paper\">-</td></tr>"),
+            std::string::npos);
   EXPECT_NE(html.find("0123abc"), std::string::npos);       // provenance
   EXPECT_NE(html.find("trials = 100"), std::string::npos);  // config
 }
@@ -97,7 +100,7 @@ TEST_F(ReportTest, SameRunDirectoryGivesByteIdenticalFiles) {
 TEST_F(ReportTest, MalformedResultsIsAnInputError) {
   const auto dir = testing::make_fixture("malformed");
   std::ofstream(dir / "results.json")
-      << R"({"table1": [{"phase": "simulation", "observer": "shooter"}]})";
+      << testing::results_with(R"({"table1": [{"phase": "simulation", "observer": "shooter"}]})");
   try {
     write_report(dir);
     FAIL() << "expected InputError";
@@ -117,7 +120,7 @@ TEST_F(ReportTest, CommandLineExitCodes) {
   const std::string bin = CVARL_BINARY;
   EXPECT_EQ(std::system((bin + " -q report " + dir.string() + " 2>" + err.string()).c_str()), 0);
   EXPECT_TRUE(fs::exists(dir / "report.html"));
-  std::ofstream(dir / "results.json") << "{\"table1\": 3}";
+  std::ofstream(dir / "results.json") << testing::results_with(R"({"table1": 3})");
   const int rc = std::system((bin + " report " + dir.string() + " 2>" + err.string()).c_str());
   ASSERT_TRUE(WIFEXITED(rc));
   EXPECT_EQ(WEXITSTATUS(rc), 2);
@@ -126,6 +129,19 @@ TEST_F(ReportTest, CommandLineExitCodes) {
   EXPECT_NE(msg.find("results.json: key 'table1': expected an array, got number"),
             std::string::npos)
       << msg;
+  // Another schema version: refused by report and summarize alike, in one line.
+  std::ofstream(dir / "results.json") << testing::results_with(R"({"schema_version": 3})");
+  for (const std::string command : {" report ", " summarize "}) {
+    const int code = std::system((bin + command + dir.string() + " 2>" + err.string()).c_str());
+    ASSERT_TRUE(WIFEXITED(code));
+    EXPECT_EQ(WEXITSTATUS(code), 2) << command;
+    const std::string line = read_text_file(err);
+    EXPECT_EQ(count_of(line, "\n"), 1) << line;
+    EXPECT_NE(line.find("results.json: key 'schema_version': unsupported schema version 3 (this "
+                        "cvarl reads 2)"),
+              std::string::npos)
+        << line;
+  }
   const std::string help_file = (dir.parent_path() / "help.txt").string();
   EXPECT_EQ(std::system((bin + " report --help >" + help_file).c_str()), 0);
   EXPECT_NE(read_text_file(help_file).find("Example: cvarl report"), std::string::npos);

@@ -18,26 +18,17 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-json metrics(int trials, int shots, int passes, int collisions, double steps) {
-  return {{"trials", trials},
-          {"shoot_success", shots},
-          {"pass_success", passes},
-          {"collisions", collisions},
-          {"avg_steps", steps}};
-}
-
 // A run directory holding only results.json: seed, the simulation's
 // evaluation and, when after_shots >= 0, Table 2.
 fs::path run(const fs::path& root, const std::string& name, int seed, int after_shots,
              int after_collisions = 5, int sim_shots = 80) {
-  json r = {{"format", "cvarl.results"},
-            {"version", 1},
-            {"seed", seed},
-            {"table1", json::array()},
-            {"evaluation", {{"sim", metrics(100, sim_shots, 98, 6, 150)}}}};
+  json r = testing::minimal_results_json();
+  r["seed"] = seed;
+  r["evaluation"]["sim"] = testing::batch_json(100, sim_shots, 98, 50, 6, 150);
   if (after_shots >= 0) {
-    r["table2"] = {{"before", metrics(100, 60, 96, 14, 280)},
-                   {"after", metrics(50, after_shots, 48, after_collisions, 240)}};
+    r["table2"] = {{"before", testing::batch_json(100, 60, 96, 30, 14, 280)},
+                   {"after", testing::batch_json(50, after_shots, 48, 20, after_collisions, 240)},
+                   {"transfer", "keep"}};
   }
   fs::create_directories(root / name);
   std::ofstream(root / name / "results.json") << r.dump();
@@ -66,9 +57,16 @@ TEST(SeedSummary, Table2OverSeedsBesideThePaper) {
   EXPECT_NE(md.find("| number of collisions | 14.0 ± 0.0 | 5.0 ± 0.0 | 25 | 6 |"),
             std::string::npos)
       << md;
+  // Clean passes beside the passes; the paper has none.
+  EXPECT_NE(md.find("| success of passing | 96.0 ± 0.0 | 48.0 ± 0.0 | 30 | 22 |\n"
+                    "| clean passes | 30.0 ± 0.0 | 20.0 ± 0.0 | - | - |\n"),
+            std::string::npos)
+      << md;
   // Per trial: 33 of 50 after, 60 of 100 before.
   EXPECT_NE(md.find("shooting 66.0 % against 60.0 %"), std::string::npos) << md;
-  EXPECT_NE(md.find("| 2 | b | 60, 96, 14 | 33, 48, 5, 240 | 80, 6 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("clean passes 40.0 % against 30.0 %"), std::string::npos) << md;
+  EXPECT_NE(md.find("| 2 | b | 60, 96, 30, 14 | 33, 48, 20, 5, 240 | 80, 6 |"), std::string::npos)
+      << md;
 }
 
 TEST(SeedSummary, DifferencesArePairedBySeed) {
@@ -95,6 +93,8 @@ TEST(SeedSummary, SimulationRunsGiveTheEvaluationAlone) {
   const std::string md = summary_markdown(runs);
   EXPECT_EQ(md.find("Table 2"), std::string::npos) << md;
   EXPECT_NE(md.find("shooting 80.0 ± 10.0"), std::string::npos) << md;
+  EXPECT_NE(md.find("clean passes 50.0 ± 0.0"), std::string::npos) << md;
+  EXPECT_NE(md.find("| 1 | a | 70, 98, 50, 6, 150 |"), std::string::npos) << md;
 }
 
 TEST(SeedSummary, MixedOrRepeatedRunsAreInputErrors) {
@@ -117,6 +117,8 @@ TEST(SeedSummary, MixedOrRepeatedRunsAreInputErrors) {
   json r = json::parse(std::ifstream(a / "results.json"));
   r["seed"] = 3;
   r["table2"]["after"]["trials"] = 49;
+  r["table2"]["after"]["endings"]["no_pass"] =
+      r["table2"]["after"]["endings"]["no_pass"].get<int>() - 1;
   fs::create_directories(root / "short");
   std::ofstream(root / "short" / "results.json") << r.dump();
   EXPECT_NE(message({a, root / "short"}).find("after batch has 49 trials"), std::string::npos)

@@ -50,10 +50,22 @@ TEST(Table2, BeforeAndAfterBesideThePaper) {
       << md;
   EXPECT_NE(md.find("| success of passing | 28/100 | 30/100 | 21/50 | 22/50 |"), std::string::npos)
       << md;
+  // Clean passes beside the paper's passing row, which has none of them.
+  EXPECT_NE(md.find("| success of passing | 28/100 | 30/100 | 21/50 | 22/50 |\n"
+                    "| clean passes | 12/100 | - | 9/50 | - |\n"),
+            std::string::npos)
+      << md;
+  EXPECT_NE(md.find("clean passes counts those in which such a ball reached the shooter inside "
+                    "its camera's field of view"),
+            std::string::npos)
+      << md;
   EXPECT_NE(md.find("| number of collisions | 30/100 | 25/100 | 7/50 | 6/50 |"), std::string::npos)
       << md;
   EXPECT_NE(md.find("| average steps | 590 | 563 | 470 | 483 |"), std::string::npos) << md;
-  EXPECT_NE(md.find("| raw | 100 | 35/100 (35%) | 30/100 (30%) | 20/100 | 520.0 |"),
+  EXPECT_NE(md.find("| raw | 100 | 35/100 (35%) | 30/100 (30%) | 15/100 (15%) | 20/100 | 520.0 |"),
+            std::string::npos)
+      << md;
+  EXPECT_NE(md.find("| real | 50 | 30/50 (60%) | 21/50 (42%) | 10/50 (20%) | 7/50 | 470.0 |"),
             std::string::npos)
       << md;
   // cva first among the methods, then the others by name.
@@ -67,27 +79,22 @@ TEST(Table2, BeforeAndAfterBesideThePaper) {
 
 TEST(Table2, SaysHowTheTrialsEnded) {
   const std::string md = to_markdown(table2_doc(fixture_results({}, "table2_endings")));
-  // The last four columns, where results.json has them: the trials with a
-  // shooter standing still after the pass (since session 15), the share
-  // of the steps with a shooter at a wall (since session 20: 1000 of 50 x
-  // 470), the collisions after the pass of all and the ball's share of the
-  // steps at a wall and in a corner (since session 23).
-  EXPECT_NE(md.find("| simulation | 100 | 61 | 9 | 0 | 20 | 4 | 6 | - | - | - | - |"),
-            std::string::npos)
+  // The last four columns: the trials with a shooter standing still after
+  // the pass, the share of the steps with a shooter at a wall (1000 of 50 x
+  // 470), the collisions after the pass of all, and the ball's share of the
+  // steps at a wall and in a corner.
+  EXPECT_NE(
+      md.find("| simulation | 100 | 61 | 9 | 0 | 20 | 4 | 6 | 0 | 0 % | 0 of 12 | 0 % / 0 % |"),
+      std::string::npos)
       << md;
-  EXPECT_NE(md.find("| real, before learning | 100 | 40 | 11 | 3 | 30 | 9 | 7 | - | - | - | - |"),
+  EXPECT_NE(md.find("| real, before learning | 100 | 40 | 11 | 3 | 30 | 9 | 7 | 0 | 0 % | 0 of 30 "
+                    "| 0 % / 0 % |"),
             std::string::npos)
       << md;
   EXPECT_NE(md.find("| real, after learning | 50 | 30 | 4 | 2 | 7 | 5 | 2 | 6 | 4 % | 3 of 7 | 50 "
                     "% / 10 % |"),
             std::string::npos)
       << md;
-  // Results without endings (before session 12) leave the table out.
-  Results r = fixture_results({}, "table2_endings_old");
-  r.before->endings.clear();
-  r.after->endings.clear();
-  r.evaluation["sim"].endings.clear();
-  EXPECT_EQ(to_markdown(table2_doc(r)).find("How the trials ended"), std::string::npos);
 }
 
 TEST(Table2, IntroNamesTheTransferRule) {
@@ -96,7 +103,7 @@ TEST(Table2, IntroNamesTheTransferRule) {
   std::string md = to_markdown(table2_doc(r));
   EXPECT_NE(md.find("on the re-identified models' state (transfer = \"mode\""), std::string::npos)
       << md;
-  r.transfer = "";  // results.json from before session 10 has no table2.transfer
+  r.transfer = "other";  // a rule the report does not know: the general meaning
   md = to_markdown(table2_doc(r));
   EXPECT_NE(md.find("after learning = after re-identification and re-learning in the real "
                     "environment."),
@@ -116,14 +123,14 @@ TEST(Table2, WithoutTheRealWorldShowsThePaperAndSaysSo) {
 // the order they ran, each column's first best marked; other methods'
 // restarts are not shown.
 TEST(Table2, ShowsTheLearnersOfEveryTurn) {
-  const std::string json = R"({"table1": [], "restarts": {
+  const std::string json = testing::results_with(R"({"restarts": {
     "cva": [{"robot": "passer", "learner": 0, "score": 48},
             {"robot": "passer", "learner": 1, "score": 49.5},
             {"robot": "passer", "learner": 2, "score": 49.5},
             {"robot": "shooter", "learner": 0, "score": 31},
             {"robot": "shooter", "learner": 1, "score": -2},
             {"robot": "shooter", "learner": 2, "score": 12}],
-    "raw": [{"robot": "passer", "learner": 0, "score": 7}]}})";
+    "raw": [{"robot": "passer", "learner": 0, "score": 7}]}})");
   const Results r = parse_results(json, "results.json");
   ASSERT_EQ(r.learners.size(), 6u);
   const std::string md = to_markdown(table2_doc(r));
@@ -133,12 +140,13 @@ TEST(Table2, ShowsTheLearnersOfEveryTurn) {
   EXPECT_NE(md.find("| 2 | 49.5 | 12.0 |"), std::string::npos) << md;
   EXPECT_EQ(md.find("7.0"), std::string::npos) << md;
   // Without restarts the table is left out; a bad entry names its key.
-  EXPECT_EQ(to_markdown(table2_doc(parse_results(R"({"table1": []})", "r.json")))
+  EXPECT_EQ(to_markdown(table2_doc(parse_results(testing::results_with("{}"), "r.json")))
                 .find("learners (restarts)"),
             std::string::npos);
   try {
-    parse_results(R"({"table1": [], "restarts": {"cva": [{"robot": "passer", "learner": 0}]}})",
-                  "r.json");
+    parse_results(
+        testing::results_with(R"({"restarts": {"cva": [{"robot": "passer", "learner": 0}]}})"),
+        "r.json");
     FAIL() << "no error for an entry without a score";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("restarts.cva[0].score"), std::string::npos) << e.what();
@@ -149,21 +157,22 @@ TEST(Table2, ShowsTheLearnersOfEveryTurn) {
 // learners' table, the first best marked (the one that went on), the
 // learners that did not play left blank.
 TEST(Table2, ShowsTheRealChoiceAmongTheShootersLearners) {
-  const std::string json = R"({"table1": [], "restarts": {
+  const std::string json = testing::results_with(R"({"restarts": {
     "cva": [{"robot": "shooter", "learner": 0, "score": 31},
             {"robot": "shooter", "learner": 1, "score": 40},
             {"robot": "shooter", "learner": 2, "score": 12}]},
     "real_choice": {"chosen_learner": 0, "candidates": [
       {"learner": 1, "score": 14, "sim_score": 40},
-      {"learner": 0, "score": 18, "sim_score": 31}]}})";
+      {"learner": 0, "score": 18, "sim_score": 31}]}})");
   const std::string md = to_markdown(table2_doc(parse_results(json, "results.json")));
   EXPECT_NE(md.find("| learner | shooter | real_choice |"), std::string::npos) << md;
   EXPECT_NE(md.find("| 0 | 31.0 | 18.0 * |"), std::string::npos) << md;
   EXPECT_NE(md.find("| 1 | 40.0 * | 14.0 |"), std::string::npos) << md;
   EXPECT_NE(md.find("| 2 | 12.0 | - |"), std::string::npos) << md;
   try {
-    parse_results(R"({"table1": [], "real_choice": {"candidates": [{"learner": -1, "score": 1}]}})",
-                  "r.json");
+    parse_results(
+        testing::results_with(R"({"real_choice": {"candidates": [{"learner": -1, "score": 1}]}})"),
+        "r.json");
     FAIL() << "no error for a negative learner";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("real_choice.candidates[0].learner"), std::string::npos)
