@@ -461,7 +461,13 @@ TEST_F(BadInput, ReportRunDirectories) {
   report("a number beyond a double", run_dir("huge", "{\"table1\": [], \"x\": 1e999}"),
          "results.json");
   report("invalid UTF-8", run_dir("utf8", "{\"table1\": [\"\xff\"]}"), "results.json");
-  report("wrong type", run_dir("type", "{\"table1\": 3}"), "table1");
+  const std::string head = R"({"format": "cvarl.results", "schema_version": 2, "seed": 1, )";
+  report("wrong type", run_dir("type", head + R"("table1": 3})"), "table1");
+  report("an older schema", run_dir("old", R"({"format": "cvarl.results", "version": 1})"),
+         "schema_version");
+  report("an unknown schema version",
+         run_dir("unknown_version", R"({"format": "cvarl.results", "schema_version": 7})"),
+         "unsupported schema version 7");
   fs::create_directories(path("dir_results") / "results.json");
   report("a directory as results.json", path("dir_results"), "results.json");
   report("no results.json", path("a_directory"), "results.json");
@@ -479,8 +485,20 @@ TEST_F(BadInput, SummarizeRunDirectories) {
     std::ofstream(path(name) / "results.json", std::ios::binary) << results;
     return path(name).string();
   };
-  const std::string one = run_dir("one", "{\"seed\": 1, \"table1\": []}");
-  const std::string twin = run_dir("twin", "{\"seed\": 1, \"table1\": []}");
+  // The smallest results.json `cvarl summarize` reads, of seed `seed`.
+  auto results = [](int seed) {
+    const std::string batch =
+        R"({"trials": 1, "shoot_success": 0, "pass_success": 0, "clean_pass": 0, )"
+        R"("collisions": 0, "avg_steps": 5, "shooter_still": 0, "shooter_wall_steps": 0, )"
+        R"("collisions_after_pass": 0, "ball_wall_steps": 0, "ball_corner_steps": 0, )"
+        R"("endings": {"goal": 0, "ball_out": 0, "ball_escaped": 0, "no_pass": 1, )"
+        R"("untouched_after_pass": 0, "touched_no_goal": 0}})";
+    return R"({"format": "cvarl.results", "schema_version": 2, "seed": )" + std::to_string(seed) +
+           R"(, "table1": [], "evaluation": {"sim": )" + batch + R"(}, "comparison": {"cva": )" +
+           batch + "}}";
+  };
+  const std::string one = run_dir("one", results(1));
+  const std::string twin = run_dir("twin", results(1));
   const fs::path out = path("summary.md");
   const std::string to = " --out " + out.string();
   for (const Case& c : std::vector<Case>{
@@ -491,9 +509,14 @@ TEST_F(BadInput, SummarizeRunDirectories) {
             "trunc"},
            {"two runs of one seed", "summarize " + one + " " + twin + to, "twin"},
            {"--against with no seed in common",
-            "summarize " + one + " --against " + run_dir("other", "{\"seed\": 2, \"table1\": []}") +
+            "summarize " + one + " --against " + run_dir("other", results(2)) + to, "other"},
+           {"an unknown schema version",
+            "summarize " + one + " " +
+                run_dir("v3", std::string(results(3))
+                                  .replace(results(3).find("\"schema_version\": 2"), 19,
+                                           "\"schema_version\": 3")) +
                 to,
-            "other"},
+            "v3"},
        }) {
     expect_rejected(c, out);
   }

@@ -4,7 +4,8 @@
 // test kills it after a delay (any moment); each resumed run's results.json,
 // agents, models, curves and replays are the same bytes as an uninterrupted
 // run's. Also: a finished run's --resume exits 0 without redoing work, and
-// resuming without a checkpoint or with another config exits 2 with one line.
+// resuming without a checkpoint, with another config or with checkpoint
+// records of another version exits 2 with one line.
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -353,6 +354,40 @@ TEST_F(ResumeCli, RefusalsExitTwoWithOneLine) {
     text.replace(text.find("\"cvarl.qtable\""), 14, "\"cvarl.qta\\nble\"");
     std::ofstream(step, std::ios::trunc) << text;
     expect_refused(resume(copy), step.filename().string());
+    EXPECT_FALSE(fs::exists(copy / "results.json"));
+  }
+  {
+    // A manifest of another version: refused on one line naming it, the
+    // version found and the one expected.
+    const fs::path copy = dir_ / "old_manifest";
+    fs::copy(out, copy, fs::copy_options::recursive);
+    const fs::path state = copy / "checkpoint" / "state.json";
+    json m = json::parse(slurp(state));
+    ASSERT_EQ(m.at("version"), 2);
+    m["version"] = 1;
+    std::ofstream(state, std::ios::trunc) << m.dump();
+    expect_refused(resume(copy),
+                   state.string() + ": key 'version': unsupported version 1 (expected 2)");
+    EXPECT_FALSE(fs::exists(copy / "results.json"));
+  }
+  {
+    // A finished step's trial outcomes as positional arrays (not named
+    // objects): refused on one line naming the step's file and the outcome.
+    const fs::path copy = dir_ / "positional_outcomes";
+    fs::copy(out, copy, fs::copy_options::recursive);
+    fs::path step;
+    for (const auto& e : fs::directory_iterator(copy / "checkpoint" / "steps")) {
+      const json j = json::parse(slurp(e.path()));
+      if (j.at("payload").contains("outcomes") && !j["payload"]["outcomes"].empty()) {
+        step = e.path();
+        break;
+      }
+    }
+    ASSERT_FALSE(step.empty()) << "no finished step with outcomes after checkpoint 6";
+    json j = json::parse(slurp(step));
+    j["payload"]["outcomes"][0] = json::array({0, 1, 0, 500});
+    std::ofstream(step, std::ios::trunc) << j.dump();
+    expect_refused(resume(copy), step.string() + ": key 'outcomes[0]': expected an object");
     EXPECT_FALSE(fs::exists(copy / "results.json"));
   }
   expect_refused({"run", "--resume", out.string(), "--seed", "6"}, "--seed");

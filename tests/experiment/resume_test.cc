@@ -6,6 +6,7 @@
 // agents, models, curves and replays) as an uninterrupted run. Resuming
 // refuses a directory without a checkpoint or with another config, and a
 // finished run is left alone.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <bit>
@@ -194,6 +195,10 @@ TEST(CheckpointFormat, RecordedTrialsRoundTripBitExactly) {
       EXPECT_EQ(wa.contacts.robot_robot, wb.contacts.robot_robot);
       EXPECT_EQ(wa.contacts.ball_touched_by, wb.contacts.ball_touched_by);
       EXPECT_EQ(wa.contacts.robots_at_wall, wb.contacts.robots_at_wall);
+      EXPECT_EQ(wa.contacts.ball_hit_goal_line, wb.contacts.ball_hit_goal_line);
+      EXPECT_EQ(wa.contacts.ball_in_goal, wb.contacts.ball_in_goal);
+      EXPECT_EQ(wa.contacts.ball_hit_wall, wb.contacts.ball_hit_wall);
+      EXPECT_EQ(wa.contacts.ball_wall_after_touch, wb.contacts.ball_wall_after_touch);
       at_wall += wa.contacts.robots_at_wall != 0 ? 1 : 0;
       EXPECT_EQ(wa.step, wb.step);
       EXPECT_EQ(a[s].actions, b[s].actions);
@@ -216,124 +221,137 @@ TEST(CheckpointFormat, RecordedTrialsRoundTripBitExactly) {
   EXPECT_THROW(decode_trials(bytes + "x", "x.bin", sink), InputError);
 }
 
-// A trials file of version 1 (before session 20) has no robots_at_wall and
-// loads as no robot at a wall; version 2 carries it; a later one is refused.
+// A one-step trials file of `version` with robots_at_wall = `at_wall`.
 std::string one_step_trials_file(std::uint32_t version, std::uint32_t at_wall) {
   std::string b("CVTRIALS", 8);
   auto u32 = [&](std::uint32_t v) {
     for (int k = 0; k < 4; ++k) b.push_back(static_cast<char>((v >> (8 * k)) & 0xff));
   };
   u32(version);
-  u32(1);                          // trials
-  u32(1);                          // steps
-  u32(0);                          // observations
-  u32(0);                          // robots
-  b.append(32, '\0');              // the ball: 4 doubles, all 0
-  b.push_back(0);                  // robot_robot
-  u32(0xffffffffu);                // ball_touched_by -1
-  b.push_back(0);                  // ball_hit_goal_line
-  b.push_back(0);                  // ball_in_goal
-  if (version >= 2) u32(at_wall);  // robots_at_wall
-  b.append(8, '\0');               // step
-  u32(0);                          // actions
+  u32(1);              // trials
+  u32(1);              // steps
+  u32(0);              // observations
+  u32(0);              // robots
+  b.append(32, '\0');  // the ball: 4 doubles, all 0
+  b.push_back(0);      // robot_robot
+  u32(0xffffffffu);    // ball_touched_by -1
+  b.push_back(0);      // ball_hit_goal_line
+  b.push_back(0);      // ball_in_goal
+  b.push_back(1);      // ball_hit_wall
+  b.push_back(0);      // ball_wall_after_touch
+  u32(at_wall);        // robots_at_wall
+  b.append(8, '\0');   // step
+  u32(0);              // actions
   b += "END\n";
   return b;
 }
 
-TEST(CheckpointFormat, TrialsFilesOfVersionOneStillLoad) {
-  std::vector<TrialRecord> v1, v2, v3;
-  decode_trials(one_step_trials_file(1, 0), "v1.bin", v1);
-  ASSERT_EQ(v1.size(), 1u);
-  ASSERT_EQ(v1[0].size(), 1u);
-  EXPECT_EQ(v1[0][0].state.contacts.ball_touched_by, -1);
-  EXPECT_EQ(v1[0][0].state.contacts.robots_at_wall, 0u);
-  decode_trials(one_step_trials_file(2, 6), "v2.bin", v2);
-  ASSERT_EQ(v2.size(), 1u);
-  EXPECT_EQ(v2[0][0].state.contacts.robots_at_wall, 6u);
-  EXPECT_EQ(encode_trials(v2, 0, 1), one_step_trials_file(2, 6));
-  EXPECT_THROW(decode_trials(one_step_trials_file(3, 0), "v3.bin", v3), InputError);
+TEST(CheckpointFormat, TrialsFilesOfAnotherVersionAreRefused) {
+  std::vector<TrialRecord> back;
+  decode_trials(one_step_trials_file(kTrialsVersion, 6), "now.bin", back);
+  ASSERT_EQ(back.size(), 1u);
+  ASSERT_EQ(back[0].size(), 1u);
+  EXPECT_EQ(back[0][0].state.contacts.ball_touched_by, -1);
+  EXPECT_TRUE(back[0][0].state.contacts.ball_hit_wall);
+  EXPECT_FALSE(back[0][0].state.contacts.ball_wall_after_touch);
+  EXPECT_EQ(back[0][0].state.contacts.robots_at_wall, 6u);
+  EXPECT_EQ(encode_trials(back, 0, 1), one_step_trials_file(kTrialsVersion, 6));
+  for (std::uint32_t version : {kTrialsVersion - 1, kTrialsVersion + 1}) {
+    std::vector<TrialRecord> sink;
+    try {
+      decode_trials(one_step_trials_file(version, 0), "old.bin", sink);
+      ADD_FAILURE() << "version " << version << " was accepted";
+    } catch (const InputError& e) {
+      EXPECT_EQ(std::string(e.what()),
+                fmt::format("old.bin: unsupported trials file version {} (expected {})", version,
+                            kTrialsVersion));
+    }
+  }
 }
 
-// One outcome through a checkpoint's JSON, and one checkpoint line read.
+// One outcome through a checkpoint's JSON, and the error of one outcome read.
 TrialOutcome round_trip(const TrialOutcome& o) {
   const auto back = outcomes_from_json(json::parse(outcomes_to_json({o}).dump()), "x");
   EXPECT_EQ(back.size(), 1u);
   return back.empty() ? TrialOutcome{} : back[0];
 }
-TrialOutcome read_line(const std::string& line) {
-  const auto back = outcomes_from_json(json::parse("[" + line + "]"), "x");
-  EXPECT_EQ(back.size(), 1u);
-  return back.empty() ? TrialOutcome{} : back[0];
+std::string error_of_outcome(const json& outcome) {
+  try {
+    outcomes_from_json(json::array({outcome}), "ck.json");
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
 }
 
-TEST(CheckpointFormat, OutcomesAndIdentificationRoundTrip) {
-  const std::vector<TrialOutcome> o = {{true, false, true, 17}, {false, true, false, 300}};
-  const auto back = outcomes_from_json(json::parse(outcomes_to_json(o).dump()), "x");
-  ASSERT_EQ(back.size(), 2u);
-  EXPECT_TRUE(back[0].goal && !back[0].pass && back[0].collision && back[0].steps == 17);
-  EXPECT_TRUE(!back[1].goal && back[1].pass && !back[1].collision && back[1].steps == 300);
-  EXPECT_THROW(read_line("[1,0,2,5]"), InputError);
-  // How the trial ended travels too; a checkpoint from before session 12 has
-  // four entries and still loads, an entry of another length does not.
-  TrialOutcome t;
-  t.pass = true;
-  t.ball_escaped = true;
-  t.touched_after_pass = true;
-  const TrialOutcome t_back = round_trip(t);
-  EXPECT_TRUE(!t_back.ball_out && t_back.ball_escaped && t_back.touched_after_pass);
-  EXPECT_EQ(ending(t_back), Ending::BallEscaped);
-  const TrialOutcome old = read_line("[0,1,0,500]");
-  EXPECT_EQ(ending(old), Ending::UntouchedAfterPass);
-  EXPECT_THROW(read_line("[0,1,0,500,1]"), InputError);
-  EXPECT_THROW(read_line("[0,1,0,500,0,2,0]"), InputError);
-  // A shooter that stood still travels too (session 15); seven entries
-  // (sessions 12-14) load as no shooter standing still.
-  TrialOutcome still;
-  still.pass = true;
-  still.shooter_still = true;
-  const TrialOutcome still_back = round_trip(still);
-  EXPECT_TRUE(still_back.shooter_still);
-  EXPECT_FALSE(t_back.shooter_still);
-  const TrialOutcome seven = read_line("[0,1,0,500,0,0,1]");
-  EXPECT_FALSE(seven.shooter_still);
-  EXPECT_TRUE(seven.touched_after_pass);
-  EXPECT_THROW(read_line("[0,1,0,500,0,0,1,2]"), InputError);
-  // The steps a shooter spent at a wall travel too (session 20); eight
-  // entries load as none.
-  TrialOutcome walled;
-  walled.shooter_wall_steps = 37;
-  const TrialOutcome walled_back = round_trip(walled);
-  EXPECT_EQ(walled_back.shooter_wall_steps, 37);
-  EXPECT_EQ(still_back.shooter_wall_steps, 0);
-  const TrialOutcome eight = read_line("[0,1,0,500,0,0,1,1]");
-  EXPECT_EQ(eight.shooter_wall_steps, 0);
-  EXPECT_TRUE(eight.shooter_still);
-  // A collision after the pass and the ball's steps at a wall and in a
-  // corner travel too (session 23); nine entries load as none. The one after
-  // the pass must be one of the trial's collisions, the corner steps some of
-  // the wall steps, and those some of the trial's.
-  TrialOutcome late;
-  late.pass = late.collision = late.collision_after_pass = true;
-  late.steps = 300;
-  late.ball_wall_steps = 120;
-  late.ball_corner_steps = 45;
-  const TrialOutcome late_back = round_trip(late);
-  EXPECT_TRUE(late_back.collision_after_pass);
-  EXPECT_EQ(late_back.ball_wall_steps, 120);
-  EXPECT_EQ(late_back.ball_corner_steps, 45);
-  EXPECT_FALSE(walled_back.collision_after_pass);
-  const TrialOutcome nine = read_line("[0,1,1,500,0,0,1,1,3]");
-  EXPECT_TRUE(nine.collision);
-  EXPECT_FALSE(nine.collision_after_pass);
-  EXPECT_EQ(nine.ball_wall_steps, 0);
-  EXPECT_NO_THROW(read_line("[0,1,1,500,0,0,1,1,3,1,500,2]"));
-  EXPECT_THROW(read_line("[0,1,0,500,0,0,1,1,3,1,0,0]"), InputError);  // no collision at all
-  EXPECT_THROW(read_line("[0,1,1,500,0,0,1,1,3,2,0,0]"), InputError);
-  EXPECT_THROW(read_line("[0,1,1,500,0,0,1,1,3,1,10,11]"), InputError);  // corner > wall
-  EXPECT_THROW(read_line("[0,1,1,500,0,0,1,1,3,1,501,0]"), InputError);  // wall > steps
-  EXPECT_THROW(read_line("[0,1,1,500,0,0,1,1,3,1]"), InputError);        // ten entries
-  EXPECT_THROW(read_line("[0,1,1,500,0,0,1,1,3,1,0,0,0]"), InputError);
+TEST(CheckpointFormat, OutcomesAreNamedObjectsThatRoundTrip) {
+  TrialOutcome o;
+  o.goal = true;
+  o.pass = true;
+  o.clean_pass = true;
+  o.collision = true;
+  o.steps = 300;
+  o.touched_after_pass = true;
+  o.shooter_still = true;
+  o.shooter_wall_steps = 37;
+  o.collision_after_pass = true;
+  o.ball_wall_steps = 120;
+  o.ball_corner_steps = 45;
+  const json j = outcomes_to_json({o});
+  ASSERT_TRUE(j.is_array() && j.size() == 1u && j[0].is_object());
+  EXPECT_EQ(j[0].size(), 13u);  // every member but accumulate's bookkeeping
+  EXPECT_EQ(j[0]["clean_pass"], true);
+  EXPECT_EQ(j[0]["steps"], 300);
+  const TrialOutcome b = round_trip(o);
+  EXPECT_TRUE(b.goal && b.pass && b.clean_pass && b.collision && b.touched_after_pass &&
+              b.shooter_still && b.collision_after_pass);
+  EXPECT_FALSE(b.ball_out || b.ball_escaped);
+  EXPECT_EQ(b.steps, 300);
+  EXPECT_EQ(b.shooter_wall_steps, 37);
+  EXPECT_EQ(b.ball_wall_steps, 120);
+  EXPECT_EQ(b.ball_corner_steps, 45);
+  TrialOutcome escaped;
+  escaped.pass = escaped.ball_escaped = true;
+  const TrialOutcome e = round_trip(escaped);
+  EXPECT_TRUE(e.pass && !e.clean_pass && e.ball_escaped && !e.goal);
+  EXPECT_EQ(ending(e), Ending::BallEscaped);
+}
 
+TEST(CheckpointFormat, OutcomesWithAMissingUnknownOrImpossibleKeyAreRefused) {
+  const json good = outcomes_to_json({TrialOutcome{}})[0];
+  EXPECT_EQ(error_of_outcome(good), "");
+  json missing = good;
+  missing.erase("clean_pass");
+  EXPECT_EQ(error_of_outcome(missing), "ck.json: outcomes[0]: key 'clean_pass': missing");
+  json unknown = good;
+  unknown["spin"] = 1;
+  EXPECT_EQ(error_of_outcome(unknown), "ck.json: key 'outcomes[0].spin': unknown");
+  json number_flag = good;
+  number_flag["goal"] = 1;
+  EXPECT_EQ(error_of_outcome(number_flag),
+            "ck.json: key 'outcomes[0].goal': expected true or false");
+  EXPECT_EQ(error_of_outcome(json::array({0, 1, 0, 500})),
+            "ck.json: key 'outcomes[0]': expected an object");
+  auto with = [&](std::initializer_list<std::pair<const char*, json>> set) {
+    json o = good;
+    for (const auto& [k, v] : set) o[k] = v;
+    return error_of_outcome(o);
+  };
+  EXPECT_EQ(with({{"clean_pass", true}}), "ck.json: key 'outcomes[0]': clean_pass without a pass");
+  EXPECT_EQ(with({{"pass", true}, {"clean_pass", true}}), "");
+  EXPECT_EQ(with({{"collision_after_pass", true}}),
+            "ck.json: key 'outcomes[0]': collision_after_pass without a collision");
+  EXPECT_EQ(with({{"steps", 10}, {"ball_wall_steps", 11}}),
+            "ck.json: key 'outcomes[0]': ball_wall_steps more than its steps");
+  EXPECT_EQ(with({{"steps", 10}, {"ball_wall_steps", 5}, {"ball_corner_steps", 6}}),
+            "ck.json: key 'outcomes[0]': ball_corner_steps more than ball_wall_steps");
+  EXPECT_EQ(with({{"steps", 10}, {"shooter_wall_steps", 11}}),
+            "ck.json: key 'outcomes[0]': shooter_wall_steps more than its steps");
+  EXPECT_EQ(with({{"steps", -1}}),
+            "ck.json: outcomes[0]: key 'steps': value -1 outside [0, 2147483647]");
+}
+
+TEST(CheckpointFormat, IdentificationRoundTrips) {
   Identification id;
   Table1Row row;
   row.phase = "simulation";
@@ -573,6 +591,41 @@ TEST_F(Resume, DamagedManifestIsAnInputErrorNamingIt) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("state.json"), std::string::npos) << e.what();
   }
+}
+
+// A manifest or a finished step's file of another version is refused with
+// the file, the version found and the one expected.
+TEST_F(Resume, CheckpointRecordsOfAnotherVersionAreRefused) {
+  const fs::path dir = tmp_.path() / "versions";
+  RunOptions o = options(dir);
+  o.checkpoint.stop_after = 6;
+  EXPECT_THROW(run_experiment(o), CheckpointStop);
+  auto resume_error = [&] {
+    try {
+      run_experiment(resume_options(dir));
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("resumed");
+  };
+  auto set_version = [](const fs::path& file, int version) {
+    json j = json::parse(slurp(file));
+    j["version"] = version;
+    std::ofstream(file, std::ios::trunc) << j.dump();
+  };
+  const fs::path state = dir / "checkpoint" / "state.json";
+  const std::string manifest = slurp(state);
+  EXPECT_EQ(json::parse(manifest)["version"], kManifestVersion);
+  set_version(state, kManifestVersion - 1);
+  EXPECT_EQ(resume_error(), fmt::format("{}: key 'version': unsupported version {} (expected {})",
+                                        state.string(), kManifestVersion - 1, kManifestVersion));
+  std::ofstream(state, std::ios::trunc) << manifest;
+  const fs::path step = dir / "checkpoint" / "steps" / "sim.estimate.json";
+  ASSERT_TRUE(fs::exists(step));
+  EXPECT_EQ(json::parse(slurp(step))["version"], kStepVersion);
+  set_version(step, kStepVersion + 1);
+  EXPECT_EQ(resume_error(), fmt::format("{}: key 'version': unsupported version {} (expected {})",
+                                        step.string(), kStepVersion + 1, kStepVersion));
 }
 
 TEST_F(Resume, AFinishedRunIsLeftAlone) {
