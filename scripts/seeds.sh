@@ -14,12 +14,12 @@ done
 import json, statistics, sys
 n = int(sys.argv[1])
 runs = [json.load(open(f"runs/seeds/s{s}/results.json")) for s in range(1, n + 1)]
-print(f"{'method':<12} {'shoot %':>14} {'pass %':>14} {'collisions %':>14} {'steps':>8}")
+print(f"{'method':<12} {'shoot %':>14} {'pass %':>14} {'clean pass %':>14} {'collisions %':>14} {'steps':>8}")
 for m in runs[0]["comparison"]:
     rows = [r["comparison"][m] for r in runs]
     def stat(k):
         v = [100.0 * x[k] / x["trials"] for x in rows]
         return f"{statistics.mean(v):6.1f} +- {statistics.pstdev(v):4.1f}"
     steps = statistics.mean(x["avg_steps"] for x in rows)
-    print(f"{m:<12} {stat('shoot_success'):>14} {stat('pass_success'):>14} {stat('collisions'):>14} {steps:8.0f}")
+    print(f"{m:<12} {stat('shoot_success'):>14} {stat('pass_success'):>14} {stat('clean_pass'):>14} {stat('collisions'):>14} {steps:8.0f}")
 PY
