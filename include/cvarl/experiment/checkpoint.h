@@ -34,6 +34,12 @@
 
 #include "cvarl/core/progress.h"
 #include "cvarl/experiment/protocol.h"
+// What a checkpoint's payloads are made of, and the loop that writes them:
+// every user of a checkpoint needs them.
+#include "cvarl/experiment/agent_payload.h"
+#include "cvarl/experiment/checkpoint_json.h"
+#include "cvarl/experiment/checkpointed_trials.h"
+#include "cvarl/experiment/trials_file.h"
 
 namespace cvarl::experiment {
 
@@ -41,10 +47,10 @@ namespace cvarl::experiment {
 // "Checkpoint directory"). Each rises whenever that record's keys (or, for
 // the binary trials file, its fields) change, and a reader refuses every
 // version but its own with one line naming the file, the version found and
-// the one expected: `cvarl run --resume` then exits 2.
-inline constexpr int kManifestVersion = 2;          // state.json ("cvarl.checkpoint")
-inline constexpr int kStepVersion = 2;              // steps/<step>.json ("cvarl.checkpoint_step")
-inline constexpr std::uint32_t kTrialsVersion = 3;  // records/*.bin ("CVTRIALS")
+// the one expected: `cvarl run --resume` then exits 2. The trials file's
+// is kTrialsVersion (trials_file.h).
+inline constexpr int kManifestVersion = 2;  // state.json ("cvarl.checkpoint")
+inline constexpr int kStepVersion = 2;      // steps/<step>.json ("cvarl.checkpoint_step")
 
 // Thrown by Checkpoint after its `stop_after`-th checkpoint: the in-process
 // stand-in for a kill (tests).
@@ -153,39 +159,5 @@ class Checkpoint {
 // Marks the checkpoint in `dir` complete (when `cvarl run` writes its report
 // after the results, it completes the checkpoint only after the report).
 void complete_checkpoint(const std::filesystem::path& dir);
-
-// ---- exact serialisation ----------------------------------------------
-
-// Recorded trials, bit-exact (format in docs/formats.md).
-std::string encode_trials(const std::vector<TrialRecord>& trials, size_t from, size_t to);
-void decode_trials(std::string_view bytes, const std::string& where, std::vector<TrialRecord>& out);
-
-// Trial outcomes as a list of objects, one key per TrialOutcome member
-// (docs/formats.md); the reader refuses a missing, unknown or ill-typed key
-// and a trial that cannot be (a clean pass without a pass, ...).
-nlohmann::json outcomes_to_json(const std::vector<TrialOutcome>& outcomes);
-std::vector<TrialOutcome> outcomes_from_json(const nlohmann::json& j, const std::string& where);
-
-nlohmann::json identification_to_json(const Identification& id);
-Identification identification_from_json(const nlohmann::json& j, const std::string& where);
-
-// ---- checkpointed steps of the protocol ----------------------------------
-
-// run_trials as the checkpointed step `step`: with no checkpoint exactly
-// run_trials; with one, a finished step is restored from its payload (its
-// outcomes, the agents of its learning robots and up to `keep_records`
-// recorded trials, all when negative), a step in progress continues from
-// its last saved trial, and the state is saved every `every` trials and at
-// the end. `env` is called only when trials are run. `record` must be empty.
-std::vector<TrialOutcome> checkpointed_trials(
-    Checkpoint* ck, const std::string& step, const std::function<env::Env&()>& env,
-    const world::WorldSpec& spec, Team& team, const std::vector<Behaviour>& behaviour,
-    TrialOptions opt, int every, std::vector<TrialRecord>* record = nullptr, int keep_records = -1);
-
-// The agents of `robots` as a payload ({"<robot index>": agent JSON}), and
-// back into a team (each robot acting in its role in `spec`).
-nlohmann::json agents_to_json(const Team& team, const std::vector<size_t>& robots);
-void restore_agents(const nlohmann::json& j, const world::WorldSpec& spec, Team& team,
-                    const std::string& where);
 
 }  // namespace cvarl::experiment
