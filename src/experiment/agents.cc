@@ -2,14 +2,12 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <array>
-#include <map>
 #include <set>
 
 #include "cvarl/core/error.h"
 #include "cvarl/experiment/agent.h"
 #include "cvarl/learn/eligibility_traces.h"
-#include "cvarl/learn/modular_agent.h"
+#include "cvarl/learn/modular_learner.h"
 #include "cvarl/learn/tabular_agent.h"
 #include "cvarl/learn/value_transfer.h"
 
@@ -175,10 +173,14 @@ std::vector<int> cells_of(const learn::Quantiser& qz, const std::vector<int>& di
   return out;
 }
 
+// The paper's agent for one robot: a task module and a collision module, as
+// a learn::ModularLearner whose module 0 learns the task reward and module 1
+// the collision reward.
 class ModularAdapter final : public Agent {
  public:
   ModularAdapter(const std::vector<Segment>& segs, world::Role role, const Eigen::MatrixXd& samples,
-                 const LearnConfig& cfg) {
+                 const LearnConfig& cfg)
+      : role_(role) {
     std::set<std::string> task_targets = {"ball"}, others;
     for (const auto& s : segs) {
       if (s.target != "ball" && s.target != "goal") others.insert(s.target);
@@ -200,214 +202,45 @@ class ModularAdapter final : public Agent {
     learn::CoordinationOptions co;
     co.relearn = lo;
     co.margin = cfg.margin;
-    agent_ = learn::ModularAgent(std::move(modules), co);
-    role_ = role;
-    margin_relative_ = cfg.margin_relative;
-    set_traces(cfg.gamma, cfg.lambda, cfg.relearn_lambda);
+    learner_ = learn::ModularLearner(learn::ModularAgent(std::move(modules), co), cfg.lambda,
+                                     cfg.relearn_lambda, cfg.margin_relative);
   }
-  ModularAdapter(learn::ModularAgent agent, world::Role role, bool coordinated)
-      : agent_(std::move(agent)), role_(role), coordinated_(coordinated) {}
+  ModularAdapter(learn::ModularLearner learner, world::Role role)
+      : learner_(std::move(learner)), role_(role) {}
 
   int act(const Eigen::VectorXd& s, std::mt19937_64& rng, double explore) override {
     learn::Explorer ex(explorer_options(explore));
-    if (!coordinated_) return agent_.act_module(0, s.data(), ex, rng);
-    return agent_.act(s.data(), ex, rng);
+    return learner_.act(s.data(), ex, rng);
   }
 
   void learn(const Eigen::VectorXd& s, int a, const StepReward& r, const Eigen::VectorXd& s2,
              bool terminal, int steps) override {
-    auto end = terminal ? learn::StepEnd::kTerminated : learn::StepEnd::kContinue;
-    if (!coordinated_) {
-      learn_modules(s, a, r, s2, end, steps);
-      return;
-    }
-    relearn(s, a, r, s2, end, steps);
-    // After the re-learning update, whose areas are those the action was
-    // chosen in.
-    if (modules_learn_) learn_modules(s, a, r, s2, end, steps);
+    const double rewards[] = {r.task, r.collision};  // the modules' order
+    learner_.learn(s.data(), a, rewards, s2.data(),
+                   terminal ? learn::StepEnd::kTerminated : learn::StepEnd::kContinue, steps);
   }
 
-  // Each module by equation (3) with its own reward, and its traces.
-  void learn_modules(const Eigen::VectorXd& s, int a, const StepReward& r,
-                     const Eigen::VectorXd& s2, learn::StepEnd end, int steps) {
-    const double rewards[2] = {r.task, r.collision};
-    for (int i = 0; i < 2; ++i) update_module(i, s, a, rewards[i], s2, end, steps);
-  }
-
-  void update_module(int i, const Eigen::VectorXd& s, int a, double reward,
-                     const Eigen::VectorXd& s2, learn::StepEnd end, int steps) {
-    learn::Module& m = agent_.module(i);
-    const int cell = m.cell(s.data());
-    const bool greedy = m.q.best_action(cell) == a;  // before the update
-    const double delta = agent_.update_module(i, s.data(), a, reward, s2.data(), end, steps);
-    traces_[static_cast<size_t>(i)].propagate_with(
-        cell, a, std::pow(gamma_ * traces_[0].lambda(), steps), greedy,
-        [&](std::int64_t tc, int ta, double w) {
-          const int c = static_cast<int>(tc);
-          m.nudge(c, ta, m.learner.next_alpha(c, ta) * delta * w);
-        });
-  }
-
-  // The re-learning area's update, and its traces.
-  void relearn(const Eigen::VectorXd& s, int a, const StepReward& r, const Eigen::VectorXd& s2,
-               learn::StepEnd end, int steps) {
-    int c[learn::ModularAgent::kMaxModules], c2[learn::ModularAgent::kMaxModules];
-    agent_.cells(s.data(), c);
-    if (agent_.area_of_cells(c) != learn::kRelearnArea) {
-      // A no-more-learning area: nothing learns here, and the re-learned
-      // decisions before it bootstrapped from its fixed values.
-      relearn_traces_.clear();
-      return;
-    }
-    const bool greedy = agent_.relearn_greedy(c) == a;  // before the update
-    if (end == learn::StepEnd::kTerminated) {
-      std::copy(c, c + agent_.num_modules(), c2);
-    } else {
-      agent_.cells(s2.data(), c2);
-    }
-    const double delta = agent_.update_relearn_cells(c, a, r.total(), c2, end, steps);
-    relearn_traces_.propagate_with(static_cast<std::int64_t>(agent_.combined_index(c)), a,
-                                   std::pow(gamma_ * relearn_traces_.lambda(), steps), greedy,
-                                   [&](std::int64_t idx, int ta, double w) {
-                                     agent_.nudge_relearn(static_cast<std::uint64_t>(idx), ta,
-                                                          delta * w);
-                                   });
-  }
-
-  // The modules go on learning (the passer's second turn), their visit
-  // counts raised to where the schedule reaches its floor (alpha = 1 would
-  // overwrite what they learned).
-  void keep_modules_learning() override {
-    modules_learn_ = true;
-    for (int i = 0; i < agent_.num_modules(); ++i) {
-      learn::QLearner& l = agent_.module(i).learner;
-      l.raise_visits(floor_visits(l.options().alpha));
-    }
-  }
-
-  static std::uint32_t floor_visits(const learn::LearningRateSchedule& alpha) {
-    std::uint32_t n = 1;
-    while (n < (1u << 30) && alpha.alpha(n, 0) > alpha.alpha_min) n *= 2;
-    return n;
-  }
-
+  void keep_modules_learning() override { learner_.keep_modules_learning(); }
   std::unique_ptr<Agent> clone() const override { return std::make_unique<ModularAdapter>(*this); }
-
-  std::uint64_t key(const Eigen::VectorXd& s) const override {
-    int c[learn::ModularAgent::kMaxModules];
-    agent_.cells(s.data(), c);
-    return agent_.combined_index(c);
-  }
-
-  void end_trial() override {
-    for (auto& t : traces_) t.clear();
-    relearn_traces_.clear();
-  }
-  double gamma() const { return agent_.module(0).learner.options().gamma; }
-  void set_modules_learn(bool on) { modules_learn_ = on; }
-  void set_margin_relative(bool on) { margin_relative_ = on; }
-
-  // Watkins' Q(lambda) for the module passes and for the re-learning area.
-  // Only the lambdas are saved (traces live within one trial, and
-  // checkpoints fall between trials).
-  void set_traces(double gamma, double lambda, double relearn_lambda) {
-    gamma_ = gamma;
-    traces_.assign(2, learn::EligibilityTraces(lambda));
-    relearn_traces_ = learn::EligibilityTraces(relearn_lambda);
-  }
-
-  void coordinate() override {
-    if (margin_relative_) {
-      std::vector<double> m;
-      for (int i = 0; i < agent_.num_modules(); ++i) {
-        m.push_back(agent_.options().margin * agent_.mean_spread(i));
-      }
-      agent_.set_margins(m);
-    }
-    coordinated_ = true;
-  }
+  std::uint64_t key(const Eigen::VectorXd& s) const override { return learner_.key(s.data()); }
+  void end_trial() override { learner_.end_trial(); }
+  void coordinate() override { learner_.coordinate(); }
 
   std::unique_ptr<Agent> transfer(const std::vector<Segment>& segs,
                                   const Eigen::MatrixXd& old_states,
                                   const Eigen::MatrixXd& new_states,
                                   const LearnConfig& cfg) const override {
     auto out = std::make_unique<ModularAdapter>(segs, role_, new_states, cfg);  // cfg's lambda
-    for (int i = 0; i < agent_.num_modules(); ++i) {
-      const learn::Module& old_m = agent_.module(i);
-      learn::Module& new_m = out->agent_.module(i);
-      new_m.q = learn::transfer_values(old_m.q, cells_of(old_m.quantiser, old_m.dims, old_states),
-                                       cells_of(new_m.quantiser, new_m.dims, new_states),
-                                       new_m.quantiser.num_cells());
-    }
-    out->coordinated_ = coordinated_;
-    if (!agent_.options().module_margins.empty()) {
-      out->agent_.set_margins(agent_.options().module_margins);  // relative margins, as fixed
-    }
-    out->margin_relative_ = margin_relative_;
-    transfer_relearn_rows(old_states, new_states, out->agent_);
+    learner_.transfer_to(out->learner_, old_states, new_states);
     return out;
   }
 
-  // The re-learned rows carried to `to` through paired samples, as the
-  // module tables are: each new combined state that samples map from
-  // re-learned old states gets the row and visit counts of the old state
-  // most of them come from (the lowest index on a tie), so re-learning
-  // continues from the simulation's values at the learning rate they had
-  // reached instead of overwriting them at alpha = 1.
-  void transfer_relearn_rows(const Eigen::MatrixXd& old_states, const Eigen::MatrixXd& new_states,
-                             learn::ModularAgent& to) const {
-    if (agent_.num_relearn_states() == 0) return;
-    // new combined -> (old combined -> samples)
-    std::map<std::uint64_t, std::map<std::uint64_t, int>> sources;
-    int c[learn::ModularAgent::kMaxModules];
-    Eigen::VectorXd row;
-    for (Eigen::Index t = 0; t < old_states.rows() && t < new_states.rows(); ++t) {
-      row = old_states.row(t).transpose();
-      agent_.cells(row.data(), c);
-      const std::uint64_t old_idx = agent_.combined_index(c);
-      if (agent_.relearn_row(old_idx) == nullptr) continue;
-      row = new_states.row(t).transpose();
-      to.cells(row.data(), c);
-      sources[to.combined_index(c)][old_idx] += 1;
-    }
-    for (const auto& [new_idx, olds] : sources) {
-      std::uint64_t o = olds.begin()->first;
-      int most = 0;
-      for (const auto& [idx, count] : olds) {
-        if (count > most) {
-          most = count;
-          o = idx;
-        }
-      }
-      to.set_relearn_row(new_idx, agent_.relearn_row(o), agent_.relearn_visits(o));
-    }
-  }
-
-  nlohmann::json to_json() const override {
-    nlohmann::json j = agent_.to_json();
-    j["coordinated"] = coordinated_;
-    if (traces_[0].lambda() > 0) j["lambda"] = traces_[0].lambda();
-    if (margin_relative_) j["margin_relative"] = true;
-    if (relearn_traces_.lambda() > 0) j["relearn_lambda"] = relearn_traces_.lambda();
-    if (modules_learn_) j["modules_learn"] = true;
-    return j;
-  }
-
-  std::string describe() const override {
-    return fmt::format("modular: {} x {} cells, {} re-learning states",
-                       agent_.module(0).quantiser.num_cells(),
-                       agent_.module(1).quantiser.num_cells(), agent_.num_relearn_states());
-  }
+  nlohmann::json to_json() const override { return learner_.to_json(); }
+  std::string describe() const override { return learner_.describe(); }
 
  private:
-  learn::ModularAgent agent_;
+  learn::ModularLearner learner_;
   world::Role role_ = world::Role::Shooter;
-  bool coordinated_ = false;
-  bool margin_relative_ = false;
-  bool modules_learn_ = false;  // keep_modules_learning() was called
-  double gamma_ = 0.99;
-  std::vector<learn::EligibilityTraces> traces_ = std::vector<learn::EligibilityTraces>(2);
-  learn::EligibilityTraces relearn_traces_;
 };
 
 class TabularAdapter final : public Agent {
@@ -491,6 +324,9 @@ std::unique_ptr<Agent> load_agent(const nlohmann::json& j, world::Role role) {
   if (!j.is_object() || !j.contains("format") || !j["format"].is_string()) {
     throw InputError("agent: expected an object with a string key 'format'");
   }
+  if (j["format"] == "cvarl.modular_agent") {
+    return std::make_unique<ModularAdapter>(learn::ModularLearner::from_json(j), role);
+  }
   nlohmann::json doc = j;
   // An optional number in [0, 1] (0 when absent), taken out of `doc`.
   auto take_lambda = [&doc](const char* key) {
@@ -503,31 +339,7 @@ std::unique_ptr<Agent> load_agent(const nlohmann::json& j, world::Role role) {
     doc.erase(key);
     return out;
   };
-  // An optional true / false (false when absent), taken out of `doc`.
-  auto take_bool = [&doc](const char* key) {
-    if (!doc.contains(key)) return false;
-    if (!doc[key].is_boolean()) {
-      throw InputError(std::string("agent: key '") + key + "': expected true or false");
-    }
-    const bool out = doc[key].get<bool>();
-    doc.erase(key);
-    return out;
-  };
   const double lambda = take_lambda("lambda");
-  if (doc["format"] == "cvarl.modular_agent") {
-    if (!doc.contains("coordinated") || !doc["coordinated"].is_boolean()) {
-      throw InputError("agent: key 'coordinated': expected true or false");
-    }
-    const bool relative = take_bool("margin_relative");
-    const double relearn_lambda = take_lambda("relearn_lambda");
-    const bool modules_learn = take_bool("modules_learn");
-    auto a = std::make_unique<ModularAdapter>(learn::ModularAgent::from_json(doc), role,
-                                              doc["coordinated"].get<bool>());
-    a->set_margin_relative(relative);
-    a->set_traces(a->gamma(), lambda, relearn_lambda);
-    a->set_modules_learn(modules_learn);
-    return a;
-  }
   auto a = std::make_unique<TabularAdapter>(learn::TabularAgent::from_json(doc));
   a->set_traces(a->gamma(), lambda);
   return a;
