@@ -17,7 +17,7 @@ Env::Env(world::WorldSpec spec, std::unique_ptr<world::Physics> physics,
       referee_(spec_) {
   const size_t n = spec_.robots.size();
   result_.obs.resize(n);
-  result_.rewards.assign(n, 0.0);
+  result_.rewards.assign(n, RobotReward{});
   for (size_t i = 0; i < n; ++i)
     world::lay_out_observation(static_cast<int>(i), static_cast<int>(n), result_.obs[i]);
 }
@@ -62,7 +62,7 @@ const StepResult& Env::reset(std::uint64_t seed) {
   physics_->reset(start, seed);
   camera_->reset(world::mix_seed(seed));
   referee_.reset(physics_->state());
-  std::fill(result_.rewards.begin(), result_.rewards.end(), 0.0);
+  std::fill(result_.rewards.begin(), result_.rewards.end(), RobotReward{});
   result_.terminated = false;
   result_.truncated = false;
   result_.events = world::Events{};
@@ -75,7 +75,7 @@ const StepResult& Env::step(std::span<const world::Action> actions) {
     throw std::invalid_argument("Env::step: one action per robot expected");
   physics_->step(actions);
   observe_all();
-  std::fill(result_.rewards.begin(), result_.rewards.end(), 0.0);
+  std::fill(result_.rewards.begin(), result_.rewards.end(), RobotReward{});
   const Judgement j = referee_.judge(physics_->state(), result_.rewards);
   result_.events = j.events;
   result_.terminated = j.terminated;

@@ -34,7 +34,7 @@ bool Referee::in_front_of(const world::WorldState& state, int robot) const {
   return std::abs(std::atan2(left, ahead)) <= 0.5 * spec_->camera.hfov;
 }
 
-Judgement Referee::judge(const world::WorldState& state, std::span<double> rewards) {
+Judgement Referee::judge(const world::WorldState& state, std::span<RobotReward> rewards) {
   Judgement j;
   const world::WorldSpec& s = *spec_;
   const int n = static_cast<int>(s.robots.size());
@@ -75,20 +75,20 @@ Judgement Referee::judge(const world::WorldState& state, std::span<double> rewar
   if (credited >= 0) {
     j.events.pass = true;
     j.events.clean_pass = !off_wall && in_front_of(state, receiver);
-    rewards[credited] += s.rewards.pass;
+    rewards[credited].task += s.rewards.pass;
   }
 
   // Collision: the rising edge of robot-robot contact.
   j.events.collision = c.robot_robot && !in_contact_;
   in_contact_ = c.robot_robot;
   if (j.events.collision)
-    for (int i = 0; i < n; ++i) rewards[i] += s.rewards.collision;
+    for (int i = 0; i < n; ++i) rewards[i].collision += s.rewards.collision;
 
   // Goal.
   j.events.goal = c.ball_in_goal || world::ball_in_goal(s, state.ball);
   if (j.events.goal) {
     for (int i = 0; i < n; ++i)
-      if (s.robots[i].role == Role::Shooter) rewards[i] += s.rewards.goal;
+      if (s.robots[i].role == Role::Shooter) rewards[i].task += s.rewards.goal;
   }
   j.terminated = j.events.goal;
   j.truncated = !j.terminated && state.step >= s.step_limit;

@@ -20,15 +20,6 @@ std::uint64_t splitmix(std::uint64_t x) {
 
 }  // namespace
 
-StepReward split_reward(const world::WorldSpec& spec, int robot, const world::Events& e) {
-  StepReward out;
-  const world::RobotSpec& rs = spec.robots[static_cast<size_t>(robot)];
-  if (e.collision) out.collision = spec.rewards.collision;
-  if (rs.role == world::Role::Shooter && e.goal) out.task = spec.rewards.goal;
-  if (rs.role == world::Role::Passer && e.pass) out.task = spec.rewards.pass;
-  return out;
-}
-
 std::uint64_t trial_seed(std::uint64_t run_seed, int phase, int index) {
   return splitmix(splitmix(run_seed * 1315423911ULL + static_cast<std::uint64_t>(phase)) +
                   static_cast<std::uint64_t>(index));
@@ -234,7 +225,7 @@ std::vector<TrialOutcome> run_trials(env::Env& env, Team& team,
         Held& h = held[i];
         if (decides(i)) h.steps += 1;
         if (!learns(i)) continue;
-        StepReward step = split_reward(env.spec(), static_cast<int>(i), r->events);
+        const env::RobotReward& step = r->rewards[i];
         h.reward.task += h.discount * step.task;
         h.reward.collision += h.discount * step.collision;
         h.discount *= opt.gamma;

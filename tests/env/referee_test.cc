@@ -36,7 +36,7 @@ Tally play(const WorldSpec& spec, const WorldState& start, std::vector<Action> a
   for (int k = 0; k < steps && !t.terminated; ++k) {
     if (k == act_steps) act.assign(act.size(), Action{});
     physics.step(act);
-    std::vector<double> r(2, 0.0);
+    std::vector<RobotReward> r(2);
     const Judgement j = ref.judge(physics.state(), r);
     t.goals += j.events.goal;
     t.passes += j.events.pass;
@@ -44,8 +44,8 @@ Tally play(const WorldSpec& spec, const WorldState& start, std::vector<Action> a
     t.ball_hit_wall = t.ball_hit_wall || physics.state().contacts.ball_hit_wall;
     t.collisions += j.events.collision;
     t.outs += j.events.ball_out;
-    t.rewards[0] += r[0];
-    t.rewards[1] += r[1];
+    t.rewards[0] += r[0].total();
+    t.rewards[1] += r[1].total();
     t.terminated = j.terminated;
     ++t.steps;
   }
@@ -83,7 +83,7 @@ TEST(Referee, BackingOffAndMeetingAgainIsASecondCollision) {
   Referee ref(spec);
   ref.reset(physics.state());
   int collisions = 0;
-  std::vector<double> r(2);
+  std::vector<RobotReward> r(2);
   for (int round = 0; round < 2; ++round) {
     for (int k = 0; k < 30; ++k) {
       physics.step(std::vector<Action>{{1, 0}, {1, 0}});
@@ -123,7 +123,7 @@ TEST(Referee, BallRolledPastThePostBouncesBackIntoPlay) {
   for (int k = 0; k < 50 && !ended; ++k) {
     physics.step(std::vector<Action>{{0, 0}, {0, 0}});
     touched = touched || physics.state().contacts.ball_hit_goal_line;
-    std::vector<double> r(2, 0.0);
+    std::vector<RobotReward> r(2);
     const Judgement j = ref.judge(physics.state(), r);
     ended = j.terminated || j.events.ball_out || j.events.goal;
   }
@@ -187,7 +187,7 @@ TEST(Referee, APassOffASideWallIsNotClean) {
   bool wall_before_pass = false, in_view_at_pass = false;
   for (int k = 0; k < 60 && passes == 0; ++k) {
     physics.step(std::vector<Action>{k < 3 ? Action{1, 0} : Action{}, Action{}});
-    std::vector<double> r(2, 0.0);
+    std::vector<RobotReward> r(2);
     const Judgement j = ref.judge(physics.state(), r);
     wall_before_pass = wall_before_pass || physics.state().contacts.ball_hit_wall;
     passes += j.events.pass;
@@ -230,7 +230,7 @@ class RefereeCleanPass : public ::testing::Test {
     s.contacts.ball_touched_by = touched_by;
     s.contacts.ball_hit_wall = hit_wall;
     s.contacts.ball_wall_after_touch = wall_after_touch;
-    std::vector<double> r(2, 0.0);
+    std::vector<RobotReward> r(2);
     return ref_.judge(s, r).events;
   }
   // A pass along y = `y_end` to a shooter heading `theta`, the ball touching

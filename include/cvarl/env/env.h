@@ -19,7 +19,7 @@ namespace cvarl::env {
 
 struct StepResult {
   std::vector<world::Observation> obs;  // one per robot
-  std::vector<double> rewards;          // one per robot
+  std::vector<RobotReward> rewards;     // one per robot, split by origin
   bool terminated = false;              // goal or ball out
   bool truncated = false;               // step limit reached
   world::Events events;

@@ -32,6 +32,15 @@
 
 namespace cvarl::env {
 
+// One robot's reward of a step, split by origin so that each of its
+// learning modules can take its own part: task (the goal, a shooter's; the
+// pass, the credited passer's) and collision (everyone's).
+struct RobotReward {
+  double task = 0;
+  double collision = 0;
+  double total() const { return task + collision; }
+};
+
 struct Judgement {
   world::Events events;
   bool terminated = false;
@@ -44,7 +53,7 @@ class Referee {
   void reset(const world::WorldState& initial);
   // Judges the step that ended in `state`; adds this step's rewards to
   // `rewards` (one per robot, zeroed by the caller).
-  Judgement judge(const world::WorldState& state, std::span<double> rewards);
+  Judgement judge(const world::WorldState& state, std::span<RobotReward> rewards);
   // The robot that touched the ball last since reset, or -1.
   int last_touch() const { return last_touch_; }
 

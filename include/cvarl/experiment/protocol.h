@@ -21,10 +21,6 @@
 
 namespace cvarl::experiment {
 
-// Robot `robot`'s reward for one step, split by origin: the goal (a
-// shooter's) or the pass (a passer's), and a collision (everyone's).
-StepReward split_reward(const world::WorldSpec& spec, int robot, const world::Events& events);
-
 // A seed for trial `index` of phase `phase`, a pure function of the run seed.
 std::uint64_t trial_seed(std::uint64_t run_seed, int phase, int index);
 
