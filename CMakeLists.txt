@@ -67,6 +67,7 @@ add_executable(cvarl ${CVARL_APP_SOURCES})
 target_link_libraries(cvarl PRIVATE ${CVARL_MODULE_TARGETS} CLI11::CLI11)
 target_compile_definitions(cvarl PRIVATE CVARL_VERSION="${PROJECT_VERSION}"
   CVARL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+cvarl_pch(cvarl <CLI/CLI.hpp>)
 
 if(CVARL_BUILD_TESTS)
   enable_testing()

@@ -2,8 +2,23 @@
 #   src/<m>/*.cc        -> static library cvarl_<m> (skipped while empty)
 #   tests/<m>/*.cc      -> test_<m>, run by ctest
 #   bench/<m>/*.cc      -> bench_<m> (Google Benchmark)
+# With GCC every target compiles the heavy third-party headers once, into
+# its own precompiled header (cvarl_pch below; CVARL_PCH=OFF turns it off):
+# most of a translation unit's compile time is parsing nlohmann/json,
+# Eigen, fmt and GoogleTest. The clang sanitizer builds do without: clang's
+# precompiled headers are not checked against the fuzz configuration's
+# force-included toml++ header.
 set(CVARL_MODULE_TARGETS "" CACHE INTERNAL "")
 set(CVARL_MODULES "" CACHE INTERNAL "")
+
+option(CVARL_PCH "Precompile the heavy third-party headers of every target" ON)
+
+function(cvarl_pch target)
+  if(CVARL_PCH AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    target_precompile_headers(${target} PRIVATE <algorithm> <map> <memory> <random> <string>
+      <vector> <Eigen/Core> <nlohmann/json.hpp> <fmt/format.h> ${ARGN})
+  endif()
+endfunction()
 
 function(cvarl_module name)
   cmake_parse_arguments(ARG "" "" "DEPS" ${ARGN})
@@ -23,6 +38,7 @@ function(cvarl_module name)
     target_link_libraries(cvarl_${name} PUBLIC ${ARG_DEPS})
     target_compile_definitions(cvarl_${name} PRIVATE CVARL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
       CVARL_VERSION_STRING="${PROJECT_VERSION}")
+    cvarl_pch(cvarl_${name})
   endif()
   set(CVARL_MODULE_TARGETS ${CVARL_MODULE_TARGETS} cvarl_${name} CACHE INTERNAL "")
   set(CVARL_MODULES ${CVARL_MODULES} ${name} CACHE INTERNAL "")
@@ -38,6 +54,7 @@ function(cvarl_tests)
       target_compile_definitions(test_${m} PRIVATE
         CVARL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
         CVARL_BINARY="${CMAKE_BINARY_DIR}/bin/cvarl")
+      cvarl_pch(test_${m} <gtest/gtest.h>)
       gtest_discover_tests(test_${m} DISCOVERY_TIMEOUT 120
         PROPERTIES LABELS ${m} ENVIRONMENT "CVARL_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
     endif()
@@ -52,6 +69,7 @@ function(cvarl_tests)
       CVARL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
       CVARL_BINARY="${CMAKE_BINARY_DIR}/bin/cvarl")
     add_dependencies(test_cli cvarl)
+    cvarl_pch(test_cli <gtest/gtest.h>)
     gtest_discover_tests(test_cli DISCOVERY_TIMEOUT 120 PROPERTIES LABELS cli)
   endif()
 endfunction()
@@ -64,6 +82,7 @@ function(cvarl_benches)
       target_link_libraries(bench_${m} PRIVATE cvarl_${m} benchmark::benchmark benchmark::benchmark_main)
       target_include_directories(bench_${m} PRIVATE ${PROJECT_SOURCE_DIR}/src)
       target_compile_definitions(bench_${m} PRIVATE CVARL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+      cvarl_pch(bench_${m} <benchmark/benchmark.h>)
     endif()
   endforeach()
 endfunction()
