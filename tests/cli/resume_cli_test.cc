@@ -142,7 +142,11 @@ class ResumeCli : public ::testing::Test {
             "--checkpoint-every",
             "4",
             "--checkpoint-every-real",
-            "2"};
+            "2",
+            // One thread: the checkpoints come in one order, so a kill after
+            // the k-th finds the same steps done every time.
+            "--threads",
+            "1"};
   }
   static std::vector<std::string> resume(const fs::path& out) {
     return {"run",
@@ -152,7 +156,9 @@ class ResumeCli : public ::testing::Test {
             "--checkpoint-every",
             "4",
             "--checkpoint-every-real",
-            "2"};
+            "2",
+            "--threads",
+            "1"};
   }
   static int checkpoints(const fs::path& out) {
     return json::parse(slurp(out / "checkpoint" / "state.json")).at("checkpoints").get<int>();

@@ -22,9 +22,9 @@ ModularAgent three_modules(double margin = 0.05) {
   QLearnerOptions lo;
   lo.gamma = 0.9;
   std::vector<Module> mods;
+  const char* names[3] = {"m0", "m1", "m2"};
   for (int i = 0; i < 3; ++i) {
-    mods.push_back(
-        Module::make("m" + std::to_string(i), {i}, Quantiser::from_edges(1, {{0.5}}), lo));
+    mods.push_back(Module::make(names[i], {i}, Quantiser::from_edges(1, {{0.5}}), lo));
   }
   CoordinationOptions co;
   co.relearn = lo;
@@ -254,9 +254,9 @@ TEST(ModularLearner, TransferCarriesEveryModuleAndTheRelearnedRows) {
   QLearnerOptions lo;
   lo.gamma = 0.9;
   std::vector<Module> mods;
+  const char* names[3] = {"m0", "m1", "m2"};
   for (int i = 0; i < 3; ++i) {
-    mods.push_back(
-        Module::make("m" + std::to_string(i), {2 - i}, Quantiser::from_edges(1, {{0.5}}), lo));
+    mods.push_back(Module::make(names[i], {2 - i}, Quantiser::from_edges(1, {{0.5}}), lo));
   }
   CoordinationOptions co;
   co.relearn = lo;
