@@ -53,7 +53,7 @@ include(cmake/Modules.cmake)
 
 # The library, one static archive per module, in data-path order. A module
 # links only the modules before it (see docs/architecture.md).
-cvarl_module(core     DEPS Eigen3::Eigen nlohmann_json::nlohmann_json fmt::fmt)
+cvarl_module(core     DEPS Eigen3::Eigen nlohmann_json::nlohmann_json fmt::fmt tomlplusplus::tomlplusplus)
 cvarl_module(sysid    DEPS cvarl_core Eigen3::Eigen)
 cvarl_module(world    DEPS cvarl_core tomlplusplus::tomlplusplus mujoco::mujoco)
 cvarl_module(vision   DEPS cvarl_world ${OpenCV_LIBS} ${CVARL_GL_LIBS})

@@ -4,7 +4,7 @@
 // state vector without reading outside its tables, and round-trip exactly.
 #include <vector>
 
-#include "cvarl/learn/json_util.h"
+#include "cvarl/core/json_reader.h"
 #include "cvarl/learn/modular_agent.h"
 #include "cvarl/learn/tabular_agent.h"
 #include "fuzz_support.h"
@@ -53,7 +53,7 @@ void quantiser(const json& j, const std::string& source) {
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string source = "fuzz_agent.json";
   auto parse = [&] {
-    const json j = cvarl::learn::parse_json(cvarl::fuzz::text(data, size), source);
+    const json j = cvarl::parse_json(cvarl::fuzz::text(data, size), source);
     const std::string format = j.is_object() && j.contains("format") && j["format"].is_string()
                                    ? j["format"].get<std::string>()
                                    : "";

@@ -1,6 +1,6 @@
 // libFuzzer target: the Q-table file (learn/q_table.h). A table that loads
 // holds only finite values and round-trips exactly.
-#include "cvarl/learn/json_util.h"
+#include "cvarl/core/json_reader.h"
 #include "cvarl/learn/q_table.h"
 #include "fuzz_support.h"
 
@@ -9,7 +9,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const std::string source = "fuzz.qtable.json";
   auto parse = [&] {
     // QTable::load is exactly this on the file's text.
-    const nlohmann::json j = cvarl::learn::parse_json(cvarl::fuzz::text(data, size), source);
+    const nlohmann::json j = cvarl::parse_json(cvarl::fuzz::text(data, size), source);
     const cvarl::learn::QTable q = cvarl::learn::QTable::from_json(j, source);
     check(q.num_states() > 0 && q.num_actions() > 0, "sizes are positive");
     check(q.all_finite(), "values are finite");

@@ -9,10 +9,10 @@
 #include "cvarl/core/atomic_file.h"
 #include "cvarl/core/error.h"
 #include "cvarl/core/progress.h"
+#include "cvarl/core/random.h"
 #include "cvarl/env/random_policy.h"
 #include "cvarl/env/simulation_env.h"
 #include "cvarl/env/step_csv.h"
-#include "cvarl/world/random.h"
 #include "cvarl/world/spec_toml.h"
 
 namespace {
@@ -37,9 +37,9 @@ int run(const Options& o) {
   cvarl::Progress progress("simulate", o.episodes, "episodes");
   for (int e = 0; e < o.episodes; ++e) {
     // Episode e's seeds: the world from mix(seed, e), the policy from a second mix.
-    const std::uint64_t s = cvarl::world::mix_seed(o.seed * 1000003ULL + static_cast<unsigned>(e));
+    const std::uint64_t s = cvarl::mix_seed(o.seed * 1000003ULL + static_cast<unsigned>(e));
     const cvarl::env::StepResult* r = &env.reset(s);
-    policy.reset(cvarl::world::mix_seed(s));
+    policy.reset(cvarl::mix_seed(s));
     for (std::int64_t t = 0;; ++t) {
       policy.act(actions);
       csv.add_row(e, t, actions, r->obs);

@@ -10,8 +10,8 @@
 #include <random>
 #include <vector>
 
+#include "cvarl/core/random.h"
 #include "cvarl/learn/modular_agent.h"
-#include "cvarl/learn/random.h"
 #include "cvarl/learn/tabular_agent.h"
 
 namespace cvarl::learn {

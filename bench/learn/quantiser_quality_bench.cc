@@ -11,7 +11,7 @@
 #include <numbers>
 #include <random>
 
-#include "cvarl/learn/random.h"
+#include "cvarl/core/random.h"
 #include "cvarl/learn/tabular_agent.h"
 
 namespace cvarl::learn {
@@ -60,13 +60,13 @@ void BM_QuantiserLearningQuality(benchmark::State& state) {
       if (i % 40 == 0) w.reset(rng);
       auto x = w.observe(rng);
       for (int j = 0; j < 3; ++j) samples(i, j) = x[static_cast<size_t>(j)];
-      w.step(uniform_index(rng, kNumActions), rng);
+      w.step(uniform_int(rng, kNumActions), rng);
     }
     QuantiserOptions qo;
     qo.method = method;
     qo.num_axes = 2;
     qo.bins = static_cast<int>(state.range(1));  // bins^2 cells for the grids
-    qo.clusters = qo.bins * qo.bins;              // as many for k-means
+    qo.clusters = qo.bins * qo.bins;             // as many for k-means
     TabularAgent agent(Quantiser::fit(samples, qo, rng));
     Explorer explorer(ExplorerOptions::epsilon_greedy(0.5, 0.05, 0.999));
     for (int ep = 0; ep < kTrain; ++ep) {
@@ -76,8 +76,7 @@ void BM_QuantiserLearningQuality(benchmark::State& state) {
         int a = agent.act(x.data(), explorer, rng);
         bool done = w.step(a, rng);
         auto x2 = w.observe(rng);
-        agent.update(x.data(), a, done ? 1.0 : 0.0, x2.data(),
-                     end_of(done, t == kMaxSteps - 1));
+        agent.update(x.data(), a, done ? 1.0 : 0.0, x2.data(), end_of(done, t == kMaxSteps - 1));
         if (done) break;
         x = x2;
       }

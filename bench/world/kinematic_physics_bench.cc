@@ -4,8 +4,8 @@
 
 #include <vector>
 
+#include "cvarl/core/random.h"
 #include "cvarl/world/kinematic_physics.h"
-#include "cvarl/world/random.h"
 #include "cvarl/world/spec_toml.h"
 
 namespace {
@@ -21,12 +21,12 @@ void BM_KinematicStep(benchmark::State& st) {
   start.robots[1].pose = {0.6, 0.2, 3.0};
   start.ball = {-0.4, 0.0, 0, 0};
   physics.reset(start, 0);
-  Rng rng(1);
+  cvarl::Rng rng(1);
   std::vector<Action> act(2);
   std::int64_t k = 0;
   for (auto _ : st) {
     if (k % 5 == 0)
-      for (auto& a : act) a = kActions[uniform_int(rng, kNumActions)];
+      for (auto& a : act) a = kActions[cvarl::uniform_int(rng, kNumActions)];
     if (++k % 1000 == 0) physics.reset(start, 0);
     physics.step(act);
     benchmark::DoNotOptimize(physics.state().ball.x);

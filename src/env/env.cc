@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <stdexcept>
 
+#include "cvarl/core/random.h"
 #include "cvarl/env/start_sampler.h"
-#include "cvarl/world/random.h"
 
 namespace cvarl::env {
 
@@ -57,10 +57,10 @@ void Env::observe_all() {
 }
 
 const StepResult& Env::reset(std::uint64_t seed) {
-  world::Rng rng(seed);
+  Rng rng(seed);
   const world::WorldState start = sample_start_state(spec_, rng);
   physics_->reset(start, seed);
-  camera_->reset(world::mix_seed(seed));
+  camera_->reset(mix_seed(seed));
   referee_.reset(physics_->state());
   std::fill(result_.rewards.begin(), result_.rewards.end(), 0.0);
   result_.terminated = false;

@@ -15,8 +15,8 @@ void RandomHoldPolicy::reset(std::uint64_t seed) {
 void RandomHoldPolicy::act(std::span<world::Action> out) {
   for (size_t i = 0; i < current_.size() && i < out.size(); ++i) {
     if (left_[i] <= 0) {
-      current_[i] = world::kActions[world::uniform_int(rng_, world::kNumActions)];
-      left_[i] = 1 + world::uniform_int(rng_, max_hold_);
+      current_[i] = world::kActions[uniform_int(rng_, world::kNumActions)];
+      left_[i] = 1 + uniform_int(rng_, max_hold_);
     }
     --left_[i];
     out[i] = current_[i];

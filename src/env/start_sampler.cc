@@ -51,7 +51,7 @@ bool ball_fits(const world::WorldSpec& spec, const world::WorldState& s) {
 
 }  // namespace
 
-world::WorldState sample_start_state(const world::WorldSpec& spec, world::Rng& rng) {
+world::WorldState sample_start_state(const world::WorldSpec& spec, Rng& rng) {
   world::WorldState s;
   s.robots.resize(spec.robots.size());
   for (int attempt = 0; attempt < kMaxTries; ++attempt) {
@@ -60,16 +60,16 @@ world::WorldState sample_start_state(const world::WorldSpec& spec, world::Rng& r
       const world::Region& r = spec.robots[i].start;
       world::RobotState& rs = s.robots[i];
       rs = world::RobotState{};
-      rs.pose.x = world::uniform(rng, r.x_min, r.x_max);
-      rs.pose.y = world::uniform(rng, r.y_min, r.y_max);
-      rs.pose.theta = world::uniform(rng, r.theta_min, r.theta_max);
+      rs.pose.x = uniform(rng, r.x_min, r.x_max);
+      rs.pose.y = uniform(rng, r.y_min, r.y_max);
+      rs.pose.theta = uniform(rng, r.theta_min, r.theta_max);
       ok = robot_fits(spec, s, static_cast<int>(i));
     }
     if (!ok) continue;
     const world::Region& b = spec.ball_start;
     s.ball = world::BallState{};
-    s.ball.x = world::uniform(rng, b.x_min, b.x_max);
-    s.ball.y = world::uniform(rng, b.y_min, b.y_max);
+    s.ball.x = uniform(rng, b.x_min, b.x_max);
+    s.ball.y = uniform(rng, b.y_min, b.y_max);
     if (ball_fits(spec, s)) return s;
   }
   throw InputError(

@@ -10,7 +10,7 @@
 #include <limits>
 
 #include "cvarl/core/atomic_file.h"
-#include "cvarl/learn/json_util.h"
+#include "cvarl/core/json_reader.h"
 #include "experiment/checkpoint_errors.h"
 
 namespace cvarl::experiment {
@@ -76,41 +76,41 @@ std::unique_ptr<Checkpoint> Checkpoint::open(const fs::path& dir, CheckpointOpti
   const fs::path file = dir / "state.json";
   const std::string where = file.string();
   if (!exists(dir)) throw InputError(where + ": no checkpoint to resume");
-  json m = learn::parse_json(read_text_file(file), where);
-  learn::expect_format(m, where, kFormat, kManifestVersion);
+  json m = cvarl::parse_json(read_text_file(file), where);
+  cvarl::expect_format(m, where, kFormat, kManifestVersion);
   std::unique_ptr<Checkpoint> ck(new Checkpoint());
   std::error_code ec;
   ck->dir_ = dir;
   ck->options_ = options;
-  ck->identity_ = learn::member(m, where, "identity");
+  ck->identity_ = cvarl::member(m, where, "identity");
   if (!ck->identity_.is_object()) damaged(where, "key 'identity': expected an object");
-  const json& complete = learn::member(m, where, "complete");
+  const json& complete = cvarl::member(m, where, "complete");
   if (!complete.is_boolean()) damaged(where, "key 'complete': expected true or false");
   ck->complete_ = complete.get<bool>();
-  ck->total_written_ = int_from(learn::member(m, where, "checkpoints"), where, "checkpoints");
-  const json& finished = learn::member(m, where, "finished");
+  ck->total_written_ = int_from(cvarl::member(m, where, "checkpoints"), where, "checkpoints");
+  const json& finished = cvarl::member(m, where, "finished");
   if (!finished.is_array()) damaged(where, "key 'finished': expected an array");
   for (size_t k = 0; k < finished.size(); ++k) {
-    ck->finished_.push_back(learn::string_in(finished[k], where, fmt::format("finished[{}]", k)));
+    ck->finished_.push_back(cvarl::string_in(finished[k], where, fmt::format("finished[{}]", k)));
   }
-  ck->partial_ = learn::member(m, where, "partial");
+  ck->partial_ = cvarl::member(m, where, "partial");
   if (!ck->partial_.is_null()) {
-    learn::string_in(learn::member(ck->partial_, where + ": partial", "step"), where,
+    cvarl::string_in(cvarl::member(ck->partial_, where + ": partial", "step"), where,
                      "partial.step");
-    if (!learn::member(ck->partial_, where + ": partial", "payload").is_object()) {
+    if (!cvarl::member(ck->partial_, where + ": partial", "payload").is_object()) {
       damaged(where, "key 'partial.payload': expected an object");
     }
   }
-  const json& history = learn::member(m, where, "history");
+  const json& history = cvarl::member(m, where, "history");
   if (!history.is_array()) damaged(where, "key 'history': expected an array");
   for (size_t k = 0; k < history.size(); ++k) {
     const std::string w = fmt::format("{}: history[{}]", where, k);
     Progress::Record rec;
-    rec.label = learn::string_in(learn::member(history[k], w, "label"), w, "label");
-    rec.unit = learn::string_in(learn::member(history[k], w, "unit"), w, "unit");
-    rec.done = learn::integer_in(learn::member(history[k], w, "done"), w, "done", 0,
+    rec.label = cvarl::string_in(cvarl::member(history[k], w, "label"), w, "label");
+    rec.unit = cvarl::string_in(cvarl::member(history[k], w, "unit"), w, "unit");
+    rec.done = cvarl::integer_in(cvarl::member(history[k], w, "done"), w, "done", 0,
                                  std::numeric_limits<long long>::max());
-    rec.seconds = learn::finite_number(learn::member(history[k], w, "seconds"), w, "seconds");
+    rec.seconds = cvarl::finite_number(cvarl::member(history[k], w, "seconds"), w, "seconds");
     ck->earlier_history_.push_back(rec);
   }
   ck->history_ = history;
@@ -140,12 +140,12 @@ bool Checkpoint::finished(const std::string& step) const {
 json Checkpoint::load(const std::string& step) const {
   const fs::path file = dir_ / "steps" / step_file_name(step);
   const std::string where = file.string();
-  json j = learn::parse_json(read_text_file(file), where);
-  learn::expect_format(j, where, kStepFormat, kStepVersion);
-  if (learn::string_in(learn::member(j, where, "step"), where, "step") != step) {
+  json j = cvarl::parse_json(read_text_file(file), where);
+  cvarl::expect_format(j, where, kStepFormat, kStepVersion);
+  if (cvarl::string_in(cvarl::member(j, where, "step"), where, "step") != step) {
     damaged(where, "key 'step': expected \"" + step + "\"");
   }
-  return learn::member(j, where, "payload");
+  return cvarl::member(j, where, "payload");
 }
 
 void Checkpoint::finish(const std::string& step, const json& payload) {

@@ -1,6 +1,6 @@
 // What every checkpoint reader shares (private to src/experiment): the
 // one-line InputError "<where>: <what>" of a damaged record, and an int
-// read with learn::integer_in's checks.
+// read with cvarl::integer_in's checks.
 #pragma once
 
 #include <limits>
@@ -8,7 +8,7 @@
 #include <string>
 
 #include "cvarl/core/error.h"
-#include "cvarl/learn/json_util.h"
+#include "cvarl/core/json_reader.h"
 
 namespace cvarl::experiment::internal {
 
@@ -17,7 +17,7 @@ namespace cvarl::experiment::internal {
 }
 
 inline int int_from(const nlohmann::json& j, const std::string& where, const std::string& key) {
-  return static_cast<int>(learn::integer_in(j, where, key, std::numeric_limits<int>::min(),
+  return static_cast<int>(cvarl::integer_in(j, where, key, std::numeric_limits<int>::min(),
                                             std::numeric_limits<int>::max()));
 }
 

@@ -11,8 +11,8 @@
 #include <cmath>
 #include <limits>
 
+#include "cvarl/core/json_reader.h"
 #include "cvarl/core/printable.h"
-#include "cvarl/learn/json_util.h"
 #include "cvarl/sysid/model.h"
 #include "experiment/checkpoint_errors.h"
 
@@ -72,13 +72,13 @@ TrialOutcome outcome_from_json(const json& j, const std::string& where, const st
   if (!j.is_object()) damaged(where, "key '" + key + "': expected an object");
   const std::string at = where + ": " + key;
   auto flag = [&](const char* name) {
-    const json& v = learn::member(j, at, name);
+    const json& v = cvarl::member(j, at, name);
     if (!v.is_boolean())
       damaged(where, fmt::format("key '{}.{}': expected true or false", key, name));
     return v.get<bool>();
   };
   auto count = [&](const char* name) {
-    return static_cast<int>(learn::integer_in(learn::member(j, at, name), at, name, 0,
+    return static_cast<int>(cvarl::integer_in(cvarl::member(j, at, name), at, name, 0,
                                               std::numeric_limits<int>::max()));
   };
   for (const auto& [name, value] : j.items()) {
@@ -165,29 +165,29 @@ json identification_to_json(const Identification& id) {
 
 Identification identification_from_json(const json& j, const std::string& where) {
   Identification id;
-  const json& rows = learn::member(j, where, "rows");
+  const json& rows = cvarl::member(j, where, "rows");
   if (!rows.is_array()) damaged(where, "key 'rows': expected an array");
   for (size_t k = 0; k < rows.size(); ++k) {
     const std::string w = fmt::format("{}: rows[{}]", where, k);
     const json& r = rows[k];
     Table1Row row;
-    row.phase = learn::string_in(learn::member(r, w, "phase"), w, "phase");
-    row.observer = learn::string_in(learn::member(r, w, "observer"), w, "observer");
-    row.target = learn::string_in(learn::member(r, w, "target"), w, "target");
-    row.l = int_from(learn::member(r, w, "l"), w, "l");
-    row.n = int_from(learn::member(r, w, "n"), w, "n");
-    row.log_det_R = number_from(learn::member(r, w, "log_det_R"), w, "log_det_R");
-    row.aic = number_from(learn::member(r, w, "aic"), w, "aic");
-    const json& cands = learn::member(r, w, "candidates");
+    row.phase = cvarl::string_in(cvarl::member(r, w, "phase"), w, "phase");
+    row.observer = cvarl::string_in(cvarl::member(r, w, "observer"), w, "observer");
+    row.target = cvarl::string_in(cvarl::member(r, w, "target"), w, "target");
+    row.l = int_from(cvarl::member(r, w, "l"), w, "l");
+    row.n = int_from(cvarl::member(r, w, "n"), w, "n");
+    row.log_det_R = number_from(cvarl::member(r, w, "log_det_R"), w, "log_det_R");
+    row.aic = number_from(cvarl::member(r, w, "aic"), w, "aic");
+    const json& cands = cvarl::member(r, w, "candidates");
     if (!cands.is_array()) damaged(w, "key 'candidates': expected an array");
     for (size_t c = 0; c < cands.size(); ++c) {
       const std::string wc = fmt::format("{}: candidates[{}]", w, c);
       const json& v = cands[c];
       auto value = [&](const char* name) {
-        return number_from(learn::member(v, wc, name), wc, name);
+        return number_from(cvarl::member(v, wc, name), wc, name);
       };
-      sysid::Candidate cand{int_from(learn::member(v, wc, "l"), wc, "l"),
-                            int_from(learn::member(v, wc, "n"), wc, "n"), value("log_det_R"),
+      sysid::Candidate cand{int_from(cvarl::member(v, wc, "l"), wc, "l"),
+                            int_from(cvarl::member(v, wc, "n"), wc, "n"), value("log_det_R"),
                             value("aic")};
       cand.spectral_radius = value("spectral_radius");
       cand.predictor_radius = value("predictor_radius");
@@ -195,7 +195,7 @@ Identification identification_from_json(const json& j, const std::string& where)
     }
     id.rows.push_back(std::move(row));
   }
-  const json& models = learn::member(j, where, "models");
+  const json& models = cvarl::member(j, where, "models");
   if (!models.is_array()) damaged(where, "key 'models': expected an array");
   for (size_t r = 0; r < models.size(); ++r) {
     if (!models[r].is_array())

@@ -9,10 +9,10 @@
 #include <limits>
 #include <stdexcept>
 
+#include "cvarl/core/json_reader.h"
 #include "cvarl/experiment/agent_payload.h"
 #include "cvarl/experiment/checkpoint.h"
 #include "cvarl/experiment/checkpoint_json.h"
-#include "cvarl/learn/json_util.h"
 #include "experiment/checkpoint_errors.h"
 
 namespace cvarl::experiment {
@@ -41,24 +41,24 @@ std::vector<TrialOutcome> checkpointed_trials(Checkpoint* ck, const std::string&
   size_t saved = 0;  // recorded trials [0, saved) are in `chunks`
 
   auto restore = [&](const json& p) {
-    std::vector<TrialOutcome> out = outcomes_from_json(learn::member(p, where, "outcomes"), where);
+    std::vector<TrialOutcome> out = outcomes_from_json(cvarl::member(p, where, "outcomes"), where);
     if (static_cast<int>(out.size()) > opt.trials) {
       damaged(where, fmt::format("{} outcomes for a phase of {} trials", out.size(), opt.trials));
     }
-    const json& agents = learn::member(p, where, "agents");
+    const json& agents = cvarl::member(p, where, "agents");
     for (size_t r : learners) {
       if (!agents.is_object() || !agents.contains(std::to_string(r))) {
         damaged(where, fmt::format("key 'agents': no agent of robot {}, which learns in it", r));
       }
     }
     restore_agents(agents, spec, team, where);
-    const json& names = learn::member(p, where, "records");
+    const json& names = cvarl::member(p, where, "records");
     if (!names.is_array()) damaged(where, "key 'records': expected an array");
     for (size_t k = 0; k < names.size(); ++k) {
-      chunks.push_back(learn::string_in(names[k], where, fmt::format("records[{}]", k)));
+      chunks.push_back(cvarl::string_in(names[k], where, fmt::format("records[{}]", k)));
       if (record != nullptr && keep > 0) ck->read_records(chunks.back(), *record);
     }
-    saved = static_cast<size_t>(learn::integer_in(learn::member(p, where, "saved_records"), where,
+    saved = static_cast<size_t>(cvarl::integer_in(cvarl::member(p, where, "saved_records"), where,
                                                   "saved_records", 0, opt.trials));
     if (record != nullptr && keep > 0 &&
         (record->size() != saved || saved != std::min(out.size(), keep))) {

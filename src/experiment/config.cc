@@ -3,7 +3,7 @@
 #include <fmt/format.h>
 
 #include "cvarl/core/error.h"
-#include "cvarl/experiment/toml_reader.h"
+#include "cvarl/core/toml_reader.h"
 #include "cvarl/world/spec_toml.h"
 
 namespace cvarl::experiment {

@@ -6,19 +6,9 @@
 
 #include "cvarl/core/error.h"
 #include "cvarl/core/progress.h"
+#include "cvarl/core/random.h"
 
 namespace cvarl::experiment {
-
-namespace {
-
-std::uint64_t splitmix(std::uint64_t x) {
-  x += 0x9e3779b97f4a7c15ULL;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
-  return x ^ (x >> 31);
-}
-
-}  // namespace
 
 StepReward split_reward(const world::WorldSpec& spec, int robot, const world::Events& e) {
   StepReward out;
@@ -30,7 +20,7 @@ StepReward split_reward(const world::WorldSpec& spec, int robot, const world::Ev
 }
 
 std::uint64_t trial_seed(std::uint64_t run_seed, int phase, int index) {
-  return splitmix(splitmix(run_seed * 1315423911ULL + static_cast<std::uint64_t>(phase)) +
+  return mix_seed(mix_seed(run_seed * 1315423911ULL + static_cast<std::uint64_t>(phase)) +
                   static_cast<std::uint64_t>(index));
 }
 

@@ -15,10 +15,6 @@ int action_index(const world::Action& a) {
   return 0;
 }
 
-int uniform_int(std::mt19937_64& rng, int n) { return static_cast<int>(uniform01(rng) * n); }
-
-double uniform01(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
-
 void accumulate(TrialOutcome& o, const env::StepResult& r, const world::WorldSpec& spec,
                 const world::WorldState& state) {
   const int toucher = state.contacts.ball_touched_by;

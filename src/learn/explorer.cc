@@ -1,8 +1,8 @@
 #include "cvarl/learn/explorer.h"
 
 #include "cvarl/core/error.h"
-#include "cvarl/learn/json_util.h"
-#include "cvarl/learn/random.h"
+#include "cvarl/core/json_reader.h"
+#include "cvarl/core/random.h"
 
 namespace cvarl::learn {
 
@@ -51,7 +51,7 @@ int Explorer::greedy(const double* q, int n, std::mt19937_64& rng) const {
     }
   }
   if (!options_.random_ties || ties == 1) return best;
-  int k = uniform_index(rng, ties);
+  int k = uniform_int(rng, ties);
   for (int a = best; a < n; ++a) {
     if (q[a] == q[best] && k-- == 0) return a;
   }
@@ -61,7 +61,7 @@ int Explorer::greedy(const double* q, int n, std::mt19937_64& rng) const {
 int Explorer::choose(const double* q, int n, std::mt19937_64& rng, bool* explored) const {
   bool e = uniform01(rng) < current_epsilon_();
   if (explored != nullptr) *explored = e;
-  if (e) return uniform_index(rng, n);
+  if (e) return uniform_int(rng, n);
   return greedy(q, n, rng);
 }
 

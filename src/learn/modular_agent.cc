@@ -6,8 +6,8 @@
 
 #include "cvarl/core/atomic_file.h"
 #include "cvarl/core/error.h"
+#include "cvarl/core/json_reader.h"
 #include "cvarl/core/printable.h"
-#include "cvarl/learn/json_util.h"
 
 namespace cvarl::learn {
 

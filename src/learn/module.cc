@@ -4,8 +4,8 @@
 #include <limits>
 
 #include "cvarl/core/error.h"
+#include "cvarl/core/json_reader.h"
 #include "cvarl/core/printable.h"
-#include "cvarl/learn/json_util.h"
 
 namespace cvarl::learn {
 

@@ -6,7 +6,7 @@
 #include <sstream>
 
 #include "cvarl/core/error.h"
-#include "cvarl/learn/json_util.h"
+#include "cvarl/core/json_reader.h"
 
 namespace cvarl::learn {
 

@@ -6,9 +6,9 @@
 
 #include "cvarl/core/atomic_file.h"
 #include "cvarl/core/error.h"
+#include "cvarl/core/json_reader.h"
 #include "cvarl/core/printable.h"
-#include "cvarl/learn/json_util.h"
-#include "cvarl/learn/random.h"
+#include "cvarl/core/random.h"
 
 namespace cvarl::learn {
 
@@ -102,7 +102,7 @@ std::vector<double> fit_axis(std::vector<double> col, int bins, Method m) {
 Eigen::MatrixXd kmeans(const Eigen::MatrixXd& z, int k, int iterations, std::mt19937_64& rng) {
   const Eigen::Index n = z.rows();
   Eigen::MatrixXd c(k, z.cols());
-  c.row(0) = z.row(uniform_index(rng, static_cast<int>(n)));
+  c.row(0) = z.row(uniform_int(rng, static_cast<int>(n)));
   Eigen::VectorXd d2 = (z.rowwise() - c.row(0)).rowwise().squaredNorm();
   for (int j = 1; j < k; ++j) {
     double total = d2.sum();
@@ -119,7 +119,7 @@ Eigen::MatrixXd kmeans(const Eigen::MatrixXd& z, int k, int iterations, std::mt1
         }
       }
     } else {
-      pick = uniform_index(rng, static_cast<int>(n));
+      pick = uniform_int(rng, static_cast<int>(n));
     }
     c.row(j) = z.row(pick);
     d2 = d2.cwiseMin((z.rowwise() - c.row(j)).rowwise().squaredNorm());

@@ -2,7 +2,7 @@
 
 #include "cvarl/core/atomic_file.h"
 #include "cvarl/core/error.h"
-#include "cvarl/learn/json_util.h"
+#include "cvarl/core/json_reader.h"
 
 namespace cvarl::learn {
 

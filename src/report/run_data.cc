@@ -9,15 +9,14 @@
 
 #include "cvarl/core/atomic_file.h"
 #include "cvarl/core/error.h"
+#include "cvarl/core/json_reader.h"
 #include "cvarl/core/printable.h"
 #include "cvarl/experiment/results.h"
 #include "cvarl/experiment/rollout.h"
-#include "report/json_access.h"
 
 namespace cvarl::report {
 
 namespace fs = std::filesystem;
-using internal::JsonAccess;
 using nlohmann::json;
 
 // The experiment's own names, so the two cannot drift apart.
@@ -31,16 +30,16 @@ const std::vector<std::string> kEndingKeys = [] {
 
 namespace {
 
-int count(const JsonAccess& a, const json& j, const std::string& path, const std::string& key) {
+int count(const JsonReader& a, const json& j, const std::string& path, const std::string& key) {
   long long v = a.integer(j, path, key);
-  if (v < 0 || v > 1'000'000'000) a.fail(JsonAccess::join(path, key), "expected a count >= 0");
+  if (v < 0 || v > 1'000'000'000) a.fail(JsonReader::join(path, key), "expected a count >= 0");
   return static_cast<int>(v);
 }
 
-Metrics parse_metrics(const JsonAccess& a, const json& parent, const std::string& path,
+Metrics parse_metrics(const JsonReader& a, const json& parent, const std::string& path,
                       const std::string& key) {
   const json& j = a.object(parent, path, key);
-  const std::string p = JsonAccess::join(path, key);
+  const std::string p = JsonReader::join(path, key);
   Metrics m;
   m.trials = count(a, j, p, "trials");
   m.shoot_success = count(a, j, p, "shoot_success");
@@ -55,7 +54,7 @@ Metrics parse_metrics(const JsonAccess& a, const json& parent, const std::string
   m.ball_corner_steps = count(a, j, p, "ball_corner_steps");
   // Counts of trials: at most the batch's, or the batch's of a larger count.
   auto at_most = [&](const char* k, long long v, long long limit, const std::string& of) {
-    if (v > limit) a.fail(JsonAccess::join(p, k), fmt::format("{} trials of {}", v, of));
+    if (v > limit) a.fail(JsonReader::join(p, k), fmt::format("{} trials of {}", v, of));
   };
   const std::string trials = fmt::format("{}", m.trials);
   at_most("shoot_success", m.shoot_success, m.trials, trials);
@@ -66,23 +65,23 @@ Metrics parse_metrics(const JsonAccess& a, const json& parent, const std::string
           fmt::format("{} with a pass", m.pass_success));
   at_most("collisions_after_pass", m.collisions_after_pass, m.collisions,
           fmt::format("{} with a collision", m.collisions));
-  if (!(m.avg_steps >= 0)) a.fail(JsonAccess::join(p, "avg_steps"), "expected a number >= 0");
+  if (!(m.avg_steps >= 0)) a.fail(JsonReader::join(p, "avg_steps"), "expected a number >= 0");
   // A count of steps: at most the batch's steps (trials x avg_steps).
   auto within_the_steps = [&](const char* k, long long steps) {
     if (static_cast<double>(steps) > m.avg_steps * m.trials + 0.5) {
-      a.fail(JsonAccess::join(p, k), fmt::format("{} steps, more than the trials' {}", steps,
+      a.fail(JsonReader::join(p, k), fmt::format("{} steps, more than the trials' {}", steps,
                                                  std::llround(m.avg_steps * m.trials)));
     }
   };
   within_the_steps("shooter_wall_steps", m.shooter_wall_steps);
   within_the_steps("ball_wall_steps", m.ball_wall_steps);
   if (m.ball_corner_steps > m.ball_wall_steps) {
-    a.fail(JsonAccess::join(p, "ball_corner_steps"),
+    a.fail(JsonReader::join(p, "ball_corner_steps"),
            fmt::format("{} steps, more than the {} at a wall", m.ball_corner_steps,
                        m.ball_wall_steps));
   }
   const json& e = a.object(j, p, "endings");
-  const std::string pe = JsonAccess::join(p, "endings");
+  const std::string pe = JsonReader::join(p, "endings");
   long long sum = 0;
   for (const std::string& k : kEndingKeys) {
     m.endings.push_back(count(a, e, pe, k));
@@ -94,11 +93,11 @@ Metrics parse_metrics(const JsonAccess& a, const json& parent, const std::string
   return m;
 }
 
-Table1Entry parse_table1_row(const JsonAccess& a, const json& row, const std::string& p) {
+Table1Entry parse_table1_row(const JsonReader& a, const json& row, const std::string& p) {
   Table1Entry e;
   e.phase = a.string(row, p, "phase");
   if (e.phase != "simulation" && e.phase != "real") {
-    a.fail(JsonAccess::join(p, "phase"),
+    a.fail(JsonReader::join(p, "phase"),
            "expected \"simulation\" or \"real\", got \"" + e.phase + "\"");
   }
   e.observer = a.string(row, p, "observer");
@@ -109,7 +108,7 @@ Table1Entry parse_table1_row(const JsonAccess& a, const json& row, const std::st
   e.aic = a.number(row, p, "aic");
   const json& cs = a.array(row, p, "candidates");
   for (size_t i = 0; i < cs.size(); ++i) {
-    const std::string cp = JsonAccess::index(JsonAccess::join(p, "candidates"), i);
+    const std::string cp = JsonReader::index(JsonReader::join(p, "candidates"), i);
     OrderCandidate c;
     c.l = static_cast<int>(a.integer(cs[i], cp, "l"));
     c.n = static_cast<int>(a.integer(cs[i], cp, "n"));
@@ -147,16 +146,16 @@ double parse_double(const std::string& s, bool& ok) {
   return v;
 }
 
-std::vector<double> parse_number_array(const JsonAccess& a, const json& parent,
+std::vector<double> parse_number_array(const JsonReader& a, const json& parent,
                                        const std::string& path, const std::string& key,
                                        std::size_t min_size) {
   const json& arr = a.array(parent, path, key);
-  const std::string p = JsonAccess::join(path, key);
+  const std::string p = JsonReader::join(path, key);
   if (arr.size() < min_size)
     a.fail(p, fmt::format("expected at least {} numbers, got {}", min_size, arr.size()));
   std::vector<double> out;
   for (size_t i = 0; i < arr.size(); ++i)
-    out.push_back(a.as_number(arr[i], JsonAccess::index(p, i)));
+    out.push_back(a.as_number(arr[i], JsonReader::index(p, i)));
   return out;
 }
 
@@ -176,20 +175,20 @@ std::vector<T> read_dir_files(const fs::path& dir, const std::string& ext, F&& p
 
 // One learner's entry at `at` (results.json restarts.cva[i]): its index and
 // score, in the column `turn`.
-LearnerScore learner_score(const JsonAccess& a, const json& entry, const std::string& at,
+LearnerScore learner_score(const JsonReader& a, const json& entry, const std::string& at,
                            std::string turn) {
   LearnerScore s;
   s.turn = std::move(turn);
   s.learner = static_cast<int>(a.integer(entry, at, "learner"));
   s.score = a.number(entry, at, "score");
-  if (s.learner < 0 || s.learner > 1000) a.fail(JsonAccess::join(at, "learner"), "out of range");
+  if (s.learner < 0 || s.learner > 1000) a.fail(JsonReader::join(at, "learner"), "out of range");
   return s;
 }
 
 }  // namespace
 
 Results parse_results(const std::string& text, const std::string& source) {
-  JsonAccess a(source);
+  JsonReader a(source);
   const json root = a.parse(text);
   if (!root.is_object()) a.fail("(top level)", "expected an object");
   const std::string format = a.string(root, "", "format");
@@ -213,7 +212,7 @@ Results parse_results(const std::string& text, const std::string& source) {
   r.seed = static_cast<std::uint64_t>(a.integer(root, "", "seed"));
   const json& t1 = a.array(root, "", "table1");
   for (size_t i = 0; i < t1.size(); ++i) {
-    r.table1.push_back(parse_table1_row(a, t1[i], JsonAccess::index("table1", i)));
+    r.table1.push_back(parse_table1_row(a, t1[i], JsonReader::index("table1", i)));
   }
   const json& ev = a.object(root, "", "evaluation");
   a.object(ev, "evaluation", "sim");
@@ -233,7 +232,7 @@ Results parse_results(const std::string& text, const std::string& source) {
   if (root.contains("restarts") && root["restarts"].contains("cva")) {
     const json& l = a.array(a.object(root, "", "restarts"), "restarts", "cva");
     for (size_t i = 0; i < l.size(); ++i) {
-      const std::string at = JsonAccess::index("restarts.cva", i);
+      const std::string at = JsonReader::index("restarts.cva", i);
       r.learners.push_back(learner_score(a, l[i], at, a.string(l[i], at, "robot")));
     }
   }
@@ -286,7 +285,7 @@ std::vector<CurveSeries> parse_curves_csv(const std::string& text, const std::st
 }
 
 Replay parse_replay(const std::string& text, const std::string& source, const std::string& name) {
-  JsonAccess a(source);
+  JsonReader a(source);
   const json root = a.parse(text);
   Replay r;
   r.name = name;
@@ -307,7 +306,7 @@ Replay parse_replay(const std::string& text, const std::string& source, const st
   if (root.contains("ball_radius")) r.ball_radius = a.number(root, "", "ball_radius");
   const json& robots = a.array(root, "", "robots");
   for (size_t i = 0; i < robots.size(); ++i) {
-    const std::string p = JsonAccess::index("robots", i);
+    const std::string p = JsonReader::index("robots", i);
     ReplayRobot rb;
     rb.name = a.string(robots[i], p, "name");
     rb.role = robots[i].contains("role") ? a.string(robots[i], p, "role") : rb.name;
@@ -317,7 +316,7 @@ Replay parse_replay(const std::string& text, const std::string& source, const st
   }
   const json& steps = a.array(root, "", "steps");
   for (size_t i = 0; i < steps.size(); ++i) {
-    const std::string p = JsonAccess::index("steps", i);
+    const std::string p = JsonReader::index("steps", i);
     ReplayStep s;
     s.t = static_cast<int>(a.integer(steps[i], p, "t"));
     const json& rs = a.array(steps[i], p, "robots");
@@ -326,7 +325,7 @@ Replay parse_replay(const std::string& text, const std::string& source, const st
              fmt::format("expected {} poses (one per robot), got {}", r.robots.size(), rs.size()));
     }
     for (size_t k = 0; k < rs.size(); ++k) {
-      const std::string rp = JsonAccess::index(p + ".robots", k);
+      const std::string rp = JsonReader::index(p + ".robots", k);
       if (!rs[k].is_array() || rs[k].size() != 3) a.fail(rp, "expected [x, y, theta]");
       s.robots.push_back({a.as_number(rs[k][0], rp + "[0]"), a.as_number(rs[k][1], rp + "[1]"),
                           a.as_number(rs[k][2], rp + "[2]")});
@@ -337,7 +336,7 @@ Replay parse_replay(const std::string& text, const std::string& source, const st
     if (steps[i].contains("events")) {
       const json& ev = a.array(steps[i], p, "events");
       for (size_t k = 0; k < ev.size(); ++k) {
-        if (!ev[k].is_string()) a.fail(JsonAccess::index(p + ".events", k), "expected a string");
+        if (!ev[k].is_string()) a.fail(JsonReader::index(p + ".events", k), "expected a string");
         s.events.push_back(ev[k].get<std::string>());
       }
     }
@@ -348,13 +347,13 @@ Replay parse_replay(const std::string& text, const std::string& source, const st
 
 CameraTrial parse_frame_index(const std::string& text, const fs::path& index_file,
                               const std::string& name) {
-  JsonAccess a(index_file.string());
+  JsonReader a(index_file.string());
   const json root = a.parse(text);
   if (!root.is_array()) a.fail("(top level)", "expected an array of frames");
   CameraTrial trial;
   trial.name = name;
   for (size_t i = 0; i < root.size(); ++i) {
-    const std::string p = JsonAccess::index("", i);
+    const std::string p = JsonReader::index("", i);
     CameraFrame f;
     f.t = static_cast<int>(a.integer(root[i], p, "t"));
     f.robot = a.string(root[i], p, "robot");
@@ -362,7 +361,7 @@ CameraTrial parse_frame_index(const std::string& text, const fs::path& index_fil
     if (root[i].contains("targets")) {
       const json& ts = a.array(root[i], p, "targets");
       for (size_t k = 0; k < ts.size(); ++k) {
-        const std::string tp = JsonAccess::index(p + ".targets", k);
+        const std::string tp = JsonReader::index(p + ".targets", k);
         FrameTarget t;
         t.kind = a.string(ts[k], tp, "kind");
         t.visible = a.boolean(ts[k], tp, "visible");
@@ -413,7 +412,7 @@ RunData load_run(const fs::path& dir) {
   }
   if (fs::exists(dir / "config.toml", ec)) d.config_toml = read_text_file(dir / "config.toml");
   const fs::path prov = dir / "provenance.json";
-  if (fs::exists(prov, ec)) d.provenance = JsonAccess(prov.string()).parse(read_text_file(prov));
+  if (fs::exists(prov, ec)) d.provenance = JsonReader(prov.string()).parse(read_text_file(prov));
   return d;
 }
 

@@ -6,6 +6,7 @@
 
 #include "cvarl/core/atomic_file.h"
 #include "cvarl/core/error.h"
+#include "cvarl/core/json_reader.h"
 #include "cvarl/core/printable.h"
 
 namespace cvarl::sysid {
@@ -59,15 +60,10 @@ json vector_to_json(const Eigen::VectorXd& v) {
   return out;
 }
 
-std::string prefix(const std::string& source, const std::string& key) {
-  return source + ": key '" + key + "'";
-}
-
 double number(const json& v, const std::string& source, const std::string& key) {
-  if (!v.is_number())
-    throw InputError(prefix(source, key) + ": expected a number, found " + printable(v.dump()));
+  if (!v.is_number()) json_fail(source, key, "expected a number, found " + printable(v.dump()));
   double x = v.get<double>();
-  if (!std::isfinite(x)) throw InputError(prefix(source, key) + ": non-finite value");
+  if (!std::isfinite(x)) json_fail(source, key, "non-finite value");
   return x;
 }
 
@@ -87,8 +83,9 @@ int integer(const json& j, const std::string& source, const std::string& key, in
     ok = v.get<std::int64_t>() >= min && v.get<std::int64_t>() <= max;
   }
   if (!ok) {
-    throw InputError(prefix(source, key) + ": expected an integer in [" + std::to_string(min) +
-                     ", " + std::to_string(max) + "], found " + printable(v.dump()));
+    json_fail(source, key,
+              "expected an integer in [" + std::to_string(min) + ", " + std::to_string(max) +
+                  "], found " + printable(v.dump()));
   }
   return static_cast<int>(v.get<std::int64_t>());
 }
@@ -97,16 +94,17 @@ Eigen::MatrixXd matrix(const json& v, const std::string& source, const std::stri
                        Eigen::Index rows, Eigen::Index cols) {
   const std::string shape = std::to_string(rows) + "x" + std::to_string(cols);
   if (!v.is_array() || static_cast<Eigen::Index>(v.size()) != rows) {
-    throw InputError(prefix(source, key) + ": expected a " + shape + " matrix (a list of " +
-                     std::to_string(rows) + " rows)");
+    json_fail(source, key,
+              "expected a " + shape + " matrix (a list of " + std::to_string(rows) + " rows)");
   }
   // Every row's length is checked before anything is allocated, so the size
   // of the matrix is bounded by the size of the file.
   for (Eigen::Index r = 0; r < rows; ++r) {
     const json& row = v[static_cast<std::size_t>(r)];
     if (!row.is_array() || static_cast<Eigen::Index>(row.size()) != cols) {
-      throw InputError(prefix(source, key) + ": expected a " + shape + " matrix; row " +
-                       std::to_string(r) + " does not have " + std::to_string(cols) + " numbers");
+      json_fail(source, key,
+                "expected a " + shape + " matrix; row " + std::to_string(r) + " does not have " +
+                    std::to_string(cols) + " numbers");
     }
   }
   Eigen::MatrixXd a(rows, cols);
@@ -120,7 +118,7 @@ Eigen::MatrixXd matrix(const json& v, const std::string& source, const std::stri
 }
 
 Eigen::VectorXd vector(const json& v, const std::string& source, const std::string& key) {
-  if (!v.is_array()) throw InputError(prefix(source, key) + ": expected a list of numbers");
+  if (!v.is_array()) json_fail(source, key, "expected a list of numbers");
   Eigen::VectorXd out(static_cast<Eigen::Index>(v.size()));
   for (std::size_t i = 0; i < v.size(); ++i)
     out(static_cast<Eigen::Index>(i)) = number(v[i], source, key);
@@ -136,11 +134,10 @@ std::vector<std::string> names(const json& j, const std::string& source, const s
     return out;
   }
   if (!it->is_array() || static_cast<int>(it->size()) != count) {
-    throw InputError(prefix(source, key) + ": expected a list of " + std::to_string(count) +
-                     " names");
+    json_fail(source, key, "expected a list of " + std::to_string(count) + " names");
   }
   for (const auto& s : *it) {
-    if (!s.is_string()) throw InputError(prefix(source, key) + ": expected strings");
+    if (!s.is_string()) json_fail(source, key, "expected strings");
     out.push_back(s.get<std::string>());
   }
   return out;
@@ -180,7 +177,7 @@ Model model_from_json(const json& j, const std::string& source) {
       "log_det_R", "aic"};
   for (const auto& item : j.items()) {
     if (std::find(std::begin(kKeys), std::end(kKeys), item.key()) == std::end(kKeys)) {
-      throw InputError(prefix(source, printable(item.key())) + ": unknown key");
+      json_fail(source, printable(item.key()), "unknown key");
     }
   }
   Model model;
@@ -190,14 +187,14 @@ Model model_from_json(const json& j, const std::string& source) {
   model.y_mean = vector(required(j, source, "y_mean"), source, "y_mean");
   model.m = static_cast<int>(model.u_mean.size());
   model.q = static_cast<int>(model.y_mean.size());
-  if (model.q == 0)
-    throw InputError(prefix(source, "y_mean") + ": the model needs at least one output");
+  if (model.q == 0) json_fail(source, "y_mean", "the model needs at least one output");
   for (const char* key : {"m", "q"}) {
     auto it = j.find(key);
     int expect = key[0] == 'm' ? model.m : model.q;
     if (it != j.end() && (!it->is_number_integer() || it->get<std::int64_t>() != expect)) {
-      throw InputError(prefix(source, key) + ": does not match the length of " +
-                       (key[0] == 'm' ? "u_mean" : "y_mean"));
+      json_fail(
+          source, key,
+          std::string("does not match the length of ") + (key[0] == 'm' ? "u_mean" : "y_mean"));
     }
   }
   const Eigen::Index n = model.n, m = model.m, q = model.q, l = model.l;
@@ -210,8 +207,9 @@ Model model_from_json(const json& j, const std::string& source) {
   // A default state map is allocated from l alone: bound it.
   if (static_cast<double>(n) * static_cast<double>(l) * static_cast<double>(m + q) >
       kMaxStateMapEntries) {
-    throw InputError(prefix(source, "l") + ": a state map of n x l(m+q) = " + std::to_string(n) +
-                     " x " + std::to_string(l * (m + q)) + " coefficients is too large");
+    json_fail(source, "l",
+              "a state map of n x l(m+q) = " + std::to_string(n) + " x " +
+                  std::to_string(l * (m + q)) + " coefficients is too large");
   }
   if (j.contains("state_map")) {
     model.state_map = matrix(j["state_map"], source, "state_map", n, l * (m + q));

@@ -234,7 +234,7 @@ void PinholeCamera::add_noise(Features& f) {
   const double sd = spec_.camera.noise_std;
   const int n = f.size();
   for (int i = 0; i < n; i += 2) {
-    const world::NormalPair z = world::normal_pair(rng_);
+    const NormalPair z = normal_pair(rng_);
     f.v[i] += sd * z.a;
     if (i + 1 < n) f.v[i + 1] += sd * z.b;
   }

@@ -1,124 +1,25 @@
 // Strict parsing of the [real] table into a RealSpec (docs/real.md lists
 // every key with its meaning and range).
-#include <cmath>
-#include <optional>
-#include <set>
-#include <sstream>
-
 #include "cvarl/core/error.h"
 #include "cvarl/core/printable.h"
+#include "cvarl/core/toml_reader.h"
 #include "cvarl/world/real_spec.h"
 
 namespace cvarl::world {
 namespace {
 
-// Reads one key at a time from the [real] table, remembering which keys were
-// asked for so that the rest can be reported as unknown.
-class RealTableReader {
- public:
-  RealTableReader(const toml::table* table, std::string source)
-      : table_(table), source_(std::move(source)) {}
+constexpr const char* kPerRobot = "one per robot";
 
-  [[noreturn]] void fail(const std::string& key, const std::string& what) const {
-    std::ostringstream msg;
-    msg << source_;
-    if (const toml::node* n = table_ ? table_->get(key) : nullptr) {
-      if (n->source().begin.line > 0) msg << ":" << n->source().begin.line;
-    }
-    msg << ": real." << key << ": " << what;
-    throw InputError(msg.str());
-  }
-
-  double number(const std::string& key, double def, double lo, double hi) {
-    const toml::node* n = get(key);
-    if (!n) return def;
-    std::optional<double> v = n->value<double>();
-    if (!v || !(n->is_floating_point() || n->is_integer())) fail(key, "expected a number");
-    check_range(key, *v, lo, hi);
-    return *v;
-  }
-
-  int integer(const std::string& key, int def, int lo, int hi) {
-    const toml::node* n = get(key);
-    if (!n) return def;
-    if (!n->is_integer()) fail(key, "expected an integer");
-    const std::int64_t v = *n->value<std::int64_t>();
-    if (v < lo || v > hi) {
-      fail(key, "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " +
-                    std::to_string(v));
-    }
-    return static_cast<int>(v);
-  }
-
-  std::vector<double> numbers(const std::string& key, const std::vector<double>& def, double lo,
-                              double hi) {
-    const toml::node* n = get(key);
-    if (!n) return def;
-    const toml::array* arr = n->as_array();
-    if (!arr) fail(key, "expected an array of numbers (one per robot)");
-    std::vector<double> out;
-    for (const toml::node& e : *arr) {
-      const std::string entry = "entry " + std::to_string(out.size() + 1) + ": ";
-      if (!(e.is_floating_point() || e.is_integer())) {
-        fail(key, entry + "expected a number (an array of numbers, one per robot)");
-      }
-      const double v = *e.value<double>();
-      check_range(key, v, lo, hi, entry);
-      out.push_back(v);
-    }
-    return out;
-  }
-
-  bool boolean(const std::string& key, bool def) {
-    const toml::node* n = get(key);
-    if (!n) return def;
-    if (!n->is_boolean()) fail(key, "must be true or false");
-    return *n->value<bool>();
-  }
-
-  std::string string(const std::string& key, const std::string& def) {
-    const toml::node* n = get(key);
-    if (!n) return def;
-    if (!n->is_string()) fail(key, "expected a string");
-    return *n->value<std::string>();
-  }
-
-  // A string that must be `a` or `b`.
-  std::string choice(const std::string& key, const std::string& def, const char* a, const char* b) {
-    const std::string v = string(key, def);
-    if (v != a && v != b) {
-      fail(key,
+// A string that must be `a` or `b`.
+std::string choice(TomlReader& r, const std::string& key, const std::string& def, const char* a,
+                   const char* b) {
+  const std::string v = r.string(key, def, {});
+  if (v != a && v != b) {
+    r.fail(key,
            std::string("expected \"") + a + "\" or \"" + b + "\", got \"" + printable(v) + "\"");
-    }
-    return v;
   }
-
-  void finish() const {
-    if (!table_) return;
-    for (const auto& [k, v] : *table_) {
-      const std::string key(k.str());
-      if (!seen_.count(key)) fail(key, "unknown key");
-    }
-  }
-
- private:
-  const toml::node* get(const std::string& key) {
-    seen_.insert(key);
-    return table_ ? table_->get(key) : nullptr;
-  }
-  void check_range(const std::string& key, double v, double lo, double hi,
-                   const std::string& prefix = "") const {
-    if (!std::isfinite(v) || v < lo || v > hi) {
-      std::ostringstream what;
-      what << prefix << "must be in [" << lo << ", " << hi << "], got " << v;
-      fail(key, what.str());
-    }
-  }
-
-  const toml::table* table_;
-  std::string source_;
-  std::set<std::string> seen_;
-};
+  return v;
+}
 
 }  // namespace
 
@@ -185,22 +86,23 @@ RealSpec real_spec_from_toml(const toml::table& root, const std::string& source)
   const toml::node* node = root.get("real");
   const toml::table* table = node ? node->as_table() : nullptr;
   if (node && !table) throw InputError(source + ": real: expected a table [real]");
-  RealTableReader r(table, source);
+  TomlReader r(table, source, "real", TomlReader::UnknownKey::Trailing);
   RealSpec s;
-  s.motor_gain = r.numbers("motor_gain", s.motor_gain, 0.1, 3.0);
-  s.steer_offset = r.numbers("steer_offset", s.steer_offset, -0.5, 0.5);
+  s.motor_gain = r.numbers("motor_gain", s.motor_gain, 0.1, 3.0, kPerRobot);
+  s.steer_offset = r.numbers("steer_offset", s.steer_offset, -0.5, 0.5, kPerRobot);
   // Camera mounts: ranges of what a camera can be, not of what is plausible
   // (docs/real.md gives manufacturing tolerances).
-  s.camera_tilt = r.numbers("camera_tilt", s.camera_tilt, -1.5, 1.5);
-  s.camera_height = r.numbers("camera_height", s.camera_height, 0.01, 5.0);
-  s.camera_hfov = r.numbers("camera_hfov", s.camera_hfov, 0.1, 3.0);
-  s.camera_roll = r.numbers("camera_roll", s.camera_roll, -0.5, 0.5);
-  s.camera_lens_offset = r.numbers("camera_lens_offset", s.camera_lens_offset, -0.25, 0.25);
+  s.camera_tilt = r.numbers("camera_tilt", s.camera_tilt, -1.5, 1.5, kPerRobot);
+  s.camera_height = r.numbers("camera_height", s.camera_height, 0.01, 5.0, kPerRobot);
+  s.camera_hfov = r.numbers("camera_hfov", s.camera_hfov, 0.1, 3.0, kPerRobot);
+  s.camera_roll = r.numbers("camera_roll", s.camera_roll, -0.5, 0.5, kPerRobot);
+  s.camera_lens_offset =
+      r.numbers("camera_lens_offset", s.camera_lens_offset, -0.25, 0.25, kPerRobot);
   s.latency_steps = r.integer("latency_steps", s.latency_steps, 0, 10);
   s.motor_noise = r.number("motor_noise", s.motor_noise, 0.0, 1.0);
   s.stall_steps = r.integer("stall_steps", s.stall_steps, 0, 1000);
   s.backoff_steps = r.integer("backoff_steps", s.backoff_steps, 1, 100);
-  s.backoff_turn = r.boolean("backoff_turn", s.backoff_turn);
+  r.read("backoff_turn", s.backoff_turn);
   s.ball_deceleration = r.number("ball_deceleration", s.ball_deceleration, -1.0, 10.0);
   if (s.ball_deceleration < 0 && s.ball_deceleration != -1.0) {
     r.fail("ball_deceleration", "must be >= 0 (or -1 for the simulation's value)");
@@ -224,9 +126,9 @@ RealSpec real_spec_from_toml(const toml::table& root, const std::string& source)
   s.render_width = r.integer("render_width", s.render_width, 16, 4096);
   s.render_height = r.integer("render_height", s.render_height, 16, 4096);
   s.render_threads = r.integer("render_threads", s.render_threads, 1, 16);
-  s.physics_kind = r.choice("physics", s.physics_kind, "mujoco", "kinematic");
-  s.camera_kind = r.choice("camera", s.camera_kind, "rendered", "analytic");
-  const std::string gl = r.string("gl", gl_backend_name(s.gl));
+  s.physics_kind = choice(r, "physics", s.physics_kind, "mujoco", "kinematic");
+  s.camera_kind = choice(r, "camera", s.camera_kind, "rendered", "analytic");
+  const std::string gl = r.string("gl", gl_backend_name(s.gl), {});
   try {
     s.gl = parse_gl_backend(gl, source + ": real.gl");
   } catch (const InputError&) {

@@ -10,18 +10,16 @@
 #include "cvarl/core/atomic_file.h"
 #include "cvarl/core/error.h"
 #include "cvarl/core/printable.h"
-#include "world/toml_reader.h"
+#include "cvarl/core/toml_reader.h"
 
 namespace cvarl::world {
 
 namespace {
 
-using detail::TomlReader;
-
 void read_region(TomlReader& parent, const char* key, Region& r) {
   const toml::table* t = parent.table(key);
   if (t == nullptr) return;
-  TomlReader rd(*t, parent.key_path(key), parent.source());
+  TomlReader rd(t, parent.source(), parent.key_path(key));
   rd.range("x", r.x_min, r.x_max);
   rd.range("y", r.y_min, r.y_max);
   rd.range("theta", r.theta_min, r.theta_max);
@@ -30,12 +28,12 @@ void read_region(TomlReader& parent, const char* key, Region& r) {
 
 void read_robot(const toml::table& t, const std::string& path, const std::string& source,
                 RobotSpec& r) {
-  TomlReader rd(t, path, source);
+  TomlReader rd(&t, source, path);
   if (!rd.has("name")) rd.fail("name", "is required");
-  rd.text("name", r.name);
+  rd.read("name", r.name);
   if (!rd.has("role")) rd.fail("role", "is required (\"passer\" or \"shooter\")");
   std::string role;
-  rd.text("role", role);
+  rd.read("role", role);
   if (role == "passer") {
     r.role = Role::Passer;
   } else if (role == "shooter") {
@@ -43,14 +41,14 @@ void read_robot(const toml::table& t, const std::string& path, const std::string
   } else {
     rd.fail("role", "must be \"passer\" or \"shooter\", not \"" + printable(role) + "\"");
   }
-  rd.number("length", r.length);
-  rd.number("width", r.width);
-  rd.number("height", r.height);
-  rd.number("wheelbase", r.wheelbase);
-  rd.number("top_speed", r.top_speed);
-  rd.number("steer_limit", r.steer_limit);
-  rd.number("accel", r.accel);
-  rd.number("steer_rate", r.steer_rate);
+  rd.read("length", r.length);
+  rd.read("width", r.width);
+  rd.read("height", r.height);
+  rd.read("wheelbase", r.wheelbase);
+  rd.read("top_speed", r.top_speed);
+  rd.read("steer_limit", r.steer_limit);
+  rd.read("accel", r.accel);
+  rd.read("steer_rate", r.steer_rate);
   rd.colour("colour", r.colour);
   rd.colour("marker_front", r.marker_front);
   rd.colour("marker_back", r.marker_back);
@@ -61,52 +59,52 @@ void read_robot(const toml::table& t, const std::string& path, const std::string
 
 void read_world(TomlReader& w, WorldSpec& s) {
   if (const toml::table* t = w.table("field")) {
-    TomlReader rd(*t, w.key_path("field"), w.source());
-    rd.number("length", s.field.length);
-    rd.number("width", s.field.width);
-    rd.number("corner_fillet", s.field.corner_fillet);
+    TomlReader rd(t, w.source(), w.key_path("field"));
+    rd.read("length", s.field.length);
+    rd.read("width", s.field.width);
+    rd.read("corner_fillet", s.field.corner_fillet);
     rd.finish();
   }
   if (const toml::table* t = w.table("goal")) {
-    TomlReader rd(*t, w.key_path("goal"), w.source());
-    rd.number("width", s.goal.width);
-    rd.number("height", s.goal.height);
-    rd.number("depth", s.goal.depth);
+    TomlReader rd(t, w.source(), w.key_path("goal"));
+    rd.read("width", s.goal.width);
+    rd.read("height", s.goal.height);
+    rd.read("depth", s.goal.depth);
     rd.colour("colour", s.goal.colour);
     rd.finish();
   }
   if (const toml::table* t = w.table("ball")) {
-    TomlReader rd(*t, w.key_path("ball"), w.source());
-    rd.number("radius", s.ball.radius);
-    rd.number("deceleration", s.ball.deceleration);
-    rd.number("restitution", s.ball.restitution);
-    rd.number("kick_speed", s.ball.kick_speed);
+    TomlReader rd(t, w.source(), w.key_path("ball"));
+    rd.read("radius", s.ball.radius);
+    rd.read("deceleration", s.ball.deceleration);
+    rd.read("restitution", s.ball.restitution);
+    rd.read("kick_speed", s.ball.kick_speed);
     rd.colour("colour", s.ball.colour);
     rd.finish();
   }
   if (const toml::table* t = w.table("camera")) {
-    TomlReader rd(*t, w.key_path("camera"), w.source());
+    TomlReader rd(t, w.source(), w.key_path("camera"));
     CameraSpec& c = s.camera;
-    rd.number("hfov", c.hfov);
-    rd.integer("width", c.width);
-    rd.integer("height", c.height);
-    rd.number("mount_height", c.mount_height);
-    rd.number("tilt", c.tilt);
-    rd.number("forward", c.forward);
-    rd.number("noise_std", c.noise_std);
-    rd.number("min_pixels", c.min_pixels);
+    rd.read("hfov", c.hfov);
+    rd.read("width", c.width);
+    rd.read("height", c.height);
+    rd.read("mount_height", c.mount_height);
+    rd.read("tilt", c.tilt);
+    rd.read("forward", c.forward);
+    rd.read("noise_std", c.noise_std);
+    rd.read("min_pixels", c.min_pixels);
     rd.finish();
   }
   if (const toml::table* t = w.table("rewards")) {
-    TomlReader rd(*t, w.key_path("rewards"), w.source());
-    rd.number("goal", s.rewards.goal);
-    rd.number("pass", s.rewards.pass);
-    rd.number("collision", s.rewards.collision);
+    TomlReader rd(t, w.source(), w.key_path("rewards"));
+    rd.read("goal", s.rewards.goal);
+    rd.read("pass", s.rewards.pass);
+    rd.read("collision", s.rewards.collision);
     rd.finish();
   }
   if (const toml::table* t = w.table("referee")) {
-    TomlReader rd(*t, w.key_path("referee"), w.source());
-    rd.number("pass_reach", s.referee.pass_reach);
+    TomlReader rd(t, w.source(), w.key_path("referee"));
+    rd.read("pass_reach", s.referee.pass_reach);
     rd.finish();
   }
   if (const toml::array* a = w.array("robots")) {
@@ -120,9 +118,9 @@ void read_world(TomlReader& w, WorldSpec& s) {
       s.robots.push_back(r);
     }
   }
-  w.number("control_period", s.control_period);
-  w.integer("substeps", s.substeps);
-  w.integer("step_limit", s.step_limit);
+  w.read("control_period", s.control_period);
+  w.read("substeps", s.substeps);
+  w.read("step_limit", s.step_limit);
   if (w.has("ball_start")) read_region(w, "ball_start", s.ball_start);
   w.finish();
 }
@@ -263,7 +261,7 @@ WorldSpec world_spec_from_toml(const toml::table& root, const std::string& sourc
   WorldSpec s = default_world_spec();
   if (const toml::node* w = root.get("world")) {
     if (!w->is_table()) throw InputError(source + ": world: must be a table");
-    TomlReader rd(*w->as_table(), "world", source);
+    TomlReader rd(w->as_table(), source, "world");
     read_world(rd, s);
   }
   validate_world_spec(s, source);

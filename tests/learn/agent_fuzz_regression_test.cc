@@ -12,7 +12,7 @@
 #include <string>
 
 #include "cvarl/core/error.h"
-#include "cvarl/learn/json_util.h"
+#include "cvarl/core/json_reader.h"
 #include "cvarl/learn/modular_agent.h"
 #include "cvarl/learn/q_table.h"
 

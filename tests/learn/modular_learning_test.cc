@@ -8,8 +8,8 @@
 #include <array>
 #include <random>
 
+#include "cvarl/core/random.h"
 #include "cvarl/learn/modular_agent.h"
-#include "cvarl/learn/random.h"
 
 namespace cvarl::learn {
 namespace {
@@ -93,7 +93,7 @@ TEST(ModularLearning, ReLearningResolvesTheConflictTheModulesCannot) {
   for (int ep = 0; ep < 400; ++ep) {
     Corridor w;
     w.obstacle = false;
-    w.x = uniform_index(rng, 6);
+    w.x = uniform_int(rng, 6);
     for (int t = 0; t < 30; ++t) {
       auto x = w.state();
       int a = agent.act_module(0, x.data(), random_walk, rng);
@@ -106,8 +106,8 @@ TEST(ModularLearning, ReLearningResolvesTheConflictTheModulesCannot) {
   // (1b) collision module alone, collision reward only.
   for (int ep = 0; ep < 400; ++ep) {
     Corridor w;
-    w.x = uniform_index(rng, 6);
-    w.lane = uniform_index(rng, 2);
+    w.x = uniform_int(rng, 6);
+    w.lane = uniform_int(rng, 2);
     if (w.x == Corridor::kObstacleX && w.lane == Corridor::kObstacleLane) w.lane = 1;
     for (int t = 0; t < 30; ++t) {
       auto x = w.state();

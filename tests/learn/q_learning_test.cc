@@ -8,9 +8,9 @@
 #include <random>
 
 #include "cvarl/core/error.h"
+#include "cvarl/core/random.h"
 #include "cvarl/learn/q_learner.h"
 #include "cvarl/learn/q_table.h"
-#include "cvarl/learn/random.h"
 
 namespace cvarl::learn {
 namespace {
@@ -140,9 +140,9 @@ TEST(QLearning, ReachesTheOptimalValuesOfAChain) {
   QLearner learner(Chain::kStates, kNumActions, o);
   std::mt19937_64 rng(7);
   for (int episode = 0; episode < 3000; ++episode) {
-    int s = uniform_index(rng, 4);
+    int s = uniform_int(rng, 4);
     for (int t = 0; t < 30; ++t) {
-      int a = uniform_index(rng, kNumActions);  // off-policy: uniform behaviour
+      int a = uniform_int(rng, kNumActions);  // off-policy: uniform behaviour
       int s2 = Chain::next(s, a);
       bool terminal = s2 == 4;
       learner.update(q, s, a, terminal ? 1.0 : 0.0, s2, end_of(terminal, t == 29));

@@ -12,7 +12,7 @@
 
 #include "cvarl/core/atomic_file.h"
 #include "cvarl/core/error.h"
-#include "cvarl/learn/random.h"
+#include "cvarl/core/random.h"
 
 namespace cvarl::learn {
 namespace {

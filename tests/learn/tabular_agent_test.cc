@@ -7,7 +7,7 @@
 #include <random>
 
 #include "cvarl/core/atomic_file.h"
-#include "cvarl/learn/random.h"
+#include "cvarl/core/random.h"
 
 namespace cvarl::learn {
 namespace {
@@ -24,7 +24,7 @@ TEST(TabularAgent, LearnsTheWalkThroughItsQuantiserAndRoundTrips) {
   Explorer explore(ExplorerOptions::semi_uniform(1.0));
   std::mt19937_64 rng(2);
   for (int ep = 0; ep < 2000; ++ep) {
-    double x = 0.5 + uniform_index(rng, 4);
+    double x = 0.5 + uniform_int(rng, 4);
     for (int t = 0; t < 40; ++t) {
       int a = agent.act(&x, explore, rng);
       double x2 = a == 1 ? x + 1.0 : a == 0 ? std::max(0.5, x - 1.0) : x;

@@ -8,7 +8,7 @@
 #include <cmath>
 #include <vector>
 
-#include "cvarl/world/random.h"
+#include "cvarl/core/random.h"
 #include "cvarl/world/robot_body.h"
 #include "cvarl/world/spec_toml.h"
 

@@ -10,7 +10,7 @@
 #include <span>
 #include <vector>
 
-#include "cvarl/world/random.h"
+#include "cvarl/core/random.h"
 #include "cvarl/world/types.h"
 
 namespace cvarl::env {
@@ -23,7 +23,7 @@ class RandomHoldPolicy {
   void act(std::span<world::Action> out);
 
  private:
-  world::Rng rng_;
+  Rng rng_;
   int max_hold_;
   std::vector<world::Action> current_;
   std::vector<int> left_;

@@ -4,7 +4,7 @@
 // robot are rejected and redrawn (docs/world.md, "Trials").
 #pragma once
 
-#include "cvarl/world/random.h"
+#include "cvarl/core/random.h"
 #include "cvarl/world/spec.h"
 #include "cvarl/world/types.h"
 
@@ -12,6 +12,6 @@ namespace cvarl::env {
 
 // Throws InputError when 10000 draws find no valid start (regions that
 // force an overlap).
-world::WorldState sample_start_state(const world::WorldSpec& spec, world::Rng& rng);
+world::WorldState sample_start_state(const world::WorldSpec& spec, Rng& rng);
 
 }  // namespace cvarl::env

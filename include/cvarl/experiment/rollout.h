@@ -9,6 +9,7 @@
 #include <random>
 #include <vector>
 
+#include "cvarl/core/random.h"
 #include "cvarl/env/env.h"
 #include "cvarl/sysid/dataset.h"
 
@@ -119,11 +120,6 @@ class RandomHoldPolicy {
 
 // The index of `a` in world::kActions (the Q tables' action index).
 int action_index(const world::Action& a);
-
-// Uniform integer in [0, n) from a 64-bit engine, the same on every platform.
-int uniform_int(std::mt19937_64& rng, int n);
-// Uniform double in [0, 1), the same on every platform.
-double uniform01(std::mt19937_64& rng);
 
 // Runs `trials` random-action trials, seeded `seed`, `seed+1`, ..., recording each.
 std::vector<TrialRecord> record_random_trials(env::Env& env, int trials, std::uint64_t seed,

@@ -23,7 +23,7 @@
 //
 // Random draws: each choose() consumes exactly one engine output for the
 // explore/exploit decision, one more when exploring, and one more when a
-// greedy tie has to be broken. All draws use cvarl::learn::uniform01, so the
+// greedy tie has to be broken. All draws use cvarl::uniform01, so the
 // same seed gives the same actions on every platform.
 #pragma once
 

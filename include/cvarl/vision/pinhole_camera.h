@@ -19,9 +19,9 @@
 
 #include <vector>
 
+#include "cvarl/core/random.h"
 #include "cvarl/vision/camera.h"
 #include "cvarl/vision/pinhole_projection.h"
-#include "cvarl/world/random.h"
 #include "cvarl/world/robot_body.h"
 #include "cvarl/world/spec.h"
 
@@ -52,7 +52,7 @@ class PinholeCamera final : public Camera {
   void add_noise(world::Features& f);
 
   world::WorldSpec spec_;
-  world::Rng rng_;
+  Rng rng_;
   CameraFrame frame_;                  // of the robot being observed from
   std::vector<world::BodyBox> boxes_;  // every robot's body this step
   double cos_tilt_, sin_tilt_, focal_px_;

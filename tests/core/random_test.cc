@@ -1,13 +1,13 @@
-// The hand-written random maps of world/random.h: the polar method's pairs
+// The hand-written random maps of core/random.h: the polar method's pairs
 // are standard normal and independent, within bounds set by the sample
 // size, and a seed fixes them.
-#include "cvarl/world/random.h"
+#include "cvarl/core/random.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-namespace cvarl::world {
+namespace cvarl {
 namespace {
 
 TEST(NormalPair, MomentsMatchAStandardNormal) {
@@ -53,4 +53,4 @@ TEST(NormalPair, SameSeedSameDrawsOtherSeedOthers) {
 }
 
 }  // namespace
-}  // namespace cvarl::world
+}  // namespace cvarl

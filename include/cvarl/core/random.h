@@ -1,19 +1,20 @@
-// Deterministic random draws for the worlds: every draw comes from a
-// std::mt19937_64 (whose output sequence the C++ standard fixes) mapped by
-// the hand-written functions below, so a seed gives byte-identical runs on
-// every platform (std::uniform_*_distribution and std::normal_distribution
-// are implementation-defined).
+// Platform-independent random draws: every draw in cvarl comes from a
+// std::mt19937_64 (whose output sequence the C++ standard fixes bit for bit)
+// mapped by the hand-written functions below, so a seed gives byte-identical
+// runs on every platform (std::uniform_*_distribution and
+// std::normal_distribution are implementation-defined).
 #pragma once
 
 #include <cmath>
 #include <cstdint>
 #include <random>
 
-namespace cvarl::world {
+namespace cvarl {
 
 using Rng = std::mt19937_64;
 
-// SplitMix64 finaliser: derives independent seeds (per episode, per camera).
+// SplitMix64 finaliser: derives independent seeds (per trial, per episode,
+// per camera).
 inline std::uint64_t mix_seed(std::uint64_t x) {
   x += 0x9E3779B97F4A7C15ULL;
   x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ULL;
@@ -21,13 +22,14 @@ inline std::uint64_t mix_seed(std::uint64_t x) {
   return x ^ (x >> 31);
 }
 
-// Uniform in [0, 1) with 53 random bits.
+// Uniform in [0, 1) with 53 random bits. Consumes one engine output.
 inline double uniform01(Rng& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
 
 inline double uniform(Rng& rng, double lo, double hi) { return lo + (hi - lo) * uniform01(rng); }
 
-// Uniform integer in [0, n), n > 0 (floor of a 53-bit uniform times n;
-// bias below n * 2^-53).
+// Uniform integer in [0, n), n > 0 (floor of a 53-bit uniform times n; bias
+// below n * 2^-53). Consumes one engine output. The product is below n for
+// every int n, so the final guard never changes a draw.
 inline int uniform_int(Rng& rng, int n) {
   const int k = static_cast<int>(uniform01(rng) * n);
   return k < n ? k : n - 1;
@@ -52,4 +54,4 @@ inline NormalPair normal_pair(Rng& rng) {
   }
 }
 
-}  // namespace cvarl::world
+}  // namespace cvarl
