@@ -182,12 +182,12 @@ MethodResult learn_and_evaluate(env::Env& env, Team& team, const ExperimentConfi
     // validated again with the passer as it is after it (the partner of the
     // evaluation), and the best by the sum of both validation scores goes
     // on; a tie keeps the turn's own choice.
-    const int shooter_restarts = cfg.schedule.restarts;
-    const bool final_choice = shooter_restarts > 1 && cfg.schedule.passer_again_trials > 0;
+    const bool final_choice = cfg.schedule.restarts > 1 && cfg.schedule.passer_again_trials > 0;
     Learners shooters;
     const size_t shooter_curves = out.curves.size();
     turn(shooter, std::vector<Behaviour>(nr, Behaviour::Greedy), cfg.schedule.shooter_trials,
-         kPhaseShooter, false, "shooter", shooter_restarts, final_choice ? &shooters : nullptr);
+         kPhaseShooter, false, "shooter", cfg.schedule.restarts,
+         final_choice ? &shooters : nullptr);
     // [schedule] passer_again_trials: the passer's second turn, the shooter
     // playing, trials running on after a pass; the modules learn too.
     if (cfg.schedule.passer_again_trials > 0) {

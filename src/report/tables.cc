@@ -229,19 +229,15 @@ namespace {
 // What "after learning" means under the run's [learn] transfer rule
 // (docs/real.md, "Transfer").
 std::string after_learning_meaning(const std::string& rule) {
-  if (rule == "keep" || rule == "requantise") {
-    return fmt::format(
-        "after re-learning in the real environment on the state of the simulation's models "
-        "(transfer = \"{}\"{}; the models re-identified on the real data give Table 1's real "
-        "rows and the swap check)",
-        rule, rule == "requantise" ? ", the quantiser refitted on the real data" : "");
+  if (rule == "keep") {
+    return "after re-learning in the real environment on the state of the simulation's models "
+           "(transfer = \"keep\"; the models re-identified on the real data give Table 1's real "
+           "rows and the swap check)";
   }
-  if (rule == "mean" || rule == "mode") {
-    return fmt::format(
-        "after re-identification and re-learning in the real environment, on the re-identified "
-        "models' state (transfer = \"{}\": each new cell's values from the simulation's "
-        "cells{})",
-        rule, rule == "mode" ? ", the one most of its samples come from" : ", their mean");
+  if (rule == "mode") {
+    return "after re-identification and re-learning in the real environment, on the re-identified "
+           "models' state (transfer = \"mode\": each new cell's values from the simulation's "
+           "cells, the one most of its samples come from)";
   }
   return "after re-identification and re-learning in the real environment";
 }
