@@ -30,7 +30,7 @@ const CLI::Validator kFiniteNonNegative(
 struct IdentifyArgs {
   std::string data, episode_column, save;
   std::vector<std::string> inputs, outputs;
-  int max_lag = 10, min_lag = 1, max_order = -1;
+  int max_lag = -1, min_lag = 1, max_order = -1;
   double ridge = 1e-8;
   bool json = false;
 };
@@ -39,21 +39,33 @@ nlohmann::json number_or_null(double x) {
   return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json();
 }
 
+// "  (at the cap)" when the criterion's minimum lies on the search bound.
+std::string cap_note(bool at_cap) { return at_cap ? "  (at the cap: a larger bound may choose more)" : ""; }
+
 void print_table(const IdentifyArgs& a, const cvarl::sysid::IdentifyResult& r) {
   const auto& model = r.model;
-  std::string out = fmt::format("# {}: {} inputs, {} outputs, N = {} windows\n", a.data, model.m,
+  std::string out = fmt::format("# {}: {} inputs, {} outputs, N = {} samples\n", a.data, model.m,
                                 model.q, r.samples);
+  out += fmt::format("# history length: ARX model of the past, l = {} .. {}\n", r.lags.front().l,
+                     r.max_lag);
+  out += fmt::format("{:>4} {:>12} {:>14}\n", "l", "log|R|", "AIC");
+  for (const auto& c : r.lags) {
+    out += fmt::format("{:>4} {:>12.4f} {:>14.2f}{}\n", c.l, c.log_det_R, c.aic,
+                       c.l == model.l ? "  <- chosen" + cap_note(r.lag_at_cap) : "");
+  }
+  out += fmt::format("# order at l = {}: n = 1 .. {}\n", model.l, r.max_order);
   out += fmt::format("{:>4} {:>4} {:>12} {:>14}\n", "l", "n", "log|R|", "AIC");
   for (const auto& c : r.candidates) {
     const bool chosen = c.l == model.l && c.n == model.n;
-    std::string note = chosen ? "<- chosen" : (c.stable() ? "" : "unstable");
+    std::string note = chosen ? "<- chosen" + cap_note(r.order_at_cap) : (c.stable() ? "" : "unstable");
     out += fmt::format("{:>4} {:>4} {:>12.4f} {:>14.2f}", c.l, c.n, c.log_det_R, c.aic);
     out += note.empty() ? "\n" : "  " + note + "\n";
   }
   out += fmt::format(
-      "chosen: l = {}, n = {}, log|R| = {:.4f}, AIC = {:.2f}; spectral radius of A {:.4f}, "
+      "chosen: l = {}{}, n = {}{}, log|R| = {:.4f}, AIC = {:.2f}; spectral radius of A {:.4f}, "
       "of A-KC {:.4f}{}\n",
-      model.l, model.n, model.log_det_R, model.aic, r.spectral_radius, r.predictor_radius,
+      model.l, r.lag_at_cap ? " (cap)" : "", model.n, r.order_at_cap ? " (cap)" : "",
+      model.log_det_R, model.aic, r.spectral_radius, r.predictor_radius,
       r.stable() ? "" : " (UNSTABLE: no stable candidate)");
   std::fputs(out.c_str(), stdout);
 }
@@ -67,6 +79,16 @@ void print_json(const cvarl::sysid::IdentifyResult& r) {
   j["predictor_radius"] = r.predictor_radius;
   j["stable"] = r.stable();
   j["canonical_correlations"] = r.canonical_correlations;
+  j["max_lag"] = r.max_lag;
+  j["max_order"] = r.max_order;
+  j["lag_at_cap"] = r.lag_at_cap;
+  j["order_at_cap"] = r.order_at_cap;
+  nlohmann::json lags = nlohmann::json::array();
+  for (const auto& c : r.lags) {
+    lags.push_back(
+        {{"l", c.l}, {"log_det_R", number_or_null(c.log_det_R)}, {"aic", number_or_null(c.aic)}});
+  }
+  j["lags"] = std::move(lags);
   nlohmann::json rows = nlohmann::json::array();
   for (const auto& c : r.candidates) {
     rows.push_back({{"l", c.l},
@@ -93,11 +115,11 @@ cvarl::app::Command kIdentify(
           ->required();
       sub.add_option("--episode-column", a->episode_column,
                      "column whose changes of value start a new episode (no window straddles two)");
-      sub.add_option("--max-lag", a->max_lag, "largest history length l tried (default 10)")
+      sub.add_option("--max-lag", a->max_lag, "largest history length l tried (default: the largest the data support, at most 40)")
           ->check(CLI::Range(1, 200));
       sub.add_option("--min-lag", a->min_lag, "smallest history length l tried (default 1)")
           ->check(CLI::Range(1, 200));
-      sub.add_option("--max-order", a->max_order, "largest order n tried (default min(l q, 30))")
+      sub.add_option("--max-order", a->max_order, "largest order n tried at the chosen l (default min(l q, 30))")
           ->check(CLI::Range(1, 10000));
       sub.add_option("--ridge", a->ridge,
                      "covariance regularisation, relative to unit variance (default 1e-8)")
@@ -108,7 +130,7 @@ cvarl::app::Command kIdentify(
           "Example:\n  cvarl identify --data ../shared/data/daisy/dryer.csv --inputs u_voltage "
           "--outputs y_air_temp --save dryer.json");
       return [a] {
-        if (a->min_lag > a->max_lag) {
+        if (a->max_lag > 0 && a->min_lag > a->max_lag) {
           throw cvarl::InputError("--min-lag: " + std::to_string(a->min_lag) +
                                   " is above --max-lag " + std::to_string(a->max_lag));
         }

@@ -13,6 +13,7 @@
 #include <string>
 
 #include "cvarl/core/error.h"
+#include "cvarl/sysid/estimator.h"
 #include "window_covariance.h"
 
 namespace cvarl::sysid {
@@ -25,6 +26,8 @@ using Eigen::VectorXd;
 using Indices = std::vector<Index>;
 
 constexpr int kDefaultOrderCap = 30;
+// Largest history length an automatic max lag reaches.
+constexpr int kAutomaticLagCap = 40;
 
 // Positions of the variables of lag l inside the window vector of max lag L:
 // the sample at time t + s, channel c, sits at (s + L) d + c.
@@ -81,7 +84,6 @@ struct LagFit {
   MatrixXd J;             // max_n x l(m+q): canonical variates of the past
   // Covariance of [u(t); x(t); x(t+1); y(t)] with x the max_n variates.
   MatrixXd big;
-  std::vector<double> log_det;  // scaled log|R_n| for n = 1 .. max_n
 };
 
 LagFit fit_lag(const internal::WindowCovariance& wc, int m, int q, int l, int max_order) {
@@ -130,16 +132,6 @@ LagFit fit_lag(const internal::WindowCovariance& wc, int m, int q, int l, int ma
   T.bottomRightCorner(q, q).setIdentity();
   fit.big = T * Sz * T.transpose();
 
-  // R_n for every n from one Cholesky of cov([u(t); x_1..x_max]): the factor
-  // of a leading block is the leading block of the factor.
-  const Index nz = m + cap;
-  const auto Lz = cholesky(fit.big.topLeftCorner(nz, nz), "the state-input covariance");
-  const MatrixXd G = Lz.matrixL().solve(fit.big.block(0, m + 2 * cap, nz, q));
-  const MatrixXd Syy = fit.big.bottomRightCorner(q, q);
-  for (Index n = 1; n <= cap; ++n) {
-    const auto Gn = G.topRows(m + n);
-    fit.log_det.push_back(log_det_spd(Syy - Gn.transpose() * Gn));
-  }
   return fit;
 }
 
@@ -198,11 +190,81 @@ bool finite(const Model& m) {
          std::isfinite(m.log_det_R) && std::isfinite(m.aic);
 }
 
+// AIC = N log|R| + 2 f M with Larimore's small-sample factor
+// f = N / (N - (M/q + (q+1)/2)); +inf when the denominator is <= 0.
+double corrected_aic(double log_det_R, double params, int q, long samples) {
+  const double N = static_cast<double>(samples);
+  const double denom = N - (params / q + (q + 1) / 2.0);
+  if (denom <= 0.0 || !std::isfinite(log_det_R)) return std::numeric_limits<double>::infinity();
+  return N * log_det_R + 2.0 * (N / denom) * params;
+}
+
+// AIC of the ARX models y(t) = D0 u(t) + sum_{i=1..p} G_i w(t-i) + e(t) for
+// p = min_lag .. L on the common windows: one Cholesky of the covariance of
+// [u(t); w(t-1); ..; w(t-L)] gives every p (leading blocks).
+std::vector<LagCandidate> arx_lags(const internal::WindowCovariance& wc, int m, int q,
+                                   int min_lag, double log_scale) {
+  const WindowLayout w{wc.lag, wc.dim, m, q};
+  const Index d = wc.dim, L = wc.lag;
+  Indices Z = w.now(0, m);
+  for (Index i = 1; i <= L; ++i)
+    for (Index c = 0; c < d; ++c) Z.push_back(w.at(-i, c));
+  const Indices Yt = w.now(m, q);
+  const auto Lz = cholesky(sub(wc.S, Z, Z), "the past covariance");
+  const MatrixXd G = Lz.matrixL().solve(sub(wc.S, Z, Yt));
+  const MatrixXd Syy = sub(wc.S, Yt, Yt);
+  std::vector<LagCandidate> out;
+  for (Index p = min_lag; p <= L; ++p) {
+    const auto Gp = G.topRows(m + p * d);
+    const double ld = log_det_spd(Syy - Gp.transpose() * Gp) + log_scale;
+    const double params = static_cast<double>(q) * (m + p * d) + q * (q + 1) / 2.0;
+    out.push_back({static_cast<int>(p), ld, corrected_aic(ld, params, q, wc.windows)});
+  }
+  return out;
+}
+
+// The one-step innovations of a candidate's own predictor over the data
+// (data units): x(l) by the window formula, then
+// e = y - y_mean - C x - D du, x <- A x + B du + K e, scored for t >= l.
+struct OwnInnovations {
+  MatrixXd covariance;
+  long samples = 0;
+};
+
+OwnInnovations own_innovations(const Model& model, const Dataset& data) {
+  const Index n = model.n, q = model.q, m = model.m;
+  MatrixXd sum = MatrixXd::Zero(q, q);
+  VectorXd x(n), next(n), e(q), du(m);
+  long count = 0;
+  for (const Sequence& ep : data.episodes) {
+    const Index T = ep.y.rows();
+    if (T <= model.l) continue;
+    x = window_state(model, ep.u, ep.y, model.l);
+    for (Index t = model.l; t < T; ++t) {
+      if (m > 0) du = ep.u.row(t).transpose() - model.u_mean;
+      e = ep.y.row(t).transpose() - model.y_mean;
+      e.noalias() -= model.C * x;
+      if (m > 0) e.noalias() -= model.D * du;
+      sum.noalias() += e * e.transpose();
+      next.noalias() = model.A * x;
+      if (m > 0) next.noalias() += model.B * du;
+      next.noalias() += model.K * e;
+      x.swap(next);
+    }
+    count += T - model.l;
+  }
+  return {count > 0 ? MatrixXd(sum / static_cast<double>(count)) : sum, count};
+}
+
 void check_options(const IdentifyOptions& o) {
   if (o.min_lag < 1) throw InputError("min lag must be >= 1, got " + std::to_string(o.min_lag));
-  if (o.max_lag < o.min_lag) {
+  if (o.max_lag != -1 && o.max_lag < o.min_lag) {
     throw InputError("max lag " + std::to_string(o.max_lag) + " is below the min lag " +
                      std::to_string(o.min_lag));
+  }
+  if (o.max_lag == 0 || o.max_lag < -1) {
+    throw InputError("max lag must be >= 1 (or -1 for automatic), got " +
+                     std::to_string(o.max_lag));
   }
   if (o.max_lag > 200) throw InputError("max lag must be <= 200, got " + std::to_string(o.max_lag));
   if (o.max_order == 0 || o.max_order < -1) {
@@ -211,26 +273,25 @@ void check_options(const IdentifyOptions& o) {
   }
   if (!(o.ridge >= 0.0) || !std::isfinite(o.ridge))
     throw InputError("ridge must be a finite number >= 0");
-  if (!(o.lag_price >= 0.0) || !std::isfinite(o.lag_price)) {
-    throw InputError("lag price must be a finite number >= 0");
-  }
 }
 
 }  // namespace
 
 double aic_value(double log_det_R, int n, int m, int q, long samples) {
   const double params = static_cast<double>(n) * (2 * q + m) + q * m + q * (q + 1) / 2.0;
-  const double N = static_cast<double>(samples);
-  const double denom = N - (params / q + (q + 1) / 2.0);
-  if (denom <= 0.0) return std::numeric_limits<double>::infinity();
-  const double f = N / denom;  // Larimore's small-sample correction
-  return N * log_det_R + 2.0 * f * params;
+  return corrected_aic(log_det_R, params, q, samples);
 }
 
 bool enough_data_for_lag(const Dataset& data, int max_lag) {
   if (max_lag < 1) return false;
   const long needed = 2L * 2 * max_lag * (data.inputs() + data.outputs()) + 1;
   return internal::count_windows(data, max_lag) >= needed;
+}
+
+int automatic_max_lag(const Dataset& data) {
+  int lag = 0;
+  while (lag < kAutomaticLagCap && enough_data_for_lag(data, lag + 1)) ++lag;
+  return lag;
 }
 
 IdentifyResult identify(const Dataset& data, const IdentifyOptions& options) {
@@ -240,7 +301,11 @@ IdentifyResult identify(const Dataset& data, const IdentifyOptions& options) {
   if (data.episodes.empty()) throw InputError("no data: the dataset has no episodes");
   const internal::Scaling scaling = internal::channel_scaling(data);
 
-  const int L = options.max_lag;
+  const int L = options.max_lag > 0 ? options.max_lag : std::max(1, automatic_max_lag(data));
+  if (L < options.min_lag) {
+    throw InputError("too few samples for min lag " + std::to_string(options.min_lag) + ": " +
+                     std::to_string(data.rows()) + " rows; lower the min lag or add data");
+  }
   const long windows = internal::count_windows(data, L);
   const long needed = 2L * 2 * L * (m + q) + 1;  // twice the window dimension
   if (windows < needed) {
@@ -249,69 +314,85 @@ IdentifyResult identify(const Dataset& data, const IdentifyOptions& options) {
                      " windows of " + std::to_string(2 * L) + " rows, at least " +
                      std::to_string(needed) + " needed; lower the max lag or add data");
   }
-  internal::WindowCovariance wc = internal::window_covariance(data, scaling, L);
-  wc.S.diagonal().array() += options.ridge;
-
   double log_scale = 0.0;  // log|R| in data units = scaled + 2 sum log s_y
   for (int i = 0; i < q; ++i) log_scale += 2.0 * std::log(scaling.scale(m + i));
 
   IdentifyResult result;
-  result.samples = wc.windows;
-  std::vector<LagFit> fits;
-  for (int l = options.min_lag; l <= L; ++l) {
-    fits.push_back(fit_lag(wc, m, q, l, options.max_order));
-    const LagFit& fit = fits.back();
-    for (int n = 1; n <= fit.max_n; ++n) {
-      const double ld = fit.log_det[static_cast<std::size_t>(n - 1)] + log_scale;
-      const double aic = aic_value(ld, n, m, q, wc.windows);
-      double rho = std::numeric_limits<double>::infinity(), rho_p = rho;
-      if (std::isfinite(aic)) {
-        const Model c = build_model(fit, m, q, n);
-        rho = spectral_radius(c.A);
-        rho_p = spectral_radius(c.A - c.K * c.C);
-      }
-      result.candidates.push_back({l, n, ld, aic, rho, rho_p});
-    }
+  result.max_lag = L;
+  // The history length: the order of the ARX model of the past chosen by
+  // AIC, on the windows of the largest lag (one sample for every order).
+  {
+    internal::WindowCovariance wc = internal::window_covariance(data, scaling, L);
+    wc.S.diagonal().array() += options.ridge;
+    result.lags = arx_lags(wc, m, q, options.min_lag, log_scale);
   }
-  // Best order per lag (among stable candidates if required and possible).
-  auto best_per_lag = [&](bool stable_only) {
-    std::vector<std::pair<double, int>> best(fits.size(),
-                                             {std::numeric_limits<double>::infinity(), 0});
-    for (const Candidate& c : result.candidates) {
-      auto& b = best[static_cast<std::size_t>(c.l - options.min_lag)];
-      if (std::isfinite(c.aic) && (!stable_only || c.stable()) && c.aic < b.first) {
-        b = {c.aic, c.n};
+  int l = options.min_lag;
+  double best = std::numeric_limits<double>::infinity();
+  for (const LagCandidate& c : result.lags) {
+    if (c.aic < best) best = c.aic, l = c.l;
+  }
+  if (!std::isfinite(best)) {
+    throw InputError("no history length has a finite AIC: too little data for the lags tried");
+  }
+  result.lag_at_cap = l == L && L > options.min_lag;
+
+  // The state at that lag, on every window of 2l rows; every order's
+  // model is scored by its own one-step predictor on the samples t >= l.
+  internal::WindowCovariance wc = internal::window_covariance(data, scaling, l);
+  wc.S.diagonal().array() += options.ridge;
+  const LagFit fit = fit_lag(wc, m, q, l, options.max_order);
+  result.max_order = fit.max_n;
+  std::vector<Model> models;
+  long scored = 0;
+  for (int n = 1; n <= fit.max_n; ++n) {
+    Model c = build_model(fit, m, q, n);
+    unscale(&c, scaling);
+    double ld = std::numeric_limits<double>::infinity(), aic = ld, rho = ld, rho_p = ld;
+    if (finite(c)) {
+      rho = spectral_radius(c.A);
+      rho_p = spectral_radius(c.A - c.K * c.C);
+      // An unstable predictor's innovations grow without bound: no AIC.
+      if (rho_p < 1.0) {
+        const OwnInnovations own = own_innovations(c, data);
+        scored = own.samples;
+        // The ridge's variance on every output direction, as in the window
+        // covariance: an output that is an exact copy of another keeps a
+        // bounded log|R| instead of rounding noise.
+        MatrixXd R = own.covariance;
+        R.diagonal().array() += options.ridge * scaling.scale.tail(q).array().square();
+        ld = log_det_spd(R);
+        aic = aic_value(ld, n, m, q, own.samples);
       }
     }
-    return best;
+    c.log_det_R = ld;
+    c.aic = aic;
+    result.candidates.push_back({l, n, ld, aic, rho, rho_p});
+    models.push_back(std::move(c));
+  }
+  // The order: lowest AIC among the stable candidates (or among all when
+  // none is stable and stability is not required).
+  auto pick = [&](bool stable_only) {
+    int chosen = -1;
+    double low = std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < result.candidates.size(); ++i) {
+      const Candidate& c = result.candidates[i];
+      if (std::isfinite(c.aic) && (!stable_only || c.stable()) && c.aic < low) {
+        low = c.aic, chosen = static_cast<int>(i);
+      }
+    }
+    return chosen;
   };
-  auto best = best_per_lag(options.require_stable);
-  bool any = std::any_of(best.begin(), best.end(), [](const auto& b) { return b.second > 0; });
-  if (!any && options.require_stable) best = best_per_lag(false);
-  // Lag rule: raise l while the next lag's best AIC improves by more than the
-  // price of its extra state-map coefficients.
-  std::size_t pick = 0;
-  while (pick < best.size() && best[pick].second == 0) ++pick;  // no finite candidate at this lag
-  if (pick == best.size()) {
+  int index = pick(options.require_stable);
+  if (index < 0 && options.require_stable) index = pick(false);
+  if (index < 0) {
     throw InputError("no candidate model has a finite AIC: too little data for the orders tried");
   }
-  for (std::size_t next = pick + 1; next < best.size(); ++next) {
-    if (best[next].second == 0) continue;
-    const double price = options.lag_price * 2.0 * best[next].second * (m + q);
-    if (best[next].first < best[pick].first - price) {
-      pick = next;
-    } else {
-      break;
-    }
-  }
-  const LagFit& fit = fits[pick];
-  const int n = best[pick].second;
-  Model model = build_model(fit, m, q, n);
-  unscale(&model, scaling);
+  const int n = result.candidates[static_cast<std::size_t>(index)].n;
+  result.order_at_cap = n == fit.max_n && fit.max_n > 1;
+  result.samples = scored;
+  Model model = std::move(models[static_cast<std::size_t>(index)]);
   model.input_names = data.input_names;
   model.output_names = data.output_names;
-  model.log_det_R = fit.log_det[static_cast<std::size_t>(n - 1)] + log_scale;
-  model.aic = aic_value(model.log_det_R, n, m, q, wc.windows);
   if (!finite(model)) {
     const double lo = scaling.scale.minCoeff(), hi = scaling.scale.maxCoeff();
     if (hi / lo > 1e150) {

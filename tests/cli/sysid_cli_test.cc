@@ -97,7 +97,10 @@ TEST_F(SysidCli, IdentifyThenPredictRecoversTheOrder) {
   ASSERT_EQ(r.rc, 0) << r.err;
   const auto k = nlohmann::json::parse(r.out);
   EXPECT_EQ(k["chosen"]["n"].get<int>(), 3);
-  EXPECT_EQ(k["candidates"].size(), 2u + 4 + 6 + 8);  // n <= l q at l = 1..4
+  const int l = k["chosen"]["l"].get<int>();
+  EXPECT_EQ(k["lags"].size(), 4u);                          // l = 1..4
+  EXPECT_EQ(k["candidates"].size(), static_cast<std::size_t>(2 * l));  // n <= l q
+  EXPECT_EQ(k["lag_at_cap"].get<bool>(), l == 4);
 }
 
 TEST_F(SysidCli, BadDataExitsTwoWithOneLineAndWritesNothing) {

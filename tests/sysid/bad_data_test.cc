@@ -34,10 +34,17 @@ TEST(BadData, ConstantChannelNamesTheChannel) {
 }
 
 TEST(BadData, TooFewRowsForTheLag) {
-  expect_error_mentioning(sample(1, 60), {}, "too few samples for max lag 10");
   IdentifyOptions o;
+  o.max_lag = 10;
+  expect_error_mentioning(sample(1, 60), o, "too few samples for max lag 10");
   o.max_lag = 2;
   EXPECT_NO_THROW(identify(sample(1, 60), o));
+  // The automatic max lag is the largest the data support: 60 rows of
+  // d = 4 channels give 60 - 2L + 1 >= 16 L + 1 windows for L <= 3.
+  EXPECT_EQ(automatic_max_lag(sample(1, 60)), 3);
+  EXPECT_EQ(identify(sample(1, 60), {}).max_lag, 3);
+  o.max_lag = -1;
+  expect_error_mentioning(sample(1, 10), o, "too few samples");
 }
 
 TEST(BadData, NonFiniteValuesAndBadOptions) {

@@ -14,21 +14,18 @@
 namespace cvarl::sysid {
 
 struct IdentifyOptions {
-  // History lengths tried: l = min_lag .. max_lag (past and future both l).
+  // History lengths l tried (past and future both l): min_lag .. max_lag;
+  // max_lag -1 means automatic: the largest lag the data support
+  // (enough_data_for_lag), at most 40.
   int min_lag = 1;
-  int max_lag = 10;
-  // Largest state order tried; -1 means min(l q, 30) for each l.
+  int max_lag = -1;
+  // Largest state order tried; -1 means min(l q, 30) at the chosen l.
   int max_order = -1;
   // Tikhonov term added to the diagonal of the window covariance after every
   // channel is scaled to unit variance: keeps every Cholesky factor defined
   // for collinear or rank-deficient data (their directions then carry a
   // variance of `ridge`). Relative to unit variance, so it is unit-free.
   double ridge = 1e-8;
-  // Lag rule: l is raised from min_lag while the best AIC at l+1 beats the
-  // best at l by more than lag_price * 2 n (m+q), n the best order at l+1:
-  // the AIC price of the n (m+q) state-map coefficients one more lag adds
-  // (docs/sysid.md, "Choosing l"). 0 picks the l of the lowest AIC.
-  double lag_price = 1.0;
   // Choose only among candidates whose A and A - K C are both stable
   // (spectral radius < 1: bounded free-run and one-step predictions);
   // when no candidate is stable the best unstable one is returned and
@@ -36,8 +33,15 @@ struct IdentifyOptions {
   bool require_stable = true;
 };
 
-// One row of the paper's Table 1: history length, order, log|R| (data units)
-// and AIC = N log|R| + 2 f M.
+// One row of the lag table: the ARX model of the past of order l, its
+// log|R| (data units) and AIC; the chosen l has the lowest AIC.
+struct LagCandidate {
+  int l;
+  double log_det_R, aic;
+};
+
+// One row of the paper's Table 1 at the chosen l: order, log|R| of the
+// candidate's own one-step innovations (data units) and AIC = N log|R| + 2 f M.
 struct Candidate {
   int l, n;
   double log_det_R, aic;
@@ -48,8 +52,15 @@ struct Candidate {
 
 struct IdentifyResult {
   Model model;                                 // the chosen (l, n)
-  std::vector<Candidate> candidates;           // every (l, n) tried, by l then n
-  long samples = 0;                            // N: windows used (the same for every l)
+  std::vector<LagCandidate> lags;              // every l tried, min_lag .. max_lag
+  std::vector<Candidate> candidates;           // every n tried at the chosen l
+  long samples = 0;                            // N: samples scored for the orders' AIC
+  int max_lag = 0;                             // the largest l tried
+  int max_order = 0;                           // the largest n tried
+  // The criterion's minimum lies on the search bound: a larger bound might
+  // choose more (a lag cap of min_lag, or an order cap of 1, is not flagged).
+  bool lag_at_cap = false;
+  bool order_at_cap = false;
   std::vector<double> canonical_correlations;  // at the chosen l, largest first
   double spectral_radius = 0.0;                // of the chosen A; >= 1 means unstable
   double predictor_radius = 0.0;               // of the chosen A - K C
@@ -60,6 +71,10 @@ struct IdentifyResult {
 // constant channel, non-finite values, bad options, or a result that is not
 // finite.
 IdentifyResult identify(const Dataset& data, const IdentifyOptions& options);
+
+// The automatic max lag: the largest l <= 40 with enough_data_for_lag (0
+// when not even l = 1 fits).
+int automatic_max_lag(const Dataset& data);
 
 // Whether `data` has enough windows to search history lengths up to
 // max_lag (identify() refuses it otherwise): at least twice the window
