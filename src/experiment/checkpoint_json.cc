@@ -32,6 +32,11 @@ json number(double v) {
   return v > 0 ? "inf" : "-inf";
 }
 
+bool bool_from(const json& j, const std::string& where, const std::string& key) {
+  if (!j.is_boolean()) damaged(where, "key '" + key + "': expected true or false");
+  return j.get<bool>();
+}
+
 double number_from(const json& j, const std::string& where, const std::string& key) {
   if (j.is_number()) return j.get<double>();
   if (j.is_string()) {
@@ -152,6 +157,8 @@ json identification_to_json(const Identification& id) {
                     {"n", r.n},
                     {"log_det_R", number(r.log_det_R)},
                     {"aic", number(r.aic)},
+                    {"lag_at_cap", r.lag_at_cap},
+                    {"order_at_cap", r.order_at_cap},
                     {"candidates", std::move(cands)}});
   }
   json models = json::array();
@@ -178,6 +185,8 @@ Identification identification_from_json(const json& j, const std::string& where)
     row.n = int_from(cvarl::member(r, w, "n"), w, "n");
     row.log_det_R = number_from(cvarl::member(r, w, "log_det_R"), w, "log_det_R");
     row.aic = number_from(cvarl::member(r, w, "aic"), w, "aic");
+    row.lag_at_cap = bool_from(cvarl::member(r, w, "lag_at_cap"), w, "lag_at_cap");
+    row.order_at_cap = bool_from(cvarl::member(r, w, "order_at_cap"), w, "order_at_cap");
     const json& cands = cvarl::member(r, w, "candidates");
     if (!cands.is_array()) damaged(w, "key 'candidates': expected an array");
     for (size_t c = 0; c < cands.size(); ++c) {

@@ -29,6 +29,7 @@ SysidConfig read_sysid(const toml::table* t, const std::string& src) {
   if (c.hold_max < c.hold_min) r.fail("hold_max", "must be >= sysid.hold_min");
   c.max_lag = r.integer("max_lag", c.max_lag, 1, 30);
   c.max_order = r.integer("max_order", c.max_order, 1, 60);
+  c.method = r.string("method", c.method, {"scan", "arx"});
   r.finish();
   return c;
 }

@@ -23,6 +23,7 @@ Identification identify_all(const world::WorldSpec& spec, const std::vector<Tria
   sysid::IdentifyOptions opt;
   opt.max_lag = cfg.max_lag;
   opt.max_order = cfg.max_order;
+  opt.method = cfg.method == "arx" ? sysid::IdentifyMethod::kArx : sysid::IdentifyMethod::kScan;
   int pairs = 0;
   for (int r = 0; r < robots; ++r) pairs += static_cast<int>(modelled_targets(spec, r).size());
   Progress progress(phase + ": identify", pairs, "models");
@@ -62,6 +63,8 @@ Identification identify_all(const world::WorldSpec& spec, const std::vector<Tria
       row.n = res.model.n;
       row.log_det_R = res.model.log_det_R;
       row.aic = res.model.aic;
+      row.lag_at_cap = res.lag_at_cap;
+      row.order_at_cap = res.order_at_cap;
       row.candidates = res.candidates;
       id.rows.push_back(row);
       id.models[static_cast<size_t>(r)].push_back(std::move(res.model));

@@ -26,7 +26,8 @@ nlohmann::json to_json(const Evaluation& e) {
 nlohmann::json to_json(const Table1Row& r, bool with_candidates) {
   nlohmann::json j = {
       {"phase", r.phase}, {"observer", r.observer},   {"target", r.target}, {"l", r.l},
-      {"n", r.n},         {"log_det_R", r.log_det_R}, {"aic", r.aic}};
+      {"n", r.n},         {"log_det_R", r.log_det_R}, {"aic", r.aic},
+      {"lag_at_cap", r.lag_at_cap}, {"order_at_cap", r.order_at_cap}};
   if (with_candidates) {
     nlohmann::json c = nlohmann::json::array();
     for (const auto& k : r.candidates) {

@@ -106,6 +106,8 @@ Table1Entry parse_table1_row(const JsonReader& a, const json& row, const std::st
   e.n = static_cast<int>(a.integer(row, p, "n"));
   e.log_det_R = a.number(row, p, "log_det_R");
   e.aic = a.number(row, p, "aic");
+  e.lag_at_cap = a.boolean(row, p, "lag_at_cap");
+  e.order_at_cap = a.boolean(row, p, "order_at_cap");
   const json& cs = a.array(row, p, "candidates");
   for (size_t i = 0; i < cs.size(); ++i) {
     const std::string cp = JsonReader::index(JsonReader::join(p, "candidates"), i);

@@ -80,9 +80,13 @@ TextTable table1_phase(const Results& r, const std::string& phase) {
         return p.paper ? f(*p.paper) : std::string(kDash);
       };
       t.rows.push_back({first ? p.observer : "", p.target,
-                        ours([](const Table1Entry& e) { return std::to_string(e.l); }),
+                        ours([](const Table1Entry& e) {
+                          return std::to_string(e.l) + (e.lag_at_cap ? "*" : "");
+                        }),
                         paper([](const PaperTable1Row& e) { return std::to_string(e.l); }),
-                        ours([](const Table1Entry& e) { return std::to_string(e.n); }),
+                        ours([](const Table1Entry& e) {
+                          return std::to_string(e.n) + (e.order_at_cap ? "*" : "");
+                        }),
                         paper([](const PaperTable1Row& e) { return std::to_string(e.n); }),
                         ours([](const Table1Entry& e) { return num(e.log_det_R, 2); }),
                         paper([](const PaperTable1Row& e) { return num(e.log_det_R, 2); }),

@@ -84,6 +84,7 @@ struct LagFit {
   MatrixXd J;             // max_n x l(m+q): canonical variates of the past
   // Covariance of [u(t); x(t); x(t+1); y(t)] with x the max_n variates.
   MatrixXd big;
+  std::vector<double> log_det;  // scaled regression log|R_n| for n = 1 .. max_n
 };
 
 LagFit fit_lag(const internal::WindowCovariance& wc, int m, int q, int l, int max_order) {
@@ -132,6 +133,17 @@ LagFit fit_lag(const internal::WindowCovariance& wc, int m, int q, int l, int ma
   T.bottomRightCorner(q, q).setIdentity();
   fit.big = T * Sz * T.transpose();
 
+  // Regression log|R_n| for every n (the scan method's likelihood) from one
+  // Cholesky of cov([u(t); x_1..x_max]): the factor of a leading block is
+  // the leading block of the factor.
+  const Index nz = m + cap;
+  const auto Lz = cholesky(fit.big.topLeftCorner(nz, nz), "the state-input covariance");
+  const MatrixXd G = Lz.matrixL().solve(fit.big.block(0, m + 2 * cap, nz, q));
+  const MatrixXd Syy = fit.big.bottomRightCorner(q, q);
+  for (Index n = 1; n <= cap; ++n) {
+    const auto Gn = G.topRows(m + n);
+    fit.log_det.push_back(log_det_spd(Syy - Gn.transpose() * Gn));
+  }
   return fit;
 }
 
@@ -256,6 +268,97 @@ OwnInnovations own_innovations(const Model& model, const Dataset& data) {
   return {count > 0 ? MatrixXd(sum / static_cast<double>(count)) : sum, count};
 }
 
+// The scan method: every (l, n) for l = min_lag .. L on the windows of lag
+// L, log|R_n| of the state regression (step 7), and the lag-price rule
+// (docs/sysid.md, "The scan method").
+IdentifyResult identify_scan(const Dataset& data, const IdentifyOptions& options,
+                             const internal::Scaling& scaling, int L, double log_scale) {
+  const int m = data.inputs(), q = data.outputs();
+  internal::WindowCovariance wc = internal::window_covariance(data, scaling, L);
+  wc.S.diagonal().array() += options.ridge;
+  IdentifyResult result;
+  result.max_lag = L;
+  result.samples = wc.windows;
+  std::vector<LagFit> fits;
+  for (int l = options.min_lag; l <= L; ++l) {
+    fits.push_back(fit_lag(wc, m, q, l, options.max_order));
+    const LagFit& fit = fits.back();
+    for (int n = 1; n <= fit.max_n; ++n) {
+      const double ld = fit.log_det[static_cast<std::size_t>(n - 1)] + log_scale;
+      const double aic = aic_value(ld, n, m, q, wc.windows);
+      double rho = std::numeric_limits<double>::infinity(), rho_p = rho;
+      if (std::isfinite(aic)) {
+        const Model c = build_model(fit, m, q, n);
+        rho = spectral_radius(c.A);
+        rho_p = spectral_radius(c.A - c.K * c.C);
+      }
+      result.candidates.push_back({l, n, ld, aic, rho, rho_p});
+    }
+  }
+  auto best_per_lag = [&](bool stable_only) {
+    std::vector<std::pair<double, int>> best(fits.size(),
+                                             {std::numeric_limits<double>::infinity(), 0});
+    for (const Candidate& c : result.candidates) {
+      auto& b = best[static_cast<std::size_t>(c.l - options.min_lag)];
+      if (std::isfinite(c.aic) && (!stable_only || c.stable()) && c.aic < b.first) {
+        b = {c.aic, c.n};
+      }
+    }
+    return best;
+  };
+  auto best = best_per_lag(options.require_stable);
+  bool any = std::any_of(best.begin(), best.end(), [](const auto& b) { return b.second > 0; });
+  if (!any && options.require_stable) best = best_per_lag(false);
+  std::size_t pick = 0;
+  while (pick < best.size() && best[pick].second == 0) ++pick;
+  if (pick == best.size()) {
+    throw InputError("no candidate model has a finite AIC: too little data for the orders tried");
+  }
+  for (std::size_t next = pick + 1; next < best.size(); ++next) {
+    if (best[next].second == 0) continue;
+    const double price = options.lag_price * 2.0 * best[next].second * (m + q);
+    if (best[next].first < best[pick].first - price) {
+      pick = next;
+    } else {
+      break;
+    }
+  }
+  const LagFit& fit = fits[pick];
+  const int n = best[pick].second;
+  result.max_order = fit.max_n;
+  result.lag_at_cap = fit.l == L && L > options.min_lag;
+  result.order_at_cap = n == fit.max_n && fit.max_n > 1;
+  Model model = build_model(fit, m, q, n);
+  unscale(&model, scaling);
+  model.log_det_R = fit.log_det[static_cast<std::size_t>(n - 1)] + log_scale;
+  model.aic = aic_value(model.log_det_R, n, m, q, wc.windows);
+  result.canonical_correlations.assign(fit.correlations.data(),
+                                       fit.correlations.data() + fit.correlations.size());
+  result.model = std::move(model);
+  return result;
+}
+
+// Names, the finiteness check and both spectral radii of the chosen model.
+void finish(IdentifyResult* result, const Dataset& data, const internal::Scaling& scaling) {
+  Model& model = result->model;
+  model.input_names = data.input_names;
+  model.output_names = data.output_names;
+  if (!finite(model)) {
+    const double lo = scaling.scale.minCoeff(), hi = scaling.scale.maxCoeff();
+    if (hi / lo > 1e150) {
+      throw InputError(fmt::format(
+          "identification gave a non-finite model: the channels' spreads ({:.3g} to {:.3g}) are "
+          "too far apart for the model's matrices in data units; rescale the data",
+          lo, hi));
+    }
+    throw InputError(
+        "identification gave a non-finite model (degenerate data); check for "
+        "collinear or nearly constant channels");
+  }
+  result->spectral_radius = spectral_radius(model.A);
+  result->predictor_radius = spectral_radius(model.A - model.K * model.C);
+}
+
 void check_options(const IdentifyOptions& o) {
   if (o.min_lag < 1) throw InputError("min lag must be >= 1, got " + std::to_string(o.min_lag));
   if (o.max_lag != -1 && o.max_lag < o.min_lag) {
@@ -273,6 +376,9 @@ void check_options(const IdentifyOptions& o) {
   }
   if (!(o.ridge >= 0.0) || !std::isfinite(o.ridge))
     throw InputError("ridge must be a finite number >= 0");
+  if (!(o.lag_price >= 0.0) || !std::isfinite(o.lag_price)) {
+    throw InputError("lag price must be a finite number >= 0");
+  }
 }
 
 }  // namespace
@@ -317,6 +423,11 @@ IdentifyResult identify(const Dataset& data, const IdentifyOptions& options) {
   double log_scale = 0.0;  // log|R| in data units = scaled + 2 sum log s_y
   for (int i = 0; i < q; ++i) log_scale += 2.0 * std::log(scaling.scale(m + i));
 
+  if (options.method == IdentifyMethod::kScan) {
+    IdentifyResult result = identify_scan(data, options, scaling, L, log_scale);
+    finish(&result, data, scaling);
+    return result;
+  }
   IdentifyResult result;
   result.max_lag = L;
   // The history length: the order of the ARX model of the past chosen by
@@ -390,26 +501,10 @@ IdentifyResult identify(const Dataset& data, const IdentifyOptions& options) {
   const int n = result.candidates[static_cast<std::size_t>(index)].n;
   result.order_at_cap = n == fit.max_n && fit.max_n > 1;
   result.samples = scored;
-  Model model = std::move(models[static_cast<std::size_t>(index)]);
-  model.input_names = data.input_names;
-  model.output_names = data.output_names;
-  if (!finite(model)) {
-    const double lo = scaling.scale.minCoeff(), hi = scaling.scale.maxCoeff();
-    if (hi / lo > 1e150) {
-      throw InputError(fmt::format(
-          "identification gave a non-finite model: the channels' spreads ({:.3g} to {:.3g}) are "
-          "too far apart for the model's matrices in data units; rescale the data",
-          lo, hi));
-    }
-    throw InputError(
-        "identification gave a non-finite model (degenerate data); check for "
-        "collinear or nearly constant channels");
-  }
+  result.model = std::move(models[static_cast<std::size_t>(index)]);
   result.canonical_correlations.assign(fit.correlations.data(),
                                        fit.correlations.data() + fit.correlations.size());
-  result.spectral_radius = spectral_radius(model.A);
-  result.predictor_radius = spectral_radius(model.A - model.K * model.C);
-  result.model = std::move(model);
+  finish(&result, data, scaling);
   return result;
 }
 

@@ -463,7 +463,7 @@ TEST_F(BadInput, ReportRunDirectories) {
   report("a number beyond a double", run_dir("huge", "{\"table1\": [], \"x\": 1e999}"),
          "results.json");
   report("invalid UTF-8", run_dir("utf8", "{\"table1\": [\"\xff\"]}"), "results.json");
-  const std::string head = R"({"format": "cvarl.results", "schema_version": 2, "seed": 1, )";
+  const std::string head = R"({"format": "cvarl.results", "schema_version": 3, "seed": 1, )";
   report("wrong type", run_dir("type", head + R"("table1": 3})"), "table1");
   report("an older schema", run_dir("old", R"({"format": "cvarl.results", "version": 1})"),
          "schema_version");
@@ -495,7 +495,7 @@ TEST_F(BadInput, SummarizeRunDirectories) {
         R"("collisions_after_pass": 0, "ball_wall_steps": 0, "ball_corner_steps": 0, )"
         R"("endings": {"goal": 0, "ball_out": 0, "ball_escaped": 0, "no_pass": 1, )"
         R"("untouched_after_pass": 0, "touched_no_goal": 0}})";
-    return R"({"format": "cvarl.results", "schema_version": 2, "seed": )" + std::to_string(seed) +
+    return R"({"format": "cvarl.results", "schema_version": 3, "seed": )" + std::to_string(seed) +
            R"(, "table1": [], "evaluation": {"sim": )" + batch + R"(}, "comparison": {"cva": )" +
            batch + "}}";
   };
@@ -514,11 +514,11 @@ TEST_F(BadInput, SummarizeRunDirectories) {
             "summarize " + one + " --against " + run_dir("other", results(2)) + to, "other"},
            {"an unknown schema version",
             "summarize " + one + " " +
-                run_dir("v3", std::string(results(3))
-                                  .replace(results(3).find("\"schema_version\": 2"), 19,
-                                           "\"schema_version\": 3")) +
+                run_dir("v4", std::string(results(3))
+                                  .replace(results(3).find("\"schema_version\": 3"), 19,
+                                           "\"schema_version\": 4")) +
                 to,
-            "v3"},
+            "v4"},
        }) {
     expect_rejected(c, out);
   }

@@ -154,6 +154,7 @@ TEST(ExperimentConfig, PaperTomlsProtocolTablesAreTheDefaults) {
   EXPECT_EQ(c.sysid.hold_max, sy.hold_max);
   EXPECT_EQ(c.sysid.max_lag, sy.max_lag);
   EXPECT_EQ(c.sysid.max_order, sy.max_order);
+  EXPECT_EQ(c.sysid.method, sy.method);
   const LearnConfig l;
   EXPECT_EQ(c.learn.gamma, l.gamma);
   EXPECT_EQ(c.learn.alpha_min, l.alpha_min);

@@ -127,7 +127,7 @@ TEST(OrderFigure, OnePanelPerPairAndNoneWithoutCandidates) {
     }
   }
   EXPECT_GT(red, 20);
-  std::vector<Table1Entry> bare = {{"simulation", "a", "b", 1, 1, 0, 0, {}}};
+  std::vector<Table1Entry> bare = {{"simulation", "a", "b", 1, 1, 0, 0, false, false, {}}};
   EXPECT_EQ(order_selection_figure(bare, "simulation", OrderQuantity::kAic).width, 0);
 }
 

@@ -10,6 +10,8 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "cvarl/experiment/results.h"
+
 namespace cvarl::report::testing {
 
 namespace fs = std::filesystem;
@@ -50,7 +52,7 @@ json batch_json(int trials, int shoot, int pass, int clean, int coll, double ste
 
 json minimal_results_json() {
   return {{"format", "cvarl.results"},
-          {"schema_version", 2},
+          {"schema_version", cvarl::experiment::kResultsSchemaVersion},
           {"seed", 1},
           {"table1", json::array()},
           {"evaluation", {{"sim", batch_json(2, 1, 1, 0, 0, 10)}}},
@@ -82,7 +84,8 @@ json table1_row(const std::string& phase, const std::string& obs, const std::str
     }
   }
   return {{"phase", phase}, {"observer", obs},   {"target", target}, {"l", l},
-          {"n", n},         {"log_det_R", logr}, {"aic", aic},       {"candidates", cands}};
+          {"n", n},         {"log_det_R", logr}, {"aic", aic},       {"candidates", cands},
+          {"lag_at_cap", false}, {"order_at_cap", false}};
 }
 
 json replay_json(const std::string& world, int steps) {
@@ -168,7 +171,7 @@ fs::path make_fixture(const std::string& name, const FixtureOptions& o, const st
   fs::remove_all(dir);
   fs::create_directories(dir);
 
-  json results = {{"format", "cvarl.results"}, {"schema_version", 2}, {"seed", 7}};
+  json results = {{"format", "cvarl.results"}, {"schema_version", cvarl::experiment::kResultsSchemaVersion}, {"seed", 7}};
   json t1 = json::array({table1_row("simulation", "shooter", "ball", 2, 4, 0.31, 140),
                          table1_row("simulation", "shooter", "goal", 1, 2, -0.05, 118),
                          table1_row("simulation", "shooter", "passer", 3, 5, 1.10, 205),

@@ -130,15 +130,15 @@ TEST_F(ReportTest, CommandLineExitCodes) {
             std::string::npos)
       << msg;
   // Another schema version: refused by report and summarize alike, in one line.
-  std::ofstream(dir / "results.json") << testing::results_with(R"({"schema_version": 3})");
+  std::ofstream(dir / "results.json") << testing::results_with(R"({"schema_version": 4})");
   for (const std::string command : {" report ", " summarize "}) {
     const int code = std::system((bin + command + dir.string() + " 2>" + err.string()).c_str());
     ASSERT_TRUE(WIFEXITED(code));
     EXPECT_EQ(WEXITSTATUS(code), 2) << command;
     const std::string line = read_text_file(err);
     EXPECT_EQ(count_of(line, "\n"), 1) << line;
-    EXPECT_NE(line.find("results.json: key 'schema_version': unsupported schema version 3 (this "
-                        "cvarl reads 2)"),
+    EXPECT_NE(line.find("results.json: key 'schema_version': unsupported schema version 4 (this "
+                        "cvarl reads 3)"),
               std::string::npos)
         << line;
   }

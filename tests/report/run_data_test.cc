@@ -85,12 +85,12 @@ TEST(RunData, ResultsOfAnotherSchemaVersionAreRefused) {
               r["version"] = 1;
             }),
             "run/results.json: key 'schema_version': missing (the file has 'version' 1, an older "
-            "schema); this cvarl reads schema version 2");
+            "schema); this cvarl reads schema version 3");
   EXPECT_EQ(error_with([](json& r) { r.erase("schema_version"); }),
             "run/results.json: key 'schema_version': missing");
-  EXPECT_EQ(error_with([](json& r) { r["schema_version"] = 3; }),
-            "run/results.json: key 'schema_version': unsupported schema version 3 (this cvarl "
-            "reads 2)");
+  EXPECT_EQ(error_with([](json& r) { r["schema_version"] = 2; }),
+            "run/results.json: key 'schema_version': unsupported schema version 2 (this cvarl "
+            "reads 3)");
   EXPECT_EQ(error_with([](json& r) { r["schema_version"] = "2"; }),
             "run/results.json: key 'schema_version': expected an integer, got string");
 }
@@ -120,7 +120,9 @@ TEST(RunData, EveryKeyOfABatchIsRequired) {
                                           {"l", 2},
                                           {"n", 4},
                                           {"log_det_R", 0.2},
-                                          {"aic", 1}}});
+                                          {"aic", 1},
+                                          {"lag_at_cap", false},
+                                          {"order_at_cap", false}}});
             }),
             "run/results.json: key 'table1[0].candidates': missing");
   const json batch = testing::batch_json(2, 1, 1, 0, 0, 10);

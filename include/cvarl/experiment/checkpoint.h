@@ -50,7 +50,7 @@ namespace cvarl::experiment {
 // the one expected: `cvarl run --resume` then exits 2. The trials file's
 // is kTrialsVersion (trials_file.h).
 inline constexpr int kManifestVersion = 2;  // state.json ("cvarl.checkpoint")
-inline constexpr int kStepVersion = 2;      // steps/<step>.json ("cvarl.checkpoint_step")
+inline constexpr int kStepVersion = 3;      // steps/<step>.json ("cvarl.checkpoint_step")
 
 // Thrown by Checkpoint after its `stop_after`-th checkpoint: the in-process
 // stand-in for a kill (tests).

@@ -22,6 +22,11 @@ struct SysidConfig {
   int hold_max = 8;
   int max_lag = 6;    // history length l is searched in 1..max_lag
   int max_order = 8;  // state order n is searched in 1..max_order
+  // How l and n are chosen: "scan" (every (l, n), the state regression's
+  // log|R|, the lag-price rule) or "arx" (cvarl identify's default: l by an
+  // ARX model's AIC, n by each model's own predictor); docs/sysid.md, step
+  // 11. The learners are measured on "scan"'s models (docs/experiments.md).
+  std::string method = "scan";
 };
 
 // [learn]: Q-learning and modular RL (docs/learning.md documents each).

@@ -16,14 +16,16 @@ namespace cvarl::experiment {
 
 // results.json's "schema_version": rises whenever its keys change; readers
 // refuse every other (docs/formats.md, "Versions").
-inline constexpr int kResultsSchemaVersion = 2;
+inline constexpr int kResultsSchemaVersion = 3;
 
 struct Table1Row {
   std::string phase;  // "simulation" or "real"
   std::string observer, target;
   int l = 0, n = 0;
   double log_det_R = 0, aic = 0;
-  std::vector<sysid::Candidate> candidates;  // the whole (l, n) scan
+  // The chosen l or n lies on the search bound (max_lag, max_order).
+  bool lag_at_cap = false, order_at_cap = false;
+  std::vector<sysid::Candidate> candidates;  // every n tried at the chosen l
 };
 
 // A learning curve: success rate per window of trials.

@@ -56,6 +56,7 @@ struct Table1Entry {
   std::string observer, target;
   int l = 0, n = 0;
   double log_det_R = 0, aic = 0;
+  bool lag_at_cap = false, order_at_cap = false;  // the choice lies on the search bound
   std::vector<OrderCandidate> candidates;  // may be empty
 };
 

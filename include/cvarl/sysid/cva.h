@@ -13,7 +13,18 @@
 
 namespace cvarl::sysid {
 
+// How l and n are chosen (docs/sysid.md, step 11):
+// - kArx: l is the order of the ARX model of the past with the lowest AIC
+//   (Larimore), then n the order whose own one-step predictor has the lowest
+//   AIC at that l;
+// - kScan: every (l, n) on the windows of max_lag, log|R| of the state
+//   regression, and l raised while the next lag's best AIC pays lag_price
+//   times its state-map coefficients. The experiment's method: its learners
+//   are measured on the models it gives (docs/experiments.md).
+enum class IdentifyMethod { kArx, kScan };
+
 struct IdentifyOptions {
+  IdentifyMethod method = IdentifyMethod::kArx;
   // History lengths l tried (past and future both l): min_lag .. max_lag;
   // max_lag -1 means automatic: the largest lag the data support
   // (enough_data_for_lag), at most 40.
@@ -26,6 +37,8 @@ struct IdentifyOptions {
   // for collinear or rank-deficient data (their directions then carry a
   // variance of `ridge`). Relative to unit variance, so it is unit-free.
   double ridge = 1e-8;
+  // kScan only: the price, per state-map coefficient, of one more lag.
+  double lag_price = 1.0;
   // Choose only among candidates whose A and A - K C are both stable
   // (spectral radius < 1: bounded free-run and one-step predictions);
   // when no candidate is stable the best unstable one is returned and
