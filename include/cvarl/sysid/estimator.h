@@ -1,5 +1,5 @@
 // Running a model: the online state estimator a robot uses while it acts, and
-// the one-step and free-run prediction errors of a model on data.
+// the one-step and free-run prediction errors and fits of a model on data.
 #pragma once
 
 #include <Eigen/Core>
@@ -59,18 +59,29 @@ class OnlineEstimator {
   std::deque<Eigen::VectorXd> past_u_, past_y_;
 };
 
-// Per-output mean squared errors and their mean over outputs.
+// Per-output mean squared errors and fit percentages, and their means over
+// outputs. The fit of an output over its scored samples is
+// 100 (1 - |y - y_hat| / |y - mean y|) (2-norms, mean y of those samples):
+// 100 for a perfect prediction, 0 for predicting the mean, negative for
+// worse; NaN when the output is constant over them.
 struct PredictionErrors {
   std::vector<double> one_step_mse, free_run_mse;
   double one_step_total = 0.0, free_run_total = 0.0;
-  long samples = 0;  // scored samples (t >= l in every episode)
+  long samples = 0;  // one-step scored samples (t >= l in every episode longer than l)
+  std::vector<double> one_step_fit, free_run_fit;  // percent, per output
+  double one_step_fit_mean = 0.0, free_run_fit_mean = 0.0;
+  long free_run_samples = 0;  // free-run scored samples (t >= 0 in the same episodes)
 };
 
+// Scores every episode longer than l.
 // One-step: the OnlineEstimator's prediction C x(t) + D (u(t) - u_mean) +
-// y_mean. Free run (simulation): the state is set by the window formula at
-// t = l and then driven by the inputs only (no output feedback). Both are
-// scored on t >= l of every episode. Throws InputError if the dataset's
-// channel counts differ from the model's or no episode is longer than l.
+// y_mean on t >= l (before l the estimator has no window yet).
+// Free run (simulation): the output driven by the inputs only (no output
+// feedback) from the least-squares initial state of the episode
+// (initial_state.h), on every t >= 0.
+// Throws InputError if the dataset's channel counts differ from the model's
+// or no episode is longer than l. A model whose predictions overflow gives
+// non-finite errors (the caller decides what to do with them).
 PredictionErrors evaluate(const Model& model, const Dataset& data);
 
 }  // namespace cvarl::sysid
