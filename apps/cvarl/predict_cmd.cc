@@ -1,5 +1,5 @@
-// `cvarl predict`: one-step and free-run (simulation) errors of a saved model
-// on a CSV record with the model's column names.
+// `cvarl predict`: one-step and free-run (simulation) errors and fit % of a
+// saved model on a CSV record with the model's column names.
 #include <fmt/format.h>
 
 #include <cmath>
@@ -20,7 +20,7 @@ struct PredictArgs {
 };
 
 cvarl::app::Command kPredict(
-    "predict", "One-step and free-run prediction errors of a model on a CSV record",
+    "predict", "One-step and free-run prediction errors and fit % of a model on a CSV record",
     [](CLI::App& sub) {
       auto a = std::make_shared<PredictArgs>();
       sub.add_option("--model", a->model, "model JSON written by cvarl identify --save")
@@ -58,23 +58,34 @@ cvarl::app::Command kPredict(
         if (a->json) {
           nlohmann::json j;
           j["samples"] = e.samples;
+          j["free_run_samples"] = e.free_run_samples;
           j["outputs"] = model.output_names;
           j["one_step_mse"] = e.one_step_mse;
           j["free_run_mse"] = e.free_run_mse;
           j["one_step_total"] = e.one_step_total;
           j["free_run_total"] = e.free_run_total;
+          // NaN (an output constant over the scored samples) is written as null.
+          j["one_step_fit"] = e.one_step_fit;
+          j["free_run_fit"] = e.free_run_fit;
+          j["one_step_fit_mean"] = e.one_step_fit_mean;
+          j["free_run_fit_mean"] = e.free_run_fit_mean;
           std::fputs((j.dump(1) + "\n").c_str(), stdout);
           return 0;
         }
-        std::string out = fmt::format("# {} on {}: l = {}, n = {}, {} scored samples\n", a->model,
-                                      a->data, model.l, model.n, e.samples);
-        out += fmt::format("{:<24} {:>14} {:>14}\n", "output", "one-step MSE", "free-run MSE");
+        std::string out = fmt::format(
+            "# {} on {}: l = {}, n = {}; one-step on {} samples (t >= l), free run on {} (t >= 0, "
+            "initial state by least squares)\n",
+            a->model, a->data, model.l, model.n, e.samples, e.free_run_samples);
+        out += fmt::format("{:<24} {:>14} {:>14} {:>14} {:>14}\n", "output", "one-step MSE",
+                           "free-run MSE", "one-step fit %", "free-run fit %");
         for (std::size_t i = 0; i < e.one_step_mse.size(); ++i) {
-          out += fmt::format("{:<24} {:>14.6g} {:>14.6g}\n", model.output_names[i],
-                             e.one_step_mse[i], e.free_run_mse[i]);
+          out += fmt::format("{:<24} {:>14.6g} {:>14.6g} {:>14.2f} {:>14.2f}\n",
+                             model.output_names[i], e.one_step_mse[i], e.free_run_mse[i],
+                             e.one_step_fit[i], e.free_run_fit[i]);
         }
-        out += fmt::format("{:<24} {:>14.6g} {:>14.6g}\n", "total (mean)", e.one_step_total,
-                           e.free_run_total);
+        out += fmt::format("{:<24} {:>14.6g} {:>14.6g} {:>14.2f} {:>14.2f}\n", "total (mean)",
+                           e.one_step_total, e.free_run_total, e.one_step_fit_mean,
+                           e.free_run_fit_mean);
         std::fputs(out.c_str(), stdout);
         return 0;
       };

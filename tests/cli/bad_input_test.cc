@@ -415,6 +415,12 @@ TEST_F(BadInput, PredictModels) {
   model("invalid UTF-8 in a name", "utf8.json", model_text("output_names", "[\"y\xff\"]"),
         "utf8.json");
   model("overflowing predictions", "explode.json", model_text("A", "[[1e300]]"), "explode.json");
+  {
+    // A - K C = 0: the one-step predictor is finite, the free run's C A^t overflows.
+    std::string unstable = model_text("A", "[[1e10]]");
+    unstable.replace(unstable.find("[[0.2]]"), 7, "[[1e10]]");
+    model("a free run whose regression overflows", "unstable.json", unstable, "unstable.json");
+  }
   expect_rejected({"a directory as the model",
                    "predict --model " + path("a_directory").string() + " --data " + data.string(),
                    "a_directory"},

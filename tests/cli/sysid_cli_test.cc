@@ -92,6 +92,22 @@ TEST_F(SysidCli, IdentifyThenPredictRecoversTheOrder) {
   const auto j = nlohmann::json::parse(r.out);
   const double floor = cvarl::sysid::random_system(3, 2, 2, 5).R.trace() / 2;
   EXPECT_LT(j["one_step_total"].get<double>(), 1.1 * floor);
+  // Every sample scored by the free run, t >= l by the one-step predictor.
+  EXPECT_EQ(j["free_run_samples"].get<long>(), 3 * 800);
+  EXPECT_EQ(j["samples"].get<long>(), 3 * (800 - m.l));
+  for (const char* key : {"one_step_fit", "free_run_fit"}) {
+    ASSERT_EQ(j[key].size(), 2u) << key;
+    const double mean = (j[key][0].get<double>() + j[key][1].get<double>()) / 2;
+    EXPECT_DOUBLE_EQ(j[std::string(key) + "_mean"].get<double>(), mean) << key;
+    EXPECT_LT(j[key][0].get<double>(), 100.0) << key;
+  }
+  // The one-step predictor uses the outputs, the free run does not.
+  EXPECT_GT(j["one_step_fit_mean"].get<double>(), j["free_run_fit_mean"].get<double>());
+  EXPECT_GT(j["free_run_fit_mean"].get<double>(), 0.0);
+  r = run("predict --model " + model.string() + " --data " + csv.string() +
+          " --episode-column episode");
+  ASSERT_EQ(r.rc, 0) << r.err;
+  EXPECT_NE(r.out.find("free-run fit %"), std::string::npos) << r.out;
   r = run("identify --json --data " + csv.string() +
           " --inputs u1,u2 --outputs y1,y2 --episode-column episode --max-lag 4");
   ASSERT_EQ(r.rc, 0) << r.err;
