@@ -1,6 +1,5 @@
 #include "cvarl/sysid/estimator.h"
 
-#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -102,47 +101,15 @@ Eigen::VectorXd OnlineEstimator::ahead(const std::vector<Eigen::VectorXd>& pendi
 
 namespace {
 
-// Per-output sums over the scored samples of one kind of prediction: squared
-// errors, and the data for the spread about their own mean (two passes: the
-// mean first, then the squares about it).
-struct ScoredSums {
-  Eigen::VectorXd squared_error, output_sum, spread;
-  long samples = 0;
-  explicit ScoredSums(Eigen::Index q)
-      : squared_error(Eigen::VectorXd::Zero(q)),
-        output_sum(Eigen::VectorXd::Zero(q)),
-        spread(Eigen::VectorXd::Zero(q)) {}
-};
-
-// visit(rows `first` .. T-1 of y) for every episode longer than l.
-template <typename Visit>
-void for_scored_rows(const Model& model, const Dataset& data, Eigen::Index first, Visit visit) {
-  for (const auto& e : data.episodes) {
-    const Eigen::Index T = e.y.rows();
-    if (T > model.l) visit(e.y.bottomRows(T - first));
-  }
-}
-
-void add_spread(const Model& model, const Dataset& data, Eigen::Index first, ScoredSums* sums) {
-  for_scored_rows(model, data, first, [&](const auto& y) {
-    sums->output_sum += y.colwise().sum().transpose();
-    sums->samples += y.rows();
-  });
-  const Eigen::RowVectorXd mean = sums->output_sum.transpose() / static_cast<double>(sums->samples);
-  for_scored_rows(model, data, first, [&](const auto& y) {
-    sums->spread += (y.rowwise() - mean).colwise().squaredNorm().transpose();
-  });
-}
-
-// 100 (1 - |y - y_hat| / |y - mean y|) per output; NaN for an output that is
-// constant over the scored samples.
-std::vector<double> fit_percent(const ScoredSums& sums) {
-  std::vector<double> fit(static_cast<std::size_t>(sums.spread.size()));
-  for (Eigen::Index j = 0; j < sums.spread.size(); ++j) {
+// Per-output 100 (1 - |y - y_hat| / |y - mean y|) from the squared errors and
+// the spread about the mean; NaN for an output that is constant.
+std::vector<double> fit_percent(const Eigen::VectorXd& squared_error,
+                                const Eigen::VectorXd& spread) {
+  std::vector<double> fit(static_cast<std::size_t>(spread.size()));
+  for (Eigen::Index j = 0; j < spread.size(); ++j) {
     fit[static_cast<std::size_t>(j)] =
-        sums.spread(j) > 0
-            ? 100.0 * (1.0 - std::sqrt(sums.squared_error(j)) / std::sqrt(sums.spread(j)))
-            : std::numeric_limits<double>::quiet_NaN();
+        spread(j) > 0 ? 100.0 * (1.0 - std::sqrt(squared_error(j)) / std::sqrt(spread(j)))
+                      : std::numeric_limits<double>::quiet_NaN();
   }
   return fit;
 }
@@ -161,46 +128,58 @@ PredictionErrors evaluate(const Model& model, const Dataset& data) {
                      std::to_string(data.outputs()) + " outputs, the model " +
                      std::to_string(model.m) + " and " + std::to_string(model.q));
   }
-  const bool scored = std::any_of(data.episodes.begin(), data.episodes.end(),
-                                  [&](const Sequence& e) { return e.y.rows() > model.l; });
-  if (!scored) {
+  const Eigen::Index m = model.m, q = model.q;
+  std::vector<const Sequence*> scored;
+  for (const auto& e : data.episodes) {
+    if (e.y.rows() > model.l) scored.push_back(&e);
+  }
+  if (scored.empty()) {
     throw InputError("no episode is longer than the model's lag l = " + std::to_string(model.l));
   }
-  const Eigen::Index q = model.q;
-  ScoredSums one(q), free(q);
-  OnlineEstimator est(model);
-  for (const auto& e : data.episodes) {
-    const Eigen::Index T = e.y.rows();
-    if (T <= model.l) continue;
-    est.reset();
-    for (Eigen::Index t = 0; t < T; ++t) {
-      const Eigen::VectorXd y = e.y.row(t).transpose();
-      // (m = 0: no row block of an empty matrix, whose data pointer is null)
-      const Eigen::VectorXd u =
-          model.m > 0 ? Eigen::VectorXd(e.u.row(t).transpose()) : Eigen::VectorXd();
-      if (t >= model.l) {
-        const Eigen::VectorXd base = model.D * (u - model.u_mean) + model.y_mean;
-        one.squared_error += (y - model.C * est.state() - base).array().square().matrix();
-      }
-      est.observe(y);
-      est.commit(u);
-    }
-    const Eigen::MatrixXd y_hat = free_run(model, e.u, initial_state(model, e.u, e.y));
-    free.squared_error += (e.y - y_hat).colwise().squaredNorm().transpose();
+  // The mean of the scored outputs first, then the squares about it.
+  long samples = 0;
+  Eigen::RowVectorXd mean = Eigen::RowVectorXd::Zero(q);
+  for (const Sequence* e : scored) {
+    mean += e->y.colwise().sum();
+    samples += e->y.rows();
   }
-  add_spread(model, data, model.l, &one);
-  add_spread(model, data, 0, &free);
+  mean /= static_cast<double>(samples);
+
+  Eigen::VectorXd spread = Eigen::VectorXd::Zero(q);
+  for (const Sequence* e : scored) {
+    spread += (e->y.rowwise() - mean).colwise().squaredNorm().transpose();
+  }
+  // Each output weighs by the inverse of its standard deviation in the
+  // initial states' least squares (a constant output not at all), so the
+  // starts do not depend on the outputs' units.
+  Eigen::VectorXd weights(q);
+  for (Eigen::Index j = 0; j < q; ++j) {
+    weights(j) = spread(j) > 0 ? 1.0 / std::sqrt(spread(j) / static_cast<double>(samples)) : 0.0;
+  }
+
+  const Model predictor = one_step_predictor(model);
+  Eigen::VectorXd one = Eigen::VectorXd::Zero(q), free = Eigen::VectorXd::Zero(q);
+  for (const Sequence* e : scored) {
+    Eigen::MatrixXd uy(e->y.rows(), m + q);
+    uy.leftCols(m) = e->u;
+    uy.rightCols(q) = e->y;
+    const Eigen::MatrixXd one_step =
+        free_run(predictor, uy, initial_state(predictor, uy, e->y, weights));
+    const Eigen::MatrixXd simulated =
+        free_run(model, e->u, initial_state(model, e->u, e->y, weights));
+    one += (e->y - one_step).colwise().squaredNorm().transpose();
+    free += (e->y - simulated).colwise().squaredNorm().transpose();
+  }
   PredictionErrors out;
-  out.samples = one.samples;
-  out.free_run_samples = free.samples;
-  const Eigen::VectorXd one_mse = one.squared_error / static_cast<double>(one.samples);
-  const Eigen::VectorXd free_mse = free.squared_error / static_cast<double>(free.samples);
+  out.samples = samples;
+  const Eigen::VectorXd one_mse = one / static_cast<double>(samples);
+  const Eigen::VectorXd free_mse = free / static_cast<double>(samples);
   out.one_step_mse.assign(one_mse.data(), one_mse.data() + q);
   out.free_run_mse.assign(free_mse.data(), free_mse.data() + q);
   out.one_step_total = one_mse.mean();
   out.free_run_total = free_mse.mean();
-  out.one_step_fit = fit_percent(one);
-  out.free_run_fit = fit_percent(free);
+  out.one_step_fit = fit_percent(one, spread);
+  out.free_run_fit = fit_percent(free, spread);
   out.one_step_fit_mean = mean_of(out.one_step_fit);
   out.free_run_fit_mean = mean_of(out.free_run_fit);
   return out;

@@ -35,10 +35,15 @@ Eigen::VectorXd centred_input(const Model& model, const Eigen::MatrixXd& u, Eige
 }  // namespace
 
 Eigen::VectorXd initial_state(const Model& model, const Eigen::MatrixXd& u,
-                              const Eigen::MatrixXd& y) {
+                              const Eigen::MatrixXd& y, const Eigen::VectorXd& output_weights) {
   check_sizes(model, u, y.rows(), y.cols(), "initial_state");
   const Eigen::Index n = model.n, q = model.q, T = y.rows();
+  if (output_weights.size() != 0 && output_weights.size() != q) {
+    throw InputError("initial_state: " + std::to_string(output_weights.size()) +
+                     " output weights for " + std::to_string(q) + " outputs");
+  }
   if (n == 0 || T == 0) return Eigen::VectorXd::Zero(n);
+  const Eigen::VectorXd w = output_weights.size() == q ? output_weights : Eigen::VectorXd::Ones(q);
   // Rows [C A^t | y(t) - y_mean - C x_u(t) - D du(t)] of the augmented
   // regression, under the (n+1)-column triangular factor of the rows before.
   Eigen::MatrixXd stack(n + 1 + kBlockSteps * q, n + 1);
@@ -47,9 +52,10 @@ Eigen::VectorXd initial_state(const Model& model, const Eigen::MatrixXd& u,
   Eigen::VectorXd x_u = Eigen::VectorXd::Zero(n);
   for (Eigen::Index t = 0; t < T; ++t) {
     const Eigen::VectorXd du = centred_input(model, u, t);
-    stack.block(rows, 0, q, n) = observed;
-    stack.block(rows, n, q, 1) = y.row(t).transpose() - model.y_mean - model.C * x_u;
-    if (model.m > 0) stack.block(rows, n, q, 1) -= model.D * du;
+    Eigen::VectorXd residual = y.row(t).transpose() - model.y_mean - model.C * x_u;
+    if (model.m > 0) residual -= model.D * du;
+    stack.block(rows, 0, q, n) = w.asDiagonal() * observed;
+    stack.block(rows, n, q, 1) = w.cwiseProduct(residual);
     rows += q;
     observed = observed * model.A;
     x_u = model.A * x_u;
@@ -89,6 +95,25 @@ Eigen::MatrixXd free_run(const Model& model, const Eigen::MatrixXd& u, const Eig
     x.swap(next);
   }
   return y_hat;
+}
+
+Model one_step_predictor(const Model& model) {
+  const Eigen::Index n = model.n, m = model.m, q = model.q;
+  Model p = model;
+  p.m = static_cast<int>(m + q);
+  p.A = model.A - model.K * model.C;
+  // (block assignments: with m = 0 the input blocks are empty)
+  p.B.resize(n, m + q);
+  p.B.leftCols(m) = model.B - model.K * model.D;
+  p.B.rightCols(q) = model.K;
+  p.D = Eigen::MatrixXd::Zero(q, m + q);
+  p.D.leftCols(m) = model.D;
+  p.u_mean.resize(m + q);
+  p.u_mean.head(m) = model.u_mean;
+  p.u_mean.tail(q) = model.y_mean;
+  p.input_names.insert(p.input_names.end(), model.output_names.begin(), model.output_names.end());
+  p.state_map.resize(0, 0);
+  return p;
 }
 
 }  // namespace cvarl::sysid

@@ -120,7 +120,7 @@ TEST(Evaluate, TrueSystemOneStepErrorIsTheNoiseFloor) {
   const double floor = truth.R.trace() / 2;
   EXPECT_NEAR(err.one_step_total / floor, 1.0, 0.04);
   EXPECT_GT(err.free_run_total, err.one_step_total);
-  EXPECT_EQ(err.samples, 2 * (20000 - 1));
+  EXPECT_EQ(err.samples, 2 * 20000);
 }
 
 }  // namespace

@@ -60,25 +60,25 @@ class OnlineEstimator {
 };
 
 // Per-output mean squared errors and fit percentages, and their means over
-// outputs. The fit of an output over its scored samples is
-// 100 (1 - |y - y_hat| / |y - mean y|) (2-norms, mean y of those samples):
-// 100 for a perfect prediction, 0 for predicting the mean, negative for
-// worse; NaN when the output is constant over them.
+// outputs. The fit of an output is 100 (1 - |y - y_hat| / |y - mean y|)
+// (2-norms over the scored samples, mean y of those samples): 100 for a
+// perfect prediction, 0 for predicting the mean, negative for worse; NaN
+// when the output is constant over them.
 struct PredictionErrors {
   std::vector<double> one_step_mse, free_run_mse;
   double one_step_total = 0.0, free_run_total = 0.0;
-  long samples = 0;  // one-step scored samples (t >= l in every episode longer than l)
+  long samples = 0;  // scored samples: every t of every episode longer than l
   std::vector<double> one_step_fit, free_run_fit;  // percent, per output
   double one_step_fit_mean = 0.0, free_run_fit_mean = 0.0;
-  long free_run_samples = 0;  // free-run scored samples (t >= 0 in the same episodes)
 };
 
-// Scores every episode longer than l.
-// One-step: the OnlineEstimator's prediction C x(t) + D (u(t) - u_mean) +
-// y_mean on t >= l (before l the estimator has no window yet).
-// Free run (simulation): the output driven by the inputs only (no output
-// feedback) from the least-squares initial state of the episode
-// (initial_state.h), on every t >= 0.
+// Scores every sample t >= 0 of every episode longer than l, each
+// prediction from the initial state that fits the episode best
+// (initial_state.h), so no score depends on a start-up transient:
+// one-step: the steady-state Kalman predictor (the OnlineEstimator's
+// recursion, one_step_predictor()) from its least-squares x(0);
+// free run (simulation): the output driven by the inputs only (no output
+// feedback) from its least-squares x(0).
 // Throws InputError if the dataset's channel counts differ from the model's
 // or no episode is longer than l. A model whose predictions overflow gives
 // non-finite errors (the caller decides what to do with them).
