@@ -58,7 +58,6 @@ cvarl::app::Command kPredict(
         if (a->json) {
           nlohmann::json j;
           j["samples"] = e.samples;
-          j["free_run_samples"] = e.free_run_samples;
           j["outputs"] = model.output_names;
           j["one_step_mse"] = e.one_step_mse;
           j["free_run_mse"] = e.free_run_mse;
@@ -73,9 +72,9 @@ cvarl::app::Command kPredict(
           return 0;
         }
         std::string out = fmt::format(
-            "# {} on {}: l = {}, n = {}; one-step on {} samples (t >= l), free run on {} (t >= 0, "
-            "initial state by least squares)\n",
-            a->model, a->data, model.l, model.n, e.samples, e.free_run_samples);
+            "# {} on {}: l = {}, n = {}, {} scored samples, each prediction from its "
+            "least-squares initial state\n",
+            a->model, a->data, model.l, model.n, e.samples);
         out += fmt::format("{:<24} {:>14} {:>14} {:>14} {:>14}\n", "output", "one-step MSE",
                            "free-run MSE", "one-step fit %", "free-run fit %");
         for (std::size_t i = 0; i < e.one_step_mse.size(); ++i) {

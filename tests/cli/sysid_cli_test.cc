@@ -92,9 +92,7 @@ TEST_F(SysidCli, IdentifyThenPredictRecoversTheOrder) {
   const auto j = nlohmann::json::parse(r.out);
   const double floor = cvarl::sysid::random_system(3, 2, 2, 5).R.trace() / 2;
   EXPECT_LT(j["one_step_total"].get<double>(), 1.1 * floor);
-  // Every sample scored by the free run, t >= l by the one-step predictor.
-  EXPECT_EQ(j["free_run_samples"].get<long>(), 3 * 800);
-  EXPECT_EQ(j["samples"].get<long>(), 3 * (800 - m.l));
+  EXPECT_EQ(j["samples"].get<long>(), 3 * 800);  // every sample of every episode
   for (const char* key : {"one_step_fit", "free_run_fit"}) {
     ASSERT_EQ(j[key].size(), 2u) << key;
     const double mean = (j[key][0].get<double>() + j[key][1].get<double>()) / 2;
