@@ -33,7 +33,7 @@ cmake --build build -j2 --target cvarl > /dev/null
 
 octave_version=$(octave-cli --version | head -1)
 control_version=$(octave-cli -q --eval 'pkg load control; v = pkg("list", "control"); disp(v{1}.version)' 2> /dev/null)
-changes=$(git diff --quiet HEAD -- || echo " with uncommitted changes")
+changes=$(git diff --quiet HEAD -- src include apps bench cmake CMakeLists.txt || echo " with uncommitted changes to the code")
 echo "cvarl $(git rev-parse --short HEAD)$changes; $octave_version, control $control_version; $(date -u +%Y-%m-%d)"
 echo
 /usr/bin/python3 "$root/bench/sysid/daisy_compare.py" --cvarl "$root/build/bin/cvarl" --data "$data" "$@"
