@@ -1,8 +1,11 @@
 #include "cvarl/sysid/estimator.h"
 
+#include <cmath>
+#include <limits>
 #include <string>
 
 #include "cvarl/core/error.h"
+#include "cvarl/sysid/initial_state.h"
 
 namespace cvarl::sysid {
 
@@ -96,50 +99,89 @@ Eigen::VectorXd OnlineEstimator::ahead(const std::vector<Eigen::VectorXd>& pendi
   return model_.A * z;
 }
 
+namespace {
+
+// Per-output 100 (1 - |y - y_hat| / |y - mean y|) from the squared errors and
+// the spread about the mean; NaN for an output that is constant.
+std::vector<double> fit_percent(const Eigen::VectorXd& squared_error,
+                                const Eigen::VectorXd& spread) {
+  std::vector<double> fit(static_cast<std::size_t>(spread.size()));
+  for (Eigen::Index j = 0; j < spread.size(); ++j) {
+    fit[static_cast<std::size_t>(j)] =
+        spread(j) > 0 ? 100.0 * (1.0 - std::sqrt(squared_error(j)) / std::sqrt(spread(j)))
+                      : std::numeric_limits<double>::quiet_NaN();
+  }
+  return fit;
+}
+
+double mean_of(const std::vector<double>& v) {
+  double sum = 0;
+  for (double x : v) sum += x;
+  return v.empty() ? 0.0 : sum / static_cast<double>(v.size());
+}
+
+}  // namespace
+
 PredictionErrors evaluate(const Model& model, const Dataset& data) {
   if (data.inputs() != model.m || data.outputs() != model.q) {
     throw InputError("the data have " + std::to_string(data.inputs()) + " inputs and " +
                      std::to_string(data.outputs()) + " outputs, the model " +
                      std::to_string(model.m) + " and " + std::to_string(model.q));
   }
-  const Eigen::Index q = model.q;
-  Eigen::VectorXd one = Eigen::VectorXd::Zero(q), free = Eigen::VectorXd::Zero(q);
-  long scored = 0;
-  OnlineEstimator est(model);
+  const Eigen::Index m = model.m, q = model.q;
+  std::vector<const Sequence*> scored;
   for (const auto& e : data.episodes) {
-    const Eigen::Index T = e.y.rows();
-    if (T <= model.l) continue;
-    est.reset();
-    Eigen::VectorXd xf = Eigen::VectorXd::Zero(model.n);
-    for (Eigen::Index t = 0; t < T; ++t) {
-      const Eigen::VectorXd y = e.y.row(t).transpose();
-      // (m = 0: no row block of an empty matrix, whose data pointer is null)
-      const Eigen::VectorXd u =
-          model.m > 0 ? Eigen::VectorXd(e.u.row(t).transpose()) : Eigen::VectorXd();
-      if (t >= model.l) {
-        const Eigen::VectorXd du = u - model.u_mean;
-        if (t == model.l) xf = window_state(model, e.u, e.y, t);
-        const Eigen::VectorXd base = model.D * du + model.y_mean;
-        one += (y - model.C * est.state() - base).array().square().matrix();
-        free += (y - model.C * xf - base).array().square().matrix();
-        xf = model.A * xf + model.B * du;
-        ++scored;
-      }
-      est.observe(y);
-      est.commit(u);
-    }
+    if (e.y.rows() > model.l) scored.push_back(&e);
   }
-  if (scored == 0) {
+  if (scored.empty()) {
     throw InputError("no episode is longer than the model's lag l = " + std::to_string(model.l));
   }
+  // The mean of the scored outputs first, then the squares about it.
+  long samples = 0;
+  Eigen::RowVectorXd mean = Eigen::RowVectorXd::Zero(q);
+  for (const Sequence* e : scored) {
+    mean += e->y.colwise().sum();
+    samples += e->y.rows();
+  }
+  mean /= static_cast<double>(samples);
+
+  Eigen::VectorXd spread = Eigen::VectorXd::Zero(q);
+  for (const Sequence* e : scored) {
+    spread += (e->y.rowwise() - mean).colwise().squaredNorm().transpose();
+  }
+  // Each output weighs by the inverse of its standard deviation in the
+  // initial states' least squares (a constant output not at all), so the
+  // starts do not depend on the outputs' units.
+  Eigen::VectorXd weights(q);
+  for (Eigen::Index j = 0; j < q; ++j) {
+    weights(j) = spread(j) > 0 ? 1.0 / std::sqrt(spread(j) / static_cast<double>(samples)) : 0.0;
+  }
+
+  const Model predictor = one_step_predictor(model);
+  Eigen::VectorXd one = Eigen::VectorXd::Zero(q), free = Eigen::VectorXd::Zero(q);
+  for (const Sequence* e : scored) {
+    Eigen::MatrixXd uy(e->y.rows(), m + q);
+    uy.leftCols(m) = e->u;
+    uy.rightCols(q) = e->y;
+    const Eigen::MatrixXd one_step =
+        free_run(predictor, uy, initial_state(predictor, uy, e->y, weights));
+    const Eigen::MatrixXd simulated =
+        free_run(model, e->u, initial_state(model, e->u, e->y, weights));
+    one += (e->y - one_step).colwise().squaredNorm().transpose();
+    free += (e->y - simulated).colwise().squaredNorm().transpose();
+  }
   PredictionErrors out;
-  out.samples = scored;
-  one /= static_cast<double>(scored);
-  free /= static_cast<double>(scored);
-  out.one_step_mse.assign(one.data(), one.data() + q);
-  out.free_run_mse.assign(free.data(), free.data() + q);
-  out.one_step_total = one.mean();
-  out.free_run_total = free.mean();
+  out.samples = samples;
+  const Eigen::VectorXd one_mse = one / static_cast<double>(samples);
+  const Eigen::VectorXd free_mse = free / static_cast<double>(samples);
+  out.one_step_mse.assign(one_mse.data(), one_mse.data() + q);
+  out.free_run_mse.assign(free_mse.data(), free_mse.data() + q);
+  out.one_step_total = one_mse.mean();
+  out.free_run_total = free_mse.mean();
+  out.one_step_fit = fit_percent(one, spread);
+  out.free_run_fit = fit_percent(free, spread);
+  out.one_step_fit_mean = mean_of(out.one_step_fit);
+  out.free_run_fit_mean = mean_of(out.free_run_fit);
   return out;
 }
 

@@ -1,7 +1,8 @@
 // Identification with default options on systems of the benchmark class
 // (class_system: n 2-8, m 1-3, q 1-5, poles 0.45-0.95, one episode of 3000 or
-// 20000 samples), judged on a fresh record of the same system against the
-// true predictor's own errors on that record (docs/sysid.md, "Systems of the
+// 20000 samples), judged on a fresh record of the same system (evaluate():
+// every sample, the predictor started from its least-squares initial state)
+// against the true predictor's own errors on that record (docs/sysid.md, "Systems of the
 // benchmark class").
 #include <gtest/gtest.h>
 
@@ -35,7 +36,7 @@ SetScore score_set(int set) {
     const Dataset train = simulate(c.system, 1, c.rows, seed ^ 0xabcdef);
     const SimulatedRecord fresh = simulate_record(c.system, 1, 10000, seed ^ 0x123456);
     const IdentifyResult r = identify(train, IdentifyOptions{});
-    const double ratio = evaluate(r.model, fresh.data).one_step_total / fresh.floor(r.model.l);
+    const double ratio = evaluate(r.model, fresh.data).one_step_total / fresh.floor(0);
     std::printf("set %d #%2d n=%d m=%d q=%d N=%5ld: l=%2d%s n=%2d, one-step/floor %.4f\n", set, i,
                 c.system.n, c.system.m, c.system.q, c.rows, r.model.l,
                 r.lag_at_cap ? "(cap)" : "", r.model.n, ratio);

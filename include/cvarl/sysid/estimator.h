@@ -1,5 +1,5 @@
 // Running a model: the online state estimator a robot uses while it acts, and
-// the one-step and free-run prediction errors of a model on data.
+// the one-step and free-run prediction errors and fits of a model on data.
 #pragma once
 
 #include <Eigen/Core>
@@ -59,18 +59,29 @@ class OnlineEstimator {
   std::deque<Eigen::VectorXd> past_u_, past_y_;
 };
 
-// Per-output mean squared errors and their mean over outputs.
+// Per-output mean squared errors and fit percentages, and their means over
+// outputs. The fit of an output is 100 (1 - |y - y_hat| / |y - mean y|)
+// (2-norms over the scored samples, mean y of those samples): 100 for a
+// perfect prediction, 0 for predicting the mean, negative for worse; NaN
+// when the output is constant over them.
 struct PredictionErrors {
   std::vector<double> one_step_mse, free_run_mse;
   double one_step_total = 0.0, free_run_total = 0.0;
-  long samples = 0;  // scored samples (t >= l in every episode)
+  long samples = 0;  // scored samples: every t of every episode longer than l
+  std::vector<double> one_step_fit, free_run_fit;  // percent, per output
+  double one_step_fit_mean = 0.0, free_run_fit_mean = 0.0;
 };
 
-// One-step: the OnlineEstimator's prediction C x(t) + D (u(t) - u_mean) +
-// y_mean. Free run (simulation): the state is set by the window formula at
-// t = l and then driven by the inputs only (no output feedback). Both are
-// scored on t >= l of every episode. Throws InputError if the dataset's
-// channel counts differ from the model's or no episode is longer than l.
+// Scores every sample t >= 0 of every episode longer than l, each
+// prediction from the initial state that fits the episode best
+// (initial_state.h), so no score depends on a start-up transient:
+// one-step: the steady-state Kalman predictor (the OnlineEstimator's
+// recursion, one_step_predictor()) from its least-squares x(0);
+// free run (simulation): the output driven by the inputs only (no output
+// feedback) from its least-squares x(0).
+// Throws InputError if the dataset's channel counts differ from the model's
+// or no episode is longer than l. A model whose predictions overflow gives
+// non-finite errors (the caller decides what to do with them).
 PredictionErrors evaluate(const Model& model, const Dataset& data);
 
 }  // namespace cvarl::sysid
