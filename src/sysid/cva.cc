@@ -244,24 +244,42 @@ struct OwnInnovations {
 };
 
 OwnInnovations own_innovations(const Model& model, const Dataset& data) {
+  // In predictor form x(t+1) = (A - K C) x + (B - K D) du + K dy, so each
+  // block of rows costs one matrix product for the driving terms, one n x n
+  // product per step and one product for the innovations.
+  constexpr Index kBlock = 4096;
   const Index n = model.n, q = model.q, m = model.m;
+  const MatrixXd Ap = model.A - model.K * model.C;
+  const MatrixXd Bp = model.B - model.K * model.D;
   MatrixXd sum = MatrixXd::Zero(q, q);
-  VectorXd x(n), next(n), e(q), du(m);
+  VectorXd x(n), next(n);
+  MatrixXd U, Y, G, X, E;
   long count = 0;
   for (const Sequence& ep : data.episodes) {
     const Index T = ep.y.rows();
     if (T <= model.l) continue;
     x = window_state(model, ep.u, ep.y, model.l);
-    for (Index t = model.l; t < T; ++t) {
-      if (m > 0) du = ep.u.row(t).transpose() - model.u_mean;
-      e = ep.y.row(t).transpose() - model.y_mean;
-      e.noalias() -= model.C * x;
-      if (m > 0) e.noalias() -= model.D * du;
-      sum.noalias() += e * e.transpose();
-      next.noalias() = model.A * x;
-      if (m > 0) next.noalias() += model.B * du;
-      next.noalias() += model.K * e;
-      x.swap(next);
+    for (Index t0 = model.l; t0 < T; t0 += kBlock) {
+      const Index len = std::min(kBlock, T - t0);
+      Y = ep.y.middleRows(t0, len).transpose();
+      Y.colwise() -= model.y_mean;
+      G.noalias() = model.K * Y;
+      if (m > 0) {
+        U = ep.u.middleRows(t0, len).transpose();
+        U.colwise() -= model.u_mean;
+        G.noalias() += Bp * U;
+      }
+      X.resize(n, len);
+      for (Index k = 0; k < len; ++k) {
+        X.col(k) = x;
+        next.noalias() = Ap * x;
+        next += G.col(k);
+        x.swap(next);
+      }
+      E = Y;
+      E.noalias() -= model.C * X;
+      if (m > 0) E.noalias() -= model.D * U;
+      sum.noalias() += E * E.transpose();
     }
     count += T - model.l;
   }
