@@ -33,6 +33,7 @@ struct IdentifyArgs {
   int max_lag = -1, min_lag = 1, max_order = -1;
   double ridge = 1e-8;
   bool json = false;
+  bool closed_loop = false;
 };
 
 nlohmann::json number_or_null(double x) {
@@ -46,6 +47,11 @@ void print_table(const IdentifyArgs& a, const cvarl::sysid::IdentifyResult& r) {
   const auto& model = r.model;
   std::string out = fmt::format("# {}: {} inputs, {} outputs, N = {} samples\n", a.data, model.m,
                                 model.q, r.samples);
+  if (a.closed_loop) {
+    out +=
+        "# closed loop: future outputs corrected by the ARX predictor (no conditioning on future "
+        "inputs)\n";
+  }
   out += fmt::format("# history length: ARX model of the past, l = {} .. {}\n", r.lags.front().l,
                      r.max_lag);
   out += fmt::format("{:>4} {:>12} {:>14}\n", "l", "log|R|", "AIC");
@@ -70,9 +76,10 @@ void print_table(const IdentifyArgs& a, const cvarl::sysid::IdentifyResult& r) {
   std::fputs(out.c_str(), stdout);
 }
 
-void print_json(const cvarl::sysid::IdentifyResult& r) {
+void print_json(const cvarl::sysid::IdentifyResult& r, bool closed_loop) {
   nlohmann::json j;
   j["samples"] = r.samples;
+  j["closed_loop"] = closed_loop;
   j["chosen"] = {
       {"l", r.model.l}, {"n", r.model.n}, {"log_det_R", r.model.log_det_R}, {"aic", r.model.aic}};
   j["spectral_radius"] = r.spectral_radius;
@@ -125,6 +132,10 @@ cvarl::app::Command kIdentify(
                      "covariance regularisation, relative to unit variance (default 1e-8)")
           ->check(kFiniteNonNegative);
       sub.add_option("--save", a->save, "write the chosen model as JSON (docs/sysid.md)");
+      sub.add_flag(
+          "--closed-loop", a->closed_loop,
+          "data recorded under output feedback: correct the future outputs by a high-order "
+          "ARX predictor instead of conditioning on the future inputs (docs/sysid.md)");
       sub.add_flag("--json", a->json, "print the result as JSON instead of the table");
       sub.footer(
           "Example:\n  cvarl identify --data ../shared/data/daisy/dryer.csv --inputs u_voltage "
@@ -143,6 +154,7 @@ cvarl::app::Command kIdentify(
         opt.max_lag = a->max_lag;
         opt.max_order = a->max_order;
         opt.ridge = a->ridge;
+        opt.closed_loop = a->closed_loop;
         // The flags are checked above, so what identify() refuses is the
         // data: name the file.
         const cvarl::sysid::IdentifyResult r = [&] {
@@ -154,7 +166,7 @@ cvarl::app::Command kIdentify(
         }();
         if (!a->save.empty()) cvarl::sysid::save_model(r.model, a->save);
         if (a->json) {
-          print_json(r);
+          print_json(r, a->closed_loop);
         } else {
           print_table(*a, r);
         }

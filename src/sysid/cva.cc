@@ -12,6 +12,7 @@
 #include <limits>
 #include <string>
 
+#include "closed_loop.h"
 #include "cvarl/core/error.h"
 #include "cvarl/sysid/estimator.h"
 #include "window_covariance.h"
@@ -87,16 +88,26 @@ struct LagFit {
   std::vector<double> log_det;  // scaled regression log|R_n| for n = 1 .. max_n
 };
 
-LagFit fit_lag(const internal::WindowCovariance& wc, int m, int q, int l, int max_order) {
+LagFit fit_lag(const internal::WindowCovariance& wc, int m, int q, int l, int max_order,
+               bool closed_loop) {
   const WindowLayout w{wc.lag, wc.dim, m, q};
   const Indices P = w.past(l, 0), P1 = w.past(l, 1);
   const Indices UF = w.future(l, 0, m), F = w.future(l, m, q);
   const Indices Ut = w.now(0, m), Yt = w.now(m, q);
   const MatrixXd& S = wc.S;
 
-  // Conditional (partial) covariances given the future inputs.
-  MatrixXd Spp = sub(S, P, P), Sff = sub(S, F, F), Sfp = sub(S, F, P);
-  if (m > 0) {
+  // Conditional (partial) covariances given the future inputs; in closed
+  // loop the past and the future corrected by the ARX predictor instead.
+  MatrixXd Spp = sub(S, P, P), Sff, Sfp;
+  if (closed_loop) {
+    internal::CorrectedFuture cf = internal::corrected_future(wc, m, q, l, P);
+    Sff = std::move(cf.ff);
+    Sfp = std::move(cf.fp);
+  } else {
+    Sff = sub(S, F, F);
+    Sfp = sub(S, F, P);
+  }
+  if (m > 0 && !closed_loop) {
     const auto Lu = cholesky(sub(S, UF, UF), "the future-input covariance");
     const MatrixXd Wp = Lu.matrixL().solve(sub(S, UF, P));
     const MatrixXd Wf = Lu.matrixL().solve(sub(S, UF, F));
@@ -281,7 +292,7 @@ IdentifyResult identify_scan(const Dataset& data, const IdentifyOptions& options
   result.samples = wc.windows;
   std::vector<LagFit> fits;
   for (int l = options.min_lag; l <= L; ++l) {
-    fits.push_back(fit_lag(wc, m, q, l, options.max_order));
+    fits.push_back(fit_lag(wc, m, q, l, options.max_order, options.closed_loop));
     const LagFit& fit = fits.back();
     for (int n = 1; n <= fit.max_n; ++n) {
       const double ld = fit.log_det[static_cast<std::size_t>(n - 1)] + log_scale;
@@ -451,7 +462,7 @@ IdentifyResult identify(const Dataset& data, const IdentifyOptions& options) {
   // model is scored by its own one-step predictor on the samples t >= l.
   internal::WindowCovariance wc = internal::window_covariance(data, scaling, l);
   wc.S.diagonal().array() += options.ridge;
-  const LagFit fit = fit_lag(wc, m, q, l, options.max_order);
+  const LagFit fit = fit_lag(wc, m, q, l, options.max_order, options.closed_loop);
   result.max_order = fit.max_n;
   std::vector<Model> models;
   long scored = 0;

@@ -103,6 +103,25 @@ TEST_F(SysidCli, IdentifyThenPredictRecoversTheOrder) {
   EXPECT_EQ(k["lag_at_cap"].get<bool>(), l == 4);
 }
 
+TEST_F(SysidCli, ClosedLoopFlagCorrectsTheFuture) {
+  const fs::path csv = good_csv();
+  const std::string args = "identify --data " + csv.string() +
+                           " --inputs u1,u2 --outputs y1,y2 --episode-column episode --max-lag 6";
+  Outcome r = run(args + " --closed-loop");
+  ASSERT_EQ(r.rc, 0) << r.err;
+  EXPECT_NE(r.out.find("# closed loop: future outputs corrected by the ARX predictor"),
+            std::string::npos)
+      << r.out;
+  EXPECT_EQ(run(args).out.find("# closed loop"), std::string::npos);
+  r = run(args + " --closed-loop --json");
+  ASSERT_EQ(r.rc, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_TRUE(j["closed_loop"].get<bool>());
+  EXPECT_EQ(j["chosen"]["n"].get<int>(), 3);  // open-loop data: the true order either way
+  EXPECT_FALSE(nlohmann::json::parse(run(args + " --json").out)["closed_loop"].get<bool>());
+  expect_bad_input(args + " --closed-loop=maybe");
+}
+
 TEST_F(SysidCli, BadDataExitsTwoWithOneLineAndWritesNothing) {
   const std::string io = " --inputs u --outputs y --max-lag 2";
   std::string rows;

@@ -44,6 +44,12 @@ struct IdentifyOptions {
   // when no candidate is stable the best unstable one is returned and
   // IdentifyResult::stable() is false.
   bool require_stable = true;
+  // Data recorded under output feedback (u(t) depends on past y, with no
+  // direct feed-through from y(t)): the future outputs are corrected by the
+  // Markov parameters of a high-order ARX predictor instead of being
+  // conditioned on the future inputs, which is biased in closed loop
+  // (docs/sysid.md, "Closed loop"). Applies to both methods.
+  bool closed_loop = false;
 };
 
 // One row of the lag table: the ARX model of the past of order l, its
