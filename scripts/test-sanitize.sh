@@ -7,7 +7,10 @@
 #                                            # determinism and kill-and-resume runs of
 #                                            # the program (Determinism.*, ResumeCli.*),
 #                                            # which repeat whole runs already checked
-#                                            # in the normal build
+#                                            # in the normal build, and the statistical
+#                                            # identification sets (ClassSystems.Orders*,
+#                                            # ClosedLoop.FeedbackBiases*, *.OpenLoopData*),
+#                                            # whose code paths lighter tests cover
 #   bash scripts/test-sanitize.sh --modules  # the module tests only (no cli, report)
 #   bash scripts/test-sanitize.sh -R Csv     # extra arguments go to ctest
 set -euo pipefail
@@ -36,6 +39,6 @@ fi
 export ASAN_OPTIONS=detect_leaks=0:abort_on_error=1:check_initialization_order=1
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 if [ $ci = 1 ]; then
-  set -- -E '^(Determinism|ResumeCli)\.' "$@"
+  set -- -E '^(Determinism|ResumeCli)\.|^ClassSystems\.Orders|^ClosedLoop\.(FeedbackBiases|OpenLoopData)' "$@"
 fi
 ctest --test-dir build-asan --output-on-failure -j2 --timeout 900 "$@"
