@@ -56,10 +56,13 @@ include(cmake/Modules.cmake)
 cvarl_module(core     DEPS Eigen3::Eigen nlohmann_json::nlohmann_json fmt::fmt tomlplusplus::tomlplusplus)
 cvarl_module(sysid    DEPS cvarl_core Eigen3::Eigen)
 cvarl_module(world    DEPS cvarl_core tomlplusplus::tomlplusplus mujoco::mujoco)
-cvarl_module(vision   DEPS cvarl_world ${OpenCV_LIBS} ${CVARL_GL_LIBS})
+# Not opencv_imgcodecs: it loads about 120 shared libraries into every cvarl
+# process (0.1 s of CPU at start-up); frames are encoded with libpng
+# (src/experiment/png_encode.h), and only a vision test reads PNGs with it.
+cvarl_module(vision   DEPS cvarl_world opencv_core opencv_imgproc ${CVARL_GL_LIBS})
 cvarl_module(env      DEPS cvarl_world cvarl_vision)
 cvarl_module(learn    DEPS cvarl_core Eigen3::Eigen)
-cvarl_module(experiment DEPS cvarl_sysid cvarl_env cvarl_learn)
+cvarl_module(experiment DEPS cvarl_sysid cvarl_env cvarl_learn PNG::PNG)
 cvarl_module(report   DEPS cvarl_experiment PkgConfig::CAIRO GIF::GIF)
 
 file(GLOB CVARL_APP_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/apps/cvarl/*.cc)
@@ -73,6 +76,7 @@ if(CVARL_BUILD_TESTS)
   enable_testing()
   include(GoogleTest)
   cvarl_tests()
+  target_link_libraries(test_vision PRIVATE opencv_imgcodecs)
 endif()
 if(CVARL_BUILD_BENCH)
   cvarl_benches()

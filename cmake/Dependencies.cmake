@@ -10,6 +10,7 @@ find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 find_package(GIF REQUIRED)
+find_package(PNG REQUIRED)
 # libEGL and libOSMesa are required but never linked: vision/ loads them at
 # run time (src/vision/gl_library.h). Linking them would put
 # eglGetProcAddress in the global scope whenever the linker keeps unused

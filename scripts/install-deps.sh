@@ -13,7 +13,7 @@ PACKAGES=(
   libcli11-dev
   nlohmann-json3-dev
   libcairo2-dev
-  libgif-dev
+  libgif-dev libpng-dev
   libfmt-dev libspdlog-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   clang libclang-rt-14-dev

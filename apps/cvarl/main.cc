@@ -1,6 +1,8 @@
 // cvarl: the command-line program. Subcommands register themselves (see
 // command.h); this file parses, dispatches and maps errors to exit codes:
 // 0 success, 1 a run that failed, 2 bad usage or bad input.
+#include <malloc.h>
+
 #include <algorithm>
 #include <cstdio>
 #include <exception>
@@ -43,6 +45,14 @@ std::string one_line(const char* msg) {
 
 int main(int argc, char** argv) {
   using namespace cvarl::app;
+  // Keep freed memory for reuse instead of handing blocks above 128 KB back
+  // to the kernel: identification allocates and frees blocks of a few
+  // hundred KB per candidate, and touching fresh pages again costs a page
+  // fault each (about 2200 of them, 45 % of `cvarl identify`'s CPU on a
+  // 3000-row record; docs/sysid.md, "Speed"). Blocks above 32 MB are still
+  // mapped on their own, and at most 64 MB of free memory is kept.
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);
+  mallopt(M_TRIM_THRESHOLD, 64 << 20);
   CLI::App app{
       "cvarl: robots that learn cooperative soccer from their cameras, by CVA local\n"
       "predictive models and modular Q-learning (simulation, then a MuJoCo 'real' world).\n"

@@ -3,12 +3,11 @@
 #include <fmt/format.h>
 
 #include <nlohmann/json.hpp>
-#include <opencv2/imgcodecs.hpp>
-#include <opencv2/imgproc.hpp>
 
 #include "cvarl/core/atomic_file.h"
 #include "cvarl/core/error.h"
 #include "cvarl/vision/rendered_camera.h"
+#include "png_encode.h"
 
 namespace cvarl::experiment {
 
@@ -43,12 +42,10 @@ void write_frames(const std::filesystem::path& dir, const ExperimentConfig& cfg,
     size_t t = n == 1 ? 0 : k * (steps - 1) / (n - 1);
     for (size_t r = 0; r < cfg.world.robots.size(); ++r) {
       camera.observe(trial[t].state, static_cast<int>(r), obs);
-      cv::Mat bgr;
-      cv::cvtColor(camera.last_image(), bgr, cv::COLOR_RGB2BGR);
-      std::vector<uchar> png;
-      cv::imencode(".png", bgr, png);
+      const cv::Mat& rgb = camera.last_image();  // 8-bit RGB
+      const std::string png = encode_png_rgb(rgb.data, rgb.cols, rgb.rows, rgb.step[0]);
       std::string name = fmt::format("{}_{:04d}.png", cfg.world.robots[r].name, t);
-      write_file_atomic(dir / name, std::string_view(reinterpret_cast<const char*>(png.data()), png.size()));
+      write_file_atomic(dir / name, png);
       nlohmann::json targets = nlohmann::json::array();
       for (const auto& f : obs.targets) {
         std::vector<double> v(f.v.begin(), f.v.begin() + f.size());
