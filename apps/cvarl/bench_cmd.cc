@@ -1,12 +1,17 @@
 // `cvarl bench world`: whole-program speed of the computer simulation: N
 // steps of all robots with every camera feature under the random policy,
 // resetting at the end of each trial; prints steps per second.
+// `cvarl bench systems --set S`: writes the benchmark class's systems of set
+// S as CSV records and true models (bench_systems.h), the input of
+// bench/sysid/class_speed.sh.
 #include <chrono>
 #include <cstdio>
 #include <ctime>
+#include <limits>
 #include <string>
 #include <vector>
 
+#include "bench_systems.h"
 #include "command.h"
 #include "cvarl/core/error.h"
 #include "cvarl/core/printable.h"
@@ -21,6 +26,8 @@ struct Options {
   std::string config = std::string(CVARL_SOURCE_DIR) + "/configs/paper.toml";
   std::int64_t steps = 1000000;
   std::uint64_t seed = 1;
+  int set = -1;     // systems: the set of the benchmark class
+  std::string out;  // systems: the directory to write
 };
 
 int bench_world(const Options& o) {
@@ -58,19 +65,52 @@ int bench_world(const Options& o) {
   return 0;
 }
 
+// The flags that only one target reads, so that `bench world --set 3` or
+// `bench systems --steps 9` is refused instead of silently ignored.
+void check_flags(const CLI::App& sub, const std::string& what) {
+  const bool world = what == "world";
+  for (const char* flag : {"--config", "--steps", "--seed"}) {
+    if (!world && sub.count(flag) > 0) {
+      throw cvarl::InputError(std::string("bench ") + what + ": " + flag +
+                              " applies to `bench world` only");
+    }
+  }
+  for (const char* flag : {"--set", "--out"}) {
+    if (world && sub.count(flag) > 0) {
+      throw cvarl::InputError(std::string("bench world: ") + flag +
+                              " applies to `bench systems` only");
+    }
+  }
+}
+
 cvarl::app::Command kBench("bench", "Measure the speed of a part of the system", [](CLI::App& sub) {
   auto o = std::make_shared<Options>();
-  sub.add_option("what", o->what, "What to measure: world")->required();
-  sub.add_option("--config", o->config, "World config (TOML)")->capture_default_str();
-  sub.add_option("--steps", o->steps, "Steps to run")->capture_default_str();
-  sub.add_option("--seed", o->seed, "Random seed")
+  sub.add_option("what", o->what,
+                 "What to measure: world (simulation steps per second), or systems (write the "
+                 "benchmark-class records that bench/sysid/class_speed.sh times)")
+      ->required();
+  sub.add_option("--config", o->config, "world: world config (TOML)")->capture_default_str();
+  sub.add_option("--steps", o->steps, "world: steps to run")->capture_default_str();
+  sub.add_option("--seed", o->seed, "world: random seed")
       ->check(cvarl::app::seed_validator())
       ->capture_default_str();
-  sub.footer("Example: cvarl bench world --steps 1000000");
-  return [o] {
+  sub.add_option("--set", o->set,
+                 "systems: set S of the benchmark class (system i has seed 1000003 S + i)")
+      ->check(CLI::Range(0, std::numeric_limits<int>::max()));
+  sub.add_option("--out", o->out, "systems: directory to write (default class-set-S)");
+  sub.footer(
+      "Examples:\n  cvarl bench world --steps 1000000\n  cvarl bench systems --set 1 --out "
+      "class-set-1");
+  return [o, &sub] {
+    if (o->what != "world" && o->what != "systems") {
+      throw cvarl::InputError("bench: unknown target \"" + cvarl::printable(o->what) +
+                              "\" (known: world, systems)");
+    }
+    check_flags(sub, o->what);
     if (o->what == "world") return bench_world(*o);
-    throw cvarl::InputError("bench: unknown target \"" + cvarl::printable(o->what) +
-                            "\" (known: world)");
+    if (o->set < 0) throw cvarl::InputError("bench systems: --set S is required");
+    return cvarl::app::bench_systems(
+        o->set, o->out.empty() ? "class-set-" + std::to_string(o->set) : o->out);
   };
 });
 

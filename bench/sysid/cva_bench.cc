@@ -1,6 +1,7 @@
-// Whole CVA scan (l = 1..10, every n, AIC, stability of every candidate) on
-// a random 2-input, 11-output system (the size of the goal features), and
-// the window-covariance pass alone. Results in docs/sysid.md.
+// The scan method (IdentifyMethod::kScan: l = 1..10, every n, AIC, stability
+// of every candidate) on a random 2-input, 11-output system (the size of
+// the goal features), and the window-covariance pass alone. The default
+// method on the benchmark class is in class_bench.cc.
 #include <benchmark/benchmark.h>
 
 #include <map>
@@ -26,6 +27,7 @@ const Dataset& data_of(long rows) {
 void BM_IdentifyScan(benchmark::State& state) {
   const Dataset& data = data_of(state.range(0));
   cvarl::sysid::IdentifyOptions opt;
+  opt.method = cvarl::sysid::IdentifyMethod::kScan;
   opt.max_lag = 10;
   int n = 0;
   for (auto _ : state) {
