@@ -19,11 +19,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// The seed of system i of set s (tests/sysid/class_systems_test.cc).
-std::uint64_t class_seed(int set, int i) {
-  return 1000003ULL * static_cast<std::uint64_t>(set) + static_cast<std::uint64_t>(i);
-}
-
 // One episode as CSV: header u1..um, y1..yq, then one row per sample with
 // every number in its shortest round-trip form (read_csv gives back the
 // same doubles).
@@ -72,9 +67,9 @@ int bench_systems(int set, const std::string& out_dir) {
   std::vector<SystemFiles> files;
   for (int i = 0; i < kClassSystemsPerSet; ++i) {
     SystemFiles f;
-    f.seed = class_seed(set, i);
+    f.seed = sysid::class_seed(set, i);
     f.system = sysid::class_system(f.seed);
-    f.csv = record_csv(sysid::simulate(f.system.system, 1, f.system.rows, f.seed ^ 0xabcdef));
+    f.csv = record_csv(sysid::class_training_record(f.system, f.seed));
     files.push_back(std::move(f));
   }
   make_directory(dir);

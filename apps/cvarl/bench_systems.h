@@ -9,11 +9,11 @@
 namespace cvarl::app {
 
 // Systems per set of the benchmark class; system i of set s has seed
-// 1000003 s + i.
+// sysid::class_seed(s, i).
 constexpr int kClassSystemsPerSet = 12;
 
 // Writes DIR/system-<i>.csv (columns u1..um, y1..yq: the training record
-// simulate(system, 1, rows, seed ^ 0xabcdef), numbers in shortest
+// sysid::class_training_record, numbers in shortest
 // round-trip form) and DIR/system-<i>.truth.json (the true model, save_model)
 // for i = 0 .. 11, each file atomically, creating DIR if missing; prints one
 // line per system. Everything is generated before the first file is written.

@@ -24,16 +24,15 @@ struct Record {
   Dataset data;
 };
 
-// System i of set s has seed 1000003 s + i; its training record is
-// simulate(system, 1, rows, seed ^ 0xabcdef), as the class test draws it.
+// System i of set 1 and its training record, as the class test draws them.
 const Record& record_of(int i) {
   static std::map<int, Record> cache;
   auto it = cache.find(i);
   if (it == cache.end()) {
-    const std::uint64_t seed = 1000003ULL * kSet + static_cast<std::uint64_t>(i);
+    const std::uint64_t seed = cvarl::sysid::class_seed(kSet, i);
     Record r;
     r.system = cvarl::sysid::class_system(seed);
-    r.data = cvarl::sysid::simulate(r.system.system, 1, r.system.rows, seed ^ 0xabcdef);
+    r.data = cvarl::sysid::class_training_record(r.system, seed);
     it = cache.emplace(i, std::move(r)).first;
   }
   return it->second;

@@ -206,4 +206,16 @@ Dataset simulate(const Model& s, int episodes, long rows, std::uint64_t seed) {
   return simulate_record(s, episodes, rows, seed).data;
 }
 
+std::uint64_t class_seed(int set, int i) {
+  return 1000003ULL * static_cast<std::uint64_t>(set) + static_cast<std::uint64_t>(i);
+}
+
+Dataset class_training_record(const ClassSystem& c, std::uint64_t seed) {
+  return simulate(c.system, 1, c.rows, seed ^ 0xabcdef);
+}
+
+SimulatedRecord class_validation_record(const ClassSystem& c, std::uint64_t seed, long rows) {
+  return simulate_record(c.system, 1, rows, seed ^ 0x123456);
+}
+
 }  // namespace cvarl::sysid

@@ -3,7 +3,6 @@
 // draws, the same bytes for the same set, and bad arguments refused with one
 // line and nothing written.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -13,6 +12,7 @@
 #include <sstream>
 #include <string>
 
+#include "cli/cli_run.h"
 #include "cvarl/core/csv.h"
 #include "cvarl/sysid/model.h"
 #include "cvarl/sysid/random_system.h"
@@ -20,18 +20,8 @@
 namespace {
 
 namespace fs = std::filesystem;
-
-struct Outcome {
-  int rc;
-  std::string out, err;
-};
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using cvarl::testing::Outcome;
+using cvarl::testing::slurp;
 
 class BenchSystemsCli : public ::testing::Test {
  protected:
@@ -42,17 +32,9 @@ class BenchSystemsCli : public ::testing::Test {
   }
   void TearDown() override { fs::remove_all(dir_); }
 
-  Outcome run(const std::string& args) {
-    const std::string cmd = std::string(CVARL_BINARY) + " " + args + " > " +
-                            (dir_ / "stdout").string() + " 2> " + (dir_ / "stderr").string();
-    const int status = std::system(cmd.c_str());
-    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(dir_ / "stdout"),
-            slurp(dir_ / "stderr")};
-  }
+  Outcome run(const std::string& args) { return cvarl::testing::run_cvarl(args, dir_); }
   fs::path dir_;
 };
-
-std::uint64_t class_seed(int set, int i) { return 1000003ULL * set + i; }
 
 TEST_F(BenchSystemsCli, WritesTheTestsTrainingRecordsAndTrueModels) {
   const fs::path out = dir_ / "set2";
@@ -61,7 +43,7 @@ TEST_F(BenchSystemsCli, WritesTheTestsTrainingRecordsAndTrueModels) {
   EXPECT_TRUE(r.err.empty()) << r.err;
   EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 12) << r.out;
   for (int i = 0; i < 12; ++i) {
-    const std::uint64_t seed = class_seed(2, i);
+    const std::uint64_t seed = cvarl::sysid::class_seed(2, i);
     const cvarl::sysid::ClassSystem c = cvarl::sysid::class_system(seed);
     const cvarl::sysid::Model& s = c.system;
     const std::string stem = "system-" + std::to_string(i);
@@ -75,7 +57,7 @@ TEST_F(BenchSystemsCli, WritesTheTestsTrainingRecordsAndTrueModels) {
     EXPECT_EQ(table.columns.front(), "u1");
     EXPECT_EQ(table.columns.back(), "y" + std::to_string(s.q));
     // Every number read back is the very double the test identifies on.
-    const cvarl::sysid::Dataset train = cvarl::sysid::simulate(s, 1, c.rows, seed ^ 0xabcdef);
+    const cvarl::sysid::Dataset train = cvarl::sysid::class_training_record(c, seed);
     const auto& e = train.episodes.front();
     for (int col = 0; col < s.m + s.q; ++col) {
       const auto& column = table.data[static_cast<std::size_t>(col)];

@@ -19,9 +19,6 @@ namespace {
 
 constexpr int kSystemsPerSet = 12;
 
-// System i of set s: the seeds the bench and docs/sysid.md use.
-std::uint64_t class_seed(int set, int i) { return 1000003ULL * set + i; }
-
 struct SetScore {
   int exact = 0;
   double median = 0.0, max = 0.0;
@@ -33,8 +30,8 @@ SetScore score_set(int set) {
   for (int i = 0; i < kSystemsPerSet; ++i) {
     const std::uint64_t seed = class_seed(set, i);
     const ClassSystem c = class_system(seed);
-    const Dataset train = simulate(c.system, 1, c.rows, seed ^ 0xabcdef);
-    const SimulatedRecord fresh = simulate_record(c.system, 1, 10000, seed ^ 0x123456);
+    const Dataset train = class_training_record(c, seed);
+    const SimulatedRecord fresh = class_validation_record(c, seed, 10000);
     const IdentifyResult r = identify(train, IdentifyOptions{});
     const double ratio = evaluate(r.model, fresh.data).one_step_total / fresh.floor(0);
     std::printf("set %d #%2d n=%d m=%d q=%d N=%5ld: l=%2d%s n=%2d, one-step/floor %.4f\n", set, i,

@@ -63,4 +63,13 @@ struct SimulatedRecord {
 SimulatedRecord simulate_record(const Model& system, int episodes, long rows,
                                 std::uint64_t seed);
 
+// System i of set s of the benchmark class has seed 1000003 s + i (the sets
+// of tests/sysid/class_systems_test.cc, `cvarl bench systems`, bench/).
+std::uint64_t class_seed(int set, int i);
+// The record it is identified on: one episode of c.rows samples,
+// simulate(c.system, 1, c.rows, seed ^ 0xabcdef).
+Dataset class_training_record(const ClassSystem& c, std::uint64_t seed);
+// A fresh record of `rows` samples to judge it on, with its innovations.
+SimulatedRecord class_validation_record(const ClassSystem& c, std::uint64_t seed, long rows);
+
 }  // namespace cvarl::sysid
