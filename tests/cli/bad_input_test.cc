@@ -23,19 +23,15 @@
 #include <string>
 #include <vector>
 
+#include "cli/cli_run.h"
+
 namespace {
 
 namespace fs = std::filesystem;
+using cvarl::testing::slurp;
 
 // Generous for a sanitizer build; a correct rejection takes well under 1 s.
 constexpr int kTimeoutSeconds = 60;
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 // A bad input and what the one error line must mention.
 struct Case {

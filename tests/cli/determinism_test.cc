@@ -20,16 +20,12 @@
 #include <string>
 #include <vector>
 
+#include "cli/cli_run.h"
+
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using cvarl::testing::slurp;
 
 // Every output but the log and the provenance (wall times) and the checkpoint.
 std::map<std::string, std::string> outputs(const fs::path& dir) {

@@ -3,7 +3,6 @@
 // docs/formats.md lists, the transfer to the MuJoCo world writes both tables,
 // and bad input exits 2 with one line on stderr and no results.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 #include <toml++/toml.h>
 #include <unistd.h>
 
@@ -17,25 +16,16 @@
 #include <sstream>
 #include <string>
 
+#include "cli/cli_run.h"
 #include "cvarl/experiment/config.h"
 #include "cvarl/sysid/model.h"
 
 namespace {
 
 namespace fs = std::filesystem;
+using cvarl::testing::Outcome;
+using cvarl::testing::slurp;
 using nlohmann::json;
-
-struct Outcome {
-  int rc;
-  std::string out, err;
-};
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 int count_lines(const std::string& s) {
   return static_cast<int>(std::count(s.begin(), s.end(), '\n'));
@@ -79,13 +69,7 @@ class RunCli : public ::testing::Test {
     std::ofstream(dir_ / name) << ss.str();
     return dir_ / name;
   }
-  Outcome run(const std::string& args) {
-    const std::string cmd = std::string(CVARL_BINARY) + " " + args + " > " +
-                            (dir_ / "stdout").string() + " 2> " + (dir_ / "stderr").string();
-    const int status = std::system(cmd.c_str());
-    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(dir_ / "stdout"),
-            slurp(dir_ / "stderr")};
-  }
+  Outcome run(const std::string& args) { return cvarl::testing::run_cvarl(args, dir_); }
   // Exit 2, one line on stderr in the documented form, no results.
   void expect_bad_input(const std::string& args, const fs::path& out, const std::string& names) {
     const Outcome r = run(args + " --out " + out.string());

@@ -1,7 +1,6 @@
 // `cvarl identify` and `cvarl predict` as a user runs them: bad data exits 2
 // with one line on stderr and writes nothing.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -11,24 +10,14 @@
 #include <sstream>
 #include <string>
 
+#include "cli/cli_run.h"
 #include "cvarl/sysid/model.h"
 #include "cvarl/sysid/random_system.h"
 
 namespace {
 
 namespace fs = std::filesystem;
-
-struct Outcome {
-  int rc;
-  std::string out, err;
-};
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using cvarl::testing::Outcome;
 
 class SysidCli : public ::testing::Test {
  protected:
@@ -43,12 +32,7 @@ class SysidCli : public ::testing::Test {
     std::ofstream(dir_ / name) << text;
     return dir_ / name;
   }
-  Outcome run(const std::string& args) {
-    const std::string cmd = std::string(CVARL_BINARY) + " " + args + " > " +
-                            (dir_ / "out").string() + " 2> " + (dir_ / "err").string();
-    const int status = std::system(cmd.c_str());
-    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(dir_ / "out"), slurp(dir_ / "err")};
-  }
+  Outcome run(const std::string& args) { return cvarl::testing::run_cvarl(args, dir_); }
   // A good record: a 2-input, 2-output random system of order 3, 3 episodes.
   fs::path good_csv() {
     const auto data = cvarl::sysid::simulate(cvarl::sysid::random_system(3, 2, 2, 5), 3, 800, 6);
@@ -112,7 +96,7 @@ TEST_F(SysidCli, IdentifyThenPredictRecoversTheOrder) {
   const auto k = nlohmann::json::parse(r.out);
   EXPECT_EQ(k["chosen"]["n"].get<int>(), 3);
   const int l = k["chosen"]["l"].get<int>();
-  EXPECT_EQ(k["lags"].size(), 4u);                          // l = 1..4
+  EXPECT_EQ(k["lags"].size(), 4u);                                     // l = 1..4
   EXPECT_EQ(k["candidates"].size(), static_cast<std::size_t>(2 * l));  // n <= l q
   EXPECT_EQ(k["lag_at_cap"].get<bool>(), l == 4);
 }
