@@ -77,10 +77,7 @@ TrialOutcome outcome_from_json(const json& j, const std::string& where, const st
   if (!j.is_object()) damaged(where, "key '" + key + "': expected an object");
   const std::string at = where + ": " + key;
   auto flag = [&](const char* name) {
-    const json& v = cvarl::member(j, at, name);
-    if (!v.is_boolean())
-      damaged(where, fmt::format("key '{}.{}': expected true or false", key, name));
-    return v.get<bool>();
+    return bool_from(cvarl::member(j, at, name), where, key + "." + name);
   };
   auto count = [&](const char* name) {
     return static_cast<int>(cvarl::integer_in(cvarl::member(j, at, name), at, name, 0,
