@@ -125,8 +125,8 @@ Score score(const Model& truth, const Dataset& train, const SimulatedRecord& loo
   s.n = r.model.n;
   s.stable = r.stable();
   s.pole = pole_error(truth.A, r.model.A);
-  s.loop_ratio = evaluate(r.model, loop_fresh.data).one_step_total / loop_fresh.floor(r.model.l);
-  s.open_ratio = evaluate(r.model, open_fresh.data).one_step_total / open_fresh.floor(r.model.l);
+  s.loop_ratio = evaluate(r.model, loop_fresh.data).one_step_total / loop_fresh.floor(0);
+  s.open_ratio = evaluate(r.model, open_fresh.data).one_step_total / open_fresh.floor(0);
   return s;
 }
 
@@ -238,15 +238,15 @@ TEST(ClosedLoop, OpenLoopDataStillIdentifyWell) {
   std::vector<double> off, on;
   int exact_off = 0, exact_on = 0;
   for (int i = 0; i < 12; ++i) {
-    const std::uint64_t seed = 1000003ULL * 1 + i;  // set 1 of class_systems_test
+    const std::uint64_t seed = class_seed(1, i);  // set 1 of class_systems_test
     const ClassSystem c = class_system(seed);
-    const Dataset train = simulate(c.system, 1, c.rows, seed ^ 0xabcdef);
-    const SimulatedRecord fresh = simulate_record(c.system, 1, 10000, seed ^ 0x123456);
+    const Dataset train = class_training_record(c, seed);
+    const SimulatedRecord fresh = class_validation_record(c, seed, 10000);
     for (bool cl : {false, true}) {
       IdentifyOptions o;
       o.closed_loop = cl;
       const IdentifyResult r = identify(train, o);
-      const double ratio = evaluate(r.model, fresh.data).one_step_total / fresh.floor(r.model.l);
+      const double ratio = evaluate(r.model, fresh.data).one_step_total / fresh.floor(0);
       (cl ? on : off).push_back(ratio);
       (cl ? exact_on : exact_off) += r.model.n == c.system.n;
       std::printf("class #%2d n=%d m=%d q=%d N=%5ld %s: l=%2d n=%2d one-step/floor %.4f\n", i,
@@ -276,8 +276,8 @@ TEST(ClosedLoop, TimeSeriesWithoutInputs) {
   const IdentifyResult plain = identify(train.data, o);
   o.closed_loop = true;
   const IdentifyResult option = identify(train.data, o);
-  const double a = evaluate(plain.model, fresh.data).one_step_total / fresh.floor(plain.model.l);
-  const double b = evaluate(option.model, fresh.data).one_step_total / fresh.floor(option.model.l);
+  const double a = evaluate(plain.model, fresh.data).one_step_total / fresh.floor(0);
+  const double b = evaluate(option.model, fresh.data).one_step_total / fresh.floor(0);
   std::printf("time series: n %d / %d, one-step/floor %.4f / %.4f\n", plain.model.n, option.model.n,
               a, b);
   EXPECT_EQ(option.model.n, plain.model.n);
