@@ -94,18 +94,6 @@ LagFit fit_lag(const internal::WindowCovariance& wc, int m, int q, int l, int ma
   T.block(m + cap, m + np, cap, np) = fit.J;
   T.bottomRightCorner(q, q).setIdentity();
   fit.big = T * Sz * T.transpose();
-
-  // Regression log|R_n| for every n (the scan method's likelihood) from one
-  // Cholesky of cov([u(t); x_1..x_max]): the factor of a leading block is
-  // the leading block of the factor.
-  const Index nz = m + cap;
-  const auto Lz = cholesky(fit.big.topLeftCorner(nz, nz), "the state-input covariance");
-  const MatrixXd G = Lz.matrixL().solve(fit.big.block(0, m + 2 * cap, nz, q));
-  const MatrixXd Syy = fit.big.bottomRightCorner(q, q);
-  for (Index n = 1; n <= cap; ++n) {
-    const auto Gn = G.topRows(m + n);
-    fit.log_det.push_back(log_det_spd(Syy - Gn.transpose() * Gn));
-  }
   return fit;
 }
 

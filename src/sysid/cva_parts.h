@@ -64,7 +64,6 @@ struct LagFit {
   Eigen::MatrixXd J;             // max_n x l(m+q): canonical variates of the past
   // Covariance of [u(t); x(t); x(t+1); y(t)] with x the max_n variates.
   Eigen::MatrixXd big;
-  std::vector<double> log_det;  // scaled regression log|R_n| for n = 1 .. max_n
 };
 
 LagFit fit_lag(const WindowCovariance& wc, int m, int q, int l, int max_order, bool closed_loop);

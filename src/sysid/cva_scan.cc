@@ -10,6 +10,26 @@
 
 namespace cvarl::sysid::internal {
 
+namespace {
+
+// The state regression's log|R_n| for n = 1 .. max_n (scaled units), from
+// one Cholesky of cov([u(t); x_1..x_max]): the factor of a leading block is
+// the leading block of the factor.
+std::vector<double> regression_log_dets(const LagFit& fit, int m, int q) {
+  const Eigen::Index cap = fit.max_n, nz = m + cap;
+  const auto Lz = cholesky(fit.big.topLeftCorner(nz, nz), "the state-input covariance");
+  const Eigen::MatrixXd G = Lz.matrixL().solve(fit.big.block(0, m + 2 * cap, nz, q));
+  const Eigen::MatrixXd Syy = fit.big.bottomRightCorner(q, q);
+  std::vector<double> out;
+  for (Eigen::Index n = 1; n <= cap; ++n) {
+    const auto Gn = G.topRows(m + n);
+    out.push_back(log_det_spd(Syy - Gn.transpose() * Gn));
+  }
+  return out;
+}
+
+}  // namespace
+
 // The scan method: every (l, n) for l = min_lag .. L on the windows of lag
 // L, log|R_n| of the state regression (step 7), and the lag-price rule
 // (docs/sysid.md, "The scan method").
@@ -22,11 +42,13 @@ IdentifyResult identify_scan(const Dataset& data, const IdentifyOptions& options
   result.max_lag = L;
   result.samples = wc.windows;
   std::vector<LagFit> fits;
+  std::vector<std::vector<double>> log_dets;  // per lag, per order
   for (int l = options.min_lag; l <= L; ++l) {
     fits.push_back(fit_lag(wc, m, q, l, options.max_order, options.closed_loop));
     const LagFit& fit = fits.back();
+    log_dets.push_back(regression_log_dets(fit, m, q));
     for (int n = 1; n <= fit.max_n; ++n) {
-      const double ld = fit.log_det[static_cast<std::size_t>(n - 1)] + log_scale;
+      const double ld = log_dets.back()[static_cast<std::size_t>(n - 1)] + log_scale;
       const double aic = aic_value(ld, n, m, q, wc.windows);
       double rho = std::numeric_limits<double>::infinity(), rho_p = rho;
       if (std::isfinite(aic)) {
@@ -72,7 +94,7 @@ IdentifyResult identify_scan(const Dataset& data, const IdentifyOptions& options
   result.order_at_cap = n == fit.max_n && fit.max_n > 1;
   Model model = build_model(fit, m, q, n);
   unscale(&model, scaling);
-  model.log_det_R = fit.log_det[static_cast<std::size_t>(n - 1)] + log_scale;
+  model.log_det_R = log_dets[pick][static_cast<std::size_t>(n - 1)] + log_scale;
   model.aic = aic_value(model.log_det_R, n, m, q, wc.windows);
   result.canonical_correlations.assign(fit.correlations.data(),
                                        fit.correlations.data() + fit.correlations.size());
