@@ -46,6 +46,5 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     check(c.world.robot_index(cvarl::world::Role::Passer) >= 0 &&
               c.world.robot_index(cvarl::world::Role::Shooter) >= 0,
           "a loaded world has a passer and a shooter");
-    check(c.sysid.hold_min <= c.sysid.hold_max, "hold_min <= hold_max");
   });
 }

@@ -98,14 +98,10 @@ void BM_RenderedObserve(benchmark::State& state) {
 BENCHMARK(BM_RenderedObserve)->Arg(0)->Arg(6)->MeasureProcessCPUTime();
 
 // Both robots' observations of one step, as Env takes them every step
-// (render + noise + segmentation of two 160x120 frames): with
-// render_threads = 1 on this thread, with 2 the second robot on the camera's
-// worker lane (its own GL context) at the same time. Wall-clock time is the
-// measure here (UseRealTime): process CPU time counts both threads.
+// (render + noise + segmentation of two 160x120 frames).
 void BM_ObserveAllTwoRobots(benchmark::State& state) {
   world::RealSpec real;
-  real.render_threads = static_cast<int>(state.range(0));
-  real.pixel_noise = static_cast<double>(state.range(1));
+  real.pixel_noise = static_cast<double>(state.range(0));
   RenderedCamera camera(bench_spec(), real, 1);
   const world::WorldState s = bench_state();
   std::vector<world::Observation> out(2);
@@ -116,21 +112,14 @@ void BM_ObserveAllTwoRobots(benchmark::State& state) {
   }
   state.counters["frames/s"] = benchmark::Counter(2.0 * static_cast<double>(state.iterations()),
                                                   benchmark::Counter::kIsRate);
-  state.SetLabel(std::to_string(camera.lanes()) + " lane(s)");
 }
-BENCHMARK(BM_ObserveAllTwoRobots)
-    ->ArgsProduct({{1, 2}, {0, 4}})
-    ->ArgNames({"threads", "noise"})
-    ->MeasureProcessCPUTime()
-    ->UseRealTime();
+BENCHMARK(BM_ObserveAllTwoRobots)->Arg(0)->Arg(4)->ArgName("noise")->MeasureProcessCPUTime();
 
 // A whole real-environment step as Env takes it (MuJoCo control period +
 // both robots' rendered observations with paper.toml's pixel noise, random
-// actions), with the cameras on 1 or 2 threads: what render_threads buys
-// the real phases. Wall-clock time.
+// actions). Wall-clock time.
 void BM_RealStep(benchmark::State& state) {
   world::RealSpec real;
-  real.render_threads = static_cast<int>(state.range(0));
   real.pixel_noise = 4.0;
   real.latency_steps = 1;
   real.motor_noise = 0.05;
@@ -155,9 +144,8 @@ void BM_RealStep(benchmark::State& state) {
   }
   state.counters["steps/s"] =
       benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
-  state.SetLabel(std::to_string(camera.lanes()) + " lane(s)");
 }
-BENCHMARK(BM_RealStep)->Arg(1)->Arg(2)->ArgName("threads")->MeasureProcessCPUTime()->UseRealTime();
+BENCHMARK(BM_RealStep)->MeasureProcessCPUTime()->UseRealTime();
 
 // One camera's frames at 160x120 in wall-clock time, for comparison with
 // the two-camera case above.

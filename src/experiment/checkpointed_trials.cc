@@ -11,7 +11,6 @@
 
 #include "cvarl/core/json_reader.h"
 #include "cvarl/experiment/agent_payload.h"
-#include "cvarl/experiment/checkpoint.h"
 #include "cvarl/experiment/checkpoint_json.h"
 #include "experiment/checkpoint_errors.h"
 
@@ -20,13 +19,13 @@ namespace cvarl::experiment {
 using internal::damaged;
 using nlohmann::json;
 
-std::vector<TrialOutcome> checkpointed_trials(Checkpoint* ck, const std::string& step,
+std::vector<TrialOutcome> checkpointed_trials(StepStore& store, const std::string& step,
                                               const std::function<env::Env&()>& env,
                                               const world::WorldSpec& spec, Team& team,
                                               const std::vector<Behaviour>& behaviour,
                                               TrialOptions opt, int every,
                                               std::vector<TrialRecord>* record, int keep_records) {
-  if (ck == nullptr) return run_trials(env(), team, behaviour, opt, record);
+  if (!store.keeps()) return run_trials(env(), team, behaviour, opt, record);
   if (record != nullptr && !record->empty()) {
     throw std::logic_error("checkpointed_trials: the record must start empty");
   }
@@ -36,7 +35,7 @@ std::vector<TrialOutcome> checkpointed_trials(Checkpoint* ck, const std::string&
   }
   const size_t keep =
       keep_records < 0 ? std::numeric_limits<size_t>::max() : static_cast<size_t>(keep_records);
-  const std::string where = ck->source_of(step);
+  const std::string where = store.source_of(step);
   std::vector<std::string> chunks;
   size_t saved = 0;  // recorded trials [0, saved) are in `chunks`
 
@@ -56,7 +55,7 @@ std::vector<TrialOutcome> checkpointed_trials(Checkpoint* ck, const std::string&
     if (!names.is_array()) damaged(where, "key 'records': expected an array");
     for (size_t k = 0; k < names.size(); ++k) {
       chunks.push_back(cvarl::string_in(names[k], where, fmt::format("records[{}]", k)));
-      if (record != nullptr && keep > 0) ck->read_records(chunks.back(), *record);
+      if (record != nullptr && keep > 0) store.read_records(chunks.back(), *record);
     }
     saved = static_cast<size_t>(cvarl::integer_in(cvarl::member(p, where, "saved_records"), where,
                                                   "saved_records", 0, opt.trials));
@@ -66,14 +65,14 @@ std::vector<TrialOutcome> checkpointed_trials(Checkpoint* ck, const std::string&
     }
     return out;
   };
-  if (ck->finished(step)) return restore(ck->load(step));
+  if (store.finished(step)) return restore(store.load(step));
 
   auto payload = [&](const std::vector<TrialOutcome>& o) {
     if (record != nullptr) {
       const size_t upto = std::min(record->size(), keep);
       if (upto > saved) {
         chunks.push_back(
-            ck->write_records(fmt::format("{}.{}-{}", step, saved, upto), *record, saved, upto));
+            store.write_records(fmt::format("{}.{}-{}", step, saved, upto), *record, saved, upto));
         saved = upto;
       }
     }
@@ -84,18 +83,18 @@ std::vector<TrialOutcome> checkpointed_trials(Checkpoint* ck, const std::string&
                 {"saved_records", saved}};
   };
   std::vector<TrialOutcome> prior;
-  if (const json p = ck->partial(step); !p.is_null()) {
+  if (const json p = store.partial(step); !p.is_null()) {
     prior = restore(p);
     opt.resume = &prior;
   }
   const int total = opt.trials;
   opt.after_trial = [&](int done, const std::vector<TrialOutcome>& o) {
-    if (every > 0 && done < total && done % every == 0) ck->save_partial(step, payload(o));
+    if (every > 0 && done < total && done % every == 0) store.save_partial(step, payload(o));
   };
   std::vector<TrialOutcome> out = static_cast<int>(prior.size()) < total
                                       ? run_trials(env(), team, behaviour, opt, record)
                                       : prior;
-  ck->finish(step, payload(out));
+  store.finish(step, payload(out));
   return out;
 }
 

@@ -24,12 +24,8 @@ SysidConfig read_sysid(const toml::table* t, const std::string& src) {
   SysidConfig c;
   TomlReader r(t, src, "sysid");
   c.estimate_trials = r.integer("estimate_trials", c.estimate_trials, 1, 100000);
-  c.hold_min = r.integer("hold_min", c.hold_min, 1, 1000);
-  c.hold_max = r.integer("hold_max", c.hold_max, 1, 1000);
-  if (c.hold_max < c.hold_min) r.fail("hold_max", "must be >= sysid.hold_min");
   c.max_lag = r.integer("max_lag", c.max_lag, 1, 30);
   c.max_order = r.integer("max_order", c.max_order, 1, 60);
-  c.method = r.string("method", c.method, {"scan", "arx"});
   r.finish();
   return c;
 }
@@ -38,13 +34,8 @@ LearnConfig read_learn(const toml::table* t, const std::string& src) {
   LearnConfig c;
   TomlReader r(t, src, "learn");
   c.gamma = r.number("gamma", c.gamma, 0.0, 0.999999);
-  c.alpha_min = r.number("alpha_min", c.alpha_min, 1e-6, 1.0);
-  c.alpha_power = r.number("alpha_power", c.alpha_power, 0.0, 1.0);
-  c.epsilon_start = r.number("epsilon_start", c.epsilon_start, 0.0, 1.0);
-  c.epsilon_end = r.number("epsilon_end", c.epsilon_end, 0.0, 1.0);
   c.explore_real = r.number("explore_real", c.explore_real, 0.0, 1.0);
   c.bins = r.integer("bins", c.bins, 1, 64);
-  c.axes_per_target = r.integer("axes_per_target", c.axes_per_target, 1, 60);
   c.min_autocorrelation = r.number("min_autocorrelation", c.min_autocorrelation, -1.0, 1.0);
   c.goal_axes = r.integer("goal_axes", c.goal_axes, -1, 60);
   c.real_lookahead = r.boolean("real_lookahead", c.real_lookahead);
@@ -67,12 +58,9 @@ ScheduleConfig read_schedule(const toml::table* t, const std::string& src) {
   c.relearn_trials = r.integer("relearn_trials", c.relearn_trials, 0, 10000000);
   c.real_passer_after_pass =
       r.string("real_passer_after_pass", c.real_passer_after_pass, {"play", "back"});
-  c.passer_back_steps = r.integer("passer_back_steps", c.passer_back_steps, 1, 1000);
   c.passer_again_trials = r.integer("passer_again_trials", c.passer_again_trials, 0, 10000000);
   c.restarts = r.integer("restarts", c.restarts, 1, 100);
   c.restart_trials = r.integer("restart_trials", c.restart_trials, 1, 1000000);
-  c.restart_collision_weight =
-      r.number("restart_collision_weight", c.restart_collision_weight, 0.0, 1000.0);
   r.finish();
   return c;
 }

@@ -23,7 +23,7 @@ Identification identify_all(const world::WorldSpec& spec, const std::vector<Tria
   sysid::IdentifyOptions opt;
   opt.max_lag = cfg.max_lag;
   opt.max_order = cfg.max_order;
-  opt.method = cfg.method == "arx" ? sysid::IdentifyMethod::kArx : sysid::IdentifyMethod::kScan;
+  opt.method = sysid::IdentifyMethod::kScan;  // the experiment's (SysidConfig)
   int pairs = 0;
   for (int r = 0; r < robots; ++r) pairs += static_cast<int>(modelled_targets(spec, r).size());
   Progress progress(phase + ": identify", pairs, "models");

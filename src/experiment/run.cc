@@ -218,15 +218,16 @@ int run_experiment(const RunOptions& opt) {
     }
   }
 
+  StepStore& store = ck ? static_cast<StepStore&>(*ck) : no_checkpoint();
   nlohmann::json times;
   auto t0 = clock::now();
-  SimulationResult sim = run_simulation(cfg, plan.seed, ck.get(), opt.threads);
+  SimulationResult sim = run_simulation(cfg, plan.seed, store, opt.threads);
   times["simulation_s"] = std::chrono::duration<double>(clock::now() - t0).count();
 
   std::unique_ptr<RealResult> real;
   if (plan.world == "both") {
     auto t1 = clock::now();
-    real = std::make_unique<RealResult>(run_real(cfg, plan.seed, sim, ck.get()));
+    real = std::make_unique<RealResult>(run_real(cfg, plan.seed, sim, store));
     times["real_s"] = std::chrono::duration<double>(clock::now() - t1).count();
   }
 

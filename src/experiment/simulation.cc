@@ -8,7 +8,10 @@
 #include <thread>
 
 #include "cvarl/core/error.h"
-#include "cvarl/experiment/checkpoint.h"
+#include "cvarl/experiment/agent_payload.h"
+#include "cvarl/experiment/checkpoint_json.h"
+#include "cvarl/experiment/checkpointed_trials.h"
+#include "cvarl/experiment/step_store.h"
 #include "cvarl/experiment/protocol.h"
 #include "cvarl/experiment/sim_env.h"
 
@@ -23,10 +26,8 @@ constexpr int kPhaseEvaluate = 4;
 constexpr int kPhasePasserAgain = 5;
 constexpr int kPhaseShooterFinal = 6;
 
-int sim_interval(const Checkpoint* ck) { return ck != nullptr ? ck->options().every_sim : 0; }
-
 std::vector<TrialRecord> estimate(env::Env& env, const ExperimentConfig& cfg, std::uint64_t seed,
-                                  Checkpoint* ck) {
+                                  StepStore& store) {
   Team team;
   for (int r = 0; r < env.num_robots(); ++r) {
     team.sources.push_back(make_raw_source(env.spec(), r));
@@ -42,14 +43,14 @@ std::vector<TrialRecord> estimate(env::Env& env, const ExperimentConfig& cfg, st
   std::vector<TrialRecord> data;
   std::vector<Behaviour> random(static_cast<size_t>(env.num_robots()), Behaviour::Random);
   checkpointed_trials(
-      ck, "sim.estimate", [&]() -> env::Env& { return env; }, env.spec(), team, random, opt,
-      sim_interval(ck), &data);
+      store, "sim.estimate", [&]() -> env::Env& { return env; }, env.spec(), team, random, opt,
+      store.every_sim(), &data);
   return data;
 }
 
 // Learning in turn and the evaluation, for one way of making states.
 MethodResult learn_and_evaluate(env::Env& env, Team& team, const ExperimentConfig& cfg,
-                                std::uint64_t seed, const std::string& method, Checkpoint* ck) {
+                                std::uint64_t seed, const std::string& method, StepStore& store) {
   const world::WorldSpec& spec = env.spec();
   const size_t passer = static_cast<size_t>(spec.robot_index(world::Role::Passer));
   const size_t shooter = static_cast<size_t>(spec.robot_index(world::Role::Shooter));
@@ -61,8 +62,8 @@ MethodResult learn_and_evaluate(env::Env& env, Team& team, const ExperimentConfi
   // Checkpointed steps are named "<method>.<robot>.<stage>" and "<method>.evaluation".
   auto trials = [&](const std::string& step, const std::vector<Behaviour>& b,
                     const TrialOptions& opt, std::vector<TrialRecord>* record, int keep) {
-    return checkpointed_trials(ck, method + "." + step, get_env, spec, team, b, opt,
-                               sim_interval(ck), record, keep);
+    return checkpointed_trials(store, method + "." + step, get_env, spec, team, b, opt,
+                               store.every_sim(), record, keep);
   };
 
   // What every trial of this method shares: the run's seed and the action
@@ -268,18 +269,18 @@ Team make_team(const std::string& method, const world::WorldSpec& spec, const Mo
 
 }  // namespace
 
-SimulationResult run_simulation(const ExperimentConfig& cfg, std::uint64_t seed, Checkpoint* ck,
+SimulationResult run_simulation(const ExperimentConfig& cfg, std::uint64_t seed, StepStore& store,
                                 int threads) {
   const world::WorldSpec& spec = cfg.world;
   auto env = make_sim_env(spec);
   SimulationResult res;
-  res.estimate_data = estimate(*env, cfg, seed, ck);
+  res.estimate_data = estimate(*env, cfg, seed, store);
   const std::string id_step = "sim.identify";
-  if (ck != nullptr && ck->finished(id_step)) {
-    res.identification = identification_from_json(ck->load(id_step), ck->source_of(id_step));
+  if (store.finished(id_step)) {
+    res.identification = identification_from_json(store.load(id_step), store.source_of(id_step));
   } else {
     res.identification = identify_all(spec, res.estimate_data, cfg.sysid, "simulation");
-    if (ck != nullptr) ck->finish(id_step, identification_to_json(res.identification));
+    if (store.keeps()) store.finish(id_step, identification_to_json(res.identification));
   }
   // The CVA robots and every baseline learn and are evaluated independently:
   // each method's trials are seeded by trial_seed() alone and reset its
@@ -292,7 +293,7 @@ SimulationResult run_simulation(const ExperimentConfig& cfg, std::uint64_t seed,
   auto run_method = [&](size_t k, env::Env& e) {
     teams[k] = make_team(methods[k], spec, k == 0 ? &res.identification.models : nullptr,
                          res.estimate_data, cfg);
-    results[k] = learn_and_evaluate(e, teams[k], cfg, seed, methods[k], ck);
+    results[k] = learn_and_evaluate(e, teams[k], cfg, seed, methods[k], store);
   };
   const size_t lanes = std::min(methods.size(), static_cast<size_t>(std::max(1, threads)));
   if (lanes <= 1) {

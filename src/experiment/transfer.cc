@@ -3,7 +3,10 @@
 #include <fmt/format.h>
 
 #include "cvarl/core/error.h"
-#include "cvarl/experiment/checkpoint.h"
+#include "cvarl/experiment/agent_payload.h"
+#include "cvarl/experiment/checkpoint_json.h"
+#include "cvarl/experiment/checkpointed_trials.h"
+#include "cvarl/experiment/step_store.h"
 #include "cvarl/experiment/delayed_action_source.h"
 #include "cvarl/experiment/sim_env.h"
 #include "cvarl/sysid/error_ratio.h"
@@ -97,7 +100,7 @@ std::unique_ptr<env::Env> make_real_env(const ExperimentConfig& cfg, std::uint64
 }
 
 RealResult run_real(const ExperimentConfig& cfg, std::uint64_t seed, SimulationResult& sim,
-                    Checkpoint* ck) {
+                    StepStore& store) {
   const world::WorldSpec& spec = cfg.world;
   const size_t nr = spec.robots.size();
   const size_t passer = static_cast<size_t>(spec.robot_index(world::Role::Passer));
@@ -109,7 +112,7 @@ RealResult run_real(const ExperimentConfig& cfg, std::uint64_t seed, SimulationR
     if (!env) env = make_real_env(cfg, seed);
     return *env;
   };
-  const int every = ck != nullptr ? ck->options().every_real : 0;
+  const int every = store.every_real();
   RealResult res;
 
   // [learn] real_lookahead: from here on the estimators are fed the
@@ -127,25 +130,25 @@ RealResult run_real(const ExperimentConfig& cfg, std::uint64_t seed, SimulationR
   opt.phase = kPhaseRealBefore;
   opt.label = "real: before learning";
   std::vector<TrialRecord> data;
-  const bool need_data = ck == nullptr || !ck->finished("real.transfer");
-  res.before = summarise(checkpointed_trials(ck, "real.before", get_env, spec, sim.team,
+  const bool need_data = !store.finished("real.transfer");
+  res.before = summarise(checkpointed_trials(store, "real.before", get_env, spec, sim.team,
                                              std::vector<Behaviour>(nr, Behaviour::Explore), opt,
                                              every, &data, need_data ? -1 : 0));
 
   // Re-identify every model on the real data, and the swap check.
-  if (ck != nullptr && ck->finished("real.identify")) {
-    nlohmann::json p = ck->load("real.identify");
-    const std::string where = ck->source_of("real.identify");
+  if (store.finished("real.identify")) {
+    nlohmann::json p = store.load("real.identify");
+    const std::string where = store.source_of("real.identify");
     res.identification = identification_from_json(p, where);
     if (!p.contains("swap")) throw InputError(where + ": key 'swap': missing");
     res.swap = p["swap"];
   } else {
     res.identification = identify_all(spec, data, cfg.sysid, "real");
     res.swap = swap_check(spec, res.identification, data);
-    if (ck != nullptr) {
+    if (store.keeps()) {
       nlohmann::json p = identification_to_json(res.identification);
       p["swap"] = res.swap;
-      ck->finish("real.identify", p);
+      store.finish("real.identify", p);
     }
   }
 
@@ -165,8 +168,8 @@ RealResult run_real(const ExperimentConfig& cfg, std::uint64_t seed, SimulationR
   }
   if (!need_data) {
     team.agents.resize(nr);
-    const std::string where = ck->source_of("real.transfer");
-    const nlohmann::json p = ck->load("real.transfer");
+    const std::string where = store.source_of("real.transfer");
+    const nlohmann::json p = store.load("real.transfer");
     if (!p.is_object() || !p.contains("agents")) {
       throw InputError(where + ": key 'agents': missing");
     }
@@ -200,10 +203,10 @@ RealResult run_real(const ExperimentConfig& cfg, std::uint64_t seed, SimulationR
                                                            static_cast<double>(old_states.rows())
                                                      : 0.0}};
     }
-    if (ck != nullptr) {
+    if (store.keeps()) {
       std::vector<size_t> all(nr);
       for (size_t r = 0; r < nr; ++r) all[r] = r;
-      ck->finish("real.transfer",
+      store.finish("real.transfer",
                  {{"agents", agents_to_json(team, all)}, {"check", res.transfer_check}});
     }
   }
@@ -219,7 +222,7 @@ RealResult run_real(const ExperimentConfig& cfg, std::uint64_t seed, SimulationR
   opt.phase = kPhaseRealPasser;
   opt.pass_ends_trial = true;
   opt.label = "real: passer re-learns";
-  auto o = checkpointed_trials(ck, "real.relearn_passer", get_env, spec, team, b, opt, every);
+  auto o = checkpointed_trials(store, "real.relearn_passer", get_env, spec, team, b, opt, every);
   auto c =
       curves_from_outcomes("real:relearn_passer", o, std::max(1, cfg.schedule.curve_window / 5));
   res.curves.insert(res.curves.end(), c.begin(), c.end());
@@ -228,7 +231,7 @@ RealResult run_real(const ExperimentConfig& cfg, std::uint64_t seed, SimulationR
   opt.phase = kPhaseRealShooter;
   opt.pass_ends_trial = false;
   opt.label = "real: shooter re-learns";
-  o = checkpointed_trials(ck, "real.relearn_shooter", get_env, spec, team, b, opt, every);
+  o = checkpointed_trials(store, "real.relearn_shooter", get_env, spec, team, b, opt, every);
   c = curves_from_outcomes("real:relearn_shooter", o, std::max(1, cfg.schedule.curve_window / 5));
   res.curves.insert(res.curves.end(), c.begin(), c.end());
 
@@ -237,7 +240,7 @@ RealResult run_real(const ExperimentConfig& cfg, std::uint64_t seed, SimulationR
   opt.phase = kPhaseRealAfter;
   opt.label = "real: after learning";
   std::vector<TrialRecord> after;
-  res.after = summarise(checkpointed_trials(ck, "real.after", get_env, spec, team,
+  res.after = summarise(checkpointed_trials(store, "real.after", get_env, spec, team,
                                             std::vector<Behaviour>(nr, Behaviour::Greedy), opt,
                                             every, &after, 2));
   for (size_t k = 0; k < after.size() && k < 2; ++k) res.samples.push_back(std::move(after[k]));

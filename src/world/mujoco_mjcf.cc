@@ -25,16 +25,14 @@ constexpr std::array<double, 3> kWheelColour = {0.08, 0.08, 0.08};
 // robots, ball). Wheels touch only the floor and the ball.
 constexpr const char* kFloorBits = "contype=\"1\" conaffinity=\"1\"";
 // Walls, nets and robot bodies take precedence in their contacts (priority)
-// with little friction (real.wall_friction, default 0.1): the simulation's
+// with little friction (RealSpec::wall_friction, 0.1): the simulation's
 // walls and robots have none, and a ball that grips a wall loses the speed
-// the bounce gives it (MujocoPhysics::bounce). At 0 their contacts are
-// frictionless (condim 1), so a ball pushed into a wall cannot climb it.
-std::string wall_bits(const RealSpec& real) {
+// the bounce gives it (MujocoPhysics::bounce).
+std::string wall_bits() {
   std::ostringstream s;
   s.precision(6);
   s << "contype=\"2\" conaffinity=\"2\" priority=\"1\" ";
-  if (real.wall_friction == 0.0) s << "condim=\"1\" ";
-  s << "friction=\"" << real.wall_friction << " 0.005 0.0001\"";
+  s << "friction=\"" << RealSpec::wall_friction << " 0.005 0.0001\"";
   return s.str();
 }
 constexpr const char* kBallBits = "contype=\"3\" conaffinity=\"3\"";
@@ -116,7 +114,7 @@ void write_fillets(Writer& w, const WorldSpec& spec, const std::string& wb, doub
 }
 
 void write_field(Writer& w, const WorldSpec& spec, const RealSpec& real) {
-  const std::string wb = wall_bits(real);
+  const std::string wb = wall_bits();
   const double hl = spec.field.length / 2, hw = spec.field.width / 2;
   const double t = kWallThickness / 2, wh = real.wall_height / 2;
   const double gw = spec.goal.width / 2, gh = spec.goal.height, gd = spec.goal.depth;
@@ -159,7 +157,7 @@ void write_ball(Writer& w, const WorldSpec& spec, const RealSpec& real) {
 }
 
 void write_robot(Writer& w, const WorldSpec& spec, const RealSpec& real, int i) {
-  const std::string wb = wall_bits(real);
+  const std::string wb = wall_bits();
   const RobotSpec& r = spec.robots[i];
   const std::string p = robot_prefix(i);
   const double hl = r.length / 2, hwid = r.width / 2;

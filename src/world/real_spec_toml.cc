@@ -118,14 +118,12 @@ RealSpec real_spec_from_toml(const toml::table& root, const std::string& source)
   }
   s.timestep = r.number("timestep", s.timestep, 0.0005, 0.02);
   s.wall_height = r.number("wall_height", s.wall_height, 0.05, 2.0);
-  s.wall_friction = r.number("wall_friction", s.wall_friction, 0.0, 2.0);
   s.headlight = r.number("headlight", s.headlight, 0.0, 3.0);
   s.ambient = r.number("ambient", s.ambient, 0.0, 3.0);
   s.top_light = r.number("top_light", s.top_light, 0.0, 3.0);
   s.pixel_noise = r.number("pixel_noise", s.pixel_noise, 0.0, 100.0);
   s.render_width = r.integer("render_width", s.render_width, 16, 4096);
   s.render_height = r.integer("render_height", s.render_height, 16, 4096);
-  s.render_threads = r.integer("render_threads", s.render_threads, 1, 16);
   s.physics_kind = choice(r, "physics", s.physics_kind, "mujoco", "kinematic");
   s.camera_kind = choice(r, "camera", s.camera_kind, "rendered", "analytic");
   const std::string gl = r.string("gl", gl_backend_name(s.gl), {});

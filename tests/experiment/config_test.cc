@@ -113,7 +113,6 @@ TEST(ExperimentConfig, WrongTypeNamesDottedKey) {
 
 TEST(ExperimentConfig, OutOfRangeValueNamesDottedKey) {
   expect_key_error("learn", "gamma", 1.5);
-  expect_key_error("learn", "epsilon_start", -0.1);
   expect_key_error("evaluation", "sim_trials", 0);
   expect_key_error("sysid", "max_order", 1000);
   expect_key_error("baselines", "methods", toml::array{"raw", "q_magic"}, "q_magic");
@@ -124,10 +123,8 @@ TEST(ExperimentConfig, OutOfRangeValueNamesDottedKey) {
   expect_key_error("learn", "real_lookahead", 1);
   expect_key_error("schedule", "restarts", 0);
   expect_key_error("schedule", "restart_trials", 0);
-  expect_key_error("schedule", "restart_collision_weight", -0.1);
   expect_key_error("schedule", "passer_again_trials", -1);
   expect_key_error("schedule", "real_passer_after_pass", "stop");  // play or back
-  expect_key_error("schedule", "passer_back_steps", 0);
 }
 
 // Options measured and not adopted are not options (docs/experiments.md):
@@ -140,6 +137,14 @@ TEST(ExperimentConfig, OptionsThatAreNotTheMethodAreUnknownKeys) {
   expect_key_error("schedule", "real_choice", 4, "unknown");
   expect_key_error("schedule", "shooter_choice", "first", "unknown");
   expect_key_error("evaluation", "real_after_explore", 0.1, "unknown");
+  // Fixed parts of the method (config.h's static constexpr members).
+  expect_key_error("sysid", "hold_max", 4, "unknown");
+  expect_key_error("sysid", "method", "arx", "unknown");
+  expect_key_error("learn", "alpha_min", 0.1, "unknown");
+  expect_key_error("learn", "epsilon_start", 0.5, "unknown");
+  expect_key_error("learn", "axes_per_target", 2, "unknown");
+  expect_key_error("schedule", "restart_collision_weight", 1.0, "unknown");
+  expect_key_error("schedule", "passer_back_steps", 10, "unknown");
 }
 
 // The defaults are the method: configs/paper.toml's protocol tables say
@@ -150,20 +155,12 @@ TEST(ExperimentConfig, PaperTomlsProtocolTablesAreTheDefaults) {
       load_experiment_config(std::filesystem::path(CVARL_SOURCE_DIR) / "configs/paper.toml");
   const SysidConfig sy;
   EXPECT_EQ(c.sysid.estimate_trials, sy.estimate_trials);
-  EXPECT_EQ(c.sysid.hold_min, sy.hold_min);
-  EXPECT_EQ(c.sysid.hold_max, sy.hold_max);
   EXPECT_EQ(c.sysid.max_lag, sy.max_lag);
   EXPECT_EQ(c.sysid.max_order, sy.max_order);
-  EXPECT_EQ(c.sysid.method, sy.method);
   const LearnConfig l;
   EXPECT_EQ(c.learn.gamma, l.gamma);
-  EXPECT_EQ(c.learn.alpha_min, l.alpha_min);
-  EXPECT_EQ(c.learn.alpha_power, l.alpha_power);
-  EXPECT_EQ(c.learn.epsilon_start, l.epsilon_start);
-  EXPECT_EQ(c.learn.epsilon_end, l.epsilon_end);
   EXPECT_EQ(c.learn.explore_real, l.explore_real);
   EXPECT_EQ(c.learn.bins, l.bins);
-  EXPECT_EQ(c.learn.axes_per_target, l.axes_per_target);
   EXPECT_EQ(c.learn.min_autocorrelation, l.min_autocorrelation);
   EXPECT_EQ(c.learn.goal_axes, l.goal_axes);
   EXPECT_EQ(c.learn.max_hold, l.max_hold);
@@ -180,10 +177,8 @@ TEST(ExperimentConfig, PaperTomlsProtocolTablesAreTheDefaults) {
   EXPECT_EQ(c.schedule.relearn_trials, sc.relearn_trials);
   EXPECT_EQ(c.schedule.restarts, sc.restarts);
   EXPECT_EQ(c.schedule.restart_trials, sc.restart_trials);
-  EXPECT_EQ(c.schedule.restart_collision_weight, sc.restart_collision_weight);
   EXPECT_EQ(c.schedule.passer_again_trials, sc.passer_again_trials);
   EXPECT_EQ(c.schedule.real_passer_after_pass, sc.real_passer_after_pass);
-  EXPECT_EQ(c.schedule.passer_back_steps, sc.passer_back_steps);
   const EvaluationConfig ev;
   EXPECT_EQ(c.evaluation.sim_trials, ev.sim_trials);
   EXPECT_EQ(c.evaluation.real_before_trials, ev.real_before_trials);
@@ -205,14 +200,6 @@ TEST(ExperimentConfig, OnlyTheRealPasserBacksOff) {
             c.schedule.passer_back_steps);
   c.schedule.real_passer_after_pass = "play";
   EXPECT_FALSE(base_trial_options(c, 1, /*real=*/true).passer_stops_after_pass);
-}
-
-TEST(ExperimentConfig, HoldMaxBelowHoldMinIsAnError) {
-  TempDir dir;
-  toml::table root = tiny_table();
-  set_table(root, "sysid", toml::table{{"hold_min", 5}, {"hold_max", 2}});
-  const std::string msg = load_error(dir, root);
-  EXPECT_NE(msg.find("sysid.hold_max"), std::string::npos) << msg;
 }
 
 TEST(ExperimentConfig, SectionThatIsNotATableIsAnError) {
@@ -280,7 +267,6 @@ TEST(ExperimentConfig, ValidConfigLoadsTheGivenValues) {
   EXPECT_EQ(c.sysid.estimate_trials, 8);
   EXPECT_EQ(c.sysid.max_lag, 3);
   EXPECT_EQ(c.sysid.max_order, 4);
-  EXPECT_EQ(c.sysid.hold_max, SysidConfig{}.hold_max);  // not given: the default
   EXPECT_DOUBLE_EQ(c.learn.gamma, 0.9);
   EXPECT_EQ(c.learn.bins, 4);
   EXPECT_DOUBLE_EQ(c.learn.explore_real, 0.25);

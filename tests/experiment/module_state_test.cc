@@ -56,7 +56,6 @@ ModuleView module(const Agent& agent, int i) {
 LearnConfig config(double min_autocorrelation, int goal_axes) {
   LearnConfig c;
   c.bins = 4;
-  c.axes_per_target = 3;
   c.min_autocorrelation = min_autocorrelation;
   c.goal_axes = goal_axes;
   return c;

@@ -4,6 +4,7 @@
 // protocol builds (experiment/agents.cc).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <vector>
@@ -23,8 +24,6 @@ LearnConfig config(double relearn_lambda) {
   c.margin_relative = false;
   c.lambda = 0.0;
   c.relearn_lambda = relearn_lambda;
-  c.alpha_min = 0.5;
-  c.alpha_power = 1.0;
   return c;
 }
 
@@ -81,10 +80,10 @@ TEST(RelearnTraces, AFinalRewardReachesTheEarlierReLearnedDecision) {
   EXPECT_DOUBLE_EQ(value[0], 0.0);  // equation (3): x1 is not touched by x2's update
   // lambda 0.9: x1's pair moves by alpha x delta x gamma lambda, with x2's
   // TD error delta = 5 - 0.7 (its initial value) and x1's learning rate
-  // after one visit, max(0.5, 2^-1).
+  // after one visit, max(alpha_min, 2^-alpha_power).
   const LearnConfig c = config(0.9);
   const double delta = 5.0 - 0.7;
-  const double alpha_x1 = 0.5;
+  const double alpha_x1 = std::max(LearnConfig::alpha_min, std::pow(2.0, -LearnConfig::alpha_power));
   EXPECT_NEAR(value[1], alpha_x1 * delta * c.gamma * 0.9, 1e-9);
 }
 
@@ -174,18 +173,16 @@ TEST(RelearnModules, CoordinatedModulesStayFrozenUnlessTheyKeepLearning) {
       EXPECT_DOUBLE_EQ(after, before);
       continue;
     }
-    // At the schedule's floor (alpha_min 0.5 here), not at alpha = 1, even
-    // though a transferred table starts with no visits.
-    EXPECT_NEAR(after, before + 0.5 * (1.0 - before), 1e-12);
+    // At the schedule's floor, not at alpha = 1, even though a transferred
+    // table starts with no visits.
+    EXPECT_NEAR(after, before + LearnConfig::alpha_min * (1.0 - before), 1e-12);
     EXPECT_TRUE(agent->to_json()["modules_learn"].get<bool>());
     EXPECT_EQ(load_agent(agent->to_json(), world::Role::Shooter)->to_json(), agent->to_json());
   }
 }
 
 TEST(RelearnModules, AFreshTransferStartsAtTheFloorLearningRate) {
-  LearnConfig c = config(0.0);
-  c.alpha_min = 0.05;
-  c.alpha_power = 0.6;
+  const LearnConfig c = config(0.0);
   auto agent = make_modular_agent(testing::three_targets(), world::Role::Shooter,
                                   testing::uniform_samples(3), c);
   agent->coordinate();

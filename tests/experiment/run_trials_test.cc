@@ -339,11 +339,10 @@ TEST_F(RunTrials, APasserBacksOutOfTheWayThenStops) {
   // The options of a config that asks for it, in the real world only.
   toml::table root = testing::tiny_table();
   root["schedule"].as_table()->insert_or_assign("real_passer_after_pass", "back");
-  root["schedule"].as_table()->insert_or_assign("passer_back_steps", 7);
   const ExperimentConfig cfg = experiment_config_from_toml(root, "tiny.toml");
   const TrialOptions real = base_trial_options(cfg, 1, /*real=*/true);
   EXPECT_TRUE(real.passer_stops_after_pass);
-  EXPECT_EQ(real.passer_back_steps, 7);
+  EXPECT_EQ(real.passer_back_steps, ScheduleConfig::passer_back_steps);
   EXPECT_EQ(base_trial_options(cfg, 1).passer_back_steps, 0);
 }
 

@@ -117,9 +117,7 @@ TEST(Simulation, RestartsKeepTheLearnerWithTheBestValidation) {
   toml::table root = tiny_root();
   root["schedule"].as_table()->insert_or_assign("restarts", 3);
   root["schedule"].as_table()->insert_or_assign("restart_trials", 5);
-  root["schedule"].as_table()->insert_or_assign("restart_collision_weight", 2.5);
   const ExperimentConfig three = experiment_config_from_toml(root, "tiny.toml");
-  EXPECT_EQ(one.schedule.restart_collision_weight, 2.0);  // the default
   const SimulationResult a = run_simulation(one, 4);
   const SimulationResult b = run_simulation(three, 4);
   EXPECT_TRUE(a.cva.restarts.empty());
@@ -138,7 +136,7 @@ TEST(Simulation, RestartsKeepTheLearnerWithTheBestValidation) {
       EXPECT_EQ(r.learner, static_cast<int>(k));
       EXPECT_EQ(r.validation.trials, 5);
       const int task = name == "shooter" ? r.validation.shoot_success : r.validation.pass_success;
-      EXPECT_DOUBLE_EQ(r.score, task - 2.5 * r.validation.collisions);
+      EXPECT_DOUBLE_EQ(r.score, task - 2.0 * r.validation.collisions);  // the weight
       collided += r.validation.collisions;
       if (best < 0 || r.score > best_score) {
         best = static_cast<int>(k);

@@ -44,14 +44,14 @@ std::string text(const SimulationResult& r) {
 TEST(Threads, EveryThreadCountGivesTheSameMethodsAndAgents) {
   testing::QuietProgress quiet;
   const ExperimentConfig cfg = all_methods_config();
-  const SimulationResult one = run_simulation(cfg, 3, nullptr, 1);
+  const SimulationResult one = run_simulation(cfg, 3, no_checkpoint(), 1);
   ASSERT_EQ(one.comparison.size(), 4u);
   EXPECT_EQ(one.comparison[0].method, "raw");
   EXPECT_EQ(one.comparison[3].method, "random");
   ASSERT_TRUE(one.team.agents[0] != nullptr);  // the CVA team is kept for the real world
   const std::string expected = text(one);
   for (int threads : {2, 3, 5, 8}) {
-    const SimulationResult r = run_simulation(cfg, 3, nullptr, threads);
+    const SimulationResult r = run_simulation(cfg, 3, no_checkpoint(), threads);
     EXPECT_TRUE(text(r) == expected) << threads << " threads";
     ASSERT_EQ(r.team.agents.size(), one.team.agents.size());
     for (size_t i = 0; i < r.team.agents.size(); ++i) {
@@ -59,13 +59,13 @@ TEST(Threads, EveryThreadCountGivesTheSameMethodsAndAgents) {
     }
   }
   // The comparison is sensitive at all: another seed gives other results.
-  EXPECT_NE(text(run_simulation(cfg, 4, nullptr, 2)), expected);
+  EXPECT_NE(text(run_simulation(cfg, 4, no_checkpoint(), 2)), expected);
 }
 
 TEST(Threads, CheckpointsFromSeveralThreadsResumeToTheSameResults) {
   testing::QuietProgress quiet;
   const ExperimentConfig cfg = all_methods_config();
-  const std::string expected = text(run_simulation(cfg, 3, nullptr, 1));
+  const std::string expected = text(run_simulation(cfg, 3, no_checkpoint(), 1));
   for (int stop : {3, 12, 25}) {
     testing::TempDir dir;
     CheckpointOptions o;
@@ -74,12 +74,12 @@ TEST(Threads, CheckpointsFromSeveralThreadsResumeToTheSameResults) {
     {
       auto ck = Checkpoint::create(dir.path() / "checkpoint", {{"test", 1}}, o);
       // The stop is thrown on whichever lane writes the stop-th checkpoint.
-      EXPECT_THROW(run_simulation(cfg, 3, ck.get(), 3), CheckpointStop) << stop;
+      EXPECT_THROW(run_simulation(cfg, 3, *ck, 3), CheckpointStop) << stop;
     }
     o.stop_after = 0;
     auto ck = Checkpoint::open(dir.path() / "checkpoint", o);
     EXPECT_GE(ck->total_written(), stop);
-    EXPECT_TRUE(text(run_simulation(cfg, 3, ck.get(), 3)) == expected)
+    EXPECT_TRUE(text(run_simulation(cfg, 3, *ck, 3)) == expected)
         << "stopped after checkpoint " << stop;
     EXPECT_TRUE(ck->finished("random.evaluation"));
     EXPECT_TRUE(ck->finished("cva.evaluation"));

@@ -62,7 +62,6 @@ TEST(DefaultWorld, PaperTomlsRealIsTheDefaultReal) {
   EXPECT_EQ(paper.kick_speed, def.kick_speed);
   EXPECT_EQ(paper.restitution, def.restitution);
   EXPECT_EQ(paper.wall_height, def.wall_height);
-  EXPECT_EQ(paper.wall_friction, def.wall_friction);
   EXPECT_EQ(paper.timestep, def.timestep);
   EXPECT_EQ(paper.headlight, def.headlight);
   EXPECT_EQ(paper.ambient, def.ambient);
@@ -73,7 +72,6 @@ TEST(DefaultWorld, PaperTomlsRealIsTheDefaultReal) {
   EXPECT_EQ(paper.gl, def.gl);
   EXPECT_EQ(paper.physics_kind, def.physics_kind);
   EXPECT_EQ(paper.camera_kind, def.camera_kind);
-  EXPECT_EQ(paper.render_threads, def.render_threads);
   EXPECT_TRUE(paper == def);
 }
 

@@ -97,14 +97,14 @@ TEST(MujocoAsset, WallsHaveTheConfiguredHeight) {
   }
 }
 
-// [real] wall_friction sets the sliding friction of every wall, net and
-// robot body geom (they take precedence in their contacts); 0 makes their
-// contacts frictionless (condim 1). The ball and the wheels keep theirs.
-TEST(MujocoAsset, WallsAndBodiesHaveTheConfiguredFriction) {
+// Every wall, net and robot body geom has RealSpec::wall_friction as its
+// sliding friction and takes precedence in its contacts. The ball and the
+// wheels keep theirs.
+TEST(MujocoAsset, WallsAndBodiesHaveTheWallFriction) {
   const WorldSpec spec = testing::two_robot_spec();
-  for (double mu : {0.1, 0.0, 0.4}) {
-    RealSpec real;
-    real.wall_friction = mu;
+  {
+    const RealSpec real;
+    const double mu = RealSpec::wall_friction;
     const MjModelPtr m = compile_mjcf(field_mjcf(spec, real));
     int hard = 0;
     for (int g = 0; g < m->ngeom; ++g) {
@@ -117,7 +117,7 @@ TEST(MujocoAsset, WallsAndBodiesHaveTheConfiguredFriction) {
       ++hard;
       EXPECT_EQ(m->geom_priority[g], 1) << name;
       EXPECT_DOUBLE_EQ(m->geom_friction[3 * g], mu) << name;
-      EXPECT_EQ(m->geom_condim[g], mu == 0.0 ? 1 : 3) << name;
+      EXPECT_EQ(m->geom_condim[g], 3) << name;
     }
     EXPECT_EQ(hard, 9 + 3 + 2 * 3);  // walls with fillets, nets, two robots' body and markers
     const int ball = mj_name2id(m.get(), mjOBJ_GEOM, "ball");

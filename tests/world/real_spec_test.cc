@@ -48,7 +48,6 @@ ball_mass = 0.3
 kick_speed = 1.1
 timestep = 0.004
 wall_height = 0.3
-wall_friction = 0
 headlight = 0.7
 ambient = 1.2
 top_light = 0.8
@@ -56,7 +55,6 @@ pixel_noise = 3
 render_width = 320
 render_height = 240
 gl = "osmesa"
-render_threads = 2
 physics = "kinematic"
 camera = "analytic"
 camera_tilt = [0.35, 0.45]
@@ -78,7 +76,6 @@ camera_lens_offset = [-0.01, 0.03]
   EXPECT_DOUBLE_EQ(s.kick_speed, 1.1);
   EXPECT_DOUBLE_EQ(s.timestep, 0.004);
   EXPECT_DOUBLE_EQ(s.wall_height, 0.3);
-  EXPECT_DOUBLE_EQ(s.wall_friction, 0.0);
   EXPECT_DOUBLE_EQ(s.headlight, 0.7);
   EXPECT_DOUBLE_EQ(s.ambient, 1.2);
   EXPECT_DOUBLE_EQ(s.top_light, 0.8);
@@ -86,7 +83,6 @@ camera_lens_offset = [-0.01, 0.03]
   EXPECT_EQ(s.render_width, 320);
   EXPECT_EQ(s.render_height, 240);
   EXPECT_EQ(s.gl, GlBackend::OsMesa);
-  EXPECT_EQ(s.render_threads, 2);
   EXPECT_EQ(s.physics_kind, "kinematic");
   EXPECT_EQ(s.camera_kind, "analytic");
   EXPECT_EQ(s.camera_tilt, (std::vector<double>{0.35, 0.45}));
@@ -170,8 +166,9 @@ TEST(RealSpec, BadCameraKeysNameTheKey) {
       {"[real]\ncamera_lens_offset = [0.3]\n", "cfg.toml:2: real.camera_lens_offset: entry 1"},
       {"[real]\ncamera_lens_offset = true\n", "cfg.toml:2: real.camera_lens_offset: expected"},
       {"[real]\ncamera_pan = [0.1, 0.0]\n", "cfg.toml:2: real.camera_pan: unknown key"},
-      {"[real]\nrender_threads = 0\n", "cfg.toml:2: real.render_threads: must be in [1, 16]"},
-      {"[real]\nrender_threads = 2.0\n", "cfg.toml:2: real.render_threads: expected an integer"},
+      // Fixed, not config keys.
+      {"[real]\nrender_threads = 2\n", "cfg.toml:2: real.render_threads: unknown key"},
+      {"[real]\nwall_friction = 0\n", "cfg.toml:2: real.wall_friction: unknown key"},
   };
   for (const Case& c : cases) {
     const std::string err = error_of(c.text);
@@ -212,8 +209,6 @@ TEST(RealSpec, BadKeysAndValuesNameTheKey) {
   EXPECT_NE(error_of("[real]\ncamera = 1\n").find("real.camera"), std::string::npos);
   EXPECT_NE(error_of("[real]\nheadlight = -1\n").find("real.headlight"), std::string::npos);
   EXPECT_NE(error_of("[real]\nwall_height = 0.01\n").find("real.wall_height"), std::string::npos);
-  EXPECT_NE(error_of("[real]\nwall_friction = -0.1\n").find("real.wall_friction"),
-            std::string::npos);
   EXPECT_NE(error_of("[real]\nstall_steps = -1\n").find("real.stall_steps"), std::string::npos);
   EXPECT_NE(error_of("[real]\nbackoff_steps = 0\n").find("real.backoff_steps"), std::string::npos);
   EXPECT_NE(error_of("[real]\nbackoff_turn = 1\n").find("real.backoff_turn: must be true or false"),

@@ -39,6 +39,7 @@
 #include "cvarl/experiment/agent_payload.h"
 #include "cvarl/experiment/checkpoint_json.h"
 #include "cvarl/experiment/checkpointed_trials.h"
+#include "cvarl/experiment/step_store.h"
 #include "cvarl/experiment/trials_file.h"
 
 namespace cvarl::experiment {
@@ -70,7 +71,7 @@ struct CheckpointOptions {
   int kill_at = 0;
 };
 
-class Checkpoint {
+class Checkpoint final : public StepStore {
  public:
   // A new checkpoint in `dir` (any old one there is removed). `identity`
   // (seed, world, config text, ...) is stored in the manifest for --resume.
@@ -88,33 +89,27 @@ class Checkpoint {
   // The run finished (complete() was called); nothing is left to resume.
   bool is_complete() const { return complete_; }
 
-  // ---- steps ----------------------------------------------------------
+  // ---- StepStore ------------------------------------------------------
   // Steps may be finished and saved from several threads at once (`cvarl run
-  // --threads`: the methods of the simulation in parallel); every member
-  // below is safe to call concurrently for different steps. The manifest
+  // --threads`: the methods of the simulation in parallel). The manifest
   // holds one step in progress, the last one saved: a kill then loses the
   // unsaved progress of the other steps running at that moment, never a
-  // finished step.
-  bool finished(const std::string& step) const;
-  // The payload of a finished step (read from steps/<step>.json).
-  nlohmann::json load(const std::string& step) const;
-  // Marks `step` finished with `payload`; writes the manifest (a checkpoint).
-  void finish(const std::string& step, const nlohmann::json& payload);
-  // A copy of the saved state of `step` when it is the step in progress, else null.
-  nlohmann::json partial(const std::string& step) const;
-  // Saves the state of the step in progress; writes the manifest (a checkpoint).
-  void save_partial(const std::string& step, nlohmann::json payload);
-  // Where the payload of `step` is read from, to begin an error message
-  // about it: "<dir>/steps/<step>.json" for a finished step, else
-  // "<dir>/state.json: partial step <step>".
-  std::string source_of(const std::string& step) const;
-
-  // ---- recorded trials (binary side files) ----------------------------
-  // Writes trials [from, to) of `trials` to records/<name>.bin; returns the name.
+  // finished step. Every finish() and save_partial() writes the manifest
+  // (a checkpoint); payloads live in steps/<step>.json, recorded trials in
+  // records/<name>.bin; source_of() is "<dir>/steps/<step>.json" for a
+  // finished step, else "<dir>/state.json: partial step <step>".
+  bool keeps() const override { return true; }
+  int every_sim() const override { return options_.every_sim; }
+  int every_real() const override { return options_.every_real; }
+  bool finished(const std::string& step) const override;
+  nlohmann::json load(const std::string& step) const override;
+  void finish(const std::string& step, const nlohmann::json& payload) override;
+  nlohmann::json partial(const std::string& step) const override;
+  void save_partial(const std::string& step, nlohmann::json payload) override;
+  std::string source_of(const std::string& step) const override;
   std::string write_records(const std::string& name, const std::vector<TrialRecord>& trials,
-                            size_t from, size_t to);
-  // Appends the trials of records/<name>.bin to `out`.
-  void read_records(const std::string& name, std::vector<TrialRecord>& out) const;
+                            size_t from, size_t to) override;
+  void read_records(const std::string& name, std::vector<TrialRecord>& out) const override;
 
   // ---- the run's log --------------------------------------------------
   // The Progress records of the processes before this one (run.log).

@@ -18,27 +18,33 @@ namespace cvarl::experiment {
 // [sysid]: the estimating phase and the identification.
 struct SysidConfig {
   int estimate_trials = 30;  // random-action trials in the estimating phase
-  int hold_min = 1;          // a random action is held for hold_min..hold_max steps
-  int hold_max = 8;
-  int max_lag = 6;    // history length l is searched in 1..max_lag
-  int max_order = 8;  // state order n is searched in 1..max_order
-  // How l and n are chosen: "scan" (every (l, n), the state regression's
-  // log|R|, the lag-price rule) or "arx" (cvarl identify's default: l by an
-  // ARX model's AIC, n by each model's own predictor); docs/sysid.md, step
-  // 11. The learners are measured on "scan"'s models (docs/experiments.md).
-  std::string method = "scan";
+  int max_lag = 6;           // history length l is searched in 1..max_lag
+  int max_order = 8;         // state order n is searched in 1..max_order
+  // Fixed by the method (not config keys). A random action of the
+  // estimating phase is held for hold_min..hold_max steps. The models are
+  // identified by the scan method (every (l, n), the state regression's
+  // log|R|, the lag-price rule; docs/sysid.md): the learners are measured
+  // on its models (docs/experiments.md).
+  static constexpr int hold_min = 1;
+  static constexpr int hold_max = 8;
 };
 
 // [learn]: Q-learning and modular RL (docs/learning.md documents each).
 struct LearnConfig {
-  double gamma = 0.99;         // discount per control step
-  double alpha_min = 0.05;     // learning-rate floor of the visit-count schedule
-  double alpha_power = 0.6;    // alpha = max(alpha_min, (1 + visits)^-power)
-  double epsilon_start = 0.3;  // epsilon-greedy exploration while learning, linear decay
-  double epsilon_end = 0.05;
+  // Fixed by the method (not config keys): the visit-count learning rate
+  // alpha = max(alpha_min, (1 + visits)^-alpha_power); epsilon-greedy
+  // exploration decaying linearly from epsilon_start to epsilon_end over a
+  // learning turn; the leading axes_per_target CVA axes of each target
+  // (priority order) are a module's candidates.
+  static constexpr double alpha_min = 0.05;
+  static constexpr double alpha_power = 0.6;
+  static constexpr double epsilon_start = 0.3;
+  static constexpr double epsilon_end = 0.05;
+  static constexpr int axes_per_target = 3;
+
+  double gamma = 0.99;        // discount per control step
   double explore_real = 0.2;  // semi-uniform exploration in the real environment (paper: 20 %)
   int bins = 4;               // equal-frequency bins per continuous state axis
-  int axes_per_target = 3;    // leading CVA axes kept per target (priority order)
   // Of those, a module keeps the leading axes whose lag-1 autocorrelation
   // over the in-view estimating data is at least this (at least one axis);
   // an axis below it flickers from step to step, mostly noise. -1: every axis.
@@ -87,13 +93,13 @@ struct ScheduleConfig {
   // Independent learners per robot's turn in the simulation (the same
   // untrained agent, other trial seeds); the one with the best score over
   // restart_trials greedy validation trials goes on: its task successes
-  // minus restart_collision_weight per trial with a collision. Every method
+  // minus restart_collision_weight (fixed) per trial with a collision. Every method
   // of the comparison gets the same. 1: the paper's single learner. With
   // passer_again_trials > 0 the shooter's learners are validated again
   // after the passer's second turn and chosen by the sum of both scores.
   int restarts = 12;
   int restart_trials = 200;
-  double restart_collision_weight = 2.0;
+  static constexpr double restart_collision_weight = 2.0;
   // "We repeat this": > 0 gives the passer a second turn of this many
   // trials after the shooter's, with the shooter playing greedily and the
   // trials running on after a pass (to a goal or the step limit), so it
@@ -104,9 +110,9 @@ struct ScheduleConfig {
   // (it goes on with its learned policy, as in the simulation: the paper's
   // "other robots execute actions based on the strategies which are
   // acquired previously") or "back" (it drives straight backwards for
-  // passer_back_steps steps, out of the shooter's way, then stands still).
+  // passer_back_steps (fixed) steps, out of the shooter's way, then stands still).
   std::string real_passer_after_pass = "back";
-  int passer_back_steps = 20;
+  static constexpr int passer_back_steps = 20;
 };
 
 // [evaluation]

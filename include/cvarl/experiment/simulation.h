@@ -12,6 +12,7 @@
 #include "cvarl/experiment/identification.h"
 #include "cvarl/experiment/results.h"
 #include "cvarl/experiment/rollout.h"
+#include "cvarl/experiment/step_store.h"
 #include "cvarl/experiment/trials.h"
 
 namespace cvarl::experiment {
@@ -49,14 +50,12 @@ struct SimulationResult {
   std::vector<TrialRecord> estimate_data;
 };
 
-class Checkpoint;
-
-// The whole simulation protocol for one seed; with a checkpoint, its steps
-// are saved and a resumed run continues from them (checkpoint.h). After the
+// The whole simulation protocol for one seed; its steps go to `store`, and
+// a resumed run continues from the steps the store holds (step_store.h). After the
 // identification, the CVA robots and the baselines learn and are evaluated
 // on up to `threads` threads, one method per thread at a time; the result
 // is the same for every thread count.
 SimulationResult run_simulation(const ExperimentConfig& cfg, std::uint64_t seed,
-                                Checkpoint* checkpoint = nullptr, int threads = 1);
+                                StepStore& store = no_checkpoint(), int threads = 1);
 
 }  // namespace cvarl::experiment

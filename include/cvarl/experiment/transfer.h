@@ -31,8 +31,8 @@ struct RealResult {
 std::unique_ptr<env::Env> make_real_env(const ExperimentConfig& cfg, std::uint64_t seed);
 
 // `sim`'s robots act (their sources keep per-trial state) but do not learn.
-// With a checkpoint, its steps are saved and resumed (checkpoint.h).
+// Its steps go to `store` and are resumed from it (step_store.h).
 RealResult run_real(const ExperimentConfig& cfg, std::uint64_t seed, SimulationResult& sim,
-                    Checkpoint* checkpoint = nullptr);
+                    StepStore& store = no_checkpoint());
 
 }  // namespace cvarl::experiment

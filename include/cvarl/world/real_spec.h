@@ -90,9 +90,8 @@ struct RealSpec {
   // the field over a wall (results.json "ball_escaped"; docs/real.md).
   double wall_height = 0.15;
   // Sliding friction of the walls', the nets' and the robot bodies' contacts
-  // (they take precedence over the ball's own). 0: frictionless (condim 1),
-  // so a ball pushed into a wall slides along it instead of climbing it.
-  double wall_friction = 0.1;
+  // (they take precedence over the ball's own); fixed, not a config key.
+  static constexpr double wall_friction = 0.1;
 
   // --- MuJoCo integration ---
   double timestep = 0.005;  // s; the control period is rounded to a whole number of these
@@ -114,9 +113,6 @@ struct RealSpec {
   // lighting and pixel keys have no effect). The defaults are the real world.
   std::string physics_kind = "mujoco";
   std::string camera_kind = "rendered";
-  // Threads that render the robots' cameras of one step (each with its own GL
-  // context; 1 = all on the calling thread). Frames are byte-identical either way.
-  int render_threads = 1;
 
   friend bool operator==(const RealSpec&, const RealSpec&) = default;
 
