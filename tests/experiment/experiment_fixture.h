@@ -48,6 +48,16 @@ inline toml::table tiny_table() {
   return root;
 }
 
+// tiny_table() with a learning baseline besides the random one (raw
+// features), so the baselines' learning phases are checkpointed too, on
+// trials of at most 300 steps.
+inline toml::table tiny_table_with_learning_baseline() {
+  toml::table root = tiny_table();
+  root["world"].as_table()->insert_or_assign("step_limit", 300);
+  set_table(root, "baselines", toml::table{{"methods", toml::array{"raw", "random"}}});
+  return root;
+}
+
 // Square corners (no [world.field] corner_fillet). The tests that need a
 // seed with some property (a choice kept or changed, a re-learned row
 // reached) found their seeds on square corners; the field makes no
