@@ -15,6 +15,7 @@
 #include "command.h"
 #include "cvarl/core/error.h"
 #include "cvarl/core/printable.h"
+#include "cvarl/env/keeper_policy.h"
 #include "cvarl/env/random_policy.h"
 #include "cvarl/env/simulation_env.h"
 #include "cvarl/world/spec_toml.h"
@@ -35,6 +36,7 @@ int bench_world(const Options& o) {
   const cvarl::world::WorldSpec spec = cvarl::world::load_world_spec(o.config);
   cvarl::env::Env env = cvarl::env::make_simulation_env(spec);
   cvarl::env::RandomHoldPolicy policy(env.num_robots(), o.seed);
+  const cvarl::env::KeeperPolicy keeper(spec);
   std::vector<cvarl::world::Action> actions(env.num_robots());
   std::uint64_t episode = o.seed;
   env.reset(episode);
@@ -44,6 +46,7 @@ int bench_world(const Options& o) {
   const std::clock_t c0 = std::clock();
   for (std::int64_t i = 0; i < o.steps; ++i) {
     policy.act(actions);
+    keeper.act_goalkeepers(env.state(), actions);
     const cvarl::env::StepResult& r = env.step(actions);
     checksum += r.obs[0].targets[0].v[0];
     if (r.terminated || r.truncated) {

@@ -10,6 +10,7 @@
 #include "cvarl/core/error.h"
 #include "cvarl/core/progress.h"
 #include "cvarl/core/random.h"
+#include "cvarl/env/keeper_policy.h"
 #include "cvarl/env/random_policy.h"
 #include "cvarl/env/simulation_env.h"
 #include "cvarl/env/step_csv.h"
@@ -32,6 +33,7 @@ int run(const Options& o) {
   cvarl::env::Env env = cvarl::env::make_simulation_env(spec);
   const int n = env.num_robots();
   cvarl::env::RandomHoldPolicy policy(n, 0);
+  const cvarl::env::KeeperPolicy keeper(spec);
   cvarl::env::StepCsv csv(spec);
   std::vector<cvarl::world::Action> actions(n);
   cvarl::Progress progress("simulate", o.episodes, "episodes");
@@ -42,6 +44,7 @@ int run(const Options& o) {
     policy.reset(cvarl::mix_seed(s));
     for (std::int64_t t = 0;; ++t) {
       policy.act(actions);
+      keeper.act_goalkeepers(env.state(), actions);
       csv.add_row(e, t, actions, r->obs);
       r = &env.step(actions);
       if (r->terminated || r->truncated) break;
@@ -63,7 +66,9 @@ cvarl::app::Command kSimulate(
           ->check(cvarl::app::seed_validator())
           ->capture_default_str();
       sub.add_option("--episodes", o->episodes, "Number of trials")->capture_default_str();
-      sub.add_option("--policy", o->policy, "Policy: random (hold a random action 1-10 steps)")
+      sub.add_option("--policy", o->policy,
+                     "Policy: random (hold a random action 1-10 steps); goalkeepers play the "
+                     "scripted keeper")
           ->capture_default_str();
       sub.add_option("--out", o->out, "Output CSV file")->required();
       sub.footer(

@@ -87,8 +87,10 @@ Judgement Referee::judge(const world::WorldState& state, std::span<RobotReward> 
   // Goal.
   j.events.goal = c.ball_in_goal || world::ball_in_goal(s, state.ball);
   if (j.events.goal) {
-    for (int i = 0; i < n; ++i)
+    for (int i = 0; i < n; ++i) {
       if (s.robots[i].role == Role::Shooter) rewards[i].task += s.rewards.goal;
+      if (s.robots[i].role == Role::Goalkeeper) rewards[i].task -= s.rewards.goal;
+    }
   }
   j.terminated = j.events.goal;
   j.truncated = !j.terminated && state.step >= s.step_limit;

@@ -100,6 +100,23 @@ ExperimentConfig experiment_config_from_toml(const toml::table& root, const std:
   ExperimentConfig c;
   c.source = source;
   c.world = world::world_spec_from_toml(root, source);
+  // The protocol learns one passer and one shooter in turn; goalkeepers play
+  // in the environments and `cvarl simulate`.
+  for (world::Role role : {world::Role::Passer, world::Role::Shooter}) {
+    if (c.world.robot_index(role) < 0) {
+      throw InputError(
+          fmt::format("{}: world.robots: the experiment needs a robot with role \"{}\"", source,
+                      world::role_name(role)));
+    }
+  }
+  for (size_t i = 0; i < c.world.robots.size(); ++i) {
+    if (c.world.robots[i].role == world::Role::Goalkeeper) {
+      throw InputError(fmt::format(
+          "{}: world.robots[{}].role: the experiment's protocol has a passer and a shooter; "
+          "a goalkeeper plays in `cvarl simulate` and the environments",
+          source, i));
+    }
+  }
   c.real = world::real_spec_from_toml(root, source);
   world::check_real_spec(c.real, c.world, source);
   c.sysid = read_sysid(section(root, "sysid", source), source);

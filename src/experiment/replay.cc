@@ -17,7 +17,7 @@ void write_replay(const std::filesystem::path& path, const world::WorldSpec& spe
   nlohmann::json robots = nlohmann::json::array();
   for (const auto& r : spec.robots) {
     robots.push_back({{"name", r.name},
-                      {"role", r.role == world::Role::Passer ? "passer" : "shooter"},
+                      {"role", world::role_name(r.role)},
                       {"length", r.length},
                       {"width", r.width}});
   }

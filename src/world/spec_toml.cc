@@ -31,15 +31,16 @@ void read_robot(const toml::table& t, const std::string& path, const std::string
   TomlReader rd(&t, source, path);
   if (!rd.has("name")) rd.fail("name", "is required");
   rd.read("name", r.name);
-  if (!rd.has("role")) rd.fail("role", "is required (\"passer\" or \"shooter\")");
+  if (!rd.has("role")) rd.fail("role", "is required (\"passer\", \"shooter\" or \"goalkeeper\")");
   std::string role;
   rd.read("role", role);
-  if (role == "passer") {
-    r.role = Role::Passer;
-  } else if (role == "shooter") {
-    r.role = Role::Shooter;
-  } else {
-    rd.fail("role", "must be \"passer\" or \"shooter\", not \"" + printable(role) + "\"");
+  bool known = false;
+  for (Role k : {Role::Passer, Role::Shooter, Role::Goalkeeper}) {
+    if (role == role_name(k)) r.role = k, known = true;
+  }
+  if (!known) {
+    rd.fail("role",
+            "must be \"passer\", \"shooter\" or \"goalkeeper\", not \"" + printable(role) + "\"");
   }
   rd.read("length", r.length);
   rd.read("width", r.width);
@@ -134,6 +135,8 @@ void read_world(TomlReader& w, WorldSpec& s) {
 constexpr double kMaxMagnitude = 1e6;
 constexpr int kMaxSubsteps = 10000;
 constexpr int kMaxStepLimit = 10000000;
+// Robots a field takes (each needs its own start region inside it).
+constexpr int kMaxRobots = 6;
 constexpr int kMaxImageSide = 16384;
 
 void positive(const std::string& source, const std::string& key, double v) {
@@ -213,9 +216,9 @@ void validate_world_spec(const WorldSpec& s, const std::string& src) {
     bad(src, "substeps", "must be in [1, " + std::to_string(kMaxSubsteps) + "]");
   if (s.step_limit <= 0 || s.step_limit > kMaxStepLimit)
     bad(src, "step_limit", "must be in [1, " + std::to_string(kMaxStepLimit) + "]");
-  if (s.robots.empty()) bad(src, "robots", "needs at least one passer and one shooter");
-  if (s.robot_index(Role::Passer) < 0) bad(src, "robots", "needs a robot with role \"passer\"");
-  if (s.robot_index(Role::Shooter) < 0) bad(src, "robots", "needs a robot with role \"shooter\"");
+  if (s.robots.empty()) bad(src, "robots", "needs at least one robot");
+  if (s.robots.size() > static_cast<size_t>(kMaxRobots))
+    bad(src, "robots", "at most " + std::to_string(kMaxRobots) + " robots fit the field");
   const double hx = 0.5 * s.field.length;
   const double hy = 0.5 * s.field.width;
   auto check_region = [&](const std::string& key, const Region& r) {
@@ -246,7 +249,11 @@ void validate_world_spec(const WorldSpec& s, const std::string& src) {
     positive(src, k + "height", r.height);
     positive(src, k + "wheelbase", r.wheelbase);
     if (r.wheelbase > r.length) bad(src, k + "wheelbase", "must not exceed the body length");
-    positive(src, k + "top_speed", r.top_speed);
+    // A goalkeeper's top speed is the environment's complexity: 0 stands.
+    if (r.role == Role::Goalkeeper)
+      non_negative(src, k + "top_speed", r.top_speed);
+    else
+      positive(src, k + "top_speed", r.top_speed);
     if (!(r.steer_limit >= 0 && r.steer_limit < 0.5 * std::numbers::pi))
       bad(src, k + "steer_limit", "must be in [0, pi/2)");
     positive(src, k + "accel", r.accel);

@@ -22,7 +22,6 @@ namespace cvarl::testing {
 
 namespace fs = std::filesystem;
 
-
 // Generous for a sanitizer build; a correct rejection takes well under 1 s.
 constexpr int kTimeoutSeconds = 60;
 
@@ -109,7 +108,7 @@ inline std::string text_of(const toml::table& t) {
 // tiny_config() with table `section` (dotted, e.g. "world.ball") given `key`
 // set to the raw TOML `value` (written as text so that nan and inf survive).
 inline std::string tiny_with(const std::string& section, const std::string& key,
-                      const std::string& value) {
+                             const std::string& value) {
   toml::table root = tiny_config();
   toml::table* t = &root;
   std::stringstream parts(section);

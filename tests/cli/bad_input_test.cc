@@ -13,9 +13,9 @@
 //
 // This file: TOML configs and flags (`cvarl run`), CSV data and flags
 // (`cvarl identify`); bad_input_files_test.cc the other files.
-#include <string>
-
 #include "cli/bad_input.h"
+
+#include <string>
 
 namespace {
 
@@ -29,7 +29,6 @@ using cvarl::testing::tiny_with;
 namespace fs = std::filesystem;
 
 // ---- TOML configs: `cvarl run` ---------------------------------------------
-
 
 TEST_F(BadInput, RunConfigs) {
   const fs::path out = path("run_out");
@@ -148,7 +147,6 @@ TEST_F(BadInput, RunFlags) {
 }
 
 // ---- CSV data: `cvarl identify` --------------------------------------------
-
 
 TEST_F(BadInput, IdentifyCsv) {
   const fs::path model = path("model.json");

@@ -22,7 +22,6 @@
 #include "cvarl/experiment/sim_env.h"
 #include "experiment_fixture.h"
 
-
 namespace cvarl::experiment {
 namespace {
 
@@ -62,7 +61,8 @@ TEST(CheckpointFormat, DoublesRoundTripBitExactlyThroughJson) {
 
 TEST(CheckpointFormat, RecordedTrialsRoundTripBitExactly) {
   testing::QuietProgress quiet;
-  const ExperimentConfig cfg = experiment_config_from_toml(testing::tiny_table_with_learning_baseline(), "tiny.toml");
+  const ExperimentConfig cfg =
+      experiment_config_from_toml(testing::tiny_table_with_learning_baseline(), "tiny.toml");
   auto env = make_sim_env(cfg.world);
   const std::vector<TrialRecord> trials = record_random_trials(*env, 3, 42, 1, 8, "random");
   const std::string bytes = encode_trials(trials, 1, 3);
@@ -281,7 +281,8 @@ TEST(CheckpointFormat, IdentificationRoundTrips) {
 
 TEST(CheckpointFormat, LearnedAgentsRoundTripAndActTheSame) {
   testing::QuietProgress quiet;
-  const ExperimentConfig cfg = experiment_config_from_toml(testing::tiny_table_with_learning_baseline(), "tiny.toml");
+  const ExperimentConfig cfg =
+      experiment_config_from_toml(testing::tiny_table_with_learning_baseline(), "tiny.toml");
   const SimulationResult sim = run_simulation(cfg, 2);
   for (size_t r = 0; r < sim.team.agents.size(); ++r) {
     const Agent& a = *sim.team.agents[r];
@@ -310,7 +311,8 @@ TEST(CheckpointFormat, LearnedAgentsRoundTripAndActTheSame) {
 // "\n0" is robot 0 to std::stoul, and a damaged agent under it must still
 // make a one-line message.
 TEST(CheckpointFormat, AgentKeysAreQuotedOnOneLine) {
-  const ExperimentConfig cfg = experiment_config_from_toml(testing::tiny_table_with_learning_baseline(), "tiny.toml");
+  const ExperimentConfig cfg =
+      experiment_config_from_toml(testing::tiny_table_with_learning_baseline(), "tiny.toml");
   Team team;
   team.agents.resize(cfg.world.robots.size());
   for (const char* key : {"pas\nser", "\n0"}) {

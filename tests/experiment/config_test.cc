@@ -202,6 +202,30 @@ TEST(ExperimentConfig, OnlyTheRealPasserBacksOff) {
   EXPECT_FALSE(base_trial_options(c, 1, /*real=*/true).passer_stops_after_pass);
 }
 
+// The protocol learns a passer and a shooter: a world without one, or with
+// a goalkeeper, is refused by name.
+TEST(ExperimentConfig, TheProtocolNeedsItsPasserAndShooterAndNoKeeper) {
+  TempDir dir;
+  toml::table root = tiny_table();
+  toml::array* robots = root["world"]["robots"].as_array();
+  ASSERT_NE(robots, nullptr);
+  toml::table keeper = *robots->get(1)->as_table();
+  keeper.insert_or_assign("name", "keeper");
+  keeper.insert_or_assign("role", "goalkeeper");
+  keeper.insert_or_assign("start", toml::table{{"x", 1.7}, {"y", 0.0}, {"theta", 1.57}});
+  robots->push_back(keeper);
+  std::string msg = load_error(dir, root);
+  EXPECT_NE(msg.find("world.robots[2].role: the experiment's protocol has a passer and a shooter"),
+            std::string::npos)
+      << msg;
+  robots->erase(robots->begin() + 2);
+  robots->get(0)->as_table()->insert_or_assign("role", "shooter");
+  msg = load_error(dir, root);
+  EXPECT_NE(msg.find("world.robots: the experiment needs a robot with role \"passer\""),
+            std::string::npos)
+      << msg;
+}
+
 TEST(ExperimentConfig, SectionThatIsNotATableIsAnError) {
   TempDir dir;
   toml::table root = tiny_table();

@@ -54,7 +54,9 @@ json manifest(const fs::path& run) { return json::parse(slurp(run / "checkpoint"
 
 class Resume : public ::testing::Test {
  protected:
-  void SetUp() override { config_ = tmp_.write("tiny.toml", testing::tiny_table_with_learning_baseline()); }
+  void SetUp() override {
+    config_ = tmp_.write("tiny.toml", testing::tiny_table_with_learning_baseline());
+  }
 
   RunOptions options(const fs::path& out) const {
     RunOptions o;

@@ -74,10 +74,12 @@ TEST(SpecToml, OptionsThatAreNotTheMethodAreUnknownKeys) {
   }
 }
 
-TEST(SpecToml, RobotsNeedAPasserAndAShooter) {
+// A world takes any robots with a known role (the experiment asks for its
+// passer and shooter: tests/experiment/config_test.cc).
+TEST(SpecToml, RobotsNeedAKnownRole) {
   const std::string only_shooter =
       "[[world.robots]]\nname = \"a\"\nrole = \"shooter\"\nstart = { x = 0.5, y = 0, theta = 0 }\n";
-  EXPECT_NE(error_of(only_shooter).find("passer"), std::string::npos);
+  EXPECT_EQ(error_of(only_shooter), "");
   const std::string bad_role =
       "[[world.robots]]\nname = \"a\"\nrole = \"goalie\"\nstart = { x = 0.5, y = 0 }\n";
   EXPECT_NE(error_of(bad_role).find("world.robots[0].role"), std::string::npos);

@@ -3,7 +3,8 @@
 // "Referee").
 //   goal      the ball's centre reached x >= length/2 - radius inside the
 //             mouth (or the world reported contacts.ball_in_goal);
-//             reward rewards.goal to every shooter.
+//             reward rewards.goal to every shooter, -rewards.goal to
+//             every goalkeeper.
 //   pass      the ball was last touched by a passer and then touches a
 //             shooter or its centre comes within radius + referee.pass_reach
 //             of a shooter's body; once per passer touch; reward

@@ -34,7 +34,14 @@ inline constexpr std::array<Action, kNumActions> kActions = {{
     {-1, -1},  // 6 backward right
 }};
 
-enum class Role { Passer, Shooter };
+// What a robot is for: the referee credits passes to passers, goals to
+// shooters and charges them to goalkeepers (env/referee.h).
+enum class Role { Passer, Shooter, Goalkeeper };
+
+// "passer", "shooter", "goalkeeper": the config's and the files' spelling.
+constexpr const char* role_name(Role r) {
+  return r == Role::Passer ? "passer" : r == Role::Shooter ? "shooter" : "goalkeeper";
+}
 
 struct Pose {
   double x = 0, y = 0, theta = 0;
