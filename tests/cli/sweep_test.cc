@@ -1,0 +1,170 @@
+// `cvarl sweep` with the local engine on tests/data/sweep-tiny.toml (a few
+// dozen simulation trials): seeds x grid points become the tasks, in order,
+// each with its effective config; a bad --set, --grid or --seeds exits 2
+// with one line and writes nothing; a sweep whose tasks were killed resumes
+// them from their checkpoints and skips the finished ones; the same sweep
+// twice gives the same summary bytes.
+#include <gtest/gtest.h>
+#include <toml++/toml.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "cli/cli_run.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+using cvarl::testing::Outcome;
+using cvarl::testing::run_cvarl;
+using cvarl::testing::slurp;
+
+const std::string kTiny = std::string(CVARL_SOURCE_DIR) + "/tests/data/sweep-tiny.toml";
+
+int count_lines(const std::string& s) {
+  return static_cast<int>(std::count(s.begin(), s.end(), '\n'));
+}
+
+class SweepCli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    dir_ = fs::temp_directory_path() /
+           ("cvarl_sweep_cli_" + std::to_string(::getpid()) + "_" + info->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  Outcome sweep(const std::string& args) {
+    return run_cvarl("-q sweep --config " + kTiny + " --world sim --no-report --jobs 2 " + args,
+                     dir_);
+  }
+
+  fs::path dir_;
+};
+
+TEST_F(SweepCli, SeedsTimesGridPointsInOrderWithTheirConfigs) {
+  const Outcome dry = sweep("--seeds 1-2,5 --grid learn.lambda=0,0.5 --grid "
+                            "learn.transfer='\"keep\",\"mode\"' --dry-run --out " +
+                            (dir_ / "s").string());
+  ASSERT_EQ(dry.rc, 0) << dry.err;
+  EXPECT_FALSE(fs::exists(dir_ / "s"));  // a dry run writes nothing
+  std::vector<std::string> lines;
+  for (size_t a = 0, b; (b = dry.out.find('\n', a)) != std::string::npos; a = b + 1) {
+    lines.push_back(dry.out.substr(a, b - a));
+  }
+  ASSERT_EQ(lines.size(), 12u);  // 3 seeds x 2 x 2 points, the first --grid outermost
+  EXPECT_EQ(lines[0], "learn.lambda=0,learn.transfer=keep/seed1\t1\tlearn.lambda=0, learn.transfer=\"keep\"");
+  EXPECT_EQ(lines[2].substr(0, lines[2].find('\t')), "learn.lambda=0,learn.transfer=keep/seed5");
+  EXPECT_EQ(lines[3].substr(0, lines[3].find('\t')), "learn.lambda=0,learn.transfer=mode/seed1");
+  EXPECT_EQ(lines[11].substr(0, lines[11].find('\t')), "learn.lambda=0.5,learn.transfer=mode/seed5");
+
+  // A real sweep of 2 points x 1 seed: each task's config has its point's
+  // value and the --set, and its run used that config.
+  const fs::path out = dir_ / "g";
+  const Outcome r = sweep("--seeds 3 --set schedule.curve_window=20 --grid learn.bins=3,5 --out " +
+                          out.string());
+  ASSERT_EQ(r.rc, 0) << r.err;
+  for (int bins : {3, 5}) {
+    const fs::path task = out / ("learn.bins=" + std::to_string(bins)) / "seed3";
+    const toml::table cfg = toml::parse_file((task / "task.toml").string());
+    EXPECT_EQ(cfg["learn"]["bins"].value<int>(), bins);
+    EXPECT_EQ(cfg["schedule"]["curve_window"].value<int>(), 20);
+    EXPECT_EQ(cfg["schedule"]["passer_trials"].value<int>(), 40);  // the rest is the config's
+    const toml::table ran = toml::parse_file((task / "config.toml").string());
+    EXPECT_EQ(ran["learn"]["bins"].value<int>(), bins);
+    EXPECT_EQ(nlohmann::json::parse(slurp(task / "results.json"))["seed"], 3);
+  }
+  const nlohmann::json manifest = nlohmann::json::parse(slurp(out / "sweep.json"));
+  ASSERT_EQ(manifest["tasks"].size(), 2u);
+  EXPECT_EQ(manifest["tasks"][1]["dir"], "learn.bins=5/seed3");
+  EXPECT_EQ(manifest["tasks"][1]["state"], "done");
+  const std::string summary = slurp(out / "summary.md");
+  EXPECT_NE(summary.find("## learn.bins=3 (the reference)"), std::string::npos) << summary;
+  EXPECT_NE(summary.find("## learn.bins=5\n"), std::string::npos) << summary;
+  EXPECT_NE(summary.find("Paired by seed against 1 runs"), std::string::npos) << summary;
+}
+
+TEST_F(SweepCli, BadSetGridOrSeedsExit2WithOneLineAndWriteNothing) {
+  const struct {
+    std::string args, says;
+  } cases[] = {
+      {"--seeds 1-2 --set learn.gama=0.5", "unknown key learn.gama"},
+      {"--seeds 1-2 --set learn.gamma=1.5", "--set learn.gamma=1.5: learn.gamma: must be in"},
+      {"--seeds 1-2 --set learn.transfer=mode", "--set learn.transfer=mode: the value is not a TOML value"},
+      {"--seeds 1-2 --set nosuchtable.key=1", "--set nosuchtable.key=1: unknown key nosuchtable"},
+      {"--seeds 1-2 --set learn=1", "--set learn=1: learn: expected a table"},
+      {"--seeds 1-2 --set learn.bins", "expected table.key=value"},
+      {"--seeds 1-2 --grid learn.bins=4,0", "--grid learn.bins=0: learn.bins: must be in"},
+      {"--seeds 1-2 --grid learn.bins=4,4", "the value 4 is given twice"},
+      {"--seeds 1-2 --grid learn.bins=4,5 --set learn.bins=3", "also given by another --set"},
+      {"--seeds 1-2 --set sysid.hold_min=9", "sysid.hold_max: must be >= sysid.hold_min"},
+      {"--seeds 2-1", "--seeds 2-1: 2-1 is empty"},
+      {"--seeds 1,x", "--seeds 1,x: expected seeds like 1-16"},
+      {"--seeds 1,1", "seed 1 is given twice"},
+  };
+  for (const auto& c : cases) {
+    const fs::path out = dir_ / "s";
+    const Outcome r = sweep(c.args + " --out " + out.string());
+    EXPECT_EQ(r.rc, 2) << c.args << ": " << r.err;
+    EXPECT_EQ(count_lines(r.err), 1) << c.args << ": " << r.err;
+    EXPECT_NE(r.err.find(c.says), std::string::npos) << c.args << ": " << r.err;
+    EXPECT_FALSE(fs::exists(out)) << c.args;
+  }
+}
+
+TEST_F(SweepCli, KilledTasksResumeFinishedOnesAreSkippedSummaryIsTheSameBytes) {
+  // The uninterrupted sweep.
+  const fs::path clean = dir_ / "clean";
+  const Outcome a = sweep("--seeds 1-2 --checkpoint-every 10 --out " + clean.string());
+  ASSERT_EQ(a.rc, 0) << a.err;
+  const std::string summary = slurp(clean / "summary.md");
+  EXPECT_NE(summary.find("# cvarl summary: 2 runs, seeds 1, 2"), std::string::npos) << summary;
+
+  // The same sweep with every task killed (SIGKILL) after its 3rd checkpoint:
+  // exit 1, no results, then the same command again resumes them.
+  const fs::path killed = dir_ / "killed";
+  const std::string args = "--seeds 1-2 --checkpoint-every 10 --out " + killed.string();
+  ::setenv("CVARL_TEST_KILL_AT", "3", 1);
+  const Outcome k = sweep(args);
+  ::unsetenv("CVARL_TEST_KILL_AT");
+  EXPECT_EQ(k.rc, 1) << k.err;
+  EXPECT_NE(k.err.find("2 of 2 tasks did not finish"), std::string::npos) << k.err;
+  EXPECT_FALSE(fs::exists(killed / "seed1" / "results.json"));
+  EXPECT_FALSE(fs::exists(killed / "summary.md"));
+  const Outcome st = run_cvarl("sweep --status " + killed.string(), dir_);
+  EXPECT_EQ(st.rc, 0) << st.err;
+  EXPECT_NE(st.out.find("2 tasks (local engine): 2 failed"), std::string::npos) << st.out;
+
+  const Outcome resumed = sweep(args);
+  ASSERT_EQ(resumed.rc, 0) << resumed.err;
+  const std::string log = slurp(killed / "seed1" / "task.log");
+  EXPECT_NE(log.find("run --resume " + (killed / "seed1").string()), std::string::npos) << log;
+  EXPECT_EQ(slurp(killed / "summary.md"), summary);
+  for (const char* s : {"seed1", "seed2"}) {
+    EXPECT_EQ(slurp(killed / s / "results.json"), slurp(clean / s / "results.json")) << s;
+  }
+
+  // Again: nothing left to run, nothing run.
+  const auto stamp = fs::last_write_time(killed / "seed2" / "results.json");
+  const Outcome again = run_cvarl("sweep --config " + kTiny + " --world sim --no-report " + args,
+                                  dir_);
+  ASSERT_EQ(again.rc, 0) << again.err;
+  EXPECT_NE(again.err.find("2 tasks, 2 done; running 0"), std::string::npos) << again.err;
+  EXPECT_EQ(slurp(killed / "seed1" / "task.log"), log);
+  EXPECT_EQ(fs::last_write_time(killed / "seed2" / "results.json"), stamp);
+  EXPECT_EQ(slurp(killed / "summary.md"), summary);
+
+  // Another plan into the same directory is refused.
+  const Outcome other = sweep("--seeds 1-3 --checkpoint-every 10 --out " + killed.string());
+  EXPECT_EQ(other.rc, 2) << other.err;
+  EXPECT_NE(other.err.find("holds another sweep"), std::string::npos) << other.err;
+}
+
+}  // namespace
