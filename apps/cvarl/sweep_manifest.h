@@ -19,8 +19,8 @@ inline constexpr int kManifestVersion = 1;
 
 struct SlurmOptions {
   std::string partition;  // "" : the cluster's default partition
-  std::string time = "0:30:00";
-  std::string mem = "1G";
+  std::string time = "0:20:00";
+  std::string mem = "600M";
   int cpus_per_task = 1;
 };
 
