@@ -53,7 +53,8 @@ int new_sweep(const SweepArgs& a, bool wait) {
   if (a.no_baselines) r.run_flags.push_back("--no-baselines");
   if (a.no_report) r.run_flags.push_back("--no-report");
   if (a.checkpoint_every >= 0) {
-    r.run_flags.insert(r.run_flags.end(), {"--checkpoint-every", std::to_string(a.checkpoint_every)});
+    r.run_flags.insert(r.run_flags.end(),
+                       {"--checkpoint-every", std::to_string(a.checkpoint_every)});
   }
   if (a.checkpoint_every_real >= 0) {
     r.run_flags.insert(r.run_flags.end(),
@@ -92,8 +93,8 @@ cvarl::app::Command kSweep(
       a->request.config = CVARL_SOURCE_DIR "/configs/paper.toml";
       auto* config = sub.add_option("--config", a->request.config, "Experiment config (TOML)")
                          ->check(CLI::ExistingFile);
-      auto* seeds = sub.add_option("--seeds", a->request.seeds,
-                                   "Seeds of every point: 1-16, 7 or 1-4,9");
+      auto* seeds =
+          sub.add_option("--seeds", a->request.seeds, "Seeds of every point: 1-16, 7 or 1-4,9");
       auto* set = sub.add_option("--set", a->request.sets,
                                  "table.key=value: a TOML value set in every task's config");
       auto* grid = sub.add_option(
@@ -119,7 +120,8 @@ cvarl::app::Command kSweep(
       sub.add_option("--jobs", a->jobs, "Local engine: tasks at a time (default: one per core)")
           ->check(CLI::Range(1, 64));
       sub.add_option("--partition", a->slurm.partition, "Slurm partition (default: the cluster's)")
-          ->check(slurm_word("a partition name", "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789_.,-"));
+          ->check(slurm_word("a partition name",
+                             "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789_.,-"));
       sub.add_option("--time", a->slurm.time, "Slurm time limit per task")
           ->check(slurm_word("a Slurm time like 0:30:00", "0123456789:-"))
           ->capture_default_str();
@@ -157,8 +159,8 @@ cvarl::app::Command kSweep(
       return [a, config, seeds, set, grid, out, status, wait, summarize] {
         if (status->count() > 0) {
           Manifest m = load_manifest(a->status);
-          const auto active = m.submissions.empty() ? std::optional<ActiveTasks>(ActiveTasks{})
-                                                    : slurm_active(m);
+          const auto active =
+              m.submissions.empty() ? std::optional<ActiveTasks>(ActiveTasks{}) : slurm_active(m);
           refresh_states(a->status, m, active);
           const std::string text = status_text(a->status, m);
           std::fwrite(text.data(), 1, text.size(), stdout);

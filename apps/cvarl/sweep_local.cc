@@ -45,8 +45,7 @@ void remember(pid_t pid, pid_t replace) {
 }
 
 // `cvarl -q run ...` of task i: a new run, or --resume from its checkpoint.
-std::vector<std::string> task_args(const fs::path& dir, const Manifest& m, size_t i,
-                                   int threads) {
+std::vector<std::string> task_args(const fs::path& dir, const Manifest& m, size_t i, int threads) {
   const fs::path task_dir = dir / m.tasks[i].dir;
   std::vector<std::string> args = {"-q", "run"};
   if (experiment::Checkpoint::exists(task_dir / "checkpoint")) {
@@ -104,7 +103,8 @@ void run_local(const fs::path& dir, Manifest& m, int jobs) {
   jobs = std::clamp(jobs, 1, std::max(1, static_cast<int>(todo.size())));
   jobs = std::min(jobs, kMaxChildren);
   const int threads = std::max(1, cores / jobs);
-  std::fprintf(stderr, "cvarl sweep: %zu tasks, %zu done; running %zu, %d at a time (%d thread%s each)\n",
+  std::fprintf(stderr,
+               "cvarl sweep: %zu tasks, %zu done; running %zu, %d at a time (%d thread%s each)\n",
                m.tasks.size(), m.tasks.size() - todo.size(), todo.size(), jobs, threads,
                threads == 1 ? "" : "s");
   save_manifest(dir, m);
@@ -147,8 +147,9 @@ void run_local(const fs::path& dir, Manifest& m, int jobs) {
   size_t n = 0;
   for (const TaskEntry& t : m.tasks) {
     if (t.state == "done") continue;
-    if (n++ < 3) failed += fmt::format("{}{} (see {})", failed.empty() ? "" : ", ", t.dir,
-                                      (dir / t.dir / "task.log").string());
+    if (n++ < 3)
+      failed += fmt::format("{}{} (see {})", failed.empty() ? "" : ", ", t.dir,
+                            (dir / t.dir / "task.log").string());
   }
   if (n > 0) {
     throw RunError(fmt::format("sweep: {} of {} tasks did not finish: {}{}", n, m.tasks.size(),

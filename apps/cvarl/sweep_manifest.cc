@@ -21,6 +21,16 @@ json settings_json(const std::vector<Setting>& v) {
   return a;
 }
 
+std::vector<std::string> split_list(const std::string& s) {
+  std::vector<std::string> parts;
+  size_t start = 0;
+  for (size_t k; (k = s.find(',', start)) != std::string::npos; start = k + 1) {
+    parts.push_back(s.substr(start, k - start));
+  }
+  parts.push_back(s.substr(start));
+  return parts;
+}
+
 void make_dir(const fs::path& p) {
   std::error_code ec;
   fs::create_directories(p, ec);
@@ -31,10 +41,29 @@ void make_dir(const fs::path& p) {
 
 }  // namespace
 
+std::optional<std::vector<std::size_t>> array_indices(const std::string& list, std::size_t tasks) {
+  std::vector<std::size_t> v;
+  for (const std::string& part : split_list(list)) {
+    const size_t dash = part.find('-');
+    const std::string lo = part.substr(0, dash);
+    const std::string hi = dash == std::string::npos ? lo : part.substr(dash + 1);
+    for (const std::string& n : {lo, hi}) {
+      if (n.empty() || n.size() > 9 || n.find_first_not_of("0123456789") != std::string::npos) {
+        return std::nullopt;
+      }
+    }
+    const size_t a = std::stoul(lo), b = std::stoul(hi);
+    if (b < a || b >= tasks) return std::nullopt;
+    for (size_t i = a; i <= b; ++i) v.push_back(i);
+  }
+  return v;
+}
+
 Manifest manifest_from_plan(const Plan& plan) {
   Manifest m;
   json grid = json::array();
-  for (const GridAxis& a : plan.grid) grid.push_back({{"key", a.key}, {"values", settings_json(a.values)}});
+  for (const GridAxis& a : plan.grid)
+    grid.push_back({{"key", a.key}, {"values", settings_json(a.values)}});
   json points = json::array();
   for (const Point& p : plan.points) {
     points.push_back({{"name", p.name},
@@ -43,8 +72,9 @@ Manifest manifest_from_plan(const Plan& plan) {
                       {"config", p.config_text}});
     m.points.push_back({p.name, p.label});
   }
-  m.plan = {{"config", plan.config}, {"seeds", plan.seeds},  {"set", settings_json(plan.sets)},
-            {"grid", grid},          {"run_flags", plan.run_flags}, {"points", points}};
+  m.plan = {{"config", plan.config},           {"seeds", plan.seeds},
+            {"set", settings_json(plan.sets)}, {"grid", grid},
+            {"run_flags", plan.run_flags},     {"points", points}};
   m.run_flags = plan.run_flags;
   for (const Task& t : plan.tasks) m.tasks.push_back({t.point, t.seed, t.dir, "pending"});
   return m;
@@ -58,7 +88,8 @@ json manifest_json(const Manifest& m) {
         {{"index", i}, {"point", t.point}, {"seed", t.seed}, {"dir", t.dir}, {"state", t.state}});
   }
   json subs = json::array();
-  for (const Submission& s : m.submissions) subs.push_back({{"job_id", s.job_id}, {"array", s.array}});
+  for (const Submission& s : m.submissions)
+    subs.push_back({{"job_id", s.job_id}, {"array", s.array}});
   return {{"format", kManifestFormat},
           {"version", kManifestVersion},
           {"plan", m.plan},
@@ -117,7 +148,14 @@ Manifest load_manifest(const fs::path& dir) {
   const json& subs = r.array(slurm, "slurm", "submissions");
   for (size_t i = 0; i < subs.size(); ++i) {
     const std::string at = JsonReader::index("slurm.submissions", i);
-    m.submissions.push_back({r.string(subs[i], at, "job_id"), r.string(subs[i], at, "array")});
+    Submission sub{r.string(subs[i], at, "job_id"), r.string(subs[i], at, "array")};
+    const bool ids =
+        !sub.job_id.empty() && sub.job_id.find_first_not_of("0123456789") == std::string::npos;
+    if (!ids) r.fail(at + ".job_id", "expected a Slurm job id");
+    if (!array_indices(sub.array, m.tasks.size())) {
+      r.fail(at + ".array", "expected array indices of the sweep's tasks like 0-3,7");
+    }
+    m.submissions.push_back(std::move(sub));
   }
   return m;
 }

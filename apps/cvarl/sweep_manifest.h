@@ -7,6 +7,7 @@
 
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -32,7 +33,7 @@ struct Submission {
 struct TaskEntry {
   std::size_t point = 0;
   std::uint64_t seed = 0;
-  std::string dir;               // relative to the sweep directory
+  std::string dir;                // relative to the sweep directory
   std::string state = "pending";  // see sweep_engines.h
 };
 
@@ -49,6 +50,10 @@ struct Manifest {
   SlurmOptions slurm;
   std::vector<Submission> submissions;
 };
+
+// The indices of a Slurm --array list ("0-3,7"), each below `tasks`;
+// nullopt when the list is not one.
+std::optional<std::vector<std::size_t>> array_indices(const std::string& list, std::size_t tasks);
 
 Manifest manifest_from_plan(const Plan& plan);
 nlohmann::json manifest_json(const Manifest& m);

@@ -56,20 +56,18 @@ std::vector<std::string> key_path(const std::string& key, const std::string& fla
       return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-';
     });
     if (!bare) {
-      throw InputError(fmt::format("{}: expected a key like learn.lambda, got '{}'", flag,
-                                   printable(key)));
+      throw InputError(
+          fmt::format("{}: expected a key like learn.lambda, got '{}'", flag, printable(key)));
     }
   }
   return parts;
 }
 
 // Splits "key=value" of a --set or --grid.
-std::pair<std::string, std::string> key_and_value(const std::string& arg,
-                                                  const std::string& flag) {
+std::pair<std::string, std::string> key_and_value(const std::string& arg, const std::string& flag) {
   const size_t eq = arg.find('=');
   if (eq == std::string::npos || eq == 0) {
-    throw InputError(
-        fmt::format("{}: expected table.key=value, got '{}'", flag, printable(arg)));
+    throw InputError(fmt::format("{}: expected table.key=value, got '{}'", flag, printable(arg)));
   }
   if (arg.find_first_of("\r\n") != std::string::npos) {
     throw InputError(fmt::format("{}: a value on one line is expected", flag));
@@ -85,8 +83,8 @@ toml::table parse_value(const std::string& text, const std::string& flag, const 
   try {
     t = toml::parse("v = " + text);
   } catch (const toml::parse_error& e) {
-    throw InputError(fmt::format("{}: {} is not a TOML value ({}; strings need quotes)", flag,
-                                 what, printable(std::string(e.description()))));
+    throw InputError(fmt::format("{}: {} is not a TOML value ({}; strings need quotes)", flag, what,
+                                 printable(std::string(e.description()))));
   }
   if (t.size() != 1 || !t.contains("v")) {
     throw InputError(fmt::format("{}: {} is not one TOML value", flag, what));
@@ -105,10 +103,10 @@ void apply(toml::table& root, const Setting& s) {
     } else if (n->is_table()) {
       t = n->as_table();
     } else {
-      const std::string prefix = fmt::format(
-          "{}", fmt::join(path.begin(), path.begin() + static_cast<long>(i) + 1, "."));
-      throw InputError(fmt::format("{}: {} is not a table in the config (set it whole)", s.flag,
-                                   prefix));
+      const std::string prefix =
+          fmt::format("{}", fmt::join(path.begin(), path.begin() + static_cast<long>(i) + 1, "."));
+      throw InputError(
+          fmt::format("{}: {} is not a table in the config (set it whole)", s.flag, prefix));
     }
   }
   const toml::table value = toml::parse("v = " + s.value);

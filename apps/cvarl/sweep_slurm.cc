@@ -70,7 +70,8 @@ std::string array_list(const std::vector<size_t>& v) {
   for (size_t i = 0; i < v.size();) {
     size_t j = i;
     while (j + 1 < v.size() && v[j + 1] == v[j] + 1) ++j;
-    o += (o.empty() ? "" : ",") + (i == j ? fmt::format("{}", v[i]) : fmt::format("{}-{}", v[i], v[j]));
+    o += (o.empty() ? "" : ",") +
+         (i == j ? fmt::format("{}", v[i]) : fmt::format("{}-{}", v[i], v[j]));
     i = j + 1;
   }
   return o;
@@ -139,10 +140,12 @@ void submit(const fs::path& dir, Manifest& m, const std::vector<size_t>& tasks) 
   write_file_atomic(script, job_script(fs::absolute(dir), m, cvarl_executable()));
   fs::create_directories(dir / "slurm");
   const std::string array = array_list(tasks);
-  const ProgramOutput out = run_program({"sbatch", "--parsable", "--array=" + array, script.string()});
+  const ProgramOutput out =
+      run_program({"sbatch", "--parsable", "--array=" + array, script.string()});
   if (out.code == 127 || out.code < 0) {
-    throw RunError("sweep: cannot run sbatch (is Slurm installed? bash scripts/slurm-local.sh up "
-                   "starts one on this machine)");
+    throw RunError(
+        "sweep: cannot run sbatch (is Slurm installed? bash scripts/slurm-local.sh up "
+        "starts one on this machine)");
   }
   // --parsable: "<job id>[;<cluster>]" on the last line.
   std::string line = out.text;
@@ -210,10 +213,12 @@ void wait_slurm(const fs::path& dir, Manifest& m, double poll_seconds, int retri
         }
         throw RunError(fmt::format("sweep: {} task{} did not finish after {} resubmission{}: {}{}",
                                    tasks.size(), tasks.size() == 1 ? "" : "s", retries,
-                                   retries == 1 ? "" : "s", names, tasks.size() > 3 ? ", ..." : ""));
+                                   retries == 1 ? "" : "s", names,
+                                   tasks.size() > 3 ? ", ..." : ""));
       }
       ++resubmitted;
-      std::fprintf(stderr, "cvarl sweep: resubmitting %zu unfinished task%s (resuming from checkpoints)\n",
+      std::fprintf(stderr,
+                   "cvarl sweep: resubmitting %zu unfinished task%s (resuming from checkpoints)\n",
                    tasks.size(), tasks.size() == 1 ? "" : "s");
       submit(dir, m, tasks);
     }

@@ -6,11 +6,12 @@
 #include <unistd.h>
 
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "cvarl/core/atomic_file.h"
 #include "cvarl/core/error.h"
 #include "cvarl/experiment/checkpoint.h"
-#include "cvarl/experiment/run.h"
 #include "sweep_engines.h"
 
 namespace cvarl::app::sweep {
@@ -27,12 +28,16 @@ std::vector<std::string> state_words(const fs::path& task_dir) {
   return words;
 }
 
+// Read-only: experiment::run_is_complete opens the checkpoint to resume it,
+// which removes the temporaries of a run that may still be writing them.
 bool finished(const fs::path& task_dir) {
   if (!fs::is_regular_file(task_dir / "results.json")) return false;
+  const fs::path state = task_dir / "checkpoint" / "state.json";
   if (!experiment::Checkpoint::exists(task_dir / "checkpoint")) return true;
   try {
-    return experiment::run_is_complete(task_dir);
-  } catch (const InputError&) {
+    const nlohmann::json j = nlohmann::json::parse(read_text_file(state));
+    return j.is_object() && j.value("complete", false) == true;
+  } catch (const std::exception&) {
     return false;  // a damaged checkpoint: not finished, and --resume says why
   }
 }
@@ -68,14 +73,8 @@ void refresh_states(const fs::path& dir, Manifest& m, const std::optional<Active
   // latest submission that held it.
   std::vector<std::string> array_ids(m.tasks.size());
   for (const Submission& s : m.submissions) {
-    std::istringstream in(s.array);
-    for (std::string part; std::getline(in, part, ',');) {
-      const size_t dash = part.find('-');
-      const size_t lo = std::stoul(part.substr(0, dash));
-      const size_t hi = dash == std::string::npos ? lo : std::stoul(part.substr(dash + 1));
-      for (size_t i = lo; i <= hi && i < m.tasks.size(); ++i) {
-        array_ids[i] = s.job_id + "_" + std::to_string(i);
-      }
+    for (size_t i : array_indices(s.array, m.tasks.size()).value_or(std::vector<size_t>{})) {
+      array_ids[i] = s.job_id + "_" + std::to_string(i);
     }
   }
   for (size_t i = 0; i < m.tasks.size(); ++i) {
@@ -115,8 +114,8 @@ void lock_sweep(const fs::path& dir, const std::string& what) {
   if (fd < 0) throw InputError(fmt::format("{}: cannot create sweep.lock", dir.string()));
   if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
     ::close(fd);
-    throw InputError(fmt::format("{}: another cvarl sweep (or a task it started) is {} it",
-                                 dir.string(), what));
+    throw InputError(
+        fmt::format("{}: another cvarl sweep (or a task it started) is {} it", dir.string(), what));
   }
 }
 

@@ -41,8 +41,9 @@ std::string sweep_summary(const fs::path& dir, const Manifest& m) {
         break;
       }
     }
-    throw InputError(fmt::format("{}: {} of {} tasks are not finished ({}); see cvarl sweep --status",
-                                 dir.string(), now.tasks.size() - done, now.tasks.size(), first));
+    throw InputError(
+        fmt::format("{}: {} of {} tasks are not finished ({}); see cvarl sweep --status",
+                    dir.string(), now.tasks.size() - done, now.tasks.size(), first));
   }
   std::vector<std::vector<fs::path>> dirs(now.points.size());
   for (const TaskEntry& t : now.tasks) dirs[t.point].push_back(dir / t.dir);
@@ -59,8 +60,8 @@ std::string sweep_summary(const fs::path& dir, const Manifest& m) {
   for (size_t p = 0; p < now.points.size(); ++p) {
     const auto runs = p == 0 ? reference : report::load_summary_runs(dirs[p]);
     o += fmt::format("\n## {}{}\n\n", now.points[p].label, p == 0 ? " (the reference)" : "");
-    std::string md = report::summary_markdown(runs, p == 0 ? std::vector<report::SummaryRun>{}
-                                                           : reference);
+    std::string md =
+        report::summary_markdown(runs, p == 0 ? std::vector<report::SummaryRun>{} : reference);
     // Its own title line gives way to the point's heading.
     md = md.substr(md.find('\n') + 1);
     while (!md.empty() && md.front() == '\n') md.erase(0, 1);
