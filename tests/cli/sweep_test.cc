@@ -50,9 +50,10 @@ class SweepCli : public ::testing::Test {
 };
 
 TEST_F(SweepCli, SeedsTimesGridPointsInOrderWithTheirConfigs) {
-  const Outcome dry = sweep("--seeds 1-2,5 --grid learn.lambda=0,0.5 --grid "
-                            "learn.transfer='\"keep\",\"mode\"' --dry-run --out " +
-                            (dir_ / "s").string());
+  const Outcome dry = sweep(
+      "--seeds 1-2,5 --grid learn.lambda=0,0.5 --grid "
+      "learn.transfer='\"keep\",\"mode\"' --dry-run --out " +
+      (dir_ / "s").string());
   ASSERT_EQ(dry.rc, 0) << dry.err;
   EXPECT_FALSE(fs::exists(dir_ / "s"));  // a dry run writes nothing
   std::vector<std::string> lines;
@@ -60,16 +61,18 @@ TEST_F(SweepCli, SeedsTimesGridPointsInOrderWithTheirConfigs) {
     lines.push_back(dry.out.substr(a, b - a));
   }
   ASSERT_EQ(lines.size(), 12u);  // 3 seeds x 2 x 2 points, the first --grid outermost
-  EXPECT_EQ(lines[0], "learn.lambda=0,learn.transfer=keep/seed1\t1\tlearn.lambda=0, learn.transfer=\"keep\"");
+  EXPECT_EQ(lines[0],
+            "learn.lambda=0,learn.transfer=keep/seed1\t1\tlearn.lambda=0, learn.transfer=\"keep\"");
   EXPECT_EQ(lines[2].substr(0, lines[2].find('\t')), "learn.lambda=0,learn.transfer=keep/seed5");
   EXPECT_EQ(lines[3].substr(0, lines[3].find('\t')), "learn.lambda=0,learn.transfer=mode/seed1");
-  EXPECT_EQ(lines[11].substr(0, lines[11].find('\t')), "learn.lambda=0.5,learn.transfer=mode/seed5");
+  EXPECT_EQ(lines[11].substr(0, lines[11].find('\t')),
+            "learn.lambda=0.5,learn.transfer=mode/seed5");
 
   // A real sweep of 2 points x 1 seed: each task's config has its point's
   // value and the --set, and its run used that config.
   const fs::path out = dir_ / "g";
-  const Outcome r = sweep("--seeds 3 --set schedule.curve_window=20 --grid learn.bins=3,5 --out " +
-                          out.string());
+  const Outcome r =
+      sweep("--seeds 3 --set schedule.curve_window=20 --grid learn.bins=3,5 --out " + out.string());
   ASSERT_EQ(r.rc, 0) << r.err;
   for (int bins : {3, 5}) {
     const fs::path task = out / ("learn.bins=" + std::to_string(bins)) / "seed3";
@@ -97,7 +100,8 @@ TEST_F(SweepCli, BadSetGridOrSeedsExit2WithOneLineAndWriteNothing) {
   } cases[] = {
       {"--seeds 1-2 --set learn.gama=0.5", "unknown key learn.gama"},
       {"--seeds 1-2 --set learn.gamma=1.5", "--set learn.gamma=1.5: learn.gamma: must be in"},
-      {"--seeds 1-2 --set learn.transfer=mode", "--set learn.transfer=mode: the value is not a TOML value"},
+      {"--seeds 1-2 --set learn.transfer=mode",
+       "--set learn.transfer=mode: the value is not a TOML value"},
       {"--seeds 1-2 --set nosuchtable.key=1", "--set nosuchtable.key=1: unknown key nosuchtable"},
       {"--seeds 1-2 --set learn=1", "--set learn=1: learn: expected a table"},
       {"--seeds 1-2 --set learn.bins", "expected table.key=value"},
@@ -153,8 +157,8 @@ TEST_F(SweepCli, KilledTasksResumeFinishedOnesAreSkippedSummaryIsTheSameBytes) {
 
   // Again: nothing left to run, nothing run.
   const auto stamp = fs::last_write_time(killed / "seed2" / "results.json");
-  const Outcome again = run_cvarl("sweep --config " + kTiny + " --world sim --no-report " + args,
-                                  dir_);
+  const Outcome again =
+      run_cvarl("sweep --config " + kTiny + " --world sim --no-report " + args, dir_);
   ASSERT_EQ(again.rc, 0) << again.err;
   EXPECT_NE(again.err.find("2 tasks, 2 done; running 0"), std::string::npos) << again.err;
   EXPECT_EQ(slurp(killed / "seed1" / "task.log"), log);
