@@ -7,6 +7,7 @@
 #include "cvarl/core/atomic_file.h"
 #include "cvarl/core/error.h"
 #include "cvarl/core/json_reader.h"
+#include "sweep_engines.h"
 
 namespace cvarl::app::sweep {
 
@@ -181,6 +182,7 @@ Manifest prepare_sweep_dir(const fs::path& dir, const Plan& plan) {
         fmt::format("{}: exists and is not a sweep directory (no sweep.json)", dir.string()));
   }
   make_dir(dir);
+  lock_sweep(dir, "using");
   for (const Task& t : plan.tasks) {
     const fs::path task_dir = dir / t.dir;
     make_dir(task_dir);

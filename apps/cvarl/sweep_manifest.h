@@ -65,7 +65,8 @@ void save_manifest(const std::filesystem::path& dir, const Manifest& m);
 
 // Creates the sweep directory for `plan` (task folders and their task.toml)
 // and returns its manifest: a new one, or the one already there when it has
-// the same plan. InputError when DIR holds another sweep or other files.
+// the same plan. Takes the sweep's lock (lock_sweep) before it writes.
+// InputError when DIR holds another sweep or other files, or is locked.
 Manifest prepare_sweep_dir(const std::filesystem::path& dir, const Plan& plan);
 
 }  // namespace cvarl::app::sweep

@@ -7,6 +7,7 @@
 
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <sstream>
 
 #include "cvarl/core/atomic_file.h"
@@ -109,6 +110,9 @@ std::string status_text(const fs::path& dir, const Manifest& m) {
 }
 
 void lock_sweep(const fs::path& dir, const std::string& what) {
+  static std::set<std::string> held;  // a second flock of this process would fail
+  const std::string key = fs::weakly_canonical(dir).string();
+  if (held.count(key) > 0) return;
   // Not close-on-exec: the tasks it starts hold the lock until they end.
   const int fd = ::open((dir / "sweep.lock").c_str(), O_WRONLY | O_CREAT, 0644);
   if (fd < 0) throw InputError(fmt::format("{}: cannot create sweep.lock", dir.string()));
@@ -117,6 +121,7 @@ void lock_sweep(const fs::path& dir, const std::string& what) {
     throw InputError(
         fmt::format("{}: another cvarl sweep (or a task it started) is {} it", dir.string(), what));
   }
+  held.insert(key);
 }
 
 fs::path cvarl_executable() {
