@@ -3,7 +3,10 @@
 // each with its effective config; a bad --set, --grid or --seeds exits 2
 // with one line and writes nothing; a sweep whose tasks were killed resumes
 // them from their checkpoints and skips the finished ones; the same sweep
-// twice gives the same summary bytes.
+// twice gives the same summary bytes. The Slurm engine against stand-ins
+// for sbatch and squeue that run the array tasks of the job script at once
+// (the real Slurm: scripts/test-slurm.sh): the script's options, a killed
+// array resubmitted by --wait and resumed, the summary the local one's.
 #include <gtest/gtest.h>
 #include <toml++/toml.h>
 #include <unistd.h>
@@ -11,6 +14,7 @@
 #include <algorithm>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -169,6 +173,71 @@ TEST_F(SweepCli, KilledTasksResumeFinishedOnesAreSkippedSummaryIsTheSameBytes) {
   const Outcome other = sweep("--seeds 1-3 --checkpoint-every 10 --out " + killed.string());
   EXPECT_EQ(other.rc, 2) << other.err;
   EXPECT_NE(other.err.find("holds another sweep"), std::string::npos) << other.err;
+}
+
+// sbatch --parsable --array=LIST SCRIPT: runs SCRIPT for every index of
+// LIST in turn, then prints the job id; squeue: an empty queue.
+void write_fake_slurm(const fs::path& bin) {
+  fs::create_directories(bin);
+  std::ofstream(bin / "sbatch") << R"SH(#!/bin/bash
+set -u
+n=$(( $(cat "$(dirname "$0")/jobs" 2>/dev/null || echo 0) + 1 ))
+echo $n >"$(dirname "$0")/jobs"
+echo "$*" >>"$(dirname "$0")/sbatch.log"
+list=${2#--array=}
+for part in ${list//,/ }; do
+  for i in $(seq ${part%-*} ${part#*-}); do
+    SLURM_ARRAY_JOB_ID=$n SLURM_ARRAY_TASK_ID=$i bash "$3" >/dev/null 2>&1
+  done
+done
+echo $n
+)SH";
+  std::ofstream(bin / "squeue") << "#!/bin/sh\nexit 0\n";
+  fs::permissions(bin / "sbatch", fs::perms::owner_all);
+  fs::permissions(bin / "squeue", fs::perms::owner_all);
+}
+
+TEST_F(SweepCli, SlurmArrayKilledTasksAreResubmittedAndResume) {
+  const fs::path bin = dir_ / "bin";
+  write_fake_slurm(bin);
+  const std::string path = std::getenv("PATH");
+  ::setenv("PATH", (bin.string() + ":" + path).c_str(), 1);
+  const fs::path out = dir_ / "slurm";
+  const std::string args = "--seeds 1-2 --checkpoint-every 10 --out ";
+  // Every array task kills itself after its 3rd checkpoint.
+  ::setenv("CVARL_TEST_KILL_AT", "3", 1);
+  const Outcome submit =
+      sweep(args + out.string() + " --engine slurm --mem 700M --time 0:05:00 --partition short");
+  ::unsetenv("CVARL_TEST_KILL_AT");
+  EXPECT_EQ(submit.rc, 0) << submit.err;
+  const std::string script = slurp(out / "sweep.sbatch");
+  for (const char* line :
+       {"#SBATCH --array=0-1\n", "#SBATCH --mem=700M\n", "#SBATCH --time=0:05:00\n",
+        "#SBATCH --partition=short\n", "#SBATCH --cpus-per-task=1\n"}) {
+    EXPECT_NE(script.find(line), std::string::npos) << line << script;
+  }
+  EXPECT_FALSE(fs::exists(out / "seed1" / "results.json"));
+  const Outcome st = run_cvarl("sweep --status " + out.string(), dir_);
+  EXPECT_NE(st.out.find("2 tasks (slurm engine, Slurm jobs 1): 2 failed"), std::string::npos)
+      << st.out;
+
+  const Outcome wait = run_cvarl("-q sweep --wait " + out.string() + " --poll 0.1", dir_);
+  ::setenv("PATH", path.c_str(), 1);
+  ASSERT_EQ(wait.rc, 0) << wait.err;
+  EXPECT_EQ(slurp(bin / "sbatch.log"), "--parsable --array=0-1 " + (out / "sweep.sbatch").string() +
+                                           "\n--parsable --array=0-1 " +
+                                           (out / "sweep.sbatch").string() + "\n");
+  const std::string log = slurp(out / "seed2" / "task.log");
+  EXPECT_NE(log.find("array task 2_1 on "), std::string::npos) << log;
+  EXPECT_NE(log.find("run --resume " + fs::absolute(out / "seed2").string()), std::string::npos)
+      << log;
+  EXPECT_EQ(slurp(out / "seed2" / "task.state"), "exit 0\n");
+
+  const fs::path local = dir_ / "local";
+  const Outcome l = sweep(args + local.string());
+  ASSERT_EQ(l.rc, 0) << l.err;
+  EXPECT_EQ(slurp(out / "summary.md"), slurp(local / "summary.md"));
+  EXPECT_FALSE(slurp(local / "summary.md").empty());
 }
 
 }  // namespace
