@@ -72,6 +72,17 @@ std::unique_ptr<Checkpoint> Checkpoint::create(const fs::path& dir, json identit
   return ck;
 }
 
+bool Checkpoint::complete_at(const fs::path& dir) {
+  if (!exists(dir)) return false;
+  const fs::path file = dir / "state.json";
+  const std::string where = file.string();
+  const json m = cvarl::parse_json(read_text_file(file), where);
+  cvarl::expect_format(m, where, kFormat, kManifestVersion);
+  const json& complete = cvarl::member(m, where, "complete");
+  if (!complete.is_boolean()) damaged(where, "key 'complete': expected true or false");
+  return complete.get<bool>();
+}
+
 std::unique_ptr<Checkpoint> Checkpoint::open(const fs::path& dir, CheckpointOptions options) {
   const fs::path file = dir / "state.json";
   const std::string where = file.string();

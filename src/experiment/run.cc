@@ -159,9 +159,7 @@ RunPlan resume_plan(const RunOptions& opt, const Checkpoint& ck) {
 }  // namespace
 
 bool run_is_complete(const fs::path& dir) {
-  const fs::path ckdir = dir / "checkpoint";
-  if (!Checkpoint::exists(ckdir)) return false;
-  return Checkpoint::open(ckdir, {})->is_complete();
+  return Checkpoint::complete_at(dir / "checkpoint");
 }
 
 int run_experiment(const RunOptions& opt) {

@@ -112,7 +112,7 @@ TEST_F(SweepCli, BadSetGridOrSeedsExit2WithOneLineAndWriteNothing) {
       {"--seeds 1-2 --grid learn.bins=4,0", "--grid learn.bins=0: learn.bins: must be in"},
       {"--seeds 1-2 --grid learn.bins=4,4", "the value 4 is given twice"},
       {"--seeds 1-2 --grid learn.bins=4,5 --set learn.bins=3", "also given by another --set"},
-      {"--seeds 1-2 --set sysid.hold_min=9", "sysid.hold_max: must be >= sysid.hold_min"},
+      {"--seeds 1-2 --set world.goal.width=3.5", "world.goal.width: must be smaller than field.width"},
       {"--seeds 2-1", "--seeds 2-1: 2-1 is empty"},
       {"--seeds 1,x", "--seeds 1,x: expected seeds like 1-16"},
       {"--seeds 1,1", "seed 1 is given twice"},

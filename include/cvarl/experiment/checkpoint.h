@@ -83,6 +83,10 @@ class Checkpoint final : public StepStore {
                                           CheckpointOptions options);
   // True when dir/state.json exists.
   static bool exists(const std::filesystem::path& dir);
+  // True when the checkpoint in `dir` says its run finished. Reads the
+  // manifest only (open() also tidies the directory for a resume, which a
+  // query about a run still writing it must not do).
+  static bool complete_at(const std::filesystem::path& dir);
 
   const nlohmann::json& identity() const { return identity_; }
   const CheckpointOptions& options() const { return options_; }
