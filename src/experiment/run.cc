@@ -158,9 +158,7 @@ RunPlan resume_plan(const RunOptions& opt, const Checkpoint& ck) {
 
 }  // namespace
 
-bool run_is_complete(const fs::path& dir) {
-  return Checkpoint::complete_at(dir / "checkpoint");
-}
+bool run_is_complete(const fs::path& dir) { return Checkpoint::complete_at(dir / "checkpoint"); }
 
 int run_experiment(const RunOptions& opt) {
   using clock = std::chrono::steady_clock;
