@@ -63,7 +63,7 @@ cvarl_module(vision   DEPS cvarl_world opencv_core opencv_imgproc ${CVARL_GL_LIB
 cvarl_module(env      DEPS cvarl_world cvarl_vision)
 cvarl_module(learn    DEPS cvarl_core Eigen3::Eigen)
 cvarl_module(experiment DEPS cvarl_sysid cvarl_env cvarl_learn PNG::PNG)
-cvarl_module(report   DEPS cvarl_experiment PkgConfig::CAIRO GIF::GIF)
+cvarl_module(report   DEPS cvarl_experiment PkgConfig::CAIRO PkgConfig::CMARK GIF::GIF)
 
 file(GLOB CVARL_APP_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/apps/cvarl/*.cc)
 add_executable(cvarl ${CVARL_APP_SOURCES})

@@ -9,6 +9,8 @@ find_package(mujoco REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
+# GitHub-flavoured Markdown (tables) to HTML: the summaries in report form.
+pkg_check_modules(CMARK REQUIRED IMPORTED_TARGET libcmark-gfm)
 find_package(GIF REQUIRED)
 find_package(PNG REQUIRED)
 # libEGL and libOSMesa are required but never linked: vision/ loads them at

@@ -14,6 +14,7 @@ PACKAGES=(
   nlohmann-json3-dev
   libcairo2-dev
   libgif-dev libpng-dev
+  libcmark-gfm-dev libcmark-gfm-extensions-dev
   libfmt-dev libspdlog-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   clang libclang-rt-14-dev

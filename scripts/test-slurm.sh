@@ -55,6 +55,7 @@ grep -q -- "run --resume $task" "$task/task.log" || fail "seed4 was not resumed 
 n=$(python3 -c 'import json,sys; print(len(json.load(open(sys.argv[1]))["slurm"]["submissions"]))' "$work/slurm/sweep.json")
 [ "$n" = 2 ] || fail "expected 2 submissions (the array, then seed 4 again), got $n"
 cmp "$work/local/summary.md" "$work/slurm/summary.md" || fail "the Slurm sweep's summary differs from the local one's"
+cmp "$work/local/summary.html" "$work/slurm/summary.html" || fail "the Slurm sweep's summary.html differs from the local one's"
 for s in 1 2 3 4; do
   cmp "$work/local/seed$s/results.json" "$work/slurm/seed$s/results.json" || fail "seed$s results differ"
 done

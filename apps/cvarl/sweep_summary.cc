@@ -4,6 +4,7 @@
 
 #include "cvarl/core/atomic_file.h"
 #include "cvarl/core/error.h"
+#include "cvarl/report/html_report.h"
 #include "cvarl/report/seed_summary.h"
 #include "sweep_engines.h"
 
@@ -72,7 +73,11 @@ std::string sweep_summary(const fs::path& dir, const Manifest& m) {
 
 fs::path write_sweep_summary(const fs::path& dir, const Manifest& m) {
   const fs::path file = dir / "summary.md";
-  write_file_atomic(file, sweep_summary(dir, m));
+  const std::string md = sweep_summary(dir, m);
+  // The report form first: summary.md, the sweep's finished mark for a
+  // reader, is written last.
+  write_file_atomic(dir / "summary.html", report::markdown_page("cvarl sweep summary", md));
+  write_file_atomic(file, md);
   return file;
 }
 

@@ -15,7 +15,8 @@ namespace cvarl::app::sweep {
 // InputError naming the unfinished tasks when some task is not done.
 std::string sweep_summary(const std::filesystem::path& dir, const Manifest& m);
 
-// Writes DIR/summary.md atomically and returns its path.
+// Writes DIR/summary.md and the same as a page, DIR/summary.html, each
+// atomically, and returns the Markdown's path.
 std::filesystem::path write_sweep_summary(const std::filesystem::path& dir, const Manifest& m);
 
 }  // namespace cvarl::app::sweep

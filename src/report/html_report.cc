@@ -1,6 +1,11 @@
 #include "cvarl/report/html_report.h"
 
+#include <cmark-gfm-core-extensions.h>
+#include <cmark-gfm.h>
 #include <fmt/format.h>
+
+#include <cstdlib>
+#include <memory>
 
 #include "report/text_util.h"
 
@@ -130,6 +135,32 @@ std::string render_html(const HtmlReport& r) {
     out += "</tbody>\n</table>\n";
   }
   out += "</section>\n</main>\n</body>\n</html>\n";
+  return out;
+}
+
+std::string markdown_page(const std::string& title, const std::string& markdown) {
+  cmark_gfm_core_extensions_ensure_registered();
+  const int options = CMARK_OPT_DEFAULT;  // raw HTML is escaped (no CMARK_OPT_UNSAFE)
+  std::unique_ptr<cmark_parser, decltype(&cmark_parser_free)> parser(cmark_parser_new(options),
+                                                                     &cmark_parser_free);
+  if (cmark_syntax_extension* table = cmark_find_syntax_extension("table")) {
+    cmark_parser_attach_syntax_extension(parser.get(), table);
+  }
+  cmark_parser_feed(parser.get(), markdown.data(), markdown.size());
+  std::unique_ptr<cmark_node, decltype(&cmark_node_free)> doc(cmark_parser_finish(parser.get()),
+                                                              &cmark_node_free);
+  char* html =
+      cmark_render_html(doc.get(), options, cmark_parser_get_syntax_extensions(parser.get()));
+  std::string body(html != nullptr ? html : "");
+  std::free(html);
+  std::string out;
+  out += "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n";
+  out += "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n";
+  out += "<title>" + html_escape(title) + "</title>\n";
+  out += "<style>" + std::string(kStyle) + "</style>\n</head>\n<body>\n";
+  out += "<header><h1>" + html_escape(title) + "</h1></header>\n<main><section>\n";
+  out += body;
+  out += "</section></main>\n</body>\n</html>\n";
   return out;
 }
 

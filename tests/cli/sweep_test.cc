@@ -135,6 +135,11 @@ TEST_F(SweepCli, KilledTasksResumeFinishedOnesAreSkippedSummaryIsTheSameBytes) {
   ASSERT_EQ(a.rc, 0) << a.err;
   const std::string summary = slurp(clean / "summary.md");
   EXPECT_NE(summary.find("# cvarl summary: 2 runs, seeds 1, 2"), std::string::npos) << summary;
+  // The report form: the same tables as HTML.
+  const std::string page = slurp(clean / "summary.html");
+  EXPECT_NE(page.find("<h1>cvarl summary: 2 runs, seeds 1, 2"), std::string::npos) << page;
+  EXPECT_NE(page.find("<table>"), std::string::npos) << page;
+  EXPECT_EQ(page.find("|---|"), std::string::npos) << "a Markdown table left unrendered";
 
   // The same sweep with every task killed (SIGKILL) after its 3rd checkpoint:
   // exit 1, no results, then the same command again resumes them.
@@ -156,6 +161,7 @@ TEST_F(SweepCli, KilledTasksResumeFinishedOnesAreSkippedSummaryIsTheSameBytes) {
   const std::string log = slurp(killed / "seed1" / "task.log");
   EXPECT_NE(log.find("run --resume " + (killed / "seed1").string()), std::string::npos) << log;
   EXPECT_EQ(slurp(killed / "summary.md"), summary);
+  EXPECT_EQ(slurp(killed / "summary.html"), page);
   for (const char* s : {"seed1", "seed2"}) {
     EXPECT_EQ(slurp(killed / s / "results.json"), slurp(clean / s / "results.json")) << s;
   }

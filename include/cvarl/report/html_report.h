@@ -39,4 +39,9 @@ struct HtmlReport {
 // The whole page. Deterministic: the same report gives the same bytes.
 std::string render_html(const HtmlReport& report);
 
+// A self-contained page of `markdown` (GitHub-flavoured, with tables;
+// rendered by cmark-gfm) in the report's style: the summaries of runs over
+// seeds in report form. Raw HTML in the Markdown is escaped, not passed on.
+std::string markdown_page(const std::string& title, const std::string& markdown);
+
 }  // namespace cvarl::report
