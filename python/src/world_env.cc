@@ -1,0 +1,69 @@
+#include "world_env.h"
+
+#include <cstring>
+
+#include "cvarl/core/error.h"
+#include "cvarl/env/simulation_env.h"
+#include "cvarl/experiment/config.h"
+#include "cvarl/experiment/transfer.h"
+#include "cvarl/world/spec_toml.h"
+
+namespace cvarl::python {
+
+int event_bits(const world::Events& e) {
+  return (e.goal ? kGoal : 0) | (e.pass ? kPass : 0) | (e.clean_pass ? kCleanPass : 0) |
+         (e.collision ? kCollision : 0) | (e.ball_out ? kBallOut : 0);
+}
+
+int observation_size(int robots) {
+  // ball 4 + 1, goal 11 + 1, every other robot 5 + 1.
+  return 5 + 12 + 6 * (robots > 1 ? robots - 1 : 0);
+}
+
+void write_observations(const std::vector<world::Observation>& obs, double* out) {
+  for (const world::Observation& o : obs) {
+    for (const world::Features& f : o.targets) {
+      const int k = f.size();
+      std::memcpy(out, f.v.data(), sizeof(double) * static_cast<std::size_t>(k));
+      out[k] = f.visible ? 1.0 : 0.0;
+      out += k + 1;
+    }
+  }
+}
+
+world::Action action_of(long index, int robot) {
+  if (index < 0 || index >= world::kNumActions) {
+    throw InputError("action of robot " + std::to_string(robot) + ": " + std::to_string(index) +
+                     " is not an action index 0..6");
+  }
+  return world::kActions[static_cast<std::size_t>(index)];
+}
+
+WorldEnv::WorldEnv(const std::string& config, const std::string& world, std::uint64_t seed)
+    : world_(world) {
+  if (world == "sim") {
+    env_ = std::make_unique<env::Env>(env::make_simulation_env(world::load_world_spec(config)));
+  } else if (world == "real") {
+    env_ = experiment::make_real_env(experiment::load_experiment_config(config), seed);
+  } else {
+    throw InputError("world: \"" + world + "\" is not a world (known: sim, real)");
+  }
+}
+
+void WorldEnv::reset(std::uint64_t seed) {
+  last_ = &env_->reset(seed);
+  hash_ = world::TrajectoryHash();
+  hash_.add(env_->state());
+}
+
+const env::StepResult& WorldEnv::step(const std::vector<world::Action>& actions) {
+  if (last_ == nullptr) throw InputError("step: call reset first");
+  if (last_->terminated || last_->truncated) {
+    throw InputError("step: the episode has ended; call reset");
+  }
+  last_ = &env_->step(actions);
+  hash_.add(env_->state());
+  return *last_;
+}
+
+}  // namespace cvarl::python

@@ -1,0 +1,61 @@
+// One soccer world behind the Python API: an env::Env (the simulation of
+// `cvarl simulate`, or the real MuJoCo world of the protocol) whose
+// observations are written as flat rows of numbers, the layout of the CSV
+// columns of one robot (env/feature_columns.h): per target, in Observation
+// order, its features then its visibility (1 or 0).
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "cvarl/env/env.h"
+#include "cvarl/world/trajectory_hash.h"
+
+namespace cvarl::python {
+
+// Events of a step as bits of one integer (the Python side names them).
+enum EventBit : int {
+  kGoal = 1,
+  kPass = 2,
+  kCleanPass = 4,
+  kCollision = 8,
+  kBallOut = 16,
+};
+int event_bits(const world::Events& e);
+
+// Entries of one robot's observation row of a world with `robots` robots.
+int observation_size(int robots);
+
+// Writes robot observations `obs` into `out` (robots x observation_size rows).
+void write_observations(const std::vector<world::Observation>& obs, double* out);
+
+// The action index (kActions) of an integer given by Python; InputError
+// naming the robot when it is not 0..6.
+world::Action action_of(long index, int robot);
+
+class WorldEnv {
+ public:
+  // world "sim": env::make_simulation_env of the config's [world];
+  // "real": experiment::make_real_env of the whole config with `seed`
+  // (the real world's robot differences and camera noise).
+  WorldEnv(const std::string& config, const std::string& world, std::uint64_t seed);
+
+  void reset(std::uint64_t seed);
+  // One step; actions: one index per robot.
+  const env::StepResult& step(const std::vector<world::Action>& actions);
+  env::Env& env() { return *env_; }
+  const env::StepResult& last() const { return *last_; }
+  std::uint64_t hash() const { return hash_.value(); }
+  int robots() const { return env_->num_robots(); }
+  const std::string& world() const { return world_; }
+
+ private:
+  std::string world_;
+  std::unique_ptr<env::Env> env_;
+  const env::StepResult* last_ = nullptr;
+  world::TrajectoryHash hash_;
+};
+
+}  // namespace cvarl::python
