@@ -19,7 +19,7 @@ PACKAGES=(
   clang libclang-rt-14-dev
   chromium
   hyperfine
-  python3-numpy
+  python3-numpy python3-dev python3-venv python3-pybind11 pybind11-dev python3-pytest
 )
 
 missing=()

@@ -1,6 +1,9 @@
 #!/usr/bin/env bash
-# The README's test command: set up, build, run the whole suite.
+# The README's test command: set up, build, run the whole suite (C++, then Python).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/build.sh
 ctest --test-dir build --output-on-failure -j2 --timeout 600
+# The Python package (docs/python.md), in a venv of its own build directory.
+bash scripts/install-python.sh build-python/venv
+CVARL_BINARY="$PWD/build/bin/cvarl" build-python/venv/bin/python -m pytest -q tests/python
