@@ -13,7 +13,8 @@ __all__ = ["identify", "load_model", "Model", "Estimator"]
 
 
 def _as_2d(a, name, names):
-    """One episode's array as float64 T x k; ValueError naming `name`."""
+    """One episode's array as float64 T x k; ValueError naming `name` and the
+    column (`names`, or the default u1.. / y1..)."""
     try:
         arr = np.asarray(a, dtype=np.float64)
     except (TypeError, ValueError) as exc:
@@ -26,7 +27,8 @@ def _as_2d(a, name, names):
     bad = ~np.isfinite(arr)
     if bad.any():
         row, col = (int(i) for i in np.argwhere(bad)[0])
-        column = names[col] if names is not None and col < len(names) else f"{col}"
+        column = names[col] if names is not None and col < len(names) else \
+            f"{name[0]}{col + 1}"
         # The message of the CSV reader (`cvarl identify`) after its file:line.
         raise ValueError(f"{name}: row {row}: column '{column}': non-finite value "
                          f"'{arr[row, col]!r}'")
@@ -171,7 +173,8 @@ class Model:
         return _cvarl.free_run(self._cpp, u, x0)
 
     def initial_state(self, u, y):
-        """The x(0) whose free run fits y best (least squares)."""
+        """The x(0) whose free run fits y best (least squares, each output weighed
+        by the inverse of its standard deviation, as ``cvarl predict``)."""
         u, y = self._uy(u, y)
         return _cvarl.initial_state(self._cpp, u, y)
 

@@ -109,6 +109,19 @@ Eigen::MatrixXd joined(const Eigen::MatrixXd& u, const Eigen::MatrixXd& y) {
   return w;
 }
 
+// evaluate()'s weights of the initial state's least squares: the inverse of
+// each output's standard deviation over y (0 for a constant output), so the
+// start does not depend on the outputs' units.
+Eigen::VectorXd output_weights(const Eigen::MatrixXd& y) {
+  const Eigen::RowVectorXd mean = y.colwise().sum() / static_cast<double>(y.rows());
+  const Eigen::VectorXd spread = (y.rowwise() - mean).colwise().squaredNorm().transpose();
+  Eigen::VectorXd w(y.cols());
+  for (Eigen::Index j = 0; j < y.cols(); ++j) {
+    w(j) = spread(j) > 0 ? 1.0 / std::sqrt(spread(j) / static_cast<double>(y.rows())) : 0.0;
+  }
+  return w;
+}
+
 void check_rows(const Eigen::MatrixXd& u, const Eigen::MatrixXd& y) {
   if (u.rows() != y.rows()) {
     throw InputError("u has " + std::to_string(u.rows()) + " rows, y has " +
@@ -177,17 +190,17 @@ void bind_sysid(py::module_& m) {
   m.def("initial_state", [](const sysid::Model& model, const Eigen::MatrixXd& u,
                             const Eigen::MatrixXd& y) {
     check_rows(u, y);
-    return sysid::initial_state(model, u, y);
+    return sysid::initial_state(model, u, y, output_weights(y));
   });
   m.def("free_run", &sysid::free_run, py::arg("model"), py::arg("u"), py::arg("x0"));
   // One-step predictions y_hat(t) for t = 0 .. T-1 from the predictor's
-  // least-squares x(0), and that x(0).
+  // least-squares x(0), and that x(0) (both as evaluate() scores them).
   m.def("one_step", [](const sysid::Model& model, const Eigen::MatrixXd& u,
                        const Eigen::MatrixXd& y) {
     check_rows(u, y);
     const sysid::Model p = sysid::one_step_predictor(model);
     const Eigen::MatrixXd w = joined(u, y);
-    const Eigen::VectorXd x0 = sysid::initial_state(p, w, y);
+    const Eigen::VectorXd x0 = sysid::initial_state(p, w, y, output_weights(y));
     return py::make_tuple(sysid::free_run(p, w, x0), x0);
   });
 
