@@ -201,6 +201,16 @@ class SoccerEnv:
         from .render import top_view
         return top_view(self._cpp.field, self._cpp.state())
 
+    def camera_frames(self):
+        """The real world's last camera frame of every agent (H x W x 3 uint8 RGB,
+        the image its features were segmented from); an empty dict in the simulation."""
+        frames = {}
+        for i, a in enumerate(self.possible_agents):
+            img = self._cpp.camera_image(i)
+            if img is not None:
+                frames[a] = img
+        return frames
+
     def close(self):
         pass
 
@@ -275,10 +285,6 @@ class VectorSoccerEnv:
         if term.any() or trunc.any():
             infos["final_observation"] = self._cpp.final_observations()
         return obs, rewards, term, trunc, infos
-
-    def trajectory_hashes(self):
-        """Each world's trajectory hash of its current episode."""
-        return self._cpp.hashes()
 
     def close(self):
         pass

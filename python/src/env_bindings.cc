@@ -4,6 +4,7 @@
 #include <pybind11/numpy.h>
 #include <pybind11/stl.h>
 
+#include <cstring>
 #include <string>
 #include <vector>
 
@@ -107,6 +108,18 @@ void bind_env(py::module_& m) {
           },
           py::arg("actions"))
       .def("observations", &observations)
+      .def(
+          "camera_image",
+          [](const WorldEnv& w, int robot) -> py::object {
+            const cv::Mat* m = w.camera_image(robot);
+            if (m == nullptr) return py::none();
+            py::array_t<std::uint8_t> out({m->rows, m->cols, 3});
+            for (int r = 0; r < m->rows; ++r) {
+              std::memcpy(out.mutable_data(r, 0, 0), m->ptr(r), static_cast<std::size_t>(m->cols) * 3);
+            }
+            return out;
+          },
+          py::arg("robot"))
       .def("state", [](WorldEnv& w) { return state_dict(w.env().state()); })
       .def_property_readonly("hash", &WorldEnv::hash)
       .def_property_readonly("world", &WorldEnv::world)

@@ -24,7 +24,7 @@ class VectorEnv {
  public:
   VectorEnv(int num_envs, const std::string& config, std::uint64_t seed) : seed_(seed) {
     if (num_envs < 1) throw InputError("num_envs: must be >= 1, got " + std::to_string(num_envs));
-    for (int i = 0; i < num_envs; ++i) envs_.emplace_back(config, "sim", 0);
+    for (int i = 0; i < num_envs; ++i) envs_.emplace_back(config, "sim", 0, false);
     robots_ = envs_.front().robots();
     obs_size_ = observation_size(robots_);
     episodes_.assign(static_cast<std::size_t>(num_envs), 0);
@@ -103,12 +103,6 @@ class VectorEnv {
     return out;
   }
 
-  std::vector<std::uint64_t> hashes() const {
-    std::vector<std::uint64_t> out;
-    for (const WorldEnv& w : envs_) out.push_back(w.hash());
-    return out;
-  }
-
   int robots() const { return robots_; }
   int obs_size() const { return obs_size_; }
 
@@ -130,7 +124,6 @@ void bind_vector_env(py::module_& m) {
       .def("reset", &VectorEnv::reset, py::arg("seed") = py::none())
       .def("step", &VectorEnv::step, py::arg("actions"))
       .def("final_observations", &VectorEnv::final_observations)
-      .def("hashes", &VectorEnv::hashes)
       .def("episode_seed", &VectorEnv::episode_seed, py::arg("i"))
       .def_property_readonly("num_envs", &VectorEnv::size)
       .def_property_readonly("num_robots", &VectorEnv::robots)

@@ -5,7 +5,11 @@
 #include "cvarl/core/error.h"
 #include "cvarl/env/simulation_env.h"
 #include "cvarl/experiment/config.h"
+#include "cvarl/experiment/sim_env.h"
 #include "cvarl/experiment/transfer.h"
+#include "cvarl/vision/rendered_camera.h"
+#include "cvarl/world/kinematic_physics.h"
+#include "cvarl/world/mujoco_physics.h"
 #include "cvarl/world/spec_toml.h"
 
 namespace cvarl::python {
@@ -39,21 +43,44 @@ world::Action action_of(long index, int robot) {
   return world::kActions[static_cast<std::size_t>(index)];
 }
 
-WorldEnv::WorldEnv(const std::string& config, const std::string& world, std::uint64_t seed)
-    : world_(world) {
+WorldEnv::WorldEnv(const std::string& config, const std::string& world, std::uint64_t seed,
+                   bool hashing)
+    : world_(world), hashing_(hashing) {
   if (world == "sim") {
     env_ = std::make_unique<env::Env>(env::make_simulation_env(world::load_world_spec(config)));
   } else if (world == "real") {
-    env_ = experiment::make_real_env(experiment::load_experiment_config(config), seed);
+    const experiment::ExperimentConfig cfg = experiment::load_experiment_config(config);
+    if (cfg.real.camera_kind == "analytic") {
+      env_ = experiment::make_real_env(cfg, seed);
+    } else {
+      // experiment::make_real_env's world, keeping the rendered camera's frames.
+      std::unique_ptr<world::Physics> physics;
+      if (cfg.real.physics_kind == "kinematic") {
+        world::WorldSpec w = cfg.world;
+        w.ball = cfg.real.ball(cfg.world.ball);
+        physics = std::make_unique<world::KinematicPhysics>(w);
+      } else {
+        physics = std::make_unique<world::MujocoPhysics>(cfg.world, cfg.real);
+      }
+      auto camera = std::make_unique<vision::RenderedCamera>(cfg.world, cfg.real, seed);
+      rendered_ = camera.get();
+      env_ = std::make_unique<env::Env>(cfg.world, std::move(physics), std::move(camera));
+    }
   } else {
     throw InputError("world: \"" + world + "\" is not a world (known: sim, real)");
   }
 }
 
+const cv::Mat* WorldEnv::camera_image(int robot) const {
+  if (rendered_ == nullptr || robot < 0 || robot >= robots()) return nullptr;
+  const cv::Mat& m = rendered_->image_of(robot);
+  return m.empty() ? nullptr : &m;
+}
+
 void WorldEnv::reset(std::uint64_t seed) {
   last_ = &env_->reset(seed);
   hash_ = world::TrajectoryHash();
-  hash_.add(env_->state());
+  if (hashing_) hash_.add(env_->state());
 }
 
 const env::StepResult& WorldEnv::step(const std::vector<world::Action>& actions) {
@@ -62,7 +89,7 @@ const env::StepResult& WorldEnv::step(const std::vector<world::Action>& actions)
     throw InputError("step: the episode has ended; call reset");
   }
   last_ = &env_->step(actions);
-  hash_.add(env_->state());
+  if (hashing_) hash_.add(env_->state());
   return *last_;
 }
 

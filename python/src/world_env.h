@@ -10,7 +10,10 @@
 #include <string>
 #include <vector>
 
+#include <opencv2/core.hpp>
+
 #include "cvarl/env/env.h"
+#include "cvarl/vision/rendered_camera.h"
 #include "cvarl/world/trajectory_hash.h"
 
 namespace cvarl::python {
@@ -40,7 +43,9 @@ class WorldEnv {
   // world "sim": env::make_simulation_env of the config's [world];
   // "real": experiment::make_real_env of the whole config with `seed`
   // (the real world's robot differences and camera noise).
-  WorldEnv(const std::string& config, const std::string& world, std::uint64_t seed);
+  // `hashing`: keep the trajectory hash (hash()); off, a step is cheaper.
+  WorldEnv(const std::string& config, const std::string& world, std::uint64_t seed,
+           bool hashing = true);
 
   void reset(std::uint64_t seed);
   // One step; actions: one index per robot.
@@ -50,12 +55,17 @@ class WorldEnv {
   std::uint64_t hash() const { return hash_.value(); }
   int robots() const { return env_->num_robots(); }
   const std::string& world() const { return world_; }
+  // The real world's last camera frame of `robot` (RGB, top row first), or
+  // null (the simulation, or no frame yet).
+  const cv::Mat* camera_image(int robot) const;
 
  private:
   std::string world_;
   std::unique_ptr<env::Env> env_;
   const env::StepResult* last_ = nullptr;
   world::TrajectoryHash hash_;
+  vision::RenderedCamera* rendered_ = nullptr;  // owned by env_
+  bool hashing_ = true;
 };
 
 }  // namespace cvarl::python

@@ -224,3 +224,19 @@ def test_vector_env_resets_a_finished_world_with_its_next_episode():
     s = SoccerEnv()
     o, _ = s.reset(options={"episode_seed": episode_seed(31, 1)})
     np.testing.assert_array_equal(obs[1, 0], o["passer"])
+
+
+def test_real_world_is_seeded_and_shows_its_camera_frames():
+    hashes = []
+    for _ in range(2):
+        env = SoccerEnv(world="real", seed=1)
+        obs, _ = env.reset(seed=1)
+        for t in range(15):
+            obs, *_ = env.step({"passer": 1, "shooter": 2})
+        hashes.append(env.trajectory_hash)
+    assert hashes[0] == hashes[1]
+    frames = env.camera_frames()
+    assert set(frames) == {"passer", "shooter"}
+    assert frames["shooter"].shape == (120, 160, 3) and frames["shooter"].dtype == np.uint8
+    assert frames["shooter"].std() > 5  # a scene, not a blank image
+    assert SoccerEnv().camera_frames() == {}
