@@ -67,19 +67,25 @@ class SoccerEnv:
     of ``cvarl simulate``) or "real" (MuJoCo physics with rendered cameras and
     OpenCV features, the protocol's real environment); seed: the first
     reset's seed when reset() is given none (and the real world's robot
-    differences); render_mode: None or "rgb_array".
+    differences); render_mode: None or "rgb_array"; camera (sim only): "all"
+    (every target, ``cvarl simulate``'s) or "experiment" (the protocol's: a
+    target no robot's state reads, the passer's goal, is reported out of view).
     """
 
     metadata = {"name": "cvarl_soccer_v0", "render_modes": ["rgb_array"], "is_parallelizable": True}
 
-    def __init__(self, config=None, world="sim", seed=None, render_mode=None):
+    def __init__(self, config=None, world="sim", seed=None, render_mode=None, camera="all"):
         if render_mode not in (None, "rgb_array"):
             raise ValueError(f"render_mode: {render_mode!r} is not None or 'rgb_array'")
+        if camera not in ("all", "experiment") or (camera == "experiment" and world != "sim"):
+            raise ValueError(f"camera: {camera!r} is not 'all' or (in the simulation) "
+                             f"'experiment'")
         self.config = str(config) if config is not None else DEFAULT_CONFIG
         self.world = world
         self.render_mode = render_mode
         self._seed = seed
-        self._cpp = _cvarl.Env(self.config, world, int(seed or 0))
+        self._cpp = _cvarl.Env(self.config, world, int(seed or 0),
+                               experiment_camera=camera == "experiment")
         self.possible_agents = list(self._cpp.robot_names)
         self.roles = dict(zip(self.possible_agents, self._cpp.robot_roles))
         self.agents = []

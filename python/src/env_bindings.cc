@@ -83,8 +83,9 @@ void bind_env(py::module_& m) {
   });
 
   py::class_<WorldEnv>(m, "Env", "One soccer world (sim or real) with flat observation rows.")
-      .def(py::init<const std::string&, const std::string&, std::uint64_t>(), py::arg("config"),
-           py::arg("world"), py::arg("seed"))
+      .def(py::init<const std::string&, const std::string&, std::uint64_t, bool, bool>(),
+           py::arg("config"), py::arg("world"), py::arg("seed"), py::arg("hashing") = true,
+           py::arg("experiment_camera") = false)
       .def(
           "reset",
           [](WorldEnv& w, std::uint64_t seed) {

@@ -44,9 +44,11 @@ world::Action action_of(long index, int robot) {
 }
 
 WorldEnv::WorldEnv(const std::string& config, const std::string& world, std::uint64_t seed,
-                   bool hashing)
+                   bool hashing, bool experiment_camera)
     : world_(world), hashing_(hashing) {
-  if (world == "sim") {
+  if (world == "sim" && experiment_camera) {
+    env_ = experiment::make_sim_env(world::load_world_spec(config));
+  } else if (world == "sim") {
     env_ = std::make_unique<env::Env>(env::make_simulation_env(world::load_world_spec(config)));
   } else if (world == "real") {
     const experiment::ExperimentConfig cfg = experiment::load_experiment_config(config);

@@ -44,8 +44,10 @@ class WorldEnv {
   // "real": experiment::make_real_env of the whole config with `seed`
   // (the real world's robot differences and camera noise).
   // `hashing`: keep the trajectory hash (hash()); off, a step is cheaper.
+  // `experiment_camera` (sim only): the protocol's camera, which reports the
+  // targets no state source reads as out of view (experiment/sim_env.h).
   WorldEnv(const std::string& config, const std::string& world, std::uint64_t seed,
-           bool hashing = true);
+           bool hashing = true, bool experiment_camera = false);
 
   void reset(std::uint64_t seed);
   // One step; actions: one index per robot.

@@ -1,0 +1,154 @@
+"""A run directory of ``cvarl run`` (docs/formats.md): its results, models and
+learned agents, and its simulation evaluation played again in SoccerEnv.
+
+    run = cvarl.load_run("runs/paper")
+    team = run.team("cva")                 # the learned robots
+    print(run.evaluate("cva"), run.results["evaluation"]["sim"])
+"""
+import glob
+import json
+import os
+
+import numpy as np
+
+from . import _cvarl
+from .env import SoccerEnv
+from .sysid import load_model
+
+__all__ = ["load_run", "Run", "Team", "Agent", "EVALUATION_PHASE"]
+
+# The phase number of the simulation's evaluation trials (their seeds,
+# experiment/simulation.cc).
+EVALUATION_PHASE = 4
+
+
+def load_run(path):
+    """The run in directory `path` (a finished ``cvarl run --out path``)."""
+    return Run(path)
+
+
+class Run:
+    """results (results.json as a dict), seed, config (the run's config.toml),
+    models (dict "<observer>_<target>_<phase>" -> Model), methods (those with
+    agents), team(method), env(), evaluate(method)."""
+
+    def __init__(self, path):
+        self.path = os.path.abspath(str(path))
+        results = os.path.join(self.path, "results.json")
+        try:
+            with open(results) as f:
+                self.results = json.load(f)
+        except OSError as exc:
+            raise ValueError(f"{results}: cannot read ({exc.strerror}): not a run directory") \
+                from None
+        except json.JSONDecodeError as exc:
+            raise ValueError(f"{results}: not JSON ({exc})") from None
+        if self.results.get("format") != "cvarl.results":
+            raise ValueError(f"{results}: format is not \"cvarl.results\"")
+        self.seed = int(self.results["seed"])
+        self.config = os.path.join(self.path, "config.toml")
+        self.models = {os.path.basename(p)[:-5]: load_model(p)
+                       for p in sorted(glob.glob(os.path.join(self.path, "models", "*.json")))}
+        names = [os.path.basename(p)[:-5]
+                 for p in glob.glob(os.path.join(self.path, "agents", "*.json"))]
+        self.methods = sorted({n.rsplit("_", 1)[0] for n in names if not n.startswith("real_")})
+        if "random" in self.results.get("comparison", {}):
+            self.methods.append("random")
+
+    def __repr__(self):
+        return f"Run({self.path!r}, seed={self.seed}, methods={self.methods})"
+
+    def team(self, method="cva"):
+        """The run's robots of `method` (agents over their state sources)."""
+        return Team(self, method)
+
+    def env(self, **kwargs):
+        """The simulation the run learned in: its config, the protocol's camera."""
+        return SoccerEnv(config=self.config, world="sim", camera="experiment", **kwargs)
+
+    def trial_seed(self, index, phase=EVALUATION_PHASE):
+        """The world seed of trial `index` of `phase` (experiment/trials.h)."""
+        return _cvarl.trial_seed(self.seed, int(phase), int(index))
+
+    def evaluate(self, method="cva", trials=None):
+        """Plays the simulation evaluation's trials (their seeds, greedy robots) in
+        SoccerEnv; returns trials, shoot_success, pass_success, clean_pass,
+        collisions and avg_steps, the keys of results.json's batches."""
+        team = self.team(method)
+        env = self.env()
+        trials = team.sim_trials if trials is None else int(trials)
+        out = {"trials": trials, "shoot_success": 0, "pass_success": 0, "clean_pass": 0,
+               "collisions": 0}
+        steps = 0
+        for k in range(trials):
+            seed = self.trial_seed(k)
+            obs, _ = env.reset(options={"episode_seed": seed})
+            team.reset(seed)
+            seen = dict.fromkeys(("goal", "pass", "clean_pass", "collision"), False)
+            while env.agents:
+                obs, _, _, _, infos = env.step(team.act(obs, env.state()))
+                steps += 1
+                for key, value in infos[env.possible_agents[0]]["events"].items():
+                    if key in seen:
+                        seen[key] = seen[key] or value
+            out["shoot_success"] += seen["goal"]
+            out["pass_success"] += seen["pass"]
+            out["clean_pass"] += seen["clean_pass"]
+            out["collisions"] += seen["collision"]
+        out["avg_steps"] = steps / trials if trials else 0.0
+        return out
+
+
+class Team:
+    """The robots of one method: agents (dict robot -> Agent); reset(seed) at a
+    trial's start, then act(observations) each step returns every robot's
+    action as run_trials decides it (one engine per trial seeded with `seed`)."""
+
+    def __init__(self, run, method):
+        self._cpp = _cvarl.Team(run.path, method)
+        self.method = method
+        names = _cvarl.Env(run.config, "sim", 0).robot_names
+        self.possible_agents = list(names)
+        self.agents = {a: Agent(self, i, a) for i, a in enumerate(names)}
+        self.sim_trials = self._cpp.sim_trials
+
+    def reset(self, seed=0):
+        """Trial start: the engine seeded with `seed`, empty histories."""
+        self._cpp.reset(int(seed))
+
+    def act(self, observations, state=None):
+        """observations: dict robot -> observation row (SoccerEnv's); state:
+        SoccerEnv.state() (read by the true_state method only). Returns a dict
+        robot -> action index."""
+        try:
+            rows = np.stack([np.asarray(observations[a], dtype=np.float64)
+                             for a in self.possible_agents])
+        except KeyError as exc:
+            raise ValueError(f"observations: no observation for {exc.args[0]!r}") from None
+        actions = self._cpp.act_all(rows, state)
+        return {a: int(actions[i]) for i, a in enumerate(self.possible_agents)}
+
+
+class Agent:
+    """One learned robot: act(observation) updates its state (the CVA estimators
+    of its models, for "cva") and returns its greedy action, held until its
+    discrete state changes (or max_hold steps). reset() at a trial's start
+    resets the whole team."""
+
+    def __init__(self, team, index, name):
+        self._team, self.index, self.name = team, index, name
+
+    def reset(self, seed=0):
+        self._team.reset(seed)
+
+    def act(self, observation, state=None):
+        return int(self._team._cpp.act_one(self.index, np.asarray(observation, dtype=np.float64),
+                                            state))
+
+    @property
+    def state_vector(self):
+        """The state the agent decided on last (its source's state)."""
+        return self._team._cpp.state_vector(self.index)
+
+    def __repr__(self):
+        return f"Agent({self.name!r}: {self._team._cpp.describe(self.index)})"
