@@ -14,10 +14,11 @@ from .sysid import Model, Estimator, identify, load_model
 from . import spaces
 from . import env
 from .run import Run, load_run
+from . import image
 
 __version__ = _cvarl.version
 SOURCE_DIR = _cvarl.source_dir
 mix_seed = _cvarl.mix_seed
 
 __all__ = ["identify", "load_model", "Model", "Estimator", "env", "spaces", "mix_seed",
-           "load_run", "Run", "SOURCE_DIR"]
+           "load_run", "Run", "image", "SOURCE_DIR"]

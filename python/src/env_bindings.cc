@@ -9,10 +9,12 @@
 #include <vector>
 
 #include "bindings.h"
+#include "cvarl/core/atomic_file.h"
 #include "cvarl/core/error.h"
 #include "cvarl/core/random.h"
 #include "cvarl/env/feature_columns.h"
 #include "cvarl/env/random_policy.h"
+#include "experiment/png_encode.h"
 #include "world_env.h"
 
 namespace py = pybind11;
@@ -76,6 +78,18 @@ struct RandomPolicy {
 
 void bind_env(py::module_& m) {
   m.def("mix_seed", &mix_seed, py::arg("x"), "SplitMix64 finaliser of core/random.h.");
+  m.def(
+      "save_png",
+      [](const std::string& path,
+         const py::array_t<std::uint8_t, py::array::c_style | py::array::forcecast>& rgb) {
+        if (rgb.ndim() != 3 || rgb.shape(2) != 3 || rgb.shape(0) < 1 || rgb.shape(1) < 1) {
+          throw InputError("image: expected an H x W x 3 array of RGB bytes");
+        }
+        const int h = static_cast<int>(rgb.shape(0)), w = static_cast<int>(rgb.shape(1));
+        write_file_atomic(path, experiment::encode_png_rgb(rgb.data(), w, h,
+                                                           static_cast<std::size_t>(w) * 3));
+      },
+      py::arg("path"), py::arg("rgb"));
   m.def("actions", [] {
     std::vector<std::pair<int, int>> out;
     for (const world::Action& a : world::kActions) out.emplace_back(a.v, a.phi);

@@ -28,3 +28,35 @@ def sim_csv(cli, tmp_path_factory):
     path = tmp_path_factory.mktemp("sim") / "sim3.csv"
     cli("simulate", "--seed", 3, "--episodes", 8, "--out", path)
     return path
+
+
+def tiny_config(path):
+    """configs/paper.toml with the protocol's budgets cut to a few trials (its
+    [sysid], [schedule], [evaluation] and [baselines] tables replaced)."""
+    import re
+    out, skip = [], False
+    with open(os.path.join(cvarl.SOURCE_DIR, "configs", "paper.toml")) as f:
+        for line in f:
+            m = re.match(r"^\[([a-z_.]+)\]", line)
+            if m:
+                skip = m.group(1) in ("sysid", "schedule", "evaluation", "baselines")
+            if not skip:
+                out.append(line)
+    out.append("\n[sysid]\nestimate_trials = 6\nmax_lag = 3\nmax_order = 4\n"
+               "\n[schedule]\npasser_trials = 40\nshooter_trials = 40\ncurve_window = 10\n"
+               "restarts = 1\npasser_again_trials = 0\n"
+               "\n[evaluation]\nsim_trials = 20\n"
+               "\n[baselines]\nmethods = [\"raw\", \"true_state\", \"random\"]\n")
+    with open(path, "w") as f:
+        f.write("".join(out))
+    return path
+
+
+@pytest.fixture(scope="session")
+def tiny_run(cli, tmp_path_factory):
+    """A finished `cvarl run --world sim` of the tiny config, seed 2."""
+    root = tmp_path_factory.mktemp("run")
+    config = tiny_config(root / "tiny.toml")
+    cli("run", "--config", config, "--seed", 2, "--out", root / "run", "--world", "sim",
+        "--threads", 1)
+    return root / "run"
