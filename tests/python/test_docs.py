@@ -1,0 +1,45 @@
+"""The worked examples of docs/python.md, run as written."""
+import os
+import re
+
+import pytest
+
+import cvarl
+
+DOC = os.path.join(cvarl.SOURCE_DIR, "docs", "python.md")
+
+
+def examples():
+    with open(DOC) as f:
+        return re.findall(r"```python\n(.*?)```", f.read(), flags=re.S)
+
+
+def run_example(code, tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    exec(compile(code, DOC, "exec"), {})
+
+
+def test_three_examples():
+    assert len(examples()) == 3
+
+
+def test_identify_a_daisy_record(tmp_path, monkeypatch, capsys):
+    code = examples()[0]
+    if not os.path.exists(os.path.join(cvarl.SOURCE_DIR, "..", "shared", "data", "daisy")):
+        pytest.skip("no DaISy data beside the source tree")
+    run_example(code, tmp_path, monkeypatch)
+    assert (tmp_path / "dryer.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    model = cvarl.load_model(tmp_path / "dryer.json")
+    assert model.n >= 2 and model.output_names == ["y_air_temp"]
+
+
+def test_random_policy_frames(tmp_path, monkeypatch, capsys):
+    run_example(examples()[1], tmp_path, monkeypatch)
+    assert (tmp_path / "random_000.png").read_bytes()[:4] == b"\x89PNG"
+    assert "steps;" in capsys.readouterr().out
+
+
+def test_replay_a_runs_agents(tmp_path, monkeypatch, tiny_run, capsys):
+    monkeypatch.setenv("CVARL_RUN", str(tiny_run))
+    run_example(examples()[2], tmp_path, monkeypatch)
+    assert "'trials': 20" in capsys.readouterr().out
