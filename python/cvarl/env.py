@@ -99,6 +99,7 @@ class SoccerEnv:
         high = np.array([1.0 if n.endswith(".visible") else np.inf for n in self._names[0]])
         self._obs_space = _spaces.box(low, high, (size,))
         self._act_space = _spaces.discrete(len(ACTIONS))
+        self.state_space = _spaces.box(-np.inf, np.inf, (5 * len(self.possible_agents) + 4,))
         self.episode_seed = None
 
     @property
@@ -146,6 +147,8 @@ class SoccerEnv:
             self._episode = 0
         if "episode_seed" in options:
             s = int(options["episode_seed"])
+            if not 0 <= s <= int(_MASK):
+                raise ValueError(f"options: episode_seed {s} is not in 0 .. 2**64 - 1")
         else:
             s = episode_seed(self._base, self._episode)
             self._episode += 1
@@ -192,7 +195,14 @@ class SoccerEnv:
         return obs, rew, term, trunc, infos
 
     def state(self):
-        """The true world state: robots (x, y, theta, speed, steer), ball (x, y, vx, vy), step."""
+        """The global state (PettingZoo's state()): per robot x, y, theta, speed,
+        steer, then the ball's x, y, vx, vy, as one float64 array (state_space)."""
+        w = self._cpp.state()
+        return np.array([v for r in w["robots"] for v in r] + list(w["ball"]), dtype=np.float64)
+
+    def world_state(self):
+        """The true world state as a dict: robots [(x, y, theta, speed, steer)],
+        ball (x, y, vx, vy), step (SI units, the field frame of docs/world.md)."""
         return self._cpp.state()
 
     @property
@@ -235,7 +245,15 @@ class SingleAgentEnv:
             env._agent_index(other)
         self.observation_space = env.observation_space(agent)
         self.action_space = env.action_space(agent)
+        self.metadata = env.metadata
+        self.render_mode = env.render_mode
         self._obs = None
+
+    def render(self):
+        return self.env.render()
+
+    def close(self):
+        self.env.close()
 
     def reset(self, seed=None, options=None):
         """Returns (observation, info) of the robot."""

@@ -86,7 +86,7 @@ class Run:
             team.reset(seed)
             seen = dict.fromkeys(("goal", "pass", "clean_pass", "collision"), False)
             while env.agents:
-                obs, _, _, _, infos = env.step(team.act(obs, env.state()))
+                obs, _, _, _, infos = env.step(team.act(obs, env.world_state()))
                 steps += 1
                 for key, value in infos[env.possible_agents[0]]["events"].items():
                     if key in seen:
@@ -118,7 +118,7 @@ class Team:
 
     def act(self, observations, state=None):
         """observations: dict robot -> observation row (SoccerEnv's); state:
-        SoccerEnv.state() (read by the true_state method only). Returns a dict
+        SoccerEnv.world_state() (read by the true_state method only). Returns a dict
         robot -> action index."""
         try:
             rows = np.stack([np.asarray(observations[a], dtype=np.float64)

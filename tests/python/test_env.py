@@ -85,6 +85,7 @@ def test_parallel_api_types_and_keys():
     _, rewards, terms, truncs, infos = out
     assert all(isinstance(r, float) for r in rewards.values())
     assert all(isinstance(x, bool) for x in [*terms.values(), *truncs.values()])
+    assert env.observation_space("passer") is env.observation_space("passer")
     assert set(infos["passer"]["events"]) == {"goal", "pass", "clean_pass", "collision",
                                               "ball_out"}
 
@@ -147,6 +148,8 @@ def test_bad_inputs_raise_one_line_value_errors():
         SoccerEnv(config="nosuch.toml")
     with pytest.raises(ValueError, match="agent 'keeper' is not one of"):
         env.observation_space("keeper")
+    with pytest.raises(ValueError, match="episode_seed -1 is not in"):
+        env.reset(options={"episode_seed": -1})
 
 
 def test_plain_spaces_without_gymnasium():
@@ -166,7 +169,9 @@ def test_render_draws_the_ball_where_it_is():
     env.reset(seed=2)
     img = env.render()
     assert img.dtype == np.uint8 and img.ndim == 3 and img.shape[2] == 3
-    bx, by = env.state()["ball"][:2]
+    bx, by = env.world_state()["ball"][:2]
+    assert env.state().shape == env.state_space.shape == (14,)
+    assert env.state()[10] == bx
     field = env._cpp.field
     col = int((bx + field["length"] / 2 + 0.2) * 80)
     row = int((field["width"] / 2 + 0.2 - by) * 80)
