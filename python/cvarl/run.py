@@ -15,7 +15,7 @@ from . import _cvarl
 from .env import SoccerEnv
 from .sysid import load_model
 
-__all__ = ["load_run", "Run", "Team", "Agent", "EVALUATION_PHASE"]
+__all__ = ["load_run", "Run", "Team", "Agent", "StateObservationEnv", "EVALUATION_PHASE"]
 
 # The phase number of the simulation's evaluation trials (their seeds,
 # experiment/simulation.cc).
@@ -65,6 +65,11 @@ class Run:
     def env(self, **kwargs):
         """The simulation the run learned in: its config, the protocol's camera."""
         return SoccerEnv(config=self.config, world="sim", camera="experiment", **kwargs)
+
+    def state_env(self, method="cva", **kwargs):
+        """run.env() with the robots' states of `method` as observations
+        (StateObservationEnv)."""
+        return StateObservationEnv(self, method, self.env(**kwargs))
 
     def trial_seed(self, index, phase=EVALUATION_PHASE):
         """The world seed of trial `index` of `phase` (experiment/trials.h)."""
@@ -152,3 +157,58 @@ class Agent:
 
     def __repr__(self):
         return f"Agent({self.name!r}: {self._team._cpp.describe(self.index)})"
+
+
+class StateObservationEnv:
+    """A SoccerEnv whose observations are the robots' states of a run's method
+    (for "cva" the CVA decision states of the run's models, docs/learning.md)
+    instead of the camera features, which infos[agent]["features"] keeps.
+    The parallel API of SoccerEnv; ``Run.state_env(method)`` makes one."""
+
+    def __init__(self, run, method="cva", env=None):
+        self.env = env if env is not None else run.env()
+        self._cpp = _cvarl.Team(run.path, method)
+        self.possible_agents = self.env.possible_agents
+        self.metadata = self.env.metadata
+        from . import spaces
+        self._spaces = {a: spaces.box(-np.inf, np.inf, (self._cpp.state_size(i),))
+                        for i, a in enumerate(self.possible_agents)}
+
+    @property
+    def agents(self):
+        return self.env.agents
+
+    def observation_space(self, agent):
+        return self._spaces[agent]
+
+    def action_space(self, agent):
+        return self.env.action_space(agent)
+
+    def _states(self, obs, infos):
+        world = self.env.world_state()
+        out = {}
+        for i, a in enumerate(self.possible_agents):
+            out[a] = self._cpp.observe(i, obs[a], world)
+            infos.setdefault(a, {})["features"] = obs[a]
+        return out
+
+    def reset(self, seed=None, options=None):
+        obs, infos = self.env.reset(seed=seed, options=options)
+        self._cpp.reset(self.env.episode_seed)
+        return self._states(obs, infos), infos
+
+    def step(self, actions):
+        if not self.env.agents:
+            raise ValueError("step: no episode is running (call reset first, or again after "
+                             "the episode ended)")
+        for i, a in enumerate(self.possible_agents):
+            if a in actions:
+                self._cpp.commit(i, int(actions[a]))
+        obs, rewards, terms, truncs, infos = self.env.step(actions)
+        return self._states(obs, infos), rewards, terms, truncs, infos
+
+    def render(self):
+        return self.env.render()
+
+    def close(self):
+        self.env.close()

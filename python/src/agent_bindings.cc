@@ -133,6 +133,25 @@ class Team {
     return decide(i, row.data());
   }
 
+  // The state source alone: robot i observes `row` (its state vector is
+  // returned), then commit() passes the action it took.
+  Eigen::VectorXd observe(int i, const Rows& row, const py::object& state) {
+    if (i < 0 || i >= robots()) throw InputError("robot index out of range");
+    check_rows(row, 1, "observation");
+    set_state(state);
+    const std::size_t k = static_cast<std::size_t>(i);
+    read_observation(row.data(), i, robots(), obs_[k]);
+    sources_[k]->observe(obs_[k], state_);
+    return sources_[k]->state();
+  }
+  void commit(int i, long action) {
+    if (i < 0 || i >= robots()) throw InputError("robot index out of range");
+    sources_[static_cast<std::size_t>(i)]->commit(action_of(action, i));
+  }
+  int state_size(int i) const {
+    return static_cast<int>(sources_.at(static_cast<std::size_t>(i))->state().size());
+  }
+
   // The agent's state vector of its last observation.
   Eigen::VectorXd state_vector(int i) const { return sources_.at(static_cast<std::size_t>(i))->state(); }
   std::string describe(int i) const {
@@ -228,6 +247,9 @@ void bind_agents(py::module_& m) {
       .def("act_all", &Team::act_all, py::arg("rows"), py::arg("state"))
       .def("act_one", &Team::act_one, py::arg("robot"), py::arg("row"), py::arg("state"))
       .def("state_vector", &Team::state_vector, py::arg("robot"))
+      .def("observe", &Team::observe, py::arg("robot"), py::arg("row"), py::arg("state"))
+      .def("commit", &Team::commit, py::arg("robot"), py::arg("action"))
+      .def("state_size", &Team::state_size, py::arg("robot"))
       .def("describe", &Team::describe, py::arg("robot"))
       .def_property_readonly("num_robots", &Team::robots)
       .def_property_readonly("sim_trials",

@@ -58,3 +58,22 @@ def test_bad_run_directories(tmp_path, run):
         cvarl.load_run(tmp_path)
     with pytest.raises(ValueError, match='"ppo" is not a simulation method'):
         run.team("ppo")
+
+
+def test_state_observations_are_the_agents_states(run):
+    """The states StateObservationEnv gives are those the agents decide on."""
+    env = run.state_env("cva")
+    team = run.team("cva")
+    seed = run.trial_seed(3)
+    states, infos = env.reset(options={"episode_seed": seed})
+    team.reset(seed)
+    for _ in range(40):
+        if not env.agents:
+            break
+        features = {a: infos[a]["features"] for a in env.agents}
+        actions = team.act(features)
+        for a in env.agents:
+            np.testing.assert_array_equal(states[a], team.agents[a].state_vector)
+            assert env.observation_space(a).shape == states[a].shape
+        states, _, _, _, infos = env.step(actions)
+    assert states["shooter"].shape != infos["shooter"]["features"].shape
