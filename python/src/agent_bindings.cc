@@ -153,7 +153,9 @@ class Team {
   }
 
   // The agent's state vector of its last observation.
-  Eigen::VectorXd state_vector(int i) const { return sources_.at(static_cast<std::size_t>(i))->state(); }
+  Eigen::VectorXd state_vector(int i) const {
+    return sources_.at(static_cast<std::size_t>(i))->state();
+  }
   std::string describe(int i) const {
     const auto& a = agents_.at(static_cast<std::size_t>(i));
     return a ? a->describe() : "random";

@@ -34,7 +34,8 @@ py::array_t<double> observations(const WorldEnv& w) {
 std::vector<world::Action> actions_of(const IntArray& a, int robots) {
   if (a.ndim() != 1 || a.shape(0) != robots) {
     std::string shape;
-    for (py::ssize_t i = 0; i < a.ndim(); ++i) shape += (i ? ", " : "") + std::to_string(a.shape(i));
+    for (py::ssize_t i = 0; i < a.ndim(); ++i)
+      shape += (i ? ", " : "") + std::to_string(a.shape(i));
     throw InputError("actions: expected shape (" + std::to_string(robots) +
                      ",), one action index per robot, got (" + shape + ")");
   }
@@ -86,8 +87,8 @@ void bind_env(py::module_& m) {
           throw InputError("image: expected an H x W x 3 array of RGB bytes");
         }
         const int h = static_cast<int>(rgb.shape(0)), w = static_cast<int>(rgb.shape(1));
-        write_file_atomic(path, experiment::encode_png_rgb(rgb.data(), w, h,
-                                                           static_cast<std::size_t>(w) * 3));
+        write_file_atomic(
+            path, experiment::encode_png_rgb(rgb.data(), w, h, static_cast<std::size_t>(w) * 3));
       },
       py::arg("path"), py::arg("rgb"));
   m.def("actions", [] {
@@ -130,7 +131,8 @@ void bind_env(py::module_& m) {
             if (m == nullptr) return py::none();
             py::array_t<std::uint8_t> out({m->rows, m->cols, 3});
             for (int r = 0; r < m->rows; ++r) {
-              std::memcpy(out.mutable_data(r, 0, 0), m->ptr(r), static_cast<std::size_t>(m->cols) * 3);
+              std::memcpy(out.mutable_data(r, 0, 0), m->ptr(r),
+                          static_cast<std::size_t>(m->cols) * 3);
             }
             return out;
           },
@@ -148,13 +150,14 @@ void bind_env(py::module_& m) {
                                for (const auto& r : w.env().spec().robots) out.push_back(r.name);
                                return out;
                              })
-      .def_property_readonly("robot_roles",
-                             [](WorldEnv& w) {
-                               std::vector<std::string> out;
-                               for (const auto& r : w.env().spec().robots)
-                                 out.push_back(r.role == world::Role::Passer ? "passer" : "shooter");
-                               return out;
-                             })
+      .def_property_readonly(
+          "robot_roles",
+          [](WorldEnv& w) {
+            std::vector<std::string> out;
+            for (const auto& r : w.env().spec().robots)
+              out.push_back(r.role == world::Role::Passer ? "passer" : "shooter");
+            return out;
+          })
       .def_property_readonly("field",
                              [](WorldEnv& w) {
                                const world::WorldSpec& s = w.env().spec();
@@ -164,7 +167,8 @@ void bind_env(py::module_& m) {
                                d["goal_width"] = s.goal.width;
                                d["ball_radius"] = s.ball.radius;
                                py::list bodies;
-                               for (const auto& r : s.robots) bodies.append(py::make_tuple(r.length, r.width));
+                               for (const auto& r : s.robots)
+                                 bodies.append(py::make_tuple(r.length, r.width));
                                d["robots"] = bodies;
                                return d;
                              })
@@ -189,12 +193,14 @@ void bind_env(py::module_& m) {
       "Every robot holds a uniformly drawn action for 1..max_hold steps (env/random_policy.h).")
       .def(py::init<int, std::uint64_t, int>(), py::arg("num_robots"), py::arg("seed"),
            py::arg("max_hold") = 10)
-      .def("reset", [](RandomPolicy& p, std::uint64_t seed) { p.policy.reset(seed); },
-           py::arg("seed"))
+      .def(
+          "reset", [](RandomPolicy& p, std::uint64_t seed) { p.policy.reset(seed); },
+          py::arg("seed"))
       .def("act", [](RandomPolicy& p) {
         p.policy.act(p.actions);
         py::array_t<long> out(static_cast<py::ssize_t>(p.actions.size()));
-        for (std::size_t i = 0; i < p.actions.size(); ++i) out.mutable_data()[i] = action_index(p.actions[i]);
+        for (std::size_t i = 0; i < p.actions.size(); ++i)
+          out.mutable_data()[i] = action_index(p.actions[i]);
         return out;
       });
 }

@@ -187,22 +187,22 @@ void bind_sysid(py::module_& m) {
         return errors_dict(sysid::evaluate(model, d));
       },
       py::arg("model"), py::arg("us"), py::arg("ys"));
-  m.def("initial_state", [](const sysid::Model& model, const Eigen::MatrixXd& u,
-                            const Eigen::MatrixXd& y) {
-    check_rows(u, y);
-    return sysid::initial_state(model, u, y, output_weights(y));
-  });
+  m.def("initial_state",
+        [](const sysid::Model& model, const Eigen::MatrixXd& u, const Eigen::MatrixXd& y) {
+          check_rows(u, y);
+          return sysid::initial_state(model, u, y, output_weights(y));
+        });
   m.def("free_run", &sysid::free_run, py::arg("model"), py::arg("u"), py::arg("x0"));
   // One-step predictions y_hat(t) for t = 0 .. T-1 from the predictor's
   // least-squares x(0), and that x(0) (both as evaluate() scores them).
-  m.def("one_step", [](const sysid::Model& model, const Eigen::MatrixXd& u,
-                       const Eigen::MatrixXd& y) {
-    check_rows(u, y);
-    const sysid::Model p = sysid::one_step_predictor(model);
-    const Eigen::MatrixXd w = joined(u, y);
-    const Eigen::VectorXd x0 = sysid::initial_state(p, w, y, output_weights(y));
-    return py::make_tuple(sysid::free_run(p, w, x0), x0);
-  });
+  m.def("one_step",
+        [](const sysid::Model& model, const Eigen::MatrixXd& u, const Eigen::MatrixXd& y) {
+          check_rows(u, y);
+          const sysid::Model p = sysid::one_step_predictor(model);
+          const Eigen::MatrixXd w = joined(u, y);
+          const Eigen::VectorXd x0 = sysid::initial_state(p, w, y, output_weights(y));
+          return py::make_tuple(sysid::free_run(p, w, x0), x0);
+        });
 
   py::class_<sysid::OnlineEstimator>(m, "OnlineEstimator",
                                      "The steady-state Kalman predictor fed one step at a time.")

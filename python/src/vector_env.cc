@@ -56,7 +56,8 @@ class VectorEnv {
     const int n = size();
     if (a.ndim() != 2 || a.shape(0) != n || a.shape(1) != robots_) {
       std::string shape;
-      for (py::ssize_t i = 0; i < a.ndim(); ++i) shape += (i ? ", " : "") + std::to_string(a.shape(i));
+      for (py::ssize_t i = 0; i < a.ndim(); ++i)
+        shape += (i ? ", " : "") + std::to_string(a.shape(i));
       throw InputError("actions: expected shape (" + std::to_string(n) + ", " +
                        std::to_string(robots_) + "), one action index per world and robot, got (" +
                        shape + ")");
@@ -82,7 +83,8 @@ class VectorEnv {
         }
         WorldEnv& w = envs_[static_cast<std::size_t>(i)];
         const env::StepResult& s = w.step(actions_);
-        for (int j = 0; j < robots_; ++j) r[i * robots_ + j] = s.rewards[static_cast<std::size_t>(j)].total();
+        for (int j = 0; j < robots_; ++j)
+          r[i * robots_ + j] = s.rewards[static_cast<std::size_t>(j)].total();
         te[i] = s.terminated;
         tr[i] = s.truncated;
         ev[i] = event_bits(s.events);

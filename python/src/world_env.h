@@ -7,10 +7,9 @@
 
 #include <cstdint>
 #include <memory>
+#include <opencv2/core.hpp>
 #include <string>
 #include <vector>
-
-#include <opencv2/core.hpp>
 
 #include "cvarl/env/env.h"
 #include "cvarl/vision/rendered_camera.h"
