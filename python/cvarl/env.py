@@ -207,7 +207,7 @@ class SoccerEnv:
 
     @property
     def trajectory_hash(self):
-        """FNV-1a hash of every world state since reset (world/trajectory_hash.h)."""
+        """FNV-1a hash of every world state from the episode's start (world/trajectory_hash.h)."""
         return self._cpp.hash
 
     def render(self):

@@ -8,7 +8,7 @@ import pytest
 import cvarl
 
 
-@pytest.fixture(scope="session")
+@pytest.fixture(scope="module")
 def cli():
     path = os.environ.get("CVARL_BINARY", os.path.join(cvarl.SOURCE_DIR, "build", "bin", "cvarl"))
     if not os.access(path, os.X_OK):
@@ -22,7 +22,7 @@ def cli():
     return run
 
 
-@pytest.fixture(scope="session")
+@pytest.fixture(scope="module")
 def sim_csv(cli, tmp_path_factory):
     """8 episodes of `cvarl simulate --seed 3` (random actions, every camera feature)."""
     path = tmp_path_factory.mktemp("sim") / "sim3.csv"
@@ -52,7 +52,7 @@ def tiny_config(path):
     return path
 
 
-@pytest.fixture(scope="session")
+@pytest.fixture(scope="module")
 def tiny_run(cli, tmp_path_factory):
     """A finished `cvarl run --world sim` of the tiny config, seed 2."""
     root = tmp_path_factory.mktemp("run")
