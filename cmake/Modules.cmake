@@ -15,8 +15,14 @@ option(CVARL_PCH "Precompile the heavy third-party headers of every target" ON)
 
 function(cvarl_pch target)
   if(CVARL_PCH AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
-    target_precompile_headers(${target} PRIVATE <algorithm> <map> <memory> <random> <string>
-      <vector> <Eigen/Core> <nlohmann/json.hpp> <fmt/format.h> ${ARGN})
+    if(CVARL_PYTHON AND ARGC EQUAL 1 AND NOT target STREQUAL "cvarl_core")
+      # The Python build (python/) compiles the libraries once for the
+      # module: they share cvarl_core's header instead of each its own.
+      target_precompile_headers(${target} REUSE_FROM cvarl_core)
+    else()
+      target_precompile_headers(${target} PRIVATE <algorithm> <map> <memory> <random> <string>
+        <vector> <Eigen/Core> <nlohmann/json.hpp> <fmt/format.h> ${ARGN})
+    endif()
   endif()
 endfunction()
 
