@@ -155,7 +155,7 @@ void bind_env(py::module_& m) {
           [](WorldEnv& w) {
             std::vector<std::string> out;
             for (const auto& r : w.env().spec().robots)
-              out.push_back(r.role == world::Role::Passer ? "passer" : "shooter");
+              out.push_back(world::role_name(r.role));
             return out;
           })
       .def_property_readonly("field",
