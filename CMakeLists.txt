@@ -17,10 +17,9 @@ option(CVARL_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(CVARL_WERROR "Treat warnings as errors" ON)
 option(CVARL_FUZZ "Build the libFuzzer targets in fuzz/ (clang only; implies ASan and UBSan)" OFF)
 option(CVARL_PYTHON "Build the Python extension module _cvarl (python/, docs/python.md)" OFF)
-if(CVARL_PYTHON)
-  # The static libraries are linked into a shared module.
-  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
-endif()
+# Position-independent code everywhere, so that the one build of the static
+# libraries serves the program, the tests and the Python module alike.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 if(CVARL_WERROR)
@@ -30,6 +29,9 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   # GCC 12's -Wrestrict misfires on std::string concatenation at -O2/-O3
   # (GCC bug 105329); nothing in cvarl calls memcpy on overlapping buffers.
   add_compile_options(-Wno-restrict)
+  # -fPIC alone would make every global function interposable and so keep
+  # GCC from inlining it within its own file; nothing in cvarl is interposed.
+  add_compile_options(-fno-semantic-interposition)
 endif()
 if(CVARL_SANITIZE OR CVARL_FUZZ)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)

@@ -2,10 +2,12 @@
 #   src/<m>/*.cc        -> static library cvarl_<m> (skipped while empty)
 #   tests/<m>/*.cc      -> test_<m>, run by ctest
 #   bench/<m>/*.cc      -> bench_<m> (Google Benchmark)
-# With GCC every target compiles the heavy third-party headers once, into
-# its own precompiled header (cvarl_pch below; CVARL_PCH=OFF turns it off):
-# most of a translation unit's compile time is parsing nlohmann/json,
-# Eigen, fmt and GoogleTest. The clang sanitizer builds do without: clang's
+# With GCC the heavy third-party headers are compiled once per kind of
+# target into a precompiled header (cvarl_pch below; CVARL_PCH=OFF turns it
+# off): the libraries share cvarl_core's, the test programs test_core's,
+# the benchmarks the first benchmark's, and the program and the Python
+# module have their own. Most of a translation unit's compile time is
+# parsing nlohmann/json, Eigen, fmt and GoogleTest. The clang sanitizer builds do without: clang's
 # precompiled headers are not checked against the fuzz configuration's
 # force-included toml++ header.
 set(CVARL_MODULE_TARGETS "" CACHE INTERNAL "")
@@ -13,12 +15,12 @@ set(CVARL_MODULES "" CACHE INTERNAL "")
 
 option(CVARL_PCH "Precompile the heavy third-party headers of every target" ON)
 
+# cvarl_pch(target [header ...]): the common headers and the given ones;
+# cvarl_pch(target REUSE owner): the header of the target owner.
 function(cvarl_pch target)
   if(CVARL_PCH AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
-    if(CVARL_PYTHON AND ARGC EQUAL 1 AND NOT target STREQUAL "cvarl_core")
-      # The Python build (python/) compiles the libraries once for the
-      # module: they share cvarl_core's header instead of each its own.
-      target_precompile_headers(${target} REUSE_FROM cvarl_core)
+    if(ARGC EQUAL 3 AND ARGV1 STREQUAL "REUSE")
+      target_precompile_headers(${target} REUSE_FROM ${ARGV2})
     else()
       target_precompile_headers(${target} PRIVATE <algorithm> <map> <memory> <random> <string>
         <vector> <Eigen/Core> <nlohmann/json.hpp> <fmt/format.h> ${ARGN})
@@ -44,13 +46,18 @@ function(cvarl_module name)
     target_link_libraries(cvarl_${name} PUBLIC ${ARG_DEPS})
     target_compile_definitions(cvarl_${name} PRIVATE CVARL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
       CVARL_VERSION_STRING="${PROJECT_VERSION}")
-    cvarl_pch(cvarl_${name})
+    if(name STREQUAL "core")
+      cvarl_pch(cvarl_core)
+    else()
+      cvarl_pch(cvarl_${name} REUSE cvarl_core)
+    endif()
   endif()
   set(CVARL_MODULE_TARGETS ${CVARL_MODULE_TARGETS} cvarl_${name} CACHE INTERNAL "")
   set(CVARL_MODULES ${CVARL_MODULES} ${name} CACHE INTERNAL "")
 endfunction()
 
 function(cvarl_tests)
+  set(pch_owner "")
   foreach(m ${CVARL_MODULES})
     file(GLOB srcs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tests/${m}/*.cc)
     if(srcs)
@@ -60,7 +67,12 @@ function(cvarl_tests)
       target_compile_definitions(test_${m} PRIVATE
         CVARL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
         CVARL_BINARY="${CMAKE_BINARY_DIR}/bin/cvarl")
-      cvarl_pch(test_${m} <gtest/gtest.h>)
+      if(pch_owner)
+        cvarl_pch(test_${m} REUSE ${pch_owner})
+      else()
+        cvarl_pch(test_${m} <gtest/gtest.h>)
+        set(pch_owner test_${m})
+      endif()
       gtest_discover_tests(test_${m} DISCOVERY_TIMEOUT 120
         PROPERTIES LABELS ${m} ENVIRONMENT "CVARL_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
     endif()
@@ -75,12 +87,17 @@ function(cvarl_tests)
       CVARL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
       CVARL_BINARY="${CMAKE_BINARY_DIR}/bin/cvarl")
     add_dependencies(test_cli cvarl)
-    cvarl_pch(test_cli <gtest/gtest.h>)
+    if(pch_owner)
+      cvarl_pch(test_cli REUSE ${pch_owner})
+    else()
+      cvarl_pch(test_cli <gtest/gtest.h>)
+    endif()
     gtest_discover_tests(test_cli DISCOVERY_TIMEOUT 120 PROPERTIES LABELS cli)
   endif()
 endfunction()
 
 function(cvarl_benches)
+  set(pch_owner "")
   foreach(m ${CVARL_MODULES})
     file(GLOB srcs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/bench/${m}/*.cc)
     if(srcs)
@@ -88,7 +105,12 @@ function(cvarl_benches)
       target_link_libraries(bench_${m} PRIVATE cvarl_${m} benchmark::benchmark benchmark::benchmark_main)
       target_include_directories(bench_${m} PRIVATE ${PROJECT_SOURCE_DIR}/src)
       target_compile_definitions(bench_${m} PRIVATE CVARL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-      cvarl_pch(bench_${m} <benchmark/benchmark.h>)
+      if(pch_owner)
+        cvarl_pch(bench_${m} REUSE ${pch_owner})
+      else()
+        cvarl_pch(bench_${m} <benchmark/benchmark.h>)
+        set(pch_owner bench_${m})
+      endif()
     endif()
   endforeach()
 endfunction()

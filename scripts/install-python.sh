@@ -3,13 +3,12 @@
 #   bash scripts/install-python.sh [DIR]     # DIR defaults to .venv
 # Installs the dependencies (Debian's packages only), creates the venv at DIR
 # with the system's site packages visible (numpy, pytest) or reuses it,
-# builds the extension module in build-python/ (CVARL_PYTHON_BUILD overrides)
-# and copies the package into DIR's site-packages. Afterwards
+# builds the extension module in build/ (scripts/build.sh _cvarl, the build
+# of the program) and copies the package into DIR's site-packages. Afterwards
 # `DIR/bin/python -c 'import cvarl'` works from any directory.
 set -euo pipefail
 venv="$(realpath -m "${1:-.venv}")"
 cd "$(dirname "$0")/.."
-build="${CVARL_PYTHON_BUILD:-build-python}"
 bash scripts/install-deps.sh >/dev/null
 if [ ! -x "$venv/bin/python" ]; then
   /usr/bin/python3 -m venv --system-site-packages "$venv"
@@ -17,15 +16,13 @@ elif [ ! -f "$venv/pyvenv.cfg" ]; then
   echo "install-python: error: $venv: exists but is not a virtual environment" >&2
   exit 2
 fi
-cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release -DPython3_EXECUTABLE=/usr/bin/python3 \
-  -DCVARL_PYTHON=ON -DCVARL_BUILD_TESTS=OFF -DCVARL_BUILD_BENCH=OFF >/dev/null
-cmake --build "$build" -j2 --target _cvarl >/dev/null
+bash scripts/build.sh _cvarl >/dev/null
 site="$("$venv/bin/python" -c 'import sysconfig; print(sysconfig.get_paths()["purelib"])')"
 # The package's pure-Python files and the module, swapped into place whole.
 rm -rf "$site/cvarl.tmp"
 cp -r python/cvarl "$site/cvarl.tmp"
 rm -rf "$site/cvarl.tmp/__pycache__"
-cp "$build"/python/cvarl/_cvarl*.so "$site/cvarl.tmp/"
+cp build/python/cvarl/_cvarl*.so "$site/cvarl.tmp/"
 rm -rf "$site/cvarl"
 mv "$site/cvarl.tmp" "$site/cvarl"
 (cd / && "$venv/bin/python" -c 'import cvarl') || {

@@ -2,7 +2,7 @@
 random policy), SoccerEnv (the dict API, one world), the module's Env under
 it, and VectorSoccerEnv (N worlds per call), all in this run (docs/python.md).
 
-    build-python/venv/bin/python bench/python/bench_env.py [--steps N]
+    build/venv/bin/python bench/python/bench_env.py [--steps N]
 
 Rates are CPU-time rates (steps per CPU second of this process), so a
 machine shared with other work measures the single-core speed.
