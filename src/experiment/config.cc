@@ -100,21 +100,20 @@ ExperimentConfig experiment_config_from_toml(const toml::table& root, const std:
   ExperimentConfig c;
   c.source = source;
   c.world = world::world_spec_from_toml(root, source);
-  // The protocol learns one passer and one shooter in turn; goalkeepers play
-  // in the environments and `cvarl simulate`.
+  // The protocol learns one shooter and at most one passer, in turn;
+  // goalkeepers play the scripted keeper (trials.h, Behaviour::Scripted).
   for (world::Role role : {world::Role::Passer, world::Role::Shooter}) {
-    if (c.world.robot_index(role) < 0) {
-      throw InputError(
-          fmt::format("{}: world.robots: the experiment needs a robot with role \"{}\"", source,
-                      world::role_name(role)));
-    }
-  }
-  for (size_t i = 0; i < c.world.robots.size(); ++i) {
-    if (c.world.robots[i].role == world::Role::Goalkeeper) {
+    int count = 0;
+    for (const auto& r : c.world.robots) count += r.role == role ? 1 : 0;
+    if (role == world::Role::Shooter && count == 0) {
       throw InputError(fmt::format(
-          "{}: world.robots[{}].role: the experiment's protocol has a passer and a shooter; "
-          "a goalkeeper plays in `cvarl simulate` and the environments",
-          source, i));
+          "{}: world.robots: the experiment needs a robot with role \"shooter\"", source));
+    }
+    if (count > 1) {
+      throw InputError(fmt::format(
+          "{}: world.robots: the experiment learns one {} and has {} (other robots may be "
+          "goalkeepers)",
+          source, world::role_name(role), count));
     }
   }
   c.real = world::real_spec_from_toml(root, source);

@@ -7,12 +7,25 @@
 #include "cvarl/core/error.h"
 #include "cvarl/core/progress.h"
 #include "cvarl/core/random.h"
+#include "cvarl/env/keeper_policy.h"
 
 namespace cvarl::experiment {
 
 std::uint64_t trial_seed(std::uint64_t run_seed, int phase, int index) {
   return mix_seed(mix_seed(run_seed * 1315423911ULL + static_cast<std::uint64_t>(phase)) +
                   static_cast<std::uint64_t>(index));
+}
+
+bool is_scripted(const world::WorldSpec& spec, int robot) {
+  return spec.robots[static_cast<size_t>(robot)].role == world::Role::Goalkeeper;
+}
+
+std::vector<Behaviour> scene_behaviour(const world::WorldSpec& spec, Behaviour others) {
+  std::vector<Behaviour> b(spec.robots.size(), others);
+  for (size_t r = 0; r < b.size(); ++r) {
+    if (is_scripted(spec, static_cast<int>(r))) b[r] = Behaviour::Scripted;
+  }
+  return b;
 }
 
 Identification identify_all(const world::WorldSpec& spec, const std::vector<TrialRecord>& data,
@@ -24,11 +37,15 @@ Identification identify_all(const world::WorldSpec& spec, const std::vector<Tria
   opt.max_lag = cfg.max_lag;
   opt.max_order = cfg.max_order;
   opt.method = sysid::IdentifyMethod::kScan;  // the experiment's (SysidConfig)
+  // The robots that learn model what they see; scripted ones model nothing.
   int pairs = 0;
-  for (int r = 0; r < robots; ++r) pairs += static_cast<int>(modelled_targets(spec, r).size());
+  for (int r = 0; r < robots; ++r) {
+    if (!is_scripted(spec, r)) pairs += static_cast<int>(modelled_targets(spec, r).size());
+  }
   Progress progress(phase + ": identify", pairs, "models");
   int done = 0;
   for (int r = 0; r < robots; ++r) {
+    if (is_scripted(spec, r)) continue;
     for (int t : modelled_targets(spec, r)) {
       // The history length is searched up to max_lag, or up to the longest
       // one the pair's in-view data supports when that is shorter (a short
@@ -140,14 +157,19 @@ std::vector<TrialOutcome> run_trials(env::Env& env, Team& team,
            behaviour[i] == Behaviour::Greedy;
   };
   // Robots standing still neither look nor estimate: nobody reads their
-  // observations or states (their action is kActions[0], stop).
-  std::vector<char> still(nr, 0);
-  for (size_t i = 0; i < nr; ++i) still[i] = behaviour[i] == Behaviour::Still ? 1 : 0;
+  // observations or states (their action is kActions[0], stop). Scripted
+  // robots read the true state instead of a camera.
+  const env::KeeperPolicy keeper(env.spec());
+  std::vector<char> still(nr, 0), blind(nr, 0);
+  for (size_t i = 0; i < nr; ++i) {
+    still[i] = behaviour[i] == Behaviour::Still ? 1 : 0;
+    blind[i] = still[i] || behaviour[i] == Behaviour::Scripted ? 1 : 0;
+  }
   struct Guard {
     env::Env& env;
     ~Guard() { env.set_blind({}); }
   } guard{env};
-  env.set_blind(still);
+  env.set_blind(blind);
   if (first > 0) progress.update(first);
   for (int k = first; k < opt.trials; ++k) {
     std::uint64_t s = trial_seed(opt.run_seed, opt.phase, k);
@@ -167,6 +189,10 @@ std::vector<TrialOutcome> run_trials(env::Env& env, Team& team,
       for (size_t i = 0; i < nr; ++i) {
         if (still[i]) {
           actions[i] = world::kActions[0];
+          continue;
+        }
+        if (behaviour[i] == Behaviour::Scripted) {
+          actions[i] = keeper.act(env.state(), static_cast<int>(i));
           continue;
         }
         StateSource& src = *team.sources[i];

@@ -269,7 +269,7 @@ int run_experiment(const RunOptions& opt) {
   const auto& spec = cfg.world;
   for (size_t r = 0; r < sim.identification.models.size(); ++r) {
     auto targets = modelled_targets(spec, static_cast<int>(r));
-    for (size_t k = 0; k < targets.size(); ++k) {
+    for (size_t k = 0; k < sim.identification.models[r].size(); ++k) {  // none: scripted
       std::string name = fmt::format("{}_{}_simulation.json", spec.robots[r].name,
                                      target_name(spec, static_cast<int>(r), targets[k]));
       sysid::save_model(sim.identification.models[r][k], opt.out / "models" / name);
@@ -278,11 +278,12 @@ int run_experiment(const RunOptions& opt) {
   if (real) {
     for (size_t r = 0; r < real->identification.models.size(); ++r) {
       auto targets = modelled_targets(spec, static_cast<int>(r));
-      for (size_t k = 0; k < targets.size(); ++k) {
+      for (size_t k = 0; k < real->identification.models[r].size(); ++k) {
         std::string name = fmt::format("{}_{}_real.json", spec.robots[r].name,
                                        target_name(spec, static_cast<int>(r), targets[k]));
         sysid::save_model(real->identification.models[r][k], opt.out / "models" / name);
       }
+      if (real->agents[r].is_null()) continue;  // a scripted robot
       write_file_atomic(opt.out / "agents" / fmt::format("real_{}.json", spec.robots[r].name),
                         real->agents[r].dump() + "\n");
     }

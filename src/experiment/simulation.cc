@@ -41,7 +41,7 @@ std::vector<TrialRecord> estimate(env::Env& env, const ExperimentConfig& cfg, st
   opt.hold_max = cfg.sysid.hold_max;
   opt.label = "estimating phase";
   std::vector<TrialRecord> data;
-  std::vector<Behaviour> random(static_cast<size_t>(env.num_robots()), Behaviour::Random);
+  const std::vector<Behaviour> random = scene_behaviour(env.spec(), Behaviour::Random);
   checkpointed_trials(
       store, "sim.estimate", [&]() -> env::Env& { return env; }, env.spec(), team, random, opt,
       store.every_sim(), &data);
@@ -52,9 +52,11 @@ std::vector<TrialRecord> estimate(env::Env& env, const ExperimentConfig& cfg, st
 MethodResult learn_and_evaluate(env::Env& env, Team& team, const ExperimentConfig& cfg,
                                 std::uint64_t seed, const std::string& method, StepStore& store) {
   const world::WorldSpec& spec = env.spec();
-  const size_t passer = static_cast<size_t>(spec.robot_index(world::Role::Passer));
+  // A scene without a passer (a shooter against a keeper) has no passer turns.
+  const int passer_index = spec.robot_index(world::Role::Passer);
+  const bool has_passer = passer_index >= 0;
+  const size_t passer = static_cast<size_t>(std::max(passer_index, 0));
   const size_t shooter = static_cast<size_t>(spec.robot_index(world::Role::Shooter));
-  const size_t nr = spec.robots.size();
   MethodResult out;
   out.method = method;
   auto phase_label = [&](const char* what) { return fmt::format("{}: {}", method, what); };
@@ -78,7 +80,7 @@ MethodResult learn_and_evaluate(env::Env& env, Team& team, const ExperimentConfi
     return o;
   };
 
-  bool learning = team.agents[passer] != nullptr;
+  bool learning = team.agents[shooter] != nullptr;
   if (learning) {
     // A turn's learners and their curves, kept for a later choice.
     struct Learners {
@@ -176,28 +178,31 @@ MethodResult learn_and_evaluate(env::Env& env, Team& team, const ExperimentConfi
       out.curves.insert(out.curves.end(), best_curves.begin(), best_curves.end());
     };
     // The passer learns with the shooter standing still; then the passer is
-    // frozen and the shooter learns.
-    turn(passer, std::vector<Behaviour>(nr, Behaviour::Still), cfg.schedule.passer_trials,
-         kPhasePasser, true, "passer", cfg.schedule.restarts);
+    // frozen and the shooter learns. Scripted robots play throughout.
+    if (has_passer) {
+      turn(passer, scene_behaviour(spec, Behaviour::Still), cfg.schedule.passer_trials,
+           kPhasePasser, true, "passer", cfg.schedule.restarts);
+    }
     // With a second turn for the passer, the shooter's learners are
     // validated again with the passer as it is after it (the partner of the
     // evaluation), and the best by the sum of both validation scores goes
     // on; a tie keeps the turn's own choice.
-    const bool final_choice = cfg.schedule.restarts > 1 && cfg.schedule.passer_again_trials > 0;
+    const bool passer_again = has_passer && cfg.schedule.passer_again_trials > 0;
+    const bool final_choice = cfg.schedule.restarts > 1 && passer_again;
     Learners shooters;
     const size_t shooter_curves = out.curves.size();
-    turn(shooter, std::vector<Behaviour>(nr, Behaviour::Greedy), cfg.schedule.shooter_trials,
+    turn(shooter, scene_behaviour(spec, Behaviour::Greedy), cfg.schedule.shooter_trials,
          kPhaseShooter, false, "shooter", cfg.schedule.restarts,
          final_choice ? &shooters : nullptr);
     // [schedule] passer_again_trials: the passer's second turn, the shooter
     // playing, trials running on after a pass; the modules learn too.
-    if (cfg.schedule.passer_again_trials > 0) {
+    if (passer_again) {
       team.agents[passer]->keep_modules_learning();
-      turn(passer, std::vector<Behaviour>(nr, Behaviour::Greedy), cfg.schedule.passer_again_trials,
+      turn(passer, scene_behaviour(spec, Behaviour::Greedy), cfg.schedule.passer_again_trials,
            kPhasePasserAgain, false, "passer_again", cfg.schedule.restarts);
     }
     if (final_choice) {
-      const std::vector<Behaviour> b(nr, Behaviour::Greedy);
+      const std::vector<Behaviour> b = scene_behaviour(spec, Behaviour::Greedy);
       const size_t first = out.restarts.size();
       for (size_t k = 0; k < shooters.agents.size(); ++k) {
         team.agents[shooter] = shooters.agents[k]->clone();
@@ -225,16 +230,20 @@ MethodResult learn_and_evaluate(env::Env& env, Team& team, const ExperimentConfi
     }
   }
 
-  std::vector<Behaviour> eval(nr, learning ? Behaviour::Greedy : Behaviour::Random);
+  const std::vector<Behaviour> eval =
+      scene_behaviour(spec, learning ? Behaviour::Greedy : Behaviour::Random);
   std::string l = phase_label("evaluation");
   const TrialOptions opt = evaluation_options(l);
   std::vector<TrialRecord> recorded;
   out.evaluation = summarise(trials("evaluation", eval, opt, &recorded, 2));
   for (size_t k = 0; k < recorded.size() && k < 2; ++k)
     out.samples.push_back(std::move(recorded[k]));
-  for (const auto& a : team.agents) {
+  for (size_t r = 0; r < team.agents.size(); ++r) {
+    const auto& a = team.agents[r];
     out.agents.push_back(a ? a->to_json() : nlohmann::json());
-    out.agent_notes.push_back(a ? a->describe() : "random");
+    out.agent_notes.push_back(a                                     ? a->describe()
+                              : is_scripted(spec, static_cast<int>(r)) ? "scripted"
+                                                                     : "random");
   }
   return out;
 }
@@ -243,6 +252,12 @@ Team make_team(const std::string& method, const world::WorldSpec& spec, const Mo
                const std::vector<TrialRecord>& data, const ExperimentConfig& cfg) {
   Team team;
   for (int r = 0; r < static_cast<int>(spec.robots.size()); ++r) {
+    if (is_scripted(spec, r)) {
+      // Scripted robots read the true state; their source is never observed.
+      team.sources.push_back(make_raw_source(spec, r));
+      team.agents.push_back(nullptr);
+      continue;
+    }
     std::unique_ptr<StateSource> src;
     if (method == "cva") {
       src = make_cva_source(spec, r, (*models)[static_cast<size_t>(r)], cfg.learn.axes_per_target);

@@ -42,6 +42,7 @@ nlohmann::json swap_check(const world::WorldSpec& spec, const Identification& id
   nlohmann::json out = nlohmann::json::object();
   int passer = spec.robot_index(world::Role::Passer);
   int shooter = spec.robot_index(world::Role::Shooter);
+  if (passer < 0 || shooter < 0) return out;
   constexpr int kBall = 0, kOther = 2;
   for (int target : {kBall, kOther}) {
     for (auto [user, owner] : {std::pair{shooter, passer}, std::pair{passer, shooter}}) {
@@ -103,7 +104,7 @@ RealResult run_real(const ExperimentConfig& cfg, std::uint64_t seed, SimulationR
                     StepStore& store) {
   const world::WorldSpec& spec = cfg.world;
   const size_t nr = spec.robots.size();
-  const size_t passer = static_cast<size_t>(spec.robot_index(world::Role::Passer));
+  const int passer_index = spec.robot_index(world::Role::Passer);
   const size_t shooter = static_cast<size_t>(spec.robot_index(world::Role::Shooter));
   // The MuJoCo world and its GL context start only when a trial runs (a
   // resumed run whose real trials are all done never needs them).
@@ -132,7 +133,7 @@ RealResult run_real(const ExperimentConfig& cfg, std::uint64_t seed, SimulationR
   std::vector<TrialRecord> data;
   const bool need_data = !store.finished("real.transfer");
   res.before = summarise(checkpointed_trials(store, "real.before", get_env, spec, sim.team,
-                                             std::vector<Behaviour>(nr, Behaviour::Explore), opt,
+                                             scene_behaviour(spec, Behaviour::Explore), opt,
                                              every, &data, need_data ? -1 : 0));
 
   // Re-identify every model on the real data, and the swap check.
@@ -159,7 +160,7 @@ RealResult run_real(const ExperimentConfig& cfg, std::uint64_t seed, SimulationR
   const bool keep = cfg.learn.transfer == "keep";
   Team team;
   for (size_t r = 0; r < nr; ++r) {
-    if (keep) {
+    if (keep || is_scripted(spec, static_cast<int>(r))) {
       team.sources.push_back(sim.team.sources[r]->clone());
       continue;
     }
@@ -176,11 +177,15 @@ RealResult run_real(const ExperimentConfig& cfg, std::uint64_t seed, SimulationR
     restore_agents(p["agents"], spec, team, where);
     if (p.contains("check")) res.transfer_check = p["check"];
     for (size_t r = 0; r < nr; ++r) {
-      if (!team.agents[r])
+      if (!team.agents[r] && !is_scripted(spec, static_cast<int>(r)))
         throw InputError(fmt::format("{}: key 'agents': no agent of robot {}", where, r));
     }
   } else {
     for (size_t r = 0; r < nr; ++r) {
+      if (is_scripted(spec, static_cast<int>(r))) {
+        team.agents.push_back(nullptr);
+        continue;
+      }
       auto old_src = sim.team.sources[r]->clone();
       Eigen::MatrixXd old_states = replay_states(*old_src, static_cast<int>(r), data);
       Eigen::MatrixXd new_states = replay_states(*team.sources[r], static_cast<int>(r), data);
@@ -216,23 +221,26 @@ RealResult run_real(const ExperimentConfig& cfg, std::uint64_t seed, SimulationR
   // Re-learning in turn, as in the simulation, with semi-uniform exploration.
   opt.eps_start = cfg.learn.explore_real;
   opt.eps_end = cfg.learn.explore_real;
-  std::vector<Behaviour> b(nr, Behaviour::Greedy);
-  b[passer] = Behaviour::Learn;
   opt.trials = cfg.schedule.relearn_trials;
-  opt.phase = kPhaseRealPasser;
-  opt.pass_ends_trial = true;
-  opt.label = "real: passer re-learns";
-  auto o = checkpointed_trials(store, "real.relearn_passer", get_env, spec, team, b, opt, every);
-  auto c =
-      curves_from_outcomes("real:relearn_passer", o, std::max(1, cfg.schedule.curve_window / 5));
-  res.curves.insert(res.curves.end(), c.begin(), c.end());
-  b.assign(nr, Behaviour::Greedy);
+  std::vector<Behaviour> b;
+  if (passer_index >= 0) {
+    b = scene_behaviour(spec, Behaviour::Greedy);
+    b[static_cast<size_t>(passer_index)] = Behaviour::Learn;
+    opt.phase = kPhaseRealPasser;
+    opt.pass_ends_trial = true;
+    opt.label = "real: passer re-learns";
+    auto o = checkpointed_trials(store, "real.relearn_passer", get_env, spec, team, b, opt, every);
+    auto c =
+        curves_from_outcomes("real:relearn_passer", o, std::max(1, cfg.schedule.curve_window / 5));
+    res.curves.insert(res.curves.end(), c.begin(), c.end());
+  }
+  b = scene_behaviour(spec, Behaviour::Greedy);
   b[shooter] = Behaviour::Learn;
   opt.phase = kPhaseRealShooter;
   opt.pass_ends_trial = false;
   opt.label = "real: shooter re-learns";
-  o = checkpointed_trials(store, "real.relearn_shooter", get_env, spec, team, b, opt, every);
-  c = curves_from_outcomes("real:relearn_shooter", o, std::max(1, cfg.schedule.curve_window / 5));
+  auto o = checkpointed_trials(store, "real.relearn_shooter", get_env, spec, team, b, opt, every);
+  auto c = curves_from_outcomes("real:relearn_shooter", o, std::max(1, cfg.schedule.curve_window / 5));
   res.curves.insert(res.curves.end(), c.begin(), c.end());
 
   // After learning: greedy trials.
@@ -241,10 +249,10 @@ RealResult run_real(const ExperimentConfig& cfg, std::uint64_t seed, SimulationR
   opt.label = "real: after learning";
   std::vector<TrialRecord> after;
   res.after = summarise(checkpointed_trials(store, "real.after", get_env, spec, team,
-                                            std::vector<Behaviour>(nr, Behaviour::Greedy), opt,
+                                            scene_behaviour(spec, Behaviour::Greedy), opt,
                                             every, &after, 2));
   for (size_t k = 0; k < after.size() && k < 2; ++k) res.samples.push_back(std::move(after[k]));
-  for (const auto& a : team.agents) res.agents.push_back(a->to_json());
+  for (const auto& a : team.agents) res.agents.push_back(a ? a->to_json() : nlohmann::json());
   return res;
 }
 

@@ -202,9 +202,9 @@ TEST(ExperimentConfig, OnlyTheRealPasserBacksOff) {
   EXPECT_FALSE(base_trial_options(c, 1, /*real=*/true).passer_stops_after_pass);
 }
 
-// The protocol learns a passer and a shooter: a world without one, or with
-// a goalkeeper, is refused by name.
-TEST(ExperimentConfig, TheProtocolNeedsItsPasserAndShooterAndNoKeeper) {
+// The protocol learns one shooter and at most one passer; goalkeepers are
+// scripted. A world without a shooter, or with two, is refused by name.
+TEST(ExperimentConfig, TheProtocolLearnsOneShooterAndScriptsTheKeepers) {
   TempDir dir;
   toml::table root = tiny_table();
   toml::array* robots = root["world"]["robots"].as_array();
@@ -214,16 +214,40 @@ TEST(ExperimentConfig, TheProtocolNeedsItsPasserAndShooterAndNoKeeper) {
   keeper.insert_or_assign("role", "goalkeeper");
   keeper.insert_or_assign("start", toml::table{{"x", 1.7}, {"y", 0.0}, {"theta", 1.57}});
   robots->push_back(keeper);
-  std::string msg = load_error(dir, root);
-  EXPECT_NE(msg.find("world.robots[2].role: the experiment's protocol has a passer and a shooter"),
-            std::string::npos)
-      << msg;
-  robots->erase(robots->begin() + 2);
+  const ExperimentConfig c = experiment_config_from_toml(root, "x.toml");
+  ASSERT_EQ(c.world.robots.size(), 3u);
+  EXPECT_FALSE(is_scripted(c.world, 0));
+  EXPECT_FALSE(is_scripted(c.world, 1));
+  EXPECT_TRUE(is_scripted(c.world, 2));
+  const std::vector<Behaviour> b = scene_behaviour(c.world, Behaviour::Random);
+  EXPECT_EQ(b, (std::vector<Behaviour>{Behaviour::Random, Behaviour::Random,
+                                       Behaviour::Scripted}));
+
   robots->get(0)->as_table()->insert_or_assign("role", "shooter");
-  msg = load_error(dir, root);
-  EXPECT_NE(msg.find("world.robots: the experiment needs a robot with role \"passer\""),
+  std::string msg = load_error(dir, root);
+  EXPECT_NE(msg.find("world.robots: the experiment learns one shooter and has 2"),
             std::string::npos)
       << msg;
+  robots->get(0)->as_table()->insert_or_assign("role", "goalkeeper");
+  robots->get(1)->as_table()->insert_or_assign("role", "passer");
+  msg = load_error(dir, root);
+  EXPECT_NE(msg.find("world.robots: the experiment needs a robot with role \"shooter\""),
+            std::string::npos)
+      << msg;
+}
+
+// The scenes beyond the paper load: two against one, and a shooter against
+// the keeper with no passer.
+TEST(ExperimentConfig, TheKeeperScenesLoad) {
+  const std::filesystem::path configs = std::filesystem::path(CVARL_SOURCE_DIR) / "configs";
+  const ExperimentConfig two = load_experiment_config(configs / "two-vs-one.toml");
+  ASSERT_EQ(two.world.robots.size(), 3u);
+  EXPECT_EQ(two.world.robots[2].role, world::Role::Goalkeeper);
+  EXPECT_DOUBLE_EQ(two.world.robots[2].top_speed, 0.5 * two.world.robots[1].top_speed);
+  const ExperimentConfig one = load_experiment_config(configs / "keeper.toml");
+  ASSERT_EQ(one.world.robots.size(), 2u);
+  EXPECT_EQ(one.world.robot_index(world::Role::Passer), -1);
+  EXPECT_EQ(one.world.robot_index(world::Role::Goalkeeper), 1);
 }
 
 TEST(ExperimentConfig, SectionThatIsNotATableIsAnError) {

@@ -30,10 +30,10 @@ inline void set_table(toml::table& root, const std::string& name, toml::table t)
   root.insert_or_assign(name, std::move(t));
 }
 
-// paper.toml with every learning budget cut to a few trials: one learner
-// per turn, no second turn for the passer.
-inline toml::table tiny_table() {
-  toml::table root = paper_table();
+// A config (paper.toml by default) with every learning budget cut to a few
+// trials: one learner per turn, no second turn for the passer.
+inline toml::table tiny_table_from(const fs::path& config) {
+  toml::table root = toml::parse_file(config.string());
   set_table(root, "sysid", toml::table{{"estimate_trials", 8}, {"max_lag", 3}, {"max_order", 4}});
   set_table(root, "schedule",
             toml::table{{"passer_trials", 12},
@@ -47,6 +47,7 @@ inline toml::table tiny_table() {
   set_table(root, "baselines", toml::table{{"methods", toml::array{"random"}}});
   return root;
 }
+inline toml::table tiny_table() { return tiny_table_from(paper_config_path()); }
 
 // tiny_table() with a learning baseline besides the random one (raw
 // features), so the baselines' learning phases are checkpointed too, on

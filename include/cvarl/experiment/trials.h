@@ -25,8 +25,16 @@ struct Team {
   std::vector<std::unique_ptr<Agent>> agents;         // one per robot (null: random policy)
 };
 
-// How a robot behaves in a learning phase.
-enum class Behaviour { Learn, Greedy, Still, Random, Explore };
+// How a robot behaves in a learning phase. Scripted robots play their
+// role's scripted policy from the true state in every phase (goalkeepers:
+// env/keeper_policy.h); they neither look nor learn.
+enum class Behaviour { Learn, Greedy, Still, Random, Explore, Scripted };
+
+// Whether robot `robot` plays a scripted policy instead of learning: the
+// goalkeepers. The protocol identifies no models for it and gives it no agent.
+bool is_scripted(const world::WorldSpec& spec, int robot);
+// One behaviour per robot: Scripted for the scripted robots, `others` for the rest.
+std::vector<Behaviour> scene_behaviour(const world::WorldSpec& spec, Behaviour others);
 
 struct TrialOptions {
   int trials = 0;
