@@ -1,9 +1,10 @@
 """A run directory of ``cvarl run`` (docs/formats.md): its results, models and
-learned agents, and its simulation evaluation played again in SoccerEnv.
+learned agents, and its evaluations played again in SoccerEnv.
 
     run = cvarl.load_run("runs/paper")
     team = run.team("cva")                 # the learned robots
     print(run.evaluate("cva"), run.results["evaluation"]["sim"])
+    print(run.evaluate("real"), run.results["table2"]["after"])   # --world both
 """
 import glob
 import json
@@ -15,11 +16,15 @@ from . import _cvarl
 from .env import SoccerEnv
 from .sysid import load_model
 
-__all__ = ["load_run", "Run", "Team", "Agent", "StateObservationEnv", "EVALUATION_PHASE"]
+__all__ = ["load_run", "Run", "Team", "Agent", "StateObservationEnv", "EVALUATION_PHASE",
+           "REAL_METHODS"]
 
 # The phase number of the simulation's evaluation trials (their seeds,
-# experiment/simulation.cc).
-EVALUATION_PHASE = 4
+# experiment/simulation.h).
+EVALUATION_PHASE = _cvarl.EVALUATION_PHASE
+# The methods of the real world (a run with --world both): Table 2's "after"
+# (agents/real_*.json) and "before" (the simulation's CVA agents exploring).
+REAL_METHODS = ("real_before", "real")
 
 
 def load_run(path):
@@ -30,7 +35,8 @@ def load_run(path):
 class Run:
     """results (results.json as a dict), seed, config (the run's config.toml),
     models (dict "<observer>_<target>_<phase>" -> Model), methods (those with
-    agents), team(method), env(), evaluate(method)."""
+    agents; "real_before" and "real" for a run with the real world),
+    team(method), env(world), evaluate(method)."""
 
     def __init__(self, path):
         self.path = os.path.abspath(str(path))
@@ -54,6 +60,8 @@ class Run:
         self.methods = sorted({n.rsplit("_", 1)[0] for n in names if not n.startswith("real_")})
         if "random" in self.results.get("comparison", {}):
             self.methods.append("random")
+        if any(n.startswith("real_") for n in names):
+            self.methods.extend(REAL_METHODS)
 
     def __repr__(self):
         return f"Run({self.path!r}, seed={self.seed}, methods={self.methods})"
@@ -62,36 +70,46 @@ class Run:
         """The run's robots of `method` (agents over their state sources)."""
         return Team(self, method)
 
-    def env(self, **kwargs):
-        """The simulation the run learned in: its config, the protocol's camera."""
+    def env(self, world="sim", **kwargs):
+        """The run's world with its config: "sim", the simulation it learned in
+        (the protocol's camera), or "real", the MuJoCo world of its real phase."""
+        if world == "real":
+            return SoccerEnv(config=self.config, world="real", seed=self.seed, **kwargs)
+        if world != "sim":
+            raise ValueError(f"world: {world!r} is not 'sim' or 'real'")
         return SoccerEnv(config=self.config, world="sim", camera="experiment", **kwargs)
 
     def state_env(self, method="cva", **kwargs):
-        """run.env() with the robots' states of `method` as observations
-        (StateObservationEnv)."""
-        return StateObservationEnv(self, method, self.env(**kwargs))
+        """run.env() of the method's world with the robots' states of `method`
+        as observations (StateObservationEnv)."""
+        world = "real" if method in REAL_METHODS else "sim"
+        return StateObservationEnv(self, method, self.env(world, **kwargs))
 
     def trial_seed(self, index, phase=EVALUATION_PHASE):
         """The world seed of trial `index` of `phase` (experiment/trials.h)."""
         return _cvarl.trial_seed(self.seed, int(phase), int(index))
 
     def evaluate(self, method="cva", trials=None):
-        """Plays the simulation evaluation's trials (their seeds, greedy robots) in
-        SoccerEnv; returns trials, shoot_success, pass_success, clean_pass,
-        collisions and avg_steps, the keys of results.json's batches."""
+        """Plays the trials of the method's evaluation (their seeds, the robots as
+        they acted there) in SoccerEnv: a simulation method's evaluation, or
+        the real world's after ("real") or before ("real_before") trials.
+        Returns trials, shoot_success, pass_success, clean_pass, collisions and
+        avg_steps, the keys of results.json's batches."""
         team = self.team(method)
-        env = self.env()
-        trials = team.sim_trials if trials is None else int(trials)
+        env = self.env(team.world)
+        trials = team.trials if trials is None else int(trials)
+        if trials < 0:
+            raise ValueError(f"trials: {trials} is negative")
         out = {"trials": trials, "shoot_success": 0, "pass_success": 0, "clean_pass": 0,
                "collisions": 0}
         steps = 0
         for k in range(trials):
-            seed = self.trial_seed(k)
-            obs, _ = env.reset(options={"episode_seed": seed})
+            seed = self.trial_seed(k, team.phase)
+            obs, infos = env.reset(options={"episode_seed": seed})
             team.reset(seed)
             seen = dict.fromkeys(("goal", "pass", "clean_pass", "collision"), False)
             while env.agents:
-                obs, _, _, _, infos = env.step(team.act(obs, env.world_state()))
+                obs, _, _, _, infos = env.step(team.act(obs, env.world_state(), infos))
                 steps += 1
                 for key, value in infos[env.possible_agents[0]]["events"].items():
                     if key in seen:
@@ -106,8 +124,12 @@ class Run:
 
 class Team:
     """The robots of one method: agents (dict robot -> Agent); reset(seed) at a
-    trial's start, then act(observations) each step returns every robot's
-    action as run_trials decides it (one engine per trial seeded with `seed`)."""
+    trial's start, then act(observations, state, infos) each step returns every
+    robot's action as run_trials decides it (one engine per trial seeded with
+    `seed`). world ("sim" or "real"), phase and trials: the method's
+    evaluation (its seeds are trial_seed(run.seed, phase, k));
+    passer_back_steps: the steps a passer backs off after its pass before
+    it stops (0: it plays on)."""
 
     def __init__(self, run, method):
         self._cpp = _cvarl.Team(run.path, method)
@@ -115,22 +137,31 @@ class Team:
         names = _cvarl.Env(run.config, "sim", 0).robot_names
         self.possible_agents = list(names)
         self.agents = {a: Agent(self, i, a) for i, a in enumerate(names)}
-        self.sim_trials = self._cpp.sim_trials
+        self.world = self._cpp.world
+        self.phase = self._cpp.phase
+        self.trials = self._cpp.trials
+        self.passer_back_steps = self._cpp.passer_back_steps
 
     def reset(self, seed=0):
         """Trial start: the engine seeded with `seed`, empty histories."""
         self._cpp.reset(int(seed))
 
-    def act(self, observations, state=None):
+    def act(self, observations, state=None, infos=None):
         """observations: dict robot -> observation row (SoccerEnv's); state:
-        SoccerEnv.world_state() (read by the true_state method only). Returns a dict
-        robot -> action index."""
+        SoccerEnv.world_state() (read by the true_state method only); infos: those
+        of the step (or reset) that gave the observations, whose events tell the
+        real world's passer that it has passed (it backs off, then stops).
+        Returns a dict robot -> action index."""
         try:
             rows = np.stack([np.asarray(observations[a], dtype=np.float64)
                              for a in self.possible_agents])
         except KeyError as exc:
             raise ValueError(f"observations: no observation for {exc.args[0]!r}") from None
-        actions = self._cpp.act_all(rows, state)
+        passed = False
+        if infos:
+            events = next(iter(infos.values())).get("events")
+            passed = bool(events and events.get("pass"))
+        actions = self._cpp.act_all(rows, state, passed)
         return {a: int(actions[i]) for i, a in enumerate(self.possible_agents)}
 
 

@@ -1,11 +1,15 @@
 // A run's learned robots (cvarl._cvarl.Team): the agents of
 // agents/<method>_<robot>.json over the state sources of their method (the
 // CVA source on models/<robot>_<target>_simulation.json for "cva"), deciding
-// as experiment::run_trials does in a greedy evaluation: one engine per
+// as experiment::run_trials does in the method's evaluation: one engine per
 // trial seeded with the trial's seed, the random policy's draws every step,
 // a decision when the agent's discrete state changes or max_hold steps have
-// passed, the action held in between. Observations come as the flat rows of
-// world_env.h and go back into world::Observation.
+// passed, the action held in between. The real world's methods are those
+// of experiment::run_real: "real" (the after trials: agents/real_<robot>.json,
+// greedy) and "real_before" (the simulation's CVA agents exploring
+// [learn] explore_real), on the real phase's sources and with its passer,
+// which backs off and stops after a pass. Observations come as the flat rows
+// of world_env.h and go back into world::Observation.
 #include <pybind11/numpy.h>
 #include <pybind11/stl.h>
 
@@ -23,7 +27,9 @@
 #include "cvarl/experiment/agent.h"
 #include "cvarl/experiment/config.h"
 #include "cvarl/experiment/rollout.h"
+#include "cvarl/experiment/simulation.h"
 #include "cvarl/experiment/state_source.h"
+#include "cvarl/experiment/transfer.h"
 #include "cvarl/experiment/trials.h"
 #include "cvarl/sysid/model.h"
 #include "world_env.h"
@@ -63,18 +69,37 @@ class Team {
     cfg_ = experiment::load_experiment_config(root / "config.toml");
     const world::WorldSpec& spec = cfg_.world;
     const int robots = static_cast<int>(spec.robots.size());
-    opt_ = experiment::base_trial_options(cfg_, 0);
+    const bool real = method == "real" || method == "real_before";
+    opt_ = experiment::base_trial_options(cfg_, 0, real);
+    if (method == "real") {
+      opt_.trials = cfg_.evaluation.real_after_trials;
+      opt_.phase = experiment::kPhaseRealAfter;
+    } else if (method == "real_before") {
+      opt_.trials = cfg_.evaluation.real_before_trials;
+      opt_.phase = experiment::kPhaseRealBefore;
+      opt_.explore_rate = cfg_.learn.explore_real;
+    } else {
+      opt_.trials = cfg_.evaluation.sim_trials;
+      opt_.phase = experiment::kPhaseEvaluate;
+    }
+    if (method == "real") {
+      const fs::path first = root / "agents" / ("real_" + spec.robots.front().name + ".json");
+      if (!fs::exists(first)) {
+        throw InputError("method \"real\": " + first.string() +
+                         " is missing: the run has no real world (cvarl run --world both)");
+      }
+    }
     for (int r = 0; r < robots; ++r) {
       const std::string& name = spec.robots[static_cast<std::size_t>(r)].name;
       std::unique_ptr<experiment::StateSource> src;
-      if (method == "cva") {
-        std::vector<sysid::Model> models;
-        for (int t : experiment::modelled_targets(spec, r)) {
-          models.push_back(sysid::load_model(
-              root / "models" /
-              (name + "_" + experiment::target_name(spec, r, t) + "_simulation.json")));
-        }
-        src = experiment::make_cva_source(spec, r, models, cfg_.learn.axes_per_target);
+      if (method == "cva" || method == "real_before" ||
+          (method == "real" && cfg_.learn.transfer == "keep")) {
+        src = experiment::make_cva_source(spec, r, load_models(root, r, "simulation"),
+                                          cfg_.learn.axes_per_target);
+        if (real) src = experiment::real_world_source(cfg_, std::move(src));
+      } else if (method == "real") {
+        src = experiment::make_cva_source(spec, r, load_models(root, r, "real"),
+                                          cfg_.learn.axes_per_target);
       } else if (method == "raw" || method == "random") {
         src = experiment::make_raw_source(spec, r);
       } else if (method == "window") {
@@ -83,17 +108,19 @@ class Team {
         src = experiment::make_true_source(spec, r);
       } else {
         throw InputError("method: \"" + method +
-                         "\" is not a simulation method (known: cva, raw, window, true_state, "
-                         "random)");
+                         "\" is not a method (known: cva, raw, window, true_state, random; "
+                         "real, real_before)");
       }
       std::unique_ptr<experiment::Agent> agent;
       if (method != "random") {
-        const fs::path file = root / "agents" / (method + "_" + name + ".json");
+        const std::string prefix = method == "real_before" ? "cva" : method;
+        const fs::path file = root / "agents" / (prefix + "_" + name + ".json");
         agent = experiment::load_agent(parse_json(slurp(file), file.string()),
                                        spec.robots[static_cast<std::size_t>(r)].role);
       }
       sources_.push_back(std::move(src));
       agents_.push_back(std::move(agent));
+      passer_.push_back(spec.robots[static_cast<std::size_t>(r)].role == world::Role::Passer);
     }
     held_.resize(static_cast<std::size_t>(robots));
     obs_.resize(static_cast<std::size_t>(robots));
@@ -110,13 +137,18 @@ class Team {
     random_->reset();
     for (auto& s : sources_) s->reset();
     for (auto& h : held_) h.active = false;
+    passed_ = false;
+    steps_after_pass_ = 0;
   }
 
   // Every robot's action for one step (run_trials' order: the random
-  // policy's draws, then each robot in turn).
-  py::array_t<long> act_all(const Rows& rows, const py::object& state) {
+  // policy's draws, then each robot in turn). `pass`: the step that gave
+  // the observations had a pass (false at a trial's start).
+  py::array_t<long> act_all(const Rows& rows, const py::object& state, bool pass) {
     check_rows(rows, robots(), "observations");
     set_state(state);
+    if (passed_) ++steps_after_pass_;
+    passed_ = passed_ || pass;
     random_->act(rng_, random_actions_);
     py::array_t<long> out(robots());
     for (int i = 0; i < robots(); ++i) {
@@ -161,6 +193,10 @@ class Team {
     return a ? a->describe() : "random";
   }
   const experiment::ExperimentConfig& config() const { return cfg_; }
+  const experiment::TrialOptions& options() const { return opt_; }
+  std::string world() const {
+    return method_ == "real" || method_ == "real_before" ? "real" : "sim";
+  }
 
  private:
   struct Held {
@@ -201,19 +237,38 @@ class Team {
     state_.step = d["step"].cast<std::int64_t>();
   }
 
+  // Robot r's models of its modelled targets, identified in `phase`
+  // ("simulation" or "real"): models/<robot>_<target>_<phase>.json.
+  std::vector<sysid::Model> load_models(const fs::path& root, int r,
+                                        const std::string& phase) const {
+    const world::WorldSpec& spec = cfg_.world;
+    std::vector<sysid::Model> models;
+    for (int t : experiment::modelled_targets(spec, r)) {
+      models.push_back(
+          sysid::load_model(root / "models" /
+                            (spec.robots[static_cast<std::size_t>(r)].name + "_" +
+                             experiment::target_name(spec, r, t) + "_" + phase + ".json")));
+    }
+    return models;
+  }
+
   int decide(int i, const double* row) {
     const std::size_t k = static_cast<std::size_t>(i);
     read_observation(row, i, robots(), obs_[k]);
     experiment::StateSource& src = *sources_[k];
     src.observe(obs_[k], state_);
     int chosen = 0;
-    if (!agents_[k]) {
+    if (passed_ && opt_.passer_stops_after_pass && passer_[k]) {
+      // The passer's task ended with its pass: it backs out of the
+      // shooter's way (kActions[4]) for passer_back_steps, then stops.
+      chosen = steps_after_pass_ < opt_.passer_back_steps ? 4 : 0;
+    } else if (!agents_[k]) {
       chosen = experiment::action_index(random_actions_[k]);
     } else {
       Held& h = held_[k];
       const std::uint64_t key = agents_[k]->key(src.state());
       if (!h.active || key != h.key || h.steps >= opt_.max_hold) {
-        h.action = agents_[k]->act(src.state(), rng_, 0.0);
+        h.action = agents_[k]->act(src.state(), rng_, opt_.explore_rate);
         h.key = key;
         h.steps = 0;
         h.active = true;
@@ -231,6 +286,9 @@ class Team {
   std::vector<std::unique_ptr<experiment::StateSource>> sources_;
   std::vector<std::unique_ptr<experiment::Agent>> agents_;
   std::vector<Held> held_;
+  std::vector<char> passer_;
+  bool passed_ = false;       // the ball has been passed in this trial
+  int steps_after_pass_ = 0;  // steps since the step with the pass
   std::vector<world::Observation> obs_;
   std::vector<world::Action> random_actions_;
   std::unique_ptr<experiment::RandomHoldPolicy> random_;
@@ -243,10 +301,11 @@ class Team {
 void bind_agents(py::module_& m) {
   m.def("trial_seed", &experiment::trial_seed, py::arg("run_seed"), py::arg("phase"),
         py::arg("index"));
+  m.attr("EVALUATION_PHASE") = experiment::kPhaseEvaluate;
   py::class_<Team>(m, "Team", "A run's robots of one method, acting as in its evaluation.")
       .def(py::init<const std::string&, const std::string&>(), py::arg("dir"), py::arg("method"))
       .def("reset", &Team::reset, py::arg("seed"))
-      .def("act_all", &Team::act_all, py::arg("rows"), py::arg("state"))
+      .def("act_all", &Team::act_all, py::arg("rows"), py::arg("state"), py::arg("passed") = false)
       .def("act_one", &Team::act_one, py::arg("robot"), py::arg("row"), py::arg("state"))
       .def("state_vector", &Team::state_vector, py::arg("robot"))
       .def("observe", &Team::observe, py::arg("robot"), py::arg("row"), py::arg("state"))
@@ -254,8 +313,12 @@ void bind_agents(py::module_& m) {
       .def("state_size", &Team::state_size, py::arg("robot"))
       .def("describe", &Team::describe, py::arg("robot"))
       .def_property_readonly("num_robots", &Team::robots)
-      .def_property_readonly("sim_trials",
-                             [](const Team& t) { return t.config().evaluation.sim_trials; });
+      .def_property_readonly("world", &Team::world)
+      .def_property_readonly("trials", [](const Team& t) { return t.options().trials; })
+      .def_property_readonly("phase", [](const Team& t) { return t.options().phase; })
+      .def_property_readonly("passer_back_steps", [](const Team& t) {
+        return t.options().passer_stops_after_pass ? t.options().passer_back_steps : 0;
+      });
 }
 
 }  // namespace cvarl::python

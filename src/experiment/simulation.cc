@@ -19,13 +19,6 @@ namespace cvarl::experiment {
 
 namespace {
 
-constexpr int kPhaseEstimate = 1;
-constexpr int kPhasePasser = 2;
-constexpr int kPhaseShooter = 3;
-constexpr int kPhaseEvaluate = 4;
-constexpr int kPhasePasserAgain = 5;
-constexpr int kPhaseShooterFinal = 6;
-
 std::vector<TrialRecord> estimate(env::Env& env, const ExperimentConfig& cfg, std::uint64_t seed,
                                   StepStore& store) {
   Team team;

@@ -20,11 +20,6 @@ namespace cvarl::experiment {
 
 namespace {
 
-constexpr int kPhaseRealBefore = 21;
-constexpr int kPhaseRealPasser = 22;
-constexpr int kPhaseRealShooter = 23;
-constexpr int kPhaseRealAfter = 24;
-
 // Index of `target` among the modelled targets of `robot`, or -1.
 int model_slot(const world::WorldSpec& spec, int robot, int target_index) {
   auto t = modelled_targets(spec, robot);
@@ -77,6 +72,12 @@ nlohmann::json swap_check(const world::WorldSpec& spec, const Identification& id
 
 }  // namespace
 
+std::unique_ptr<StateSource> real_world_source(const ExperimentConfig& cfg,
+                                               std::unique_ptr<StateSource> sim) {
+  if (!cfg.learn.real_lookahead) return sim;
+  return with_action_delay(std::move(sim), cfg.real.latency_steps, /*look_ahead=*/true);
+}
+
 std::unique_ptr<env::Env> make_real_env(const ExperimentConfig& cfg, std::uint64_t seed) {
   // [real] physics / camera = "kinematic" / "analytic" put the
   // simulation's part back, to measure what each part of the gap costs.
@@ -119,10 +120,7 @@ RealResult run_real(const ExperimentConfig& cfg, std::uint64_t seed, SimulationR
   // commands as the real robots act on them ("keep" clones these sources),
   // and each robot decides on the state its models predict for the period
   // in which its command will act.
-  if (cfg.learn.real_lookahead) {
-    for (auto& src : sim.team.sources)
-      src = with_action_delay(std::move(src), cfg.real.latency_steps, /*look_ahead=*/true);
-  }
+  for (auto& src : sim.team.sources) src = real_world_source(cfg, std::move(src));
   // The simulation's robots as they are, exploring 20 % of the time.
   TrialOptions opt = base_trial_options(cfg, seed, /*real=*/true);
   opt.explore_rate = cfg.learn.explore_real;

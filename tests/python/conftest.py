@@ -30,9 +30,10 @@ def sim_csv(cli, tmp_path_factory):
     return path
 
 
-def tiny_config(path):
+def tiny_config(path, real=False):
     """configs/paper.toml with the protocol's budgets cut to a few trials (its
-    [sysid], [schedule], [evaluation] and [baselines] tables replaced)."""
+    [sysid], [schedule], [evaluation] and [baselines] tables replaced). real:
+    a few real-world trials of 150 steps, no baselines."""
     import re
     out, skip = [], False
     with open(os.path.join(cvarl.SOURCE_DIR, "configs", "paper.toml")) as f:
@@ -40,13 +41,21 @@ def tiny_config(path):
             m = re.match(r"^\[([a-z_.]+)\]", line)
             if m:
                 skip = m.group(1) in ("sysid", "schedule", "evaluation", "baselines")
+            if real and line.startswith("step_limit ="):
+                line = "step_limit = 150\n"
             if not skip:
                 out.append(line)
     out.append("\n[sysid]\nestimate_trials = 6\nmax_lag = 3\nmax_order = 4\n"
                "\n[schedule]\npasser_trials = 40\nshooter_trials = 40\ncurve_window = 10\n"
-               "restarts = 1\npasser_again_trials = 0\n"
-               "\n[evaluation]\nsim_trials = 20\n"
-               "\n[baselines]\nmethods = [\"raw\", \"true_state\", \"random\"]\n")
+               "restarts = 1\npasser_again_trials = 0\n")
+    if real:
+        out.append("relearn_trials = 2\n"
+                   "\n[evaluation]\nsim_trials = 10\nreal_before_trials = 4\n"
+                   "real_after_trials = 3\n"
+                   "\n[baselines]\nmethods = []\n")
+    else:
+        out.append("\n[evaluation]\nsim_trials = 20\n"
+                   "\n[baselines]\nmethods = [\"raw\", \"true_state\", \"random\"]\n")
     with open(path, "w") as f:
         f.write("".join(out))
     return path
@@ -59,4 +68,14 @@ def tiny_run(cli, tmp_path_factory):
     config = tiny_config(root / "tiny.toml")
     cli("run", "--config", config, "--seed", 2, "--out", root / "run", "--world", "sim",
         "--threads", 1)
+    return root / "run"
+
+
+@pytest.fixture(scope="module")
+def tiny_real_run(cli, tmp_path_factory):
+    """A finished `cvarl run --world both` of the tiny real config, seed 3."""
+    root = tmp_path_factory.mktemp("real_run")
+    config = tiny_config(root / "tiny_real.toml", real=True)
+    cli("run", "--config", config, "--seed", 3, "--out", root / "run", "--world", "both",
+        "--threads", 1, "--no-report")
     return root / "run"

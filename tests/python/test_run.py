@@ -56,7 +56,7 @@ def test_agents_act_on_observations(run):
 def test_bad_run_directories(tmp_path, run):
     with pytest.raises(ValueError, match="results.json: cannot read .*not a run directory"):
         cvarl.load_run(tmp_path)
-    with pytest.raises(ValueError, match='"ppo" is not a simulation method'):
+    with pytest.raises(ValueError, match='"ppo" is not a method'):
         run.team("ppo")
 
 

@@ -17,6 +17,16 @@
 
 namespace cvarl::experiment {
 
+// The phases of the simulation's trials (trial_seed): the estimating
+// phase, the passer's and the shooter's turns, the evaluation, the passer's
+// second turn and the shooter's final validation.
+inline constexpr int kPhaseEstimate = 1;
+inline constexpr int kPhasePasser = 2;
+inline constexpr int kPhaseShooter = 3;
+inline constexpr int kPhaseEvaluate = 4;
+inline constexpr int kPhasePasserAgain = 5;
+inline constexpr int kPhaseShooterFinal = 6;
+
 // A learner's score in the choice among a turn's learners: its task successes
 // (shots for a shooter, passes for a passer) - collision_weight per trial
 // with a collision.

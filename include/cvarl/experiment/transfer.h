@@ -14,6 +14,13 @@
 
 namespace cvarl::experiment {
 
+// The phases of the real world's trials (trial_seed): Table 2's before
+// column, the passer's and the shooter's re-learning, the after column.
+inline constexpr int kPhaseRealBefore = 21;
+inline constexpr int kPhaseRealPasser = 22;
+inline constexpr int kPhaseRealShooter = 23;
+inline constexpr int kPhaseRealAfter = 24;
+
 struct RealResult {
   Identification identification;
   Evaluation before, after;
@@ -29,6 +36,13 @@ struct RealResult {
 
 // The real environment: MuJoCo physics with the [real] gap, rendered cameras.
 std::unique_ptr<env::Env> make_real_env(const ExperimentConfig& cfg, std::uint64_t seed);
+
+// A robot's simulation state source as the real world's robots use it:
+// with [learn] real_lookahead, fed its commands [real] latency_steps
+// periods late and giving its models' prediction of the state in which a
+// new command acts (delayed_action_source.h); otherwise `sim` itself.
+std::unique_ptr<StateSource> real_world_source(const ExperimentConfig& cfg,
+                                               std::unique_ptr<StateSource> sim);
 
 // `sim`'s robots act (their sources keep per-trial state) but do not learn.
 // Its steps go to `store` and are resumed from it (step_store.h).
