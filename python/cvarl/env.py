@@ -69,12 +69,16 @@ class SoccerEnv:
     reset's seed when reset() is given none (and the real world's robot
     differences); render_mode: None or "rgb_array"; camera (sim only): "all"
     (every target, ``cvarl simulate``'s) or "experiment" (the protocol's: a
-    target no robot's state reads, the passer's goal, is reported out of view).
+    target no robot's state reads, the passer's goal, is reported out of view);
+    scripted_keepers: robots whose role is goalkeeper play the scripted keeper
+    of ``cvarl simulate`` (env/keeper_policy.h): their actions may be left out
+    of step()'s dict and are replaced, infos[keeper]["action"] is the one played.
     """
 
     metadata = {"name": "cvarl_soccer_v0", "render_modes": ["rgb_array"], "is_parallelizable": True}
 
-    def __init__(self, config=None, world="sim", seed=None, render_mode=None, camera="all"):
+    def __init__(self, config=None, world="sim", seed=None, render_mode=None, camera="all",
+                 scripted_keepers=True):
         if render_mode not in (None, "rgb_array"):
             raise ValueError(f"render_mode: {render_mode!r} is not None or 'rgb_array'")
         if camera not in ("all", "experiment") or (camera == "experiment" and world != "sim"):
@@ -85,9 +89,13 @@ class SoccerEnv:
         self.render_mode = render_mode
         self._seed = seed
         self._cpp = _cvarl.Env(self.config, world, int(seed or 0),
-                               experiment_camera=camera == "experiment")
+                               experiment_camera=camera == "experiment",
+                               scripted_keepers=bool(scripted_keepers))
         self.possible_agents = list(self._cpp.robot_names)
         self.roles = dict(zip(self.possible_agents, self._cpp.robot_roles))
+        # The scripted keepers: (index, name) of each robot the keeper policy plays.
+        self._keepers = [(i, a) for i, a in enumerate(self.possible_agents)
+                         if self._cpp.scripted_keepers and self.roles[a] == "goalkeeper"]
         self.agents = []
         self._index = {a: i for i, a in enumerate(self.possible_agents)}
         self._actions = np.zeros(len(self.possible_agents), dtype=np.int64)
@@ -171,15 +179,18 @@ class SoccerEnv:
         if not isinstance(actions, dict):
             raise ValueError(f"actions: expected a dict agent -> action index, got "
                              f"{type(actions).__name__}")
+        scripted = self._keepers and {name for _, name in self._keepers}
         if len(actions) != len(self.possible_agents) or set(actions) != set(self.agents):
-            missing = [a for a in self.agents if a not in actions]
+            missing = [a for a in self.agents if a not in actions and
+                       not (scripted and a in scripted)]
             extra = [a for a in actions if a not in self._index]
-            raise ValueError(f"actions: one per agent {self.agents} needed"
-                             + (f"; missing {missing}" if missing else "")
-                             + (f"; unknown {extra}" if extra else ""))
+            if missing or extra:
+                raise ValueError(f"actions: one per agent {self.agents} needed"
+                                 + (f"; missing {missing}" if missing else "")
+                                 + (f"; unknown {extra}" if extra else ""))
         a = self._actions
         for name, i in self._index.items():
-            a[i] = actions[name]
+            a[i] = actions.get(name, 0)
         rows, rewards, terminated, truncated, bits = self._cpp.step(a)
         events = events_of(bits)
         obs, rew, term, trunc, infos = {}, {}, {}, {}, {}
@@ -190,6 +201,8 @@ class SoccerEnv:
             trunc[name] = bool(truncated)
             infos[name] = {"events": events, "reward_task": float(rewards[i, 0]),
                            "reward_collision": float(rewards[i, 1])}
+        for i, name in self._keepers:
+            infos[name]["action"] = int(self._cpp.played(i))
         if terminated or truncated:
             self.agents = []
         return obs, rew, term, trunc, infos

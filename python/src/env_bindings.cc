@@ -98,9 +98,9 @@ void bind_env(py::module_& m) {
   });
 
   py::class_<WorldEnv>(m, "Env", "One soccer world (sim or real) with flat observation rows.")
-      .def(py::init<const std::string&, const std::string&, std::uint64_t, bool, bool>(),
+      .def(py::init<const std::string&, const std::string&, std::uint64_t, bool, bool, bool>(),
            py::arg("config"), py::arg("world"), py::arg("seed"), py::arg("hashing") = true,
-           py::arg("experiment_camera") = false)
+           py::arg("experiment_camera") = false, py::arg("scripted_keepers") = true)
       .def(
           "reset",
           [](WorldEnv& w, std::uint64_t seed) {
@@ -124,6 +124,10 @@ void bind_env(py::module_& m) {
           },
           py::arg("actions"))
       .def("observations", &observations)
+      .def(
+          "played", [](const WorldEnv& w, int robot) { return action_index(w.played(robot)); },
+          py::arg("robot"))
+      .def_property_readonly("scripted_keepers", &WorldEnv::has_scripted_keepers)
       .def(
           "camera_image",
           [](const WorldEnv& w, int robot) -> py::object {

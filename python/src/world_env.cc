@@ -44,7 +44,7 @@ world::Action action_of(long index, int robot) {
 }
 
 WorldEnv::WorldEnv(const std::string& config, const std::string& world, std::uint64_t seed,
-                   bool hashing, bool experiment_camera)
+                   bool hashing, bool experiment_camera, bool scripted_keepers)
     : world_(world), hashing_(hashing) {
   if (world == "sim" && experiment_camera) {
     env_ = experiment::make_sim_env(world::load_world_spec(config));
@@ -71,6 +71,15 @@ WorldEnv::WorldEnv(const std::string& config, const std::string& world, std::uin
   } else {
     throw InputError("world: \"" + world + "\" is not a world (known: sim, real)");
   }
+  played_.resize(static_cast<std::size_t>(robots()));
+  for (const world::RobotSpec& r : env_->spec().robots) {
+    if (scripted_keepers && r.role == world::Role::Goalkeeper) keeper_.emplace(env_->spec());
+  }
+}
+
+const world::Action& WorldEnv::played(int robot) const {
+  if (robot < 0 || robot >= robots()) throw InputError("robot index out of range");
+  return played_[static_cast<std::size_t>(robot)];
 }
 
 const cv::Mat* WorldEnv::camera_image(int robot) const {
@@ -90,7 +99,9 @@ const env::StepResult& WorldEnv::step(const std::vector<world::Action>& actions)
   if (last_->terminated || last_->truncated) {
     throw InputError("step: the episode has ended; call reset");
   }
-  last_ = &env_->step(actions);
+  played_ = actions;
+  if (keeper_) keeper_->act_goalkeepers(env_->state(), played_);
+  last_ = &env_->step(played_);
   if (hashing_) hash_.add(env_->state());
   return *last_;
 }

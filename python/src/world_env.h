@@ -8,10 +8,12 @@
 #include <cstdint>
 #include <memory>
 #include <opencv2/core.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "cvarl/env/env.h"
+#include "cvarl/env/keeper_policy.h"
 #include "cvarl/vision/rendered_camera.h"
 #include "cvarl/world/trajectory_hash.h"
 
@@ -45,12 +47,19 @@ class WorldEnv {
   // `hashing`: keep the trajectory hash (hash()); off, a step is cheaper.
   // `experiment_camera` (sim only): the protocol's camera, which reports the
   // targets no state source reads as out of view (experiment/sim_env.h).
+  // `scripted_keepers`: robots whose role is goalkeeper play the scripted
+  // keeper (env/keeper_policy.h) whatever action they are given, as in
+  // `cvarl simulate`.
   WorldEnv(const std::string& config, const std::string& world, std::uint64_t seed,
-           bool hashing = true, bool experiment_camera = false);
+           bool hashing = true, bool experiment_camera = false, bool scripted_keepers = true);
 
   void reset(std::uint64_t seed);
-  // One step; actions: one index per robot.
+  // One step; actions: one per robot (a scripted keeper's replaced).
   const env::StepResult& step(const std::vector<world::Action>& actions);
+  // Whether robots play the scripted keeper, and robot i's action in the
+  // last step (a keeper's own).
+  bool has_scripted_keepers() const { return keeper_.has_value(); }
+  const world::Action& played(int robot) const;
   env::Env& env() { return *env_; }
   const env::StepResult& last() const { return *last_; }
   std::uint64_t hash() const { return hash_.value(); }
@@ -67,6 +76,8 @@ class WorldEnv {
   world::TrajectoryHash hash_;
   vision::RenderedCamera* rendered_ = nullptr;  // owned by env_
   bool hashing_ = true;
+  std::optional<env::KeeperPolicy> keeper_;  // when a robot is a scripted keeper
+  std::vector<world::Action> played_;
 };
 
 }  // namespace cvarl::python

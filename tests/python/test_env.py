@@ -15,9 +15,9 @@ def fixed(v):
     return "0.000000" if abs(v) < 5e-7 else f"{v:.6f}"
 
 
-def simulate_csv(seed, episodes):
+def simulate_csv(seed, episodes, config=None, scripted_keepers=True):
     """`cvarl simulate --seed S --episodes E`'s file, played through SoccerEnv."""
-    env = SoccerEnv(world="sim")
+    env = SoccerEnv(config, world="sim", scripted_keepers=scripted_keepers)
     names = env.possible_agents
     header = ["episode", "t"]
     header += [f"{a}.u_{k}" for a in names for k in ("v", "phi")]
@@ -31,15 +31,27 @@ def simulate_csv(seed, episodes):
         t = 0
         while env.agents:
             a = policy.act()
-            row = [str(e), str(t)] + [str(ACTIONS[k][j]) for k in a for j in (0, 1)]
+            features = []
             for name in names:
                 o = obs[name]
-                row += [str(int(x)) if n.endswith(".visible") else fixed(x)
-                        for x, n in zip(o, env.observation_names(name))]
-            lines.append(",".join(row))
-            obs, *_ = env.step({n: int(a[i]) for i, n in enumerate(names)})
+                features += [str(int(x)) if n.endswith(".visible") else fixed(x)
+                             for x, n in zip(o, env.observation_names(name))]
+            obs, _, _, _, infos = env.step({n: int(a[i]) for i, n in enumerate(names)})
+            played = [infos[n].get("action", int(a[i])) for i, n in enumerate(names)]
+            row = [str(e), str(t)] + [str(ACTIONS[k][j]) for k in played for j in (0, 1)]
+            lines.append(",".join(row + features))
             t += 1
     return ("\n".join(lines) + "\n").encode()
+
+
+def keeper_config(path):
+    """configs/paper.toml with a goalkeeper on its line in front of the goal."""
+    with open(cvarl.env.DEFAULT_CONFIG) as f:
+        text = f.read()
+    path.write_text(text + '\n[[world.robots]]\nname = "keeper"\nrole = "goalkeeper"\n'
+                    'top_speed = 0.3\ncolour = [0.8, 0.1, 0.1]\n'
+                    'start = { x = 1.7, y = 0.0, theta = 1.5708 }\n')
+    return path
 
 
 def test_same_trajectory_as_cvarl_simulate(cli, tmp_path):
@@ -48,6 +60,31 @@ def test_same_trajectory_as_cvarl_simulate(cli, tmp_path):
     mine = simulate_csv(7, 3)
     assert mine.count(b"\n") > 100
     assert hashlib.sha256(mine).hexdigest() == hashlib.sha256(path.read_bytes()).hexdigest()
+
+
+def test_goalkeepers_play_the_scripted_keeper_as_in_cvarl_simulate(cli, tmp_path):
+    config = keeper_config(tmp_path / "keeper.toml")
+    path = tmp_path / "keeper.csv"
+    cli("simulate", "--config", config, "--seed", 5, "--episodes", 2, "--out", path)
+    mine = simulate_csv(5, 2, config)
+    assert mine.count(b"\n") > 100 and b"keeper.u_v" in mine.split(b"\n")[0]
+    assert mine == path.read_bytes()
+    # Without the script the keeper plays the random actions it is given.
+    assert simulate_csv(5, 2, config, scripted_keepers=False) != mine
+
+
+def test_a_scripted_keepers_action_may_be_left_out(tmp_path):
+    env = SoccerEnv(keeper_config(tmp_path / "keeper.toml"))
+    assert env.roles["keeper"] == "goalkeeper"
+    env.reset(seed=2)
+    _, _, _, _, infos = env.step({"passer": 1, "shooter": 1})
+    assert 0 <= infos["keeper"]["action"] < 7 and "action" not in infos["shooter"]
+    with pytest.raises(ValueError, match=r"missing \['shooter'\]"):
+        env.step({"passer": 1})
+    free = SoccerEnv(keeper_config(tmp_path / "keeper.toml"), scripted_keepers=False)
+    free.reset(seed=2)
+    with pytest.raises(ValueError, match=r"missing \['keeper'\]"):
+        free.step({"passer": 1, "shooter": 1})
 
 
 def play(env, seed, steps, rng_seed=0):
