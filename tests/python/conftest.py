@@ -30,20 +30,28 @@ def sim_csv(cli, tmp_path_factory):
     return path
 
 
-def tiny_config(path, real=False):
+def tiny_config(path, real=False, keys=None):
     """configs/paper.toml with the protocol's budgets cut to a few trials (its
     [sysid], [schedule], [evaluation] and [baselines] tables replaced). real:
-    a few real-world trials of 150 steps, no baselines."""
+    a few real-world trials of 150 steps, no baselines. keys: {table: {key:
+    TOML value}} set in paper.toml's other tables ("world", "learn", "real")."""
     import re
-    out, skip = [], False
+    keys = dict(keys or {})
+    if real:
+        keys.setdefault("world", {})["step_limit"] = "150"
+    out, skip, table = [], False, None
     with open(os.path.join(cvarl.SOURCE_DIR, "configs", "paper.toml")) as f:
         for line in f:
             m = re.match(r"^\[([a-z_.]+)\]", line)
             if m:
-                skip = m.group(1) in ("sysid", "schedule", "evaluation", "baselines")
-            if real and line.startswith("step_limit ="):
-                line = "step_limit = 150\n"
-            if not skip:
+                table = m.group(1)
+                skip = table in ("sysid", "schedule", "evaluation", "baselines")
+                if not skip:
+                    out.append(line)
+                    out.extend(f"{k} = {v}\n" for k, v in keys.get(table, {}).items())
+                continue
+            key = re.match(r"^([a-z_]+) *=", line)
+            if not skip and not (key and key.group(1) in keys.get(table, {})):
                 out.append(line)
     out.append("\n[sysid]\nestimate_trials = 6\nmax_lag = 3\nmax_order = 4\n"
                "\n[schedule]\npasser_trials = 40\nshooter_trials = 40\ncurve_window = 10\n"
@@ -74,8 +82,21 @@ def tiny_run(cli, tmp_path_factory):
 @pytest.fixture(scope="module")
 def tiny_real_run(cli, tmp_path_factory):
     """A finished `cvarl run --world both` of the tiny real config, seed 3."""
-    root = tmp_path_factory.mktemp("real_run")
-    config = tiny_config(root / "tiny_real.toml", real=True)
+    return real_run(cli, tmp_path_factory.mktemp("real_run"))
+
+
+@pytest.fixture(scope="module")
+def tiny_mode_run(cli, tmp_path_factory):
+    """tiny_real_run with [learn] transfer = "mode" (the re-identified models
+    make the real robots' state) in the real world's kinematic physics and
+    analytic camera (a cheap real phase)."""
+    return real_run(cli, tmp_path_factory.mktemp("mode_run"),
+                    {"learn": {"transfer": '"mode"'},
+                     "real": {"physics": '"kinematic"', "camera": '"analytic"'}})
+
+
+def real_run(cli, root, keys=None):
+    config = tiny_config(root / "tiny_real.toml", real=True, keys=keys)
     cli("run", "--config", config, "--seed", 3, "--out", root / "run", "--world", "both",
         "--threads", 1, "--no-report")
     return root / "run"

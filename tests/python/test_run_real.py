@@ -69,6 +69,21 @@ def test_the_passer_backs_off_then_stops_after_its_pass(run):
     pytest.fail("no after trial had a step after its pass")
 
 
+@pytest.mark.parametrize("method, column", [("real", "after"), ("real_before", "before")])
+def test_with_transfer_mode_the_real_models_make_the_state(tiny_mode_run, method, column):
+    run = cvarl.load_run(tiny_mode_run)
+    assert run.results["table2"]["transfer"] == "mode"
+    ref = run.results["table2"][column]
+    got = run.evaluate(method)
+    assert got == {k: ref[k] for k in got}
+    # The after robots' states: the CVA axes of the re-identified models.
+    team = run.team(method)
+    dims = sum(min(m.n, 3) + 1 for k, m in run.models.items()
+               if k.startswith("shooter_") and k.endswith("_" + ("real" if method == "real"
+                                                                 else "simulation")))
+    assert team._cpp.state_size(1) == dims
+
+
 def test_a_simulation_run_has_no_real_robots(tiny_run):
     run = cvarl.load_run(tiny_run)
     assert "real" not in run.methods
