@@ -169,7 +169,8 @@ class Agent:
     """One learned robot: act(observation) updates its state (the CVA estimators
     of its models, for "cva") and returns its greedy action, held until its
     discrete state changes (or max_hold steps). reset() at a trial's start
-    resets the whole team."""
+    resets the whole team. A real-world passer learns of its pass, and backs
+    off, only through Team.act's infos."""
 
     def __init__(self, team, index, name):
         self._team, self.index, self.name = team, index, name
