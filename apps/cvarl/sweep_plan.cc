@@ -92,9 +92,19 @@ toml::table parse_value(const std::string& text, const std::string& flag, const 
   return t;
 }
 
+bool is_index(const std::string& part) {
+  return !part.empty() && part.size() < 6 &&
+         std::all_of(part.begin(), part.end(), [](char c) { return c >= '0' && c <= '9'; });
+}
+
 // Sets `key` (a dotted path) of `root` to `value`, creating missing tables.
+// A number after an array of tables picks its element, counted from 0:
+// world.robots.1.top_speed is the second [[world.robots]]'s top_speed.
 void apply(toml::table& root, const Setting& s) {
   const auto path = key_path(s.key, s.flag);
+  auto prefix = [&](size_t end) {
+    return fmt::format("{}", fmt::join(path.begin(), path.begin() + static_cast<long>(end), "."));
+  };
   toml::table* t = &root;
   for (size_t i = 0; i + 1 < path.size(); ++i) {
     toml::node* n = t->get(path[i]);
@@ -102,11 +112,18 @@ void apply(toml::table& root, const Setting& s) {
       t = t->insert(path[i], toml::table{}).first->second.as_table();
     } else if (n->is_table()) {
       t = n->as_table();
+    } else if (n->is_array() && i + 2 < path.size() && is_index(path[i + 1])) {
+      toml::array& a = *n->as_array();
+      const size_t k = std::stoul(path[i + 1]);
+      if (k >= a.size() || !a[k].is_table()) {
+        throw InputError(fmt::format("{}: {} has no table {} in the config ({} entries)", s.flag,
+                                     prefix(i + 1), k, a.size()));
+      }
+      t = a[k].as_table();
+      ++i;
     } else {
-      const std::string prefix =
-          fmt::format("{}", fmt::join(path.begin(), path.begin() + static_cast<long>(i) + 1, "."));
       throw InputError(
-          fmt::format("{}: {} is not a table in the config (set it whole)", s.flag, prefix));
+          fmt::format("{}: {} is not a table in the config (set it whole)", s.flag, prefix(i + 1)));
     }
   }
   const toml::table value = toml::parse("v = " + s.value);

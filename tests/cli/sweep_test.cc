@@ -98,6 +98,37 @@ TEST_F(SweepCli, SeedsTimesGridPointsInOrderWithTheirConfigs) {
   EXPECT_NE(summary.find("Paired by seed against 1 runs"), std::string::npos) << summary;
 }
 
+// A grid over one element of an array of tables: the keeper's top speed
+// (the second [[world.robots]], index 1) in the keeper scene.
+TEST_F(SweepCli, AGridOverTheKeepersTopSpeedSetsThatRobotOnly) {
+  const std::string keeper = std::string(CVARL_SOURCE_DIR) + "/tests/data/sweep-keeper-tiny.toml";
+  const fs::path out = dir_ / "k";
+  const Outcome r = run_cvarl("-q sweep --config " + keeper +
+                                  " --world sim --no-report --jobs 2 --seeds 2 --grid "
+                                  "world.robots.1.top_speed=0.0,0.5 --out " + out.string(),
+                              dir_);
+  ASSERT_EQ(r.rc, 0) << r.err;
+  for (const char* speed : {"0.0", "0.5"}) {
+    const fs::path task = out / (std::string("world.robots.1.top_speed=") + speed) / "seed2";
+    const toml::table ran = toml::parse_file((task / "config.toml").string());
+    const toml::array* robots = ran["world"]["robots"].as_array();
+    ASSERT_NE(robots, nullptr) << task;
+    ASSERT_EQ(robots->size(), 2u);
+    EXPECT_EQ((*robots->get(1)->as_table())["top_speed"].value<double>(), std::stod(speed));
+    EXPECT_EQ((*robots->get(0)->as_table())["top_speed"].value<double>().value_or(0.5), 0.5);
+    EXPECT_TRUE(fs::exists(task / "results.json")) << task;
+  }
+  const Outcome bad = run_cvarl("-q sweep --config " + keeper +
+                                    " --world sim --seeds 1 --set world.robots.2.top_speed=0 --out " +
+                                    (dir_ / "b").string(),
+                                dir_);
+  EXPECT_EQ(bad.rc, 2) << bad.err;
+  EXPECT_NE(bad.err.find("world.robots has no table 2 in the config (2 entries)"),
+            std::string::npos)
+      << bad.err;
+  EXPECT_FALSE(fs::exists(dir_ / "b"));
+}
+
 TEST_F(SweepCli, BadSetGridOrSeedsExit2WithOneLineAndWriteNothing) {
   const struct {
     std::string args, says;
