@@ -2,14 +2,14 @@
 #   src/<m>/*.cc        -> static library cvarl_<m> (skipped while empty)
 #   tests/<m>/*.cc      -> test_<m>, run by ctest
 #   bench/<m>/*.cc      -> bench_<m> (Google Benchmark)
-# With GCC the heavy third-party headers are compiled once per kind of
-# target into a precompiled header (cvarl_pch below; CVARL_PCH=OFF turns it
-# off): the libraries share cvarl_core's, the test programs test_core's,
-# the benchmarks the first benchmark's, and the program and the Python
-# module have their own. Most of a translation unit's compile time is
-# parsing nlohmann/json, Eigen, fmt and GoogleTest. The clang sanitizer builds do without: clang's
-# precompiled headers are not checked against the fuzz configuration's
-# force-included toml++ header.
+# The heavy third-party headers are compiled once per kind of target into
+# a precompiled header (cvarl_pch below; CVARL_PCH=OFF turns it off): the
+# libraries share cvarl_core's, the test programs test_core's, the
+# benchmarks the first benchmark's, and the program and the Python module
+# have their own. Most of a translation unit's compile time is parsing
+# nlohmann/json, Eigen, fmt and GoogleTest. In the clang sanitizer build the
+# fuzz configuration's force-included toml++ header (fuzz/CMakeLists.txt)
+# comes first on every command line, the header's compilation included.
 set(CVARL_MODULE_TARGETS "" CACHE INTERNAL "")
 set(CVARL_MODULES "" CACHE INTERNAL "")
 
@@ -18,7 +18,7 @@ option(CVARL_PCH "Precompile the heavy third-party headers of every target" ON)
 # cvarl_pch(target [header ...]): the common headers and the given ones;
 # cvarl_pch(target REUSE owner): the header of the target owner.
 function(cvarl_pch target)
-  if(CVARL_PCH AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  if(CVARL_PCH AND CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
     if(ARGC EQUAL 3 AND ARGV1 STREQUAL "REUSE")
       target_precompile_headers(${target} REUSE_FROM ${ARGV2})
     else()
