@@ -4,16 +4,11 @@
 #include <cmath>
 #include <numbers>
 
+#include "cvarl/world/goal_geometry.h"
+
 namespace cvarl::env {
 
 namespace {
-
-double wrap(double a) {
-  constexpr double kPi = std::numbers::pi;
-  while (a > kPi) a -= 2 * kPi;
-  while (a <= -kPi) a += 2 * kPi;
-  return a;
-}
 
 // Within this of its target point the keeper stops (m).
 constexpr double kDeadband = 0.04;
@@ -28,7 +23,7 @@ world::Action KeeperPolicy::act(const world::WorldState& state, int robot) const
   const world::WorldSpec& s = *spec_;
   const world::RobotSpec& rs = s.robots[static_cast<size_t>(robot)];
   const world::Pose& p = state.robots[static_cast<size_t>(robot)].pose;
-  const double line_x = 0.5 * s.field.length - kKeeperLineOffset;
+  const double line_x = world::keeper_line_x(s);
   // The mouth's points the keeper's body can reach while covering it.
   const double reach = std::max(0.0, 0.5 * s.goal.width - 0.5 * rs.length);
   const double target_y = std::clamp(state.ball.y, -reach, reach);
@@ -39,10 +34,10 @@ world::Action KeeperPolicy::act(const world::WorldState& state, int robot) const
   // back towards the line in proportion to the drift off it.
   const double along = dy > 0 ? 1.0 : -1.0;
   const double wanted = std::atan2(along, std::clamp(dx * kLineGain, -1.0, 1.0));
-  const double ahead = wrap(wanted - p.theta);
+  const double ahead = world::wrap_angle(wanted - p.theta);
   const bool forward = std::abs(ahead) <= 0.5 * std::numbers::pi;
   // Forward, a left steer turns the motion left; backward, it turns it right.
-  const double off = forward ? ahead : wrap(ahead - std::numbers::pi);
+  const double off = forward ? ahead : world::wrap_angle(ahead - std::numbers::pi);
   if (forward) {
     if (off > kSteerBand) return world::kActions[2];
     if (off < -kSteerBand) return world::kActions[3];

@@ -17,13 +17,6 @@ double approach(double value, double target, double max_change) {
   return std::max(target, value - max_change);
 }
 
-double wrap_angle(double a) {
-  constexpr double kPi = std::numbers::pi;
-  if (a > kPi) a -= 2 * kPi;
-  if (a <= -kPi) a += 2 * kPi;
-  return a;
-}
-
 // sin(a) / a, accurate for the small half-angles of one substep.
 double sinc(double a) {
   const double a2 = a * a;

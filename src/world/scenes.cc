@@ -4,6 +4,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "cvarl/world/goal_geometry.h"
 #include "cvarl/world/spec_toml.h"
 
 namespace cvarl::world {
@@ -34,8 +35,7 @@ WorldSpec world_spec_with_robots(int robots) {
     return s;
   }
   const double half_pi = 0.5 * std::numbers::pi;
-  // The keeper's line: x = length/2 - 0.3 (env::kKeeperLineOffset).
-  const double line = 0.5 * s.field.length - 0.3;
+  const double line = keeper_line_x(s);
   const std::vector<RobotSpec> extra = {
       robot(shooter, "goalkeeper", Role::Goalkeeper,
             {line - 0.02, line + 0.02, -0.1, 0.1, half_pi, half_pi}, {0.8, 0.1, 0.1}),

@@ -12,6 +12,7 @@
 #include "cvarl/env/random_policy.h"
 #include "cvarl/env/referee.h"
 #include "cvarl/env/simulation_env.h"
+#include "cvarl/world/goal_geometry.h"
 #include "cvarl/world/scenes.h"
 #include "cvarl/world/spec_toml.h"
 #include "cvarl/world/trajectory_hash.h"
@@ -133,7 +134,7 @@ TEST(MultiRobot, TheScriptedKeeperGuardsTheMouthOppositeTheBall) {
     spec.robots[2].top_speed = speed;
     Env env = make_simulation_env(spec);
     const KeeperPolicy keeper(spec);
-    const double line = 0.5 * spec.field.length - kKeeperLineOffset;
+    const double line = world::keeper_line_x(spec);
     const double reach = 0.5 * spec.goal.width - 0.5 * spec.robots[2].length;
     for (std::uint64_t seed = 1; seed <= 5; ++seed) {
       env.reset(seed);

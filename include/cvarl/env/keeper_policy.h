@@ -1,5 +1,5 @@
 // The scripted goalkeeper: it guards the goal mouth on a line just in front
-// of it (x = field.length / 2 - keeper_line_offset), facing along the line,
+// of it (world::keeper_line_x, world/goal_geometry.h), facing along the line,
 // and drives towards the point of the mouth nearest the ball's y, at its
 // robot's own top speed ([[world.robots]] top_speed: the environment's
 // complexity; 0 makes a keeper that stands). Steering corrects the drift
@@ -14,9 +14,6 @@
 #include "cvarl/world/types.h"
 
 namespace cvarl::env {
-
-// The keeper's line, this far in front of the goal-line wall (m).
-inline constexpr double kKeeperLineOffset = 0.3;
 
 class KeeperPolicy {
  public:

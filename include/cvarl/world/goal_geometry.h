@@ -16,6 +16,11 @@ namespace cvarl::world {
 
 inline double goal_line_x(const WorldSpec& spec) { return 0.5 * spec.field.length; }
 
+// The goalkeeper's line, this far in front of the goal-line wall (m): where
+// the scripted keeper guards (env/keeper_policy.h) and the scenes start it.
+inline constexpr double kKeeperLineOffset = 0.3;
+inline double keeper_line_x(const WorldSpec& spec) { return goal_line_x(spec) - kKeeperLineOffset; }
+
 // The goal: the ball's centre has reached x >= length/2 - radius inside the mouth.
 inline bool ball_in_goal(const WorldSpec& spec, const BallState& ball) {
   return ball.x >= goal_line_x(spec) - spec.ball.radius && std::abs(ball.y) < 0.5 * spec.goal.width;

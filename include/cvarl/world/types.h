@@ -10,6 +10,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <numbers>
 #include <vector>
 
 namespace cvarl::world {
@@ -41,6 +42,14 @@ enum class Role { Passer, Shooter, Goalkeeper };
 // "passer", "shooter", "goalkeeper": the config's and the files' spelling.
 constexpr const char* role_name(Role r) {
   return r == Role::Passer ? "passer" : r == Role::Shooter ? "shooter" : "goalkeeper";
+}
+
+// An angle brought into (-pi, pi].
+inline double wrap_angle(double a) {
+  constexpr double kPi = std::numbers::pi;
+  while (a > kPi) a -= 2 * kPi;
+  while (a <= -kPi) a += 2 * kPi;
+  return a;
 }
 
 struct Pose {
