@@ -186,11 +186,7 @@ class ModularAdapter final : public Agent {
       if (s.target != "ball" && s.target != "goal") others.insert(s.target);
     }
     if (role == world::Role::Shooter) {
-      // Its task: the ball into the goal, past the opponents (goalkeepers).
       task_targets.insert("goal");
-      for (const auto& s : segs) {
-        if (s.opponent) task_targets.insert(s.target);
-      }
     } else {
       task_targets.insert(others.begin(), others.end());
     }

@@ -23,11 +23,7 @@ std::vector<Segment> layout(const world::WorldSpec& spec, int robot,
   std::vector<Segment> segs;
   int off = 0;
   for (size_t i = 0; i < targets.size(); ++i) {
-    Segment seg{target_name(spec, robot, targets[i]), off, sizes[i], -1};
-    seg.opponent = targets[i] != kBall && targets[i] != kGoal &&
-                   spec.robots[static_cast<size_t>(observed_robot(robot, targets[i]))].role ==
-                       world::Role::Goalkeeper;
-    segs.push_back(seg);
+    segs.push_back({target_name(spec, robot, targets[i]), off, sizes[i], -1});
     off += sizes[i];
   }
   return segs;

@@ -89,24 +89,6 @@ TEST(KeeperScene, AShooterAloneAgainstTheKeeperHasOnlyItsTurn) {
   ASSERT_EQ(a.identification.models.size(), 2u);
   EXPECT_EQ(a.identification.models[0].size(), 3u);  // the ball, the goal, the keeper
   EXPECT_TRUE(a.identification.models[1].empty());
-  // The keeper is the shooter's opponent: its task module reads the
-  // keeper's segment besides the ball's.
-  const std::vector<Segment>& segs = a.team.sources[0]->segments();
-  ASSERT_EQ(segs.size(), 3u);
-  EXPECT_FALSE(segs[0].opponent);
-  EXPECT_FALSE(segs[1].opponent);
-  ASSERT_EQ(segs[2].target, "keeper");
-  EXPECT_TRUE(segs[2].opponent);
-  const nlohmann::json& shoot = a.cva.agents[0]["modules"][0];
-  ASSERT_EQ(shoot["name"], "shoot");
-  std::set<std::string> read;
-  for (int d : shoot["dims"].get<std::vector<int>>()) {
-    for (const Segment& s : segs) {
-      if (d >= s.offset && d < s.offset + s.size) read.insert(s.target);
-    }
-  }
-  EXPECT_EQ(read.count("ball"), 1u);
-  EXPECT_EQ(read.count("keeper"), 1u);  // (the goal: with [learn] goal_axes > 0)
   // The same seed gives the same learned shooter.
   const SimulationResult b = run_simulation(cfg, 5);
   EXPECT_EQ(a.cva.agents[0].dump(), b.cva.agents[0].dump());

@@ -58,10 +58,8 @@ class Agent {
                                           const LearnConfig& cfg) const = 0;
 };
 
-// The paper's agent: a task module over the task's targets (the shooter's:
-// the ball, the goal and the opponents; the passer's: the ball and the
-// other robots) and a collision module over the other robots; quantisers
-// fitted on `samples`.
+// The paper's agent: a task module over the task's targets and a collision
+// module over the other robot(s); quantisers fitted on `samples`.
 std::unique_ptr<Agent> make_modular_agent(const std::vector<Segment>& segments, world::Role role,
                                           const Eigen::MatrixXd& samples, const LearnConfig& cfg);
 

@@ -28,9 +28,6 @@ struct Segment {
   // Index in the state vector of the target's visibility entry (1 in view,
   // 0 not; the segment's last entry), or -1 for sources without one.
   int visibility = -1;
-  // The target is an opponent (a goalkeeper): the shooter's task module
-  // reads it besides the ball and the goal (experiment/agent.h).
-  bool opponent = false;
 };
 
 class StateSource {
