@@ -89,6 +89,26 @@ TEST(KeeperScene, AShooterAloneAgainstTheKeeperHasOnlyItsTurn) {
   ASSERT_EQ(a.identification.models.size(), 2u);
   EXPECT_EQ(a.identification.models[0].size(), 3u);  // the ball, the goal, the keeper
   EXPECT_TRUE(a.identification.models[1].empty());
+  // The keeper is one more robot to the shooter: its collision module reads
+  // the keeper's segment, its task module the ball's (docs/protocol.md).
+  const std::vector<Segment>& segs = a.team.sources[0]->segments();
+  ASSERT_EQ(segs.size(), 3u);
+  ASSERT_EQ(segs[2].target, "keeper");
+  auto targets_read = [&](const nlohmann::json& module) {
+    std::set<std::string> read;
+    for (int d : module["dims"].get<std::vector<int>>()) {
+      for (const Segment& s : segs) {
+        if (d >= s.offset && d < s.offset + s.size) read.insert(s.target);
+      }
+    }
+    return read;
+  };
+  const nlohmann::json& modules = a.cva.agents[0]["modules"];
+  ASSERT_EQ(modules.size(), 2u);
+  EXPECT_EQ(modules[0]["name"], "shoot");
+  EXPECT_EQ(targets_read(modules[0]).count("keeper"), 0u);
+  EXPECT_EQ(targets_read(modules[0]).count("ball"), 1u);
+  EXPECT_EQ(targets_read(modules[1]), std::set<std::string>{"keeper"});
   // The same seed gives the same learned shooter.
   const SimulationResult b = run_simulation(cfg, 5);
   EXPECT_EQ(a.cva.agents[0].dump(), b.cva.agents[0].dump());
