@@ -7,7 +7,7 @@ find_package(pybind11 2.10 CONFIG REQUIRED)
 set(CMAKE_INTERPROCEDURAL_OPTIMIZATION OFF)
 file(GLOB CVARL_PY_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cc)
 pybind11_add_module(_cvarl MODULE ${CVARL_PY_SOURCES})
-target_link_libraries(_cvarl PRIVATE cvarl_experiment)
+target_link_libraries(_cvarl PRIVATE cvarl_report)
 target_include_directories(_cvarl PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_compile_definitions(_cvarl PRIVATE CVARL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   CVARL_VERSION_STRING="${PROJECT_VERSION}")

@@ -1,10 +1,11 @@
-"""Pictures without a plotting library: PNG files (libpng, written
-atomically) and line plots rasterised with numpy."""
+"""Pictures without a plotting library: PNG files (libpng) and animated
+GIFs (giflib, the report's encoder), written atomically, and line plots
+rasterised with numpy."""
 import numpy as np
 
 from . import _cvarl
 
-__all__ = ["save_png", "line_plot"]
+__all__ = ["save_png", "save_gif", "line_plot"]
 
 _COLOURS = ((30, 90, 200), (220, 80, 40), (40, 160, 70), (150, 60, 190))
 
@@ -15,6 +16,17 @@ def save_png(path, image):
     if image.dtype != np.uint8:
         raise ValueError(f"image: expected uint8 RGB bytes, got {image.dtype}")
     _cvarl.save_png(str(path), image)
+
+
+def save_gif(path, frames, delay_cs=10):
+    """Writes a sequence of H x W x 3 uint8 RGB frames of one size as an
+    animated GIF that loops, delay_cs hundredths of a second per frame (256
+    colours chosen over all frames)."""
+    frames = [np.asarray(f) for f in frames]
+    for k, f in enumerate(frames):
+        if f.dtype != np.uint8:
+            raise ValueError(f"save_gif: frame {k}: expected uint8 RGB bytes, got {f.dtype}")
+    _cvarl.save_gif(str(path), frames, int(delay_cs))
 
 
 def line_plot(*series, width=640, height=240, margin=12):

@@ -10,5 +10,6 @@ void bind_sysid(pybind11::module_& m);
 void bind_env(pybind11::module_& m);
 void bind_vector_env(pybind11::module_& m);
 void bind_agents(pybind11::module_& m);
+void bind_image(pybind11::module_& m);
 
 }  // namespace cvarl::python

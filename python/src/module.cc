@@ -23,4 +23,5 @@ PYBIND11_MODULE(_cvarl, m) {
   cvarl::python::bind_env(m);
   cvarl::python::bind_vector_env(m);
   cvarl::python::bind_agents(m);
+  cvarl::python::bind_image(m);
 }

@@ -5,6 +5,7 @@ import re
 import pytest
 
 import cvarl
+from gif_format import gif_blocks
 
 DOC = os.path.join(cvarl.SOURCE_DIR, "docs", "python.md")
 
@@ -35,8 +36,13 @@ def test_identify_a_daisy_record(tmp_path, monkeypatch, capsys):
 
 def test_random_policy_frames(tmp_path, monkeypatch, capsys):
     run_example(examples()[1], tmp_path, monkeypatch)
-    assert (tmp_path / "random_000.png").read_bytes()[:4] == b"\x89PNG"
-    assert "steps;" in capsys.readouterr().out
+    out = capsys.readouterr().out
+    steps = int(out.split(" steps;")[0].split()[-1])
+    width, height, images = gif_blocks((tmp_path / "random.gif").read_bytes())
+    assert images == (steps + 4) // 5  # every 5th frame
+    env = cvarl.env.SoccerEnv(render_mode="rgb_array")
+    env.reset(seed=1)
+    assert (height, width, 3) == env.render().shape
 
 
 def test_replay_a_runs_agents(tmp_path, monkeypatch, tiny_run, capsys):
