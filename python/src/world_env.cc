@@ -8,8 +8,6 @@
 #include "cvarl/experiment/sim_env.h"
 #include "cvarl/experiment/transfer.h"
 #include "cvarl/vision/rendered_camera.h"
-#include "cvarl/world/kinematic_physics.h"
-#include "cvarl/world/mujoco_physics.h"
 #include "cvarl/world/spec_toml.h"
 
 namespace cvarl::python {
@@ -56,14 +54,7 @@ WorldEnv::WorldEnv(const std::string& config, const std::string& world, std::uin
       env_ = experiment::make_real_env(cfg, seed);
     } else {
       // experiment::make_real_env's world, keeping the rendered camera's frames.
-      std::unique_ptr<world::Physics> physics;
-      if (cfg.real.physics_kind == "kinematic") {
-        world::WorldSpec w = cfg.world;
-        w.ball = cfg.real.ball(cfg.world.ball);
-        physics = std::make_unique<world::KinematicPhysics>(w);
-      } else {
-        physics = std::make_unique<world::MujocoPhysics>(cfg.world, cfg.real);
-      }
+      std::unique_ptr<world::Physics> physics = experiment::make_real_physics(cfg);
       auto camera = std::make_unique<vision::RenderedCamera>(cfg.world, cfg.real, seed);
       rendered_ = camera.get();
       env_ = std::make_unique<env::Env>(cfg.world, std::move(physics), std::move(camera));

@@ -79,19 +79,21 @@ std::unique_ptr<StateSource> real_world_source(const ExperimentConfig& cfg,
   return with_action_delay(std::move(sim), cfg.real.latency_steps, /*look_ahead=*/true);
 }
 
-std::unique_ptr<env::Env> make_real_env(const ExperimentConfig& cfg, std::uint64_t seed) {
+std::unique_ptr<world::Physics> make_real_physics(const ExperimentConfig& cfg) {
   // [real] physics / camera = "kinematic" / "analytic" put the
   // simulation's part back, to measure what each part of the gap costs.
-  std::unique_ptr<world::Physics> physics;
   if (cfg.real.physics_kind == "kinematic") {
     // The simulation's physics with the real ball: its [real] deceleration,
     // kick and bounce where they are set.
     world::WorldSpec w = cfg.world;
     w.ball = cfg.real.ball(cfg.world.ball);
-    physics = std::make_unique<world::KinematicPhysics>(w);
-  } else {
-    physics = std::make_unique<world::MujocoPhysics>(cfg.world, cfg.real);
+    return std::make_unique<world::KinematicPhysics>(w);
   }
+  return std::make_unique<world::MujocoPhysics>(cfg.world, cfg.real);
+}
+
+std::unique_ptr<env::Env> make_real_env(const ExperimentConfig& cfg, std::uint64_t seed) {
+  std::unique_ptr<world::Physics> physics = make_real_physics(cfg);
   std::unique_ptr<vision::Camera> camera;
   if (cfg.real.camera_kind == "analytic") {
     camera = make_experiment_camera(cfg.world, seed);

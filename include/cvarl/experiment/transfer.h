@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cvarl/experiment/protocol.h"
+#include "cvarl/world/physics.h"
 
 namespace cvarl::experiment {
 
@@ -34,7 +35,11 @@ struct RealResult {
   std::vector<TrialRecord> samples;  // a few "after" trials, for replays
 };
 
-// The real environment: MuJoCo physics with the [real] gap, rendered cameras.
+// The real world's physics: MuJoCo with the [real] gap, or with [real]
+// physics = "kinematic" the simulation's with the real ball.
+std::unique_ptr<world::Physics> make_real_physics(const ExperimentConfig& cfg);
+// The real environment: make_real_physics and rendered cameras ([real]
+// camera = "analytic": the simulation's camera).
 std::unique_ptr<env::Env> make_real_env(const ExperimentConfig& cfg, std::uint64_t seed);
 
 // A robot's simulation state source as the real world's robots use it:
