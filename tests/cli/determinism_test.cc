@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "cli/cli_run.h"
+#include "cli/tiny_config.h"
 
 namespace {
 
@@ -57,27 +58,7 @@ std::string differences(const std::map<std::string, std::string>& a,
   return s.empty() ? "none" : s;
 }
 
-// configs/paper.toml cut to a few trials, with every baseline (tables
-// replaced, never appended).
-toml::table tiny_config() {
-  toml::table root = toml::parse_file(std::string(CVARL_SOURCE_DIR) + "/configs/paper.toml");
-  root.insert_or_assign("sysid",
-                        toml::table{{"estimate_trials", 6}, {"max_lag", 3}, {"max_order", 4}});
-  root.insert_or_assign("schedule", toml::table{{"passer_trials", 30},
-                                                {"shooter_trials", 30},
-                                                {"curve_window", 10},
-                                                {"relearn_trials", 4},
-                                                {"restarts", 1},
-                                                {"passer_again_trials", 0}});
-  root.insert_or_assign(
-      "evaluation",
-      toml::table{{"sim_trials", 10}, {"real_before_trials", 4}, {"real_after_trials", 3}});
-  root.insert_or_assign(
-      "baselines", toml::table{{"methods", toml::array{"raw", "window", "true_state", "random"}},
-                               {"window", 2}});
-  root["world"].as_table()->insert_or_assign("step_limit", 300);
-  return root;
-}
+toml::table tiny_config() { return cvarl::testing::tiny_run_config({"raw", "window", "true_state", "random"}); }
 
 class Determinism : public ::testing::Test {
  protected:

@@ -19,6 +19,7 @@
 #include "cli/cli_run.h"
 #include "cvarl/experiment/config.h"
 #include "cvarl/sysid/model.h"
+#include "cli/tiny_config.h"
 
 namespace {
 
@@ -31,26 +32,7 @@ int count_lines(const std::string& s) {
   return static_cast<int>(std::count(s.begin(), s.end(), '\n'));
 }
 
-// configs/paper.toml with the budgets cut to a few trials; tables of the
-// protocol are replaced, never appended, so the file stays valid whatever
-// paper.toml holds.
-toml::table tiny_config() {
-  toml::table root = toml::parse_file(std::string(CVARL_SOURCE_DIR) + "/configs/paper.toml");
-  root.insert_or_assign("sysid",
-                        toml::table{{"estimate_trials", 6}, {"max_lag", 3}, {"max_order", 4}});
-  root.insert_or_assign("schedule", toml::table{{"passer_trials", 30},
-                                                {"shooter_trials", 30},
-                                                {"curve_window", 10},
-                                                {"relearn_trials", 4},
-                                                {"restarts", 1},
-                                                {"passer_again_trials", 0}});
-  root.insert_or_assign(
-      "evaluation",
-      toml::table{{"sim_trials", 10}, {"real_before_trials", 4}, {"real_after_trials", 3}});
-  root.insert_or_assign("baselines", toml::table{{"methods", toml::array{"random"}}});
-  root["world"].as_table()->insert_or_assign("step_limit", 300);
-  return root;
-}
+toml::table tiny_config() { return cvarl::testing::tiny_run_config(); }
 
 class RunCli : public ::testing::Test {
  protected:
