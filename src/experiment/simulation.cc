@@ -112,7 +112,7 @@ MethodResult learn_and_evaluate(env::Env& env, Team& team, const ExperimentConfi
     // restart_trials greedy validation trials, and the one with the highest
     // validation score (its task successes - restart_collision_weight per
     // trial with a collision) goes on; candidate 0 is the K = 1 run
-    // (docs/learning.md, "Restarts"). With `keep`, every learner (as it was
+    // (docs/learning.md, "Learners chosen among restarts"). With `keep`, every learner (as it was
     // after its validation) and its curves are kept there too.
     auto turn = [&](size_t robot, std::vector<Behaviour> b, int n, int phase, bool pass_ends_trial,
                     const char* name, int restarts, Learners* keep = nullptr) {
@@ -293,7 +293,7 @@ SimulationResult run_simulation(const ExperimentConfig& cfg, std::uint64_t seed,
   // The CVA robots and every baseline learn and are evaluated independently:
   // each method's trials are seeded by trial_seed() alone and reset its
   // environment, so each method may run on its own thread and environment
-  // with the same results in any schedule (docs/protocol.md, "Threads").
+  // with the same results in any schedule (docs/protocol.md, "Determinism and threads").
   std::vector<std::string> methods = {"cva"};
   methods.insert(methods.end(), cfg.baselines.methods.begin(), cfg.baselines.methods.end());
   std::vector<Team> teams(methods.size());

@@ -231,7 +231,7 @@ TableDoc table1_doc(const Results& r) {
 namespace {
 
 // What "after learning" means under the run's [learn] transfer rule
-// (docs/real.md, "Transfer").
+// (docs/learning.md, "Carrying values to a new quantisation").
 std::string after_learning_meaning(const std::string& rule) {
   if (rule == "keep") {
     return "after re-learning in the real environment on the state of the simulation's models "

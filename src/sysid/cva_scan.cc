@@ -1,4 +1,4 @@
-// The scan method of identification (docs/sysid.md, "The scan method").
+// The scan method of identification (docs/sysid.md, "The algorithm, step by step": the scan method).
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -32,7 +32,7 @@ std::vector<double> regression_log_dets(const LagFit& fit, int m, int q) {
 
 // The scan method: every (l, n) for l = min_lag .. L on the windows of lag
 // L, log|R_n| of the state regression (step 7), and the lag-price rule
-// (docs/sysid.md, "The scan method").
+// (docs/sysid.md, "The algorithm, step by step": the scan method).
 IdentifyResult identify_scan(const Dataset& data, const IdentifyOptions& options,
                              const internal::Scaling& scaling, int L, double log_scale) {
   const int m = data.inputs(), q = data.outputs();

@@ -1,6 +1,6 @@
 // Internal: channel scaling and the covariance of stacked data windows,
 // accumulated from lagged products so that memory stays O(window^2) beyond
-// the data (docs/sysid.md, "Covariances").
+// the data (docs/sysid.md, "Numerics").
 #pragma once
 
 #include <Eigen/Core>

@@ -3,7 +3,7 @@
 //
 // The one-step total (mean of the per-output MSEs) is dominated by the
 // outputs no model predicts well, so it hides a model that is wrong on a
-// few outputs (docs/real.md, "the swap check"); the normalised ratio weighs
+// few outputs (docs/real.md, "The swap check"); the normalised ratio weighs
 // every output alike:
 //
 //   total_ratio      = other.one_step_total / own.one_step_total

@@ -106,7 +106,7 @@ struct RealSpec {
   int render_width = 160;    // px; the camera's hfov is kept, fovy follows the aspect
   int render_height = 120;
   GlBackend gl = GlBackend::Auto;  // the CVARL_GL environment variable overrides it
-  // --- ablating the gap (docs/real.md, "Which part of the gap") ---
+  // --- ablating the gap (docs/real.md, "The reality gap") ---
   // "kinematic": the simulation's physics instead of MuJoCo (then the
   // dynamics keys above have no effect); "analytic": the simulation's pinhole
   // camera instead of rendering and segmentation (then the camera_* mounts,
