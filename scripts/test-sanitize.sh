@@ -6,10 +6,13 @@
 #   bash scripts/test-sanitize.sh --ci       # for .ci/run: the whole suite but the
 #                                            # determinism and kill-and-resume runs of
 #                                            # the program (Determinism.*, ResumeCli.*),
-#                                            # which repeat whole runs already checked
-#                                            # in the normal build, and the statistical
-#                                            # identification sets (ClassSystems.Orders*,
-#                                            # ClosedLoop.FeedbackBiases*, *.OpenLoopData*),
+#                                            # which repeat whole runs already checked in
+#                                            # the normal build, the longest in-process
+#                                            # resume and thread repeats (their cheaper
+#                                            # Resume.* and Threads.* cases stay), and the
+#                                            # statistical identification sets
+#                                            # (ClassSystems.Orders*, ClosedLoop.FeedbackBiases*,
+#                                            # *.OpenLoopData*, RandomSystems.OrderRecovered*),
 #                                            # whose code paths lighter tests cover
 #   bash scripts/test-sanitize.sh --modules  # the module tests only (no cli, report)
 #   bash scripts/test-sanitize.sh -R Csv     # extra arguments go to ctest
@@ -39,6 +42,6 @@ fi
 export ASAN_OPTIONS=detect_leaks=0:abort_on_error=1:check_initialization_order=1
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 if [ $ci = 1 ]; then
-  set -- -E '^(Determinism|ResumeCli)\.|^ClassSystems\.Orders|^ClosedLoop\.(FeedbackBiases|OpenLoopData)' "$@"
+  set -- -E '^(Determinism|ResumeCli)\.|^Resume\.(TheFinalShooterChoice|Restarts|ResumedFromEveryCheckpoint|ThePassersSecondTurn|TracesAndRelativeMargins)|^Threads\.Checkpoints|^ClassSystems\.Orders|^ClosedLoop\.(FeedbackBiases|OpenLoopData)|^RandomSystems\.OrderRecovered' "$@"
 fi
 ctest --test-dir build-asan --output-on-failure -j2 --timeout 900 "$@"
