@@ -2,8 +2,6 @@
 import os
 import re
 
-import pytest
-
 import cvarl
 from gif_format import gif_blocks
 
@@ -25,10 +23,7 @@ def test_three_examples():
 
 
 def test_identify_a_daisy_record(tmp_path, monkeypatch, capsys):
-    code = examples()[0]
-    if not os.path.exists(os.path.join(cvarl.SOURCE_DIR, "..", "shared", "data", "daisy")):
-        pytest.skip("no DaISy data beside the source tree")
-    run_example(code, tmp_path, monkeypatch)
+    run_example(examples()[0], tmp_path, monkeypatch)
     assert (tmp_path / "dryer.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     model = cvarl.load_model(tmp_path / "dryer.json")
     assert model.n >= 2 and model.output_names == ["y_air_temp"]

@@ -108,9 +108,7 @@ def test_online_estimator_converges_to_the_one_step_predictor(sim_csv):
 
 
 def test_daisy_dryer_equals_the_command_line(cli, tmp_path):
-    path = os.path.join(cvarl.SOURCE_DIR, "..", "shared", "data", "daisy", "dryer.csv")
-    if not os.path.exists(path):
-        pytest.skip(f"no DaISy data at {path}")
+    path = os.path.join(cvarl.SOURCE_DIR, "tests", "data", "daisy", "dryer.csv")
     out = json.loads(cli("identify", "--data", path, "--inputs", "u_voltage", "--outputs",
                          "y_air_temp", "--json").stdout)
     c = columns(path)
