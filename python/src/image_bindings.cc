@@ -63,9 +63,9 @@ void save_gif(const std::string& path, const std::vector<Frame>& frames, int del
                        ", frame 0 " + std::to_string(first.shape(0)) + " x " +
                        std::to_string(first.shape(1)));
     }
-    if (first.shape(0) > 4096 || first.shape(1) > 4096) {
-      throw InputError("save_gif: frames larger than 4096 x 4096 px");
-    }
+  }
+  if (first.shape(0) > 4096 || first.shape(1) > 4096) {
+    throw InputError("save_gif: frames larger than 4096 x 4096 px");
   }
   std::vector<Surface> surfaces;
   surfaces.reserve(frames.size());
