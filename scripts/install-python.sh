@@ -1,22 +1,20 @@
 #!/usr/bin/env bash
 # Installs the Python package cvarl into a virtual environment (docs/python.md):
 #   bash scripts/install-python.sh [DIR]     # DIR defaults to .venv
-# Installs the dependencies (Debian's packages only), creates the venv at DIR
-# with the system's site packages visible (numpy, pytest) or reuses it,
-# builds the extension module in build/ (scripts/build.sh _cvarl, the build
-# of the program) and copies the package into DIR's site-packages. Afterwards
+# Installs the dependencies (Debian's packages only) and builds the extension
+# module in build/ (scripts/build.sh _cvarl, the build of the program),
+# creates the venv at DIR with the system's site packages visible (numpy,
+# pytest) or reuses it, and copies the package into DIR's site-packages. Afterwards
 # `DIR/bin/python -c 'import cvarl'` works from any directory.
 set -euo pipefail
 venv="$(realpath -m "${1:-.venv}")"
 cd "$(dirname "$0")/.."
-bash scripts/install-deps.sh >/dev/null
-if [ ! -x "$venv/bin/python" ]; then
-  /usr/bin/python3 -m venv --system-site-packages "$venv"
-elif [ ! -f "$venv/pyvenv.cfg" ]; then
+if [ -x "$venv/bin/python" ] && [ ! -f "$venv/pyvenv.cfg" ]; then
   echo "install-python: error: $venv: exists but is not a virtual environment" >&2
   exit 2
 fi
-bash scripts/build.sh _cvarl >/dev/null
+bash scripts/build.sh _cvarl >/dev/null   # installs the dependencies first
+[ -x "$venv/bin/python" ] || /usr/bin/python3 -m venv --system-site-packages "$venv"
 site="$("$venv/bin/python" -c 'import sysconfig; print(sysconfig.get_paths()["purelib"])')"
 # The package's pure-Python files and the module, swapped into place whole.
 rm -rf "$site/cvarl.tmp"
